@@ -1,0 +1,94 @@
+// SPDX-License-Identifier: MIT
+// amphibox — the narrow C API over Box2D 2.4.1 (the only file that includes
+// Box2D is amph_bridge.cpp). Every value crossing this API is SI (m, kg, s, N,
+// rad); the bridge scales to Box2D's units at its border (see AMPH_B2_*).
+// Moving to Box2D 3 replaces amph_bridge.cpp only.
+//
+// Error contract: creation functions return an index >= 0, or a negative value
+// when Box2D refuses (out of memory, too many vertices).
+#ifndef AMPH_BRIDGE_H
+#define AMPH_BRIDGE_H
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/// Box2D length units per metre. Box2D 2.4.1's tolerances are compiled for
+/// metre-sized objects (linear slop 5 mm); at 1 unit = 1 cm the slop is
+/// 0.05 mm and b2_maxTranslation (2 units a step) allows 20 m/s at 1 ms.
+#define AMPH_B2_LENGTH 100.0
+/// Box2D mass units per kilogram (1 unit = 1 g keeps the robot's masses near 1).
+#define AMPH_B2_MASS 1000.0
+
+/// A Box2D world with its bodies and joints, by index.
+typedef struct amph_bw amph_bw;
+
+/// Pose and velocity of one body, SI, world axes.
+typedef struct amph_body_state {
+    double x, y, angle;  ///< m, m, rad: the body origin
+    double cx, cy;       ///< m, its centre of mass
+    double vx, vy, w;    ///< m/s at the centre of mass; rad/s
+} amph_body_state;
+
+/// Creates a world with gravity (m/s^2); sleeping is off. NULL on failure.
+amph_bw *amph_bw_create(double gx, double gy);
+/// Destroys the world. NULL is accepted.
+void amph_bw_destroy(amph_bw *w);
+/// Sets gravity, m/s^2.
+void amph_bw_set_gravity(amph_bw *w, double gx, double gy);
+
+/// Adds a static axis-aligned box (centre, half extents, m). Returns its body index.
+int amph_bw_add_static_box(amph_bw *w, double cx, double cy, double hw, double hh, double friction);
+/// Adds a dynamic body with its origin at (x, y), angle a (rad), and the given
+/// mass (kg), centre of mass (body frame, m) and inertia about it (kg*m^2).
+int amph_bw_add_body(amph_bw *w, double x, double y, double a, double mass, double cx, double cy, double I);
+/// Adds a convex polygon (n <= 8 points, body frame, m, counterclockwise) for
+/// collision only (mass comes from amph_bw_add_body). group < 0: never
+/// collides with shapes of the same group.
+int amph_bw_add_polygon(amph_bw *w, int body, const double (*pts)[2], int n, double friction, int group);
+/// Adds a circle for collision only (centre in body frame, radius, m).
+int amph_bw_add_circle(amph_bw *w, int body, double cx, double cy, double r, double friction, int group);
+
+/// Adds a revolute joint at a world point (m) between bodies a and b.
+int amph_bw_add_revolute(amph_bw *w, int a, int b, double x, double y);
+/// Drives a revolute joint at `speed` (rad/s, b relative to a) with at most
+/// max_torque (N*m); enable = 0 frees it.
+void amph_bw_revolute_motor(amph_bw *w, int joint, int enable, double speed, double max_torque);
+/// Motor torque of a revolute joint in the last step, N*m (on b).
+double amph_bw_revolute_torque(const amph_bw *w, int joint, double dt);
+/// Adds a weld joint at a world point with angular stiffness (N*m/rad) and
+/// damping (N*m*s/rad); stiffness 0 makes it rigid.
+int amph_bw_add_weld(amph_bw *w, int a, int b, double x, double y, double stiffness, double damping);
+
+/// Applies a force (N) at a world point (m) for the next step.
+void amph_bw_apply_force(amph_bw *w, int body, double fx, double fy, double px, double py);
+/// Applies a torque (N*m) for the next step.
+void amph_bw_apply_torque(amph_bw *w, int body, double t);
+/// Sets a body's velocity: linear at its centre of mass (m/s) and angular (rad/s).
+void amph_bw_set_velocity(amph_bw *w, int body, double vx, double vy, double av);
+/// Turns a body's angle by a whole number of turns without moving it (keeps
+/// the float angle small); k is the number of turns removed.
+void amph_bw_unwind(amph_bw *w, int body, int k);
+
+/// Advances the world by dt seconds.
+void amph_bw_step(amph_bw *w, double dt, int vel_iters, int pos_iters);
+/// Keeps Box2D's float coordinates small: when the focus body strays more than
+/// `reach` metres from the float origin, the origin moves to it. Positions read
+/// through this API stay in the original world frame.
+void amph_bw_follow(amph_bw *w, int focus_body, double reach);
+
+/// Reads a body's state.
+void amph_bw_body(const amph_bw *w, int body, amph_body_state *out);
+/// World point of a body-frame point (m).
+void amph_bw_world_point(const amph_bw *w, int body, double lx, double ly, double *x, double *y);
+/// Velocity of a body at a world point (m/s).
+void amph_bw_point_velocity(const amph_bw *w, int body, double px, double py, double *vx, double *vy);
+
+/// Box2D's lazily built contact registry: build it on this thread now.
+void amph_bw_global_init(void);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,130 @@
+// SPDX-License-Identifier: MIT
+// amphibox — the simulation: a Box2D world holding the robot and the pool,
+// stepped under a const model (MuJoCo style: const model, mutable state).
+//
+// Error contract: functions returning int give 0 on success and a negative value
+// on error, with a one-line message in *err. Stepping never allocates.
+#ifndef AMPH_SIM_H
+#define AMPH_SIM_H
+
+#include <stddef.h>
+
+#include "amph_error.h"
+#include "amph_model.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/// Opaque simulation state (world, bodies, time).
+typedef struct amph_sim amph_sim;
+
+/// Water forces on one foot in the last step, N, world axes.
+typedef struct amph_foot_forces {
+    double fx_drag;  ///< horizontal drag (eqs 38-39 without lift)
+    double fx_lift;  ///< lift, eq 40 (always forward, as printed)
+    double fy_buoy;  ///< buoyancy, eqs 42-43
+    double fy_drag;  ///< vertical drag, eqs 44-45
+    double fx, fy;   ///< totals
+    double px, py;   ///< point of application, m
+    double y_low;    ///< m, height of the foot's lowest point above the waterline
+    double vx, vy;   ///< m/s, velocity of the application point
+} amph_foot_forces;
+
+/// A snapshot of the state, SI units, world axes (x forward, y up).
+typedef struct amph_state {
+    double t;              ///< s
+    double com_x, com_y;   ///< m, centre of mass of the whole robot
+    double com_vx, com_vy; ///< m/s
+    double pitch;          ///< rad, body angle, + nose up (counterclockwise)
+    double rotor_angle;    ///< rad, eccentric angle relative to the body, unwrapped
+    double rotor_speed;    ///< rad/s, relative to the body
+    double motor_torque;   ///< N*m, on the eccentric from the motor
+    double motor_power;    ///< W, torque times relative speed
+    amph_foot_forces front, hind;
+    double body_x, body_y; ///< m, motor axis (spine centre)
+} amph_state;
+
+/// Which foot.
+enum { AMPH_FRONT = 0, AMPH_HIND = 1 };
+
+/// Creates one world from the model (validated with amph_model_check); the
+/// robot starts at rest at its static equilibrium in the water. Call
+/// amph_sim_global_init() once on the main thread before creating worlds on
+/// other threads. Returns NULL on error.
+amph_sim *amph_sim_create(const amph_model *m, amph_err *err);
+/// Frees the world. NULL is accepted.
+void amph_sim_destroy(amph_sim *s);
+
+/// Runs Box2D's one-time lazy set-up on the calling thread (its contact
+/// registry); safe to call more than once, not concurrently.
+void amph_sim_global_init(void);
+
+/// Advances one step of m->dt. Never allocates. Fails (negative) when the
+/// state stops being finite or leaves the scene.
+int amph_sim_step(amph_sim *s, const amph_model *m, amph_err *err);
+
+/// Reads the state after the last step.
+void amph_sim_state(const amph_sim *s, amph_state *out);
+/// Simulated time, s.
+double amph_sim_time(const amph_sim *s);
+
+/* ---------------------------------------------------------------- trace */
+
+/// One sample per step: what the metrics need.
+typedef struct amph_sample {
+    double t, com_x, pitch, rotor_angle, rotor_speed, motor_power;
+    double fy_front, fy_hind, fx_front, fx_hind;
+} amph_sample;
+
+/// A growable list of samples, reserved before stepping.
+typedef struct amph_trace {
+    amph_sample *s;
+    size_t n, cap;
+} amph_trace;
+
+/// Makes room for at least n more samples. 0 or negative (out of memory).
+int amph_trace_reserve(amph_trace *tr, size_t more, amph_err *err);
+/// Empties the trace (keeps its memory).
+void amph_trace_clear(amph_trace *tr);
+/// Frees the trace's memory.
+void amph_trace_free(amph_trace *tr);
+
+/// Steps for `seconds` of simulated time (rounded to whole steps), appending
+/// one sample per step to tr when tr is not NULL (its memory is reserved
+/// first, so the loop itself does not allocate).
+int amph_sim_run(amph_sim *s, const amph_model *m, double seconds, amph_trace *tr,
+                 amph_err *err);
+
+/* ---------------------------------------------------------------- metrics */
+
+/// What a run measured over its window.
+typedef struct amph_metrics {
+    double t0, t1;        ///< s, the window used (whole periods of the eccentric)
+    int periods;          ///< whole periods in the window
+    double speed;         ///< m/s, mean forward speed of the centre of mass
+    double speed_bl;      ///< body lengths (L_h) per second
+    double pitch_min, pitch_max, pitch_amp; ///< deg; amp = (max - min) / 2
+    double omega_mean;    ///< rad/s, mean eccentric speed relative to the body
+    double power;         ///< W, mean motor power
+    double cot;           ///< -, cost of transport P/(m_tot g v); NaN when v <= 0
+    double phase_fy;      ///< deg, (-180, 180]: first-harmonic phase of the front
+                          ///< foot's vertical force minus the hind foot's
+} amph_metrics;
+
+/// Computes the metrics from the samples with t >= t_begin. The window is cut
+/// to a whole number of eccentric turns ending at the last sample. Fails when
+/// the window holds no whole turn.
+int amph_metrics_compute(const amph_trace *tr, double t_begin, const amph_model *m,
+                         amph_metrics *out, amph_err *err);
+
+/// Runs one experiment point in a fresh world: settle, then measure, and fills
+/// out. Thread-safe after amph_sim_global_init().
+int amph_experiment_point(const amph_model *m, double settle, double measure,
+                          amph_metrics *out, amph_err *err);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,28 @@
+# SPDX-License-Identifier: MIT
+# One runner per group, taking a name filter; each suite is its own ctest test.
+
+# ---- physics and console tests
+add_executable(amph_tests
+  runner.c
+  test_hydro.c
+  test_model.c
+  test_modes.c
+  test_sim.c
+  test_paper.c
+  test_console.c
+)
+target_compile_options(amph_tests PRIVATE ${AMPH_WARNINGS})
+target_link_libraries(amph_tests PRIVATE amph_console)
+target_compile_definitions(amph_tests PRIVATE
+  AMPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" AMPH_BINARY="$<TARGET_FILE:amphibox>")
+add_dependencies(amph_tests amphibox)
+
+foreach(suite hydro model modes sim paper console)
+  add_test(NAME ${suite} COMMAND amph_tests ${suite}.)
+endforeach()
+set_tests_properties(paper PROPERTIES TIMEOUT 1800)
+
+# ---- benchmark (run by hand)
+add_executable(amph_bench bench.c)
+target_compile_options(amph_bench PRIVATE ${AMPH_WARNINGS})
+target_link_libraries(amph_bench PRIVATE amph_console)

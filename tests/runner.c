@@ -1,0 +1,55 @@
+// SPDX-License-Identifier: MIT
+// amphibox — test runner: `amph_tests [FILTER]` runs every registered test
+// whose "suite.name" contains FILTER; exit status 1 when any fails.
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "ensure.h"
+
+typedef struct {
+    const char *suite, *name;
+    amph_test_fn fn;
+} test_entry;
+
+static test_entry g_tests[512];
+static int g_ntests;
+
+void amph_test_register(const char *suite, const char *name, amph_test_fn fn) {
+    if (g_ntests < (int)(sizeof g_tests / sizeof g_tests[0]))
+        g_tests[g_ntests++] = (test_entry){suite, name, fn};
+}
+
+static int by_name(const void *a, const void *b) {
+    const test_entry *x = a, *y = b;
+    int c = strcmp(x->suite, y->suite);
+    return c ? c : strcmp(x->name, y->name);
+}
+
+int main(int argc, char **argv) {
+    const char *filter = argc > 1 ? argv[1] : "";
+    qsort(g_tests, (size_t)g_ntests, sizeof g_tests[0], by_name);
+    int ran = 0, failed = 0;
+    for (int i = 0; i < g_ntests; i++) {
+        char full[256];
+        snprintf(full, sizeof full, "%s.%s", g_tests[i].suite, g_tests[i].name);
+        if (!strstr(full, filter)) continue;
+        struct timespec t0, t1;
+        clock_gettime(CLOCK_MONOTONIC, &t0);
+        int f = 0;
+        g_tests[i].fn(&f);
+        clock_gettime(CLOCK_MONOTONIC, &t1);
+        double s = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+        printf("%-4s %s (%.2f s)\n", f ? "FAIL" : "ok", full, s);
+        fflush(stdout);
+        ran++;
+        failed += f;
+    }
+    printf("%d tests, %d failed\n", ran, failed);
+    if (ran == 0) {
+        fprintf(stderr, "amph_tests: no test matches '%s'\n", filter);
+        return 1;
+    }
+    return failed ? 1 : 0;
+}

@@ -1,0 +1,75 @@
+// SPDX-License-Identifier: MIT
+// The parameter table: Table 1 defaults, ranges and messages.
+#include <string.h>
+
+#include "amph_model.h"
+#include "amph_robot.h"
+#include "ensure.h"
+
+AMPH_TEST(model, table1_defaults) {
+    amph_model m;
+    amph_model_default(&m);
+    amph_robot_geom g;
+    amph_robot_geometry(&m, &g);
+    ENSURE_NEAR(g.m_tot, 7.5e-3, 1e-12); /* Table 1: m_tot = 7.5 g */
+    ENSURE_NEAR(m.rotor_m, 0.7e-3, 1e-15);
+    ENSURE_NEAR(m.rotor_r, 0.025, 1e-15);
+    ENSURE_NEAR(m.I_top, 1114e-9, 1e-15); /* 1114 g*mm^2 */
+    ENSURE_NEAR(m.k_L, 4.3e6, 1e-6);
+    ENSURE(m.rigid == 1 && m.motor_mode == AMPH_MOTOR_SPEED && m.water_model == AMPH_WATER_PAPER);
+    ENSURE(m.added_mass == 0);
+    ENSURE(amph_model_check(&m, NULL) == 0);
+}
+
+AMPH_TEST(model, every_required_name) {
+    static const char *names[] = {
+        "motor.mode", "motor.omega", "motor.torque", "motor.omega0", "robot.m_motor", "robot.m_spine",
+        "robot.m_leg", "robot.L_v", "robot.L_h", "robot.k_theta", "robot.rigid", "rotor.m", "rotor.r", "foot.m",
+        "foot.r1", "foot.r2", "foot.length", "foot.cx_fwd", "foot.cx_back", "foot.cy_fwd", "foot.cy_back",
+        "foot.cl", "water.rho", "water.model", "water.added_mass", "world.g", "sim.dt", "foot.attach"};
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) ENSURE(amph_param_find(names[i]) != NULL);
+    /* every row: a default inside its own range, a unit and a doc line */
+    for (size_t i = 0; i < amph_param_count(); i++) {
+        const amph_param *p = amph_param_at(i);
+        ENSURE(p->def >= p->min && p->def <= p->max);
+        ENSURE(p->unit && p->unit[0] && p->doc && p->doc[0]);
+        ENSURE(amph_param_find(p->name) == p);
+    }
+}
+
+AMPH_TEST(model, out_of_range_message) {
+    amph_model m;
+    amph_model_default(&m);
+    amph_err e;
+    const amph_param *p = amph_param_find("foot.r1");
+    ENSURE(amph_param_set(&m, p, -0.01, &e) < 0);
+    ENSURE(strcmp(e.msg, "foot.r1: value -0.01 m is out of range [0.0001, 0.2] m") == 0);
+    ENSURE_NEAR(m.foot_r1, 0.01, 0.0); /* unchanged */
+    ENSURE(amph_param_set(&m, amph_param_find("sim.vel_iters"), 2.5, &e) < 0);
+    ENSURE(strstr(e.msg, "whole number") != NULL);
+    ENSURE(amph_param_set(&m, p, 0.012, &e) == 0);
+    ENSURE_NEAR(m.foot_r1, 0.012, 0.0);
+}
+
+AMPH_TEST(model, enums_and_format) {
+    const amph_param *p = amph_param_find("motor.mode");
+    ENSURE(amph_param_choice(p, "torque") == AMPH_MOTOR_TORQUE);
+    ENSURE(amph_param_choice(p, "speed") == AMPH_MOTOR_SPEED);
+    ENSURE(amph_param_choice(p, "spee") < 0);
+    amph_model m;
+    amph_model_default(&m);
+    char buf[64];
+    amph_param_format(&m, p, buf, sizeof buf);
+    ENSURE(strcmp(buf, "speed") == 0);
+    amph_param_format(&m, amph_param_find("water.model"), buf, sizeof buf);
+    ENSURE(strcmp(buf, "paper") == 0);
+}
+
+AMPH_TEST(model, sinking_robot_refused) {
+    amph_model m;
+    amph_model_default(&m);
+    m.m_motor = 0.05; /* 50 g motor: the draft exceeds the 20 mm foot */
+    amph_err e;
+    ENSURE(amph_model_check(&m, &e) < 0);
+    ENSURE(strstr(e.msg, "sinks") != NULL);
+}

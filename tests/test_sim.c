@@ -1,0 +1,163 @@
+// SPDX-License-Identifier: MIT
+// The simulation against analytic limits: static draft, conservation of the
+// centre of mass without external forces, the torque needed to lift the
+// eccentric over the top, determinism, and a clear error when it blows up.
+#include <math.h>
+#include <stdint.h>
+#include <string.h>
+
+#include "amph_sim.h"
+#include "ensure.h"
+
+static amph_model defaults(void) {
+    amph_model m;
+    amph_model_default(&m);
+    return m;
+}
+
+AMPH_TEST(sim, static_draft) {
+    /* Motor still: the mean draft of the two feet is m_tot / (2 rho L_p r2,eq)
+       = 0.0075 / (2*1000*0.09*5.49779e-3) = 7.5788 mm (eqs 19, 42-43). */
+    amph_model m = defaults();
+    m.motor_omega = 0.0;
+    amph_err e;
+    amph_sim *s = amph_sim_create(&m, &e);
+    ENSURE(s != NULL);
+    ENSURE(amph_sim_run(s, &m, 3.0, NULL, &e) == 0);
+    amph_state st;
+    amph_sim_state(s, &st);
+    double draft = -0.5 * (st.front.y_low + st.hind.y_low);
+    amph_sim_destroy(s);
+    ENSURE_NEAR(draft, 7.58e-3, 0.02 * 7.58e-3);
+    ENSURE_NEAR(draft, 7.5788e-3, 0.002 * 7.5788e-3); /* and close to the formula itself */
+}
+
+AMPH_TEST(sim, centre_of_mass_kept_without_forces) {
+    /* No gravity, no water, no ground: only internal forces act, so the
+       system's centre of mass stays put while the eccentric spins. The motor
+       axis itself swings: the eccentric alone would move it by
+       m_p r_p / m_tot = 0.7*25/7.5 = 2.33 mm, more as the frame turns. */
+    amph_model m = defaults();
+    m.g = 0.0;
+    m.water_model = AMPH_WATER_NONE;
+    m.ground = 0;
+    m.motor_omega = 34.0;
+    amph_err e;
+    amph_sim *s = amph_sim_create(&m, &e);
+    ENSURE(s != NULL);
+    amph_state st;
+    amph_sim_state(s, &st);
+    const double x0 = st.com_x, y0 = st.com_y;
+    double worst = 0.0, axis_min = INFINITY, axis_max = -INFINITY;
+    for (int k = 0; k < 5000; k++) {
+        ENSURE(amph_sim_step(s, &m, &e) == 0);
+        amph_sim_state(s, &st);
+        double d = fabs(st.com_x - x0);
+        if (d > worst) worst = d;
+        if (st.body_x < axis_min) axis_min = st.body_x;
+        if (st.body_x > axis_max) axis_max = st.body_x;
+        ENSURE_SMALL(st.com_y - y0, 1e-5);
+    }
+    amph_sim_destroy(s);
+    ENSURE_SMALL(worst, 1e-5);
+    ENSURE(axis_max - axis_min > 2.0 * 2.0e-3); /* the frame did swing */
+}
+
+/* Largest eccentric angle reached (relative to its start) from rest. */
+static double torque_swing(double tau, double seconds, int *err) {
+    amph_model m = defaults();
+    m.motor_mode = AMPH_MOTOR_TORQUE;
+    m.motor_torque = tau;
+    m.motor_omega0 = 0.0;
+    amph_err e;
+    amph_sim *s = amph_sim_create(&m, &e);
+    if (!s) {
+        *err = 1;
+        return 0.0;
+    }
+    double top = 0.0;
+    amph_state st;
+    for (double t = 0.0; t < seconds; t += m.dt) {
+        if (amph_sim_step(s, &m, &e) < 0) {
+            *err = 1;
+            break;
+        }
+        amph_sim_state(s, &st);
+        double a = st.rotor_angle - m.rotor_angle0;
+        if (a > top) top = a;
+    }
+    amph_sim_destroy(s);
+    return top;
+}
+
+AMPH_TEST(sim, torque_over_the_top) {
+    /* From rest, hanging down, a constant torque lifts the eccentric over the
+       top only if tau*pi >= 2 m_p g r_p: tau >= 2*0.7e-3*9.81*0.025/pi
+       = 1.0929e-4 N*m. */
+    int err = 0;
+    double below = torque_swing(1.0e-4, 8.0, &err);
+    ENSURE(!err);
+    ENSURE(below < M_PI);         /* never reaches the top */
+    /* but swings well up: on a fixed frame to 1.364 rad, where
+       tau*theta = m_p g r_p (1 - cos theta); the floating frame gives way a
+       little and takes some of the work */
+    ENSURE_RANGE(below, 1.0, 1.364 + 0.05);
+    double above = torque_swing(1.3e-4, 8.0, &err);
+    ENSURE(!err);
+    ENSURE(above > 2.0 * M_PI);   /* completes at least one turn */
+}
+
+static uint64_t fnv(uint64_t h, const void *p, size_t n) {
+    const unsigned char *b = p;
+    for (size_t i = 0; i < n; i++) h = (h ^ b[i]) * 1099511628211ull;
+    return h;
+}
+
+static uint64_t run_hash(void) {
+    amph_model m = defaults();
+    m.motor_omega = 30.0;
+    amph_err e;
+    amph_sim *s = amph_sim_create(&m, &e);
+    if (!s) return 0;
+    amph_trace tr = {0};
+    uint64_t h = 1469598103934665603ull;
+    if (amph_sim_run(s, &m, 2.0, &tr, &e) == 0) h = fnv(h, tr.s, tr.n * sizeof tr.s[0]);
+    amph_trace_free(&tr);
+    amph_sim_destroy(s);
+    return h;
+}
+
+AMPH_TEST(sim, deterministic) {
+    uint64_t a = run_hash(), b = run_hash();
+    ENSURE(a != 0 && a == b);
+}
+
+AMPH_TEST(sim, blow_up_is_an_error) {
+    /* An explicit added mass ten times the foot's share of the robot makes
+       the step unstable (eq 22 with c_V = 10 gives 10.7 g per foot against
+       3.75 g): the run must stop with a message, not produce numbers. */
+    amph_model m = defaults();
+    m.added_mass = 1;
+    m.water_cv = 10.0;
+    amph_err e;
+    amph_sim *s = amph_sim_create(&m, &e);
+    ENSURE(s != NULL);
+    int rc = amph_sim_run(s, &m, 5.0, NULL, &e);
+    amph_sim_destroy(s);
+    ENSURE(rc < 0);
+    ENSURE(strstr(e.msg, "blew up") != NULL);
+}
+
+AMPH_TEST(sim, metrics_whole_periods) {
+    /* At 20 rad/s a 10 s window holds floor(10*20/(2 pi)) = 31 whole turns. */
+    amph_model m = defaults();
+    m.motor_omega = 20.0;
+    amph_metrics r;
+    amph_err e;
+    ENSURE(amph_experiment_point(&m, 2.0, 10.0, &r, &e) == 0);
+    ENSURE(r.periods == 31);
+    ENSURE_NEAR(r.t1 - r.t0, 31 * 2.0 * M_PI / 20.0, 0.01);
+    ENSURE_NEAR(r.omega_mean, 20.0, 0.01 * 20.0);
+    ENSURE(r.speed > 0.0);
+    ENSURE_NEAR(r.cot, r.power / (7.5e-3 * 9.81 * r.speed), 1e-9 * r.cot);
+}

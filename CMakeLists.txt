@@ -33,6 +33,7 @@ add_library(amph_physics STATIC
   physics/amph_modes.c
   physics/amph_sim.c
   physics/amph_metrics.c
+  physics/amph_scene.c
   physics/amph_bridge.cpp
 )
 target_include_directories(amph_physics PUBLIC physics)

@@ -11,6 +11,7 @@
 
 #include "amph_error.h"
 #include "amph_model.h"
+#include "amph_scene.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -69,6 +70,11 @@ void amph_sim_state(const amph_sim *s, amph_state *out);
 /// Simulated time, s.
 double amph_sim_time(const amph_sim *s);
 
+/// For benchmarks: the Box2D world (bridge handle, amph_bridge.h) inside a
+/// sim, so that a bare Box2D step of the very same bodies and joints can be
+/// timed beside amph_sim_step.
+struct amph_bw *amph_sim_bridge(amph_sim *s);
+
 /* ---------------------------------------------------------------- trace */
 
 /// One sample per step: what the metrics need.
@@ -122,6 +128,38 @@ int amph_metrics_compute(const amph_trace *tr, double t_begin, const amph_model 
 /// out. Thread-safe after amph_sim_global_init().
 int amph_experiment_point(const amph_model *m, double settle, double measure,
                           amph_metrics *out, amph_err *err);
+
+/* ---------------------------------------------------------------- scene */
+
+/// Samples kept for trails and the strip chart (one per step, newest last).
+#define AMPH_HISTORY_LEN 8192
+
+/// What a frame shows of the past: each foot's path and horizontal force.
+/// Push once a step (amph_scene_history_push) while filming.
+typedef struct amph_scene_history {
+    size_t n;     ///< samples pushed so far (the ring holds the last AMPH_HISTORY_LEN)
+    double t[AMPH_HISTORY_LEN];
+    double foot_x[2][AMPH_HISTORY_LEN], foot_y[2][AMPH_HISTORY_LEN]; ///< m, middle of each flat face
+    double fx[2][AMPH_HISTORY_LEN];                                  ///< N, horizontal water force
+    double com_x[AMPH_HISTORY_LEN];                                  ///< m
+} amph_scene_history;
+
+/// Forgets every sample.
+void amph_scene_history_reset(amph_scene_history *h);
+/// Appends the sim's current state.
+void amph_scene_history_push(amph_scene_history *h, const amph_sim *s);
+
+/// What to put in a frame.
+typedef struct amph_scene_opts {
+    int forces;          ///< 1: force arrows on each foot
+    double trail_s;      ///< s of foot trail to draw (0: none)
+    double speed_window; ///< s over which the HUD speed is averaged
+} amph_scene_opts;
+
+/// Fills a frame from the sim, the model and the history (h may be NULL).
+/// Never allocates.
+void amph_scene_fill(const amph_sim *s, const amph_model *m, const amph_scene_history *h,
+                     const amph_scene_opts *opts, amph_scene *out);
 
 #ifdef __cplusplus
 }

@@ -1,0 +1,228 @@
+// SPDX-License-Identifier: MIT
+// amphibox — fills the plain scene description from the sim: the robot's
+// parts as polygons and discs, the pool, the water forces as arrows, the
+// feet's trails and the strip chart of their horizontal forces.
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "amph_sim_internal.h"
+
+static const amph_rgba kSky = {0.86f, 0.92f, 0.97f, 1.0f};
+static const amph_rgba kWater = {0.20f, 0.45f, 0.75f, 1.0f};
+static const amph_rgba kGround = {0.45f, 0.36f, 0.26f, 1.0f};
+static const amph_rgba kSteel = {0.30f, 0.32f, 0.36f, 1.0f};
+static const amph_rgba kMotor = {0.85f, 0.55f, 0.15f, 1.0f};
+static const amph_rgba kRotor = {0.80f, 0.12f, 0.12f, 1.0f};
+static const amph_rgba kFoot = {0.96f, 0.90f, 0.55f, 1.0f};
+static const amph_rgba kOutline = {0.10f, 0.10f, 0.10f, 1.0f};
+static const amph_rgba kNone = {0.0f, 0.0f, 0.0f, 0.0f};
+/* one colour per force kind (amph_arrow_kind) and per foot trail */
+static const amph_rgba kArrow[4] = {
+    {0.90f, 0.20f, 0.55f, 1.0f}, /* horizontal drag: magenta */
+    {0.10f, 0.75f, 0.30f, 1.0f}, /* lift: green */
+    {0.10f, 0.85f, 0.95f, 1.0f}, /* buoyancy: cyan */
+    {0.98f, 0.85f, 0.10f, 1.0f}, /* vertical drag: yellow */
+};
+static const amph_rgba kTrail[2] = {{0.95f, 0.35f, 0.10f, 1.0f}, {0.55f, 0.20f, 0.85f, 1.0f}};
+
+void amph_scene_history_reset(amph_scene_history *h) { h->n = 0; }
+
+/* Middle of foot i's flat face, world, m. */
+static void foot_mid(const amph_sim *s, int i, double *x, double *y) {
+    amph_bw_world_point(s->w, s->foot_body[i], s->foot_dx[i], s->foot_dy + s->geo.foot_mid_y, x, y);
+}
+
+void amph_scene_history_push(amph_scene_history *h, const amph_sim *s) {
+    size_t k = h->n % AMPH_HISTORY_LEN;
+    amph_state st;
+    amph_sim_state(s, &st);
+    h->t[k] = st.t;
+    h->com_x[k] = st.com_x;
+    for (int i = 0; i < 2; i++) {
+        foot_mid(s, i, &h->foot_x[i][k], &h->foot_y[i][k]);
+        h->fx[i][k] = s->foot[i].fx;
+    }
+    h->n++;
+}
+
+/* ---------------------------------------------------------------- shapes */
+
+static amph_scene_poly *poly(amph_scene *sc) {
+    if (sc->npolys >= AMPH_SCENE_MAX_POLYS) return NULL;
+    amph_scene_poly *p = &sc->poly[sc->npolys++];
+    p->n = 0;
+    p->convex = 1;
+    p->outline = kNone;
+    return p;
+}
+
+static void put(const amph_sim *s, amph_scene_poly *p, int body, double lx, double ly) {
+    if (p->n >= AMPH_SCENE_MAX_POLY_PTS) return;
+    amph_bw_world_point(s->w, body, lx, ly, &p->p[p->n].x, &p->p[p->n].y);
+    p->n++;
+}
+
+static void box(const amph_sim *s, amph_scene *sc, int body, double x0, double y0, double x1, double y1,
+                amph_rgba c) {
+    amph_scene_poly *p = poly(sc);
+    if (!p) return;
+    put(s, p, body, x0, y0);
+    put(s, p, body, x1, y0);
+    put(s, p, body, x1, y1);
+    put(s, p, body, x0, y1);
+    p->fill = c;
+}
+
+static void world_rect(amph_scene *sc, double x0, double y0, double x1, double y1, amph_rgba c) {
+    amph_scene_poly *p = poly(sc);
+    if (!p) return;
+    p->n = 4;
+    p->p[0] = (amph_vec2){x0, y0};
+    p->p[1] = (amph_vec2){x1, y0};
+    p->p[2] = (amph_vec2){x1, y1};
+    p->p[3] = (amph_vec2){x0, y1};
+    p->fill = c;
+}
+
+static void disc(amph_scene *sc, double x, double y, double r, amph_rgba c) {
+    if (sc->ncircles >= AMPH_SCENE_MAX_CIRCLES) return;
+    sc->circle[sc->ncircles++] = (amph_scene_circle){{x, y}, r, c};
+}
+
+static void arrow(amph_scene *sc, double x, double y, double fx, double fy, int kind) {
+    if (sc->narrows >= AMPH_SCENE_MAX_ARROWS || (fx == 0.0 && fy == 0.0)) return;
+    sc->arrow[sc->narrows++] = (amph_scene_arrow){{x, y}, {fx, fy}, kind, kArrow[kind]};
+}
+
+/* ---------------------------------------------------------------- fill */
+
+void amph_scene_fill(const amph_sim *s, const amph_model *m, const amph_scene_history *h,
+                     const amph_scene_opts *opts, amph_scene *sc) {
+    const amph_robot_geom *g = &s->geo;
+    amph_state st;
+    amph_sim_state(s, &st);
+    sc->time = st.t;
+    sc->omega = st.rotor_speed;
+    sc->focus = (amph_vec2){st.com_x, 0.5 * st.com_y};
+    sc->npolys = sc->ncircles = sc->narrows = sc->ntrails = sc->nlabels = sc->nseries = 0;
+
+    /* pool and banks */
+    sc->water_x0 = -kPoolBehind;
+    sc->water_x1 = m->pool_length;
+    sc->water_y = 0.0;
+    sc->floor_y = -m->pool_depth;
+    sc->water = kWater;
+    sc->sky = kSky;
+    sc->ground = kGround;
+    world_rect(sc, sc->water_x0 - kBankLength, -m->pool_depth - kSlabThickness, sc->water_x1 + kBankLength,
+               -m->pool_depth, kGround);
+    world_rect(sc, sc->water_x0 - kBankLength, -m->pool_depth, sc->water_x0, 0.0, kGround);
+    world_rect(sc, sc->water_x1, -m->pool_depth, sc->water_x1 + kBankLength, 0.0, kGround);
+
+    /* beam: spine and legs, 0.8 mm thick as Table 1 (drawn at least 1.5 mm
+       so that it stays visible at video scale) */
+    double a = 0.5 * m->beam_a;
+    if (a < 0.75e-3) a = 0.75e-3;
+    box(s, sc, s->top, -0.5 * m->L_h - a, -a, 0.5 * m->L_h + a, a, kSteel);
+    for (int i = 0; i < 2; i++) {
+        int b = s->foot_body[i];
+        double lx = s->foot_dx[i];
+        box(s, sc, b, lx - a, -m->L_v, lx + a, 0.0, kSteel);
+        /* the foot: the fine D outline */
+        amph_scene_poly *p = poly(sc);
+        if (p) {
+            for (int k = 0; k < g->n_outline; k++) put(s, p, b, lx + g->outline[k][0], s->foot_dy + g->outline[k][1]);
+            p->fill = kFoot;
+            p->outline = kOutline;
+        }
+    }
+    /* motor, crank and eccentric */
+    double mx, my;
+    amph_bw_world_point(s->w, s->top, 0.0, 0.0, &mx, &my);
+    disc(sc, mx, my, kMotorRadius, kMotor);
+    amph_scene_poly *crank = poly(sc);
+    if (crank) {
+        const double w = 0.6e-3;
+        put(s, crank, s->rotor, 0.0, -w);
+        put(s, crank, s->rotor, g->r_rotor, -w);
+        put(s, crank, s->rotor, g->r_rotor, w);
+        put(s, crank, s->rotor, 0.0, w);
+        crank->fill = kRotor;
+    }
+    double ex, ey;
+    amph_bw_world_point(s->w, s->rotor, g->r_rotor, 0.0, &ex, &ey);
+    disc(sc, ex, ey, kRotorRadius, kRotor);
+    disc(sc, mx, my, 0.8e-3, kOutline);
+
+    /* water forces at their point of application */
+    if (opts && opts->forces) {
+        for (int i = 0; i < 2; i++) {
+            const amph_foot_forces *f = &s->foot[i];
+            arrow(sc, f->px, f->py, f->fx_drag, 0.0, AMPH_ARROW_DRAG_X);
+            arrow(sc, f->px, f->py, f->fx_lift, 0.0, AMPH_ARROW_LIFT);
+            arrow(sc, f->px, f->py, 0.0, f->fy_buoy, AMPH_ARROW_BUOY);
+            arrow(sc, f->px, f->py, 0.0, f->fy_drag, AMPH_ARROW_DRAG_Y);
+        }
+    }
+
+    /* history: trails, strip chart, mean speed */
+    sc->speed_bl = 0.0;
+    sc->chart_span = m->motor_omega != 0.0 ? 2.0 * 2.0 * M_PI / fabs(st.rotor_speed != 0.0 ? st.rotor_speed
+                                                                                              : m->motor_omega)
+                                           : 1.0;
+    if (!h || h->n == 0) return;
+    size_t have = h->n < AMPH_HISTORY_LEN ? h->n : AMPH_HISTORY_LEN;
+    size_t last = (h->n - 1) % AMPH_HISTORY_LEN;
+    double tnow = h->t[last];
+    /* oldest sample index within `span` seconds, as a count back from last */
+#define BACK(j) ((last + AMPH_HISTORY_LEN - (j)) % AMPH_HISTORY_LEN)
+    size_t nspan = 0;
+    double window = opts ? opts->speed_window : 0.0;
+    while (nspan + 1 < have && tnow - h->t[BACK(nspan + 1)] <= window) nspan++;
+    if (nspan > 0) {
+        double dt = tnow - h->t[BACK(nspan)];
+        if (dt > 0.0) sc->speed_bl = (h->com_x[last] - h->com_x[BACK(nspan)]) / dt / m->L_h;
+    }
+    if (opts && opts->trail_s > 0.0) {
+        size_t nt = 0;
+        while (nt + 1 < have && tnow - h->t[BACK(nt + 1)] <= opts->trail_s) nt++;
+        for (int i = 0; i < 2 && sc->ntrails < AMPH_SCENE_MAX_TRAILS; i++) {
+            amph_scene_trail *tr = &sc->trail[sc->ntrails++];
+            tr->color = kTrail[i];
+            tr->n = 0;
+            size_t stride = nt / AMPH_SCENE_MAX_TRAIL_PTS + 1;
+            for (size_t j = nt + 1; j-- > 0;) {
+                if (j % stride && j != 0) continue;
+                if (tr->n >= AMPH_SCENE_MAX_TRAIL_PTS) break;
+                size_t k = BACK(j);
+                tr->p[tr->n++] = (amph_vec2){h->foot_x[i][k], h->foot_y[i][k]};
+            }
+        }
+    }
+    size_t nc = 0;
+    while (nc + 1 < have && tnow - h->t[BACK(nc + 1)] <= sc->chart_span) nc++;
+    static const char *names[2] = {"front Fx", "hind Fx"};
+    for (int i = 0; i < 2; i++) {
+        amph_scene_series *se = &sc->series[sc->nseries++];
+        se->color = kTrail[i];
+        snprintf(se->name, sizeof se->name, "%s", names[i]);
+        se->n = 0;
+        size_t stride = nc / AMPH_SCENE_MAX_CHART_PTS + 1;
+        for (size_t j = nc + 1; j-- > 0;) {
+            if (j % stride && j != 0) continue;
+            if (se->n >= AMPH_SCENE_MAX_CHART_PTS) break;
+            size_t k = BACK(j);
+            se->t[se->n] = h->t[k];
+            se->v[se->n] = h->fx[i][k];
+            se->n++;
+        }
+    }
+#undef BACK
+    if (sc->nlabels < AMPH_SCENE_MAX_LABELS) {
+        amph_scene_label *l = &sc->label[sc->nlabels++];
+        l->at = (amph_vec2){sc->water_x0 + 0.01, 0.005};
+        snprintf(l->text, sizeof l->text, "waterline");
+        l->color = kOutline;
+    }
+}

@@ -1,0 +1,39 @@
+// SPDX-License-Identifier: MIT
+// amphibox — the sim's state, shared by the files of the physics library that
+// read it (amph_sim.c steps it, amph_scene.c draws it). Not a public header.
+#ifndef AMPH_SIM_INTERNAL_H
+#define AMPH_SIM_INTERNAL_H
+
+#include "amph_bridge.h"
+#include "amph_robot.h"
+#include "amph_sim.h"
+
+/* Scene layout: the pool runs from kPoolBehind metres behind the start to
+   world.pool_length ahead of it; banks of flat ground on both sides. */
+static const double kPoolBehind = 2.0;
+static const double kBankLength = 1.0;
+static const double kSlabThickness = 0.05;
+/* The motor may apply any torque it needs to hold its speed (N*m). */
+static const double kMotorMaxTorque = 1.0;
+/* Visual and collision sizes that the paper does not give (m). */
+static const double kMotorRadius = 0.004;
+static const double kRotorRadius = 0.0025;
+
+struct amph_sim {
+    amph_bw *w;
+    amph_robot_geom geo;
+    int rigid;
+    int top;               /* body holding the motor (the whole frame if rigid) */
+    int foot_body[2];      /* body carrying each foot */
+    double foot_dx[2];     /* x of each foot's flat face in its body's frame */
+    double foot_dy;        /* y shift of the foot outline in its body's frame */
+    int rotor, rotor_joint;
+    double t;
+    double rel_prev, rel_unwrapped;  /* eccentric angle relative to the top body */
+    double rotor_speed, motor_torque, motor_power;
+    double rotor_inertia;  /* kg*m^2, the eccentric about its own centre */
+    double vy_prev[2];
+    amph_foot_forces foot[2];
+};
+
+#endif

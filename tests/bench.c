@@ -1,0 +1,91 @@
+// SPDX-License-Identifier: MIT
+// amphibox benchmark (run by hand: ./build/tests/amph_bench). Prints:
+//  1. simulated seconds per wall second for one world (default model, 34 rad/s);
+//  2. the cost of one amph_sim_step beside a bare Box2D step of the same
+//     bodies and joints (no water forces, no probes), interleaved in one run;
+//  3. the wall time of the demo sweep (81 points x 30 s) on all cores and on one.
+// Targets: per-step cost <= 1.3x the bare world; the demo sweep under 5 s on 2 cores.
+#include <stdio.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "amph_bridge.h"
+#include "amph_sim.h"
+#include "sweep.h"
+
+static double now(void) {
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static int fail(const char *what, const amph_err *e) {
+    fprintf(stderr, "amph_bench: %s: %s\n", what, e->msg);
+    return 1;
+}
+
+int main(void) {
+    amph_sim_global_init();
+    amph_err e;
+    amph_model m;
+    amph_model_default(&m);
+    m.motor_omega = 34.0;
+
+    /* 1. one world */
+    amph_sim *s = amph_sim_create(&m, &e);
+    if (!s) return fail("create", &e);
+    double t0 = now();
+    if (amph_sim_run(s, &m, 60.0, NULL, &e) < 0) return fail("run", &e);
+    double wall = now() - t0;
+    printf("one world: 60 s simulated in %.3f s wall: %.0f simulated s per wall s (%.2f us a step)\n", wall,
+           60.0 / wall, 1e6 * wall / 60000.0);
+
+    /* 2. full step against a bare Box2D step of the same bodies and joints:
+       the bare world is the same robot built with no gravity, no water and no
+       ground (so that it has no contacts either, as the floating robot). */
+    amph_model bare_m = m;
+    bare_m.g = 0.0;
+    bare_m.water_model = AMPH_WATER_NONE;
+    bare_m.ground = 0;
+    amph_sim *bare = amph_sim_create(&bare_m, &e);
+    if (!bare) return fail("create bare", &e);
+    if (amph_sim_step(bare, &bare_m, &e) < 0) return fail("step bare", &e); /* motor on */
+    struct amph_bw *bw = amph_sim_bridge(bare);
+    const int block = 20000, rounds = 7;
+    double best_full = 1e9, best_bare = 1e9;
+    for (int r = 0; r < rounds; r++) {
+        double a = now();
+        for (int k = 0; k < block; k++)
+            if (amph_sim_step(s, &m, &e) < 0) return fail("step", &e);
+        double b = now();
+        for (int k = 0; k < block; k++) amph_bw_step(bw, bare_m.dt, bare_m.vel_iters, bare_m.pos_iters);
+        double c = now();
+        if ((b - a) / block < best_full) best_full = (b - a) / block;
+        if ((c - b) / block < best_bare) best_bare = (c - b) / block;
+    }
+    printf("step cost (best of %d blocks of %d): amph_sim_step %.3f us, bare Box2D step %.3f us, ratio %.2f "
+           "(target <= 1.3)\n",
+           rounds, block, 1e6 * best_full, 1e6 * best_bare, best_full / best_bare);
+    amph_sim_destroy(bare);
+    amph_sim_destroy(s);
+
+    /* 3. the demo sweep */
+    amph_model d;
+    amph_model_default(&d);
+    long cores = sysconf(_SC_NPROCESSORS_ONLN);
+    for (int pass = 0; pass < 2; pass++) {
+        amph_sweep_def def = amph_sweep_default_def();
+        def.param = amph_param_find("motor.omega");
+        def.from = 10.0;
+        def.to = 50.0;
+        def.step = 0.5;
+        def.threads = pass == 0 ? 0 : 1;
+        amph_sweep_result res = {0};
+        if (amph_sweep_run(&d, &def, &res, &e) < 0) return fail("sweep", &e);
+        printf("demo sweep (%zu points x %.0f s): %.2f s wall on %d thread%s (%ld cores online)%s\n", res.n,
+               def.settle + def.measure, res.wall_s, res.threads, res.threads == 1 ? "" : "s", cores,
+               pass == 0 ? " (target < 5 s on 2 cores)" : "");
+        amph_sweep_result_free(&res);
+    }
+    return 0;
+}

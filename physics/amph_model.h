@@ -82,7 +82,27 @@ typedef struct amph_model {
     int pos_iters; ///< Box2D position iterations
     /* metrics */
     double settle; ///< s, skipped at the start of a run by `metrics`
+    /* rendering and recording (read by the sandbox's renderer, not by physics) */
+    int render_width, render_height; ///< pixels
+    int render_fps;                  ///< frames per second of video time
+    int render_aa;                   ///< 0 none, 1 edge coverage, >= 2 MSAA samples
+    int render_forces;               ///< 1: force arrows
+    double render_trail;             ///< s of foot trail (0: none)
+    int render_hud;                  ///< 1: heads-up display and strip chart
+    int render_platform;             ///< amph_render_platform
+    double render_force_scale;       ///< m of arrow per N of force
+    int camera_follow;               ///< 1: the camera follows the robot
+    double camera_x, camera_y;       ///< m, view centre when not following
+    double camera_width;             ///< m, width of the view
+    double record_speed;             ///< video plays simulated time at this rate
 } amph_model;
+
+/// Which EGL platform the renderer opens.
+typedef enum amph_render_platform {
+    AMPH_PLATFORM_AUTO = 0,        ///< device if it has a GPU driver, else surfaceless
+    AMPH_PLATFORM_SURFACELESS = 1, ///< EGL_MESA_platform_surfaceless
+    AMPH_PLATFORM_DEVICE = 2,      ///< EGL_EXT_platform_device
+} amph_render_platform;
 
 /// Fills m with the defaults (Table 1 of the paper and the scene defaults).
 void amph_model_default(amph_model *m);

@@ -89,6 +89,23 @@ static const amph_param k_params[] = {
     INT("sim.pos_iters", pos_iters, 3, 1, 500, 0, "Box2D position iterations per step"),
     /* metrics */
     REAL("metrics.settle", "s", settle, 5.0, 0.0, 1e5, 0, "time skipped at the start of a run by `metrics`"),
+    /* rendering and recording */
+    INT("render.width", render_width, 1280, 16, 16384, 0, "frame width in pixels (even for video)"),
+    INT("render.height", render_height, 720, 16, 16384, 0, "frame height in pixels (even for video)"),
+    INT("render.fps", render_fps, 60, 1, 240, 0, "video frames per second of video time"),
+    INT("render.aa", render_aa, 1, 0, 16, 0, "anti-aliasing: 0 none, 1 edge coverage (fast on CPUs), 2-16 MSAA samples"),
+    BOOL("render.forces", render_forces, 1, 0, "1: draw the water forces on each foot as arrows"),
+    REAL("render.trail", "s", render_trail, 1.0, 0.0, 8.0, 0, "seconds of foot trail to draw (0: none)"),
+    BOOL("render.hud", render_hud, 1, 0, "1: heads-up display (time, omega, speed), scale bar and force chart"),
+    ENUM("render.platform", render_platform, AMPH_PLATFORM_AUTO, "auto|surfaceless|device", 3, 0,
+         "EGL platform: device (EGL_EXT_platform_device), surfaceless (Mesa), or auto"),
+    REAL("render.force_scale", "m/N", render_force_scale, 0.5, 1e-4, 100.0, 0, "arrow length per newton of force"),
+    BOOL("camera.follow", camera_follow, 1, 0, "1: the camera follows the robot; 0: fixed at camera.x, camera.y"),
+    REAL("camera.x", "m", camera_x, 0.0, -1e4, 1e4, 0, "view centre x when camera.follow is 0"),
+    REAL("camera.y", "m", camera_y, 0.02, -1e4, 1e4, 0, "view centre y (following or not)"),
+    REAL("camera.width", "m", camera_width, 0.25, 1e-3, 1e3, 0, "width of the view"),
+    REAL("record.speed", "-", record_speed, 1.0, 0.01, 100.0, 0,
+         "video plays simulated time at this rate (0.25: quarter speed, slow motion)"),
 };
 
 #define NPARAMS (sizeof k_params / sizeof k_params[0])

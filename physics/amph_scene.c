@@ -226,3 +226,28 @@ void amph_scene_fill(const amph_sim *s, const amph_model *m, const amph_scene_hi
         l->color = kOutline;
     }
 }
+
+/* ---------------------------------------------------------------- between steps */
+
+static double mix(double a, double b, double u) { return a + u * (b - a); }
+
+static amph_vec2 mix2(amph_vec2 a, amph_vec2 b, double u) { return (amph_vec2){mix(a.x, b.x, u), mix(a.y, b.y, u)}; }
+
+void amph_scene_lerp(const amph_scene *a, const amph_scene *b, double u, amph_scene *out) {
+    if (out != b) *out = *b;
+    out->time = mix(a->time, b->time, u);
+    out->omega = mix(a->omega, b->omega, u);
+    out->speed_bl = mix(a->speed_bl, b->speed_bl, u);
+    out->focus = mix2(a->focus, b->focus, u);
+    if (a->npolys == b->npolys)
+        for (int i = 0; i < b->npolys; i++)
+            if (a->poly[i].n == b->poly[i].n)
+                for (int k = 0; k < b->poly[i].n; k++) out->poly[i].p[k] = mix2(a->poly[i].p[k], b->poly[i].p[k], u);
+    if (a->ncircles == b->ncircles)
+        for (int i = 0; i < b->ncircles; i++) out->circle[i].c = mix2(a->circle[i].c, b->circle[i].c, u);
+    if (a->narrows == b->narrows)
+        for (int i = 0; i < b->narrows; i++) {
+            out->arrow[i].at = mix2(a->arrow[i].at, b->arrow[i].at, u);
+            out->arrow[i].f = mix2(a->arrow[i].f, b->arrow[i].f, u);
+        }
+}

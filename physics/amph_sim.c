@@ -6,6 +6,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "amph_bridge.h"
 #include "amph_hydro.h"
@@ -24,49 +25,76 @@ double amph_sim_time(const amph_sim *s) { return s->t; }
 
 struct amph_bw *amph_sim_bridge(amph_sim *s) { return s->w; }
 
+void amph_sim_profile(amph_sim *s, int on) {
+    s->profile = on;
+    s->box2d_s = 0.0;
+}
+
+double amph_sim_box2d_seconds(const amph_sim *s) { return s->box2d_s; }
+
+static double wall_now(void) {
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
 /* ---------------------------------------------------------------- water */
 
-/* Lowest point of foot i above the waterline, m. */
-static double foot_lowest(const amph_sim *s, int i) {
-    double low = INFINITY;
-    for (int k = 0; k < s->geo.n_outline; k++) {
-        double x, y;
-        amph_bw_world_point(s->w, s->foot_body[i], s->foot_dx[i] + s->geo.outline[k][0],
-                            s->foot_dy + s->geo.outline[k][1], &x, &y);
-        if (y < low) low = y;
-    }
-    return low;
+/* Lowest point of a D-shaped foot, m: the half ellipse (semi-axes r2 along
+   the body's x, r1 along its y, centred at body point (fx, fy)) on a body at
+   (ox, oy) turned by (c, s) = (cos, sin) of its angle. On the arc the lowest
+   point is where the tangent is horizontal, at y_c - sqrt((r2 s)^2 + (r1 c)^2),
+   if that point lies on the curved half; otherwise it is a corner of the flat
+   face. Exact for the ellipse, and cheaper than scanning the outline. */
+static double d_lowest(double oy, double c, double sn, double fx, double fy, double r1, double r2) {
+    double yc = oy + sn * fx + c * fy;
+    /* arc point at parameter t: (r2 cos t, r1 sin t) in the body frame */
+    double ax = -r2 * sn, ay = -r1 * c; /* direction of the minimising (cos t, sin t) */
+    if (ax >= 0.0) return yc - hypot(ax, ay);
+    /* the minimiser lies on the flat side: a corner of the face (t = +-pi/2) */
+    double lo = yc - c * r1, hi = yc + c * r1;
+    return lo < hi ? lo : hi;
 }
 
 /* Water forces on foot i from the current state; applies them when apply. */
 static void foot_forces(amph_sim *s, const amph_model *m, int i, int apply) {
     amph_foot_forces *f = &s->foot[i];
-    memset(f, 0, sizeof *f);
-    f->y_low = foot_lowest(s, i);
-    if (m->water_model == AMPH_WATER_NONE) return;
-    amph_hydro_coef c;
-    amph_hydro_coef_from_model(m, &c);
+    amph_body_state b;
+    amph_bw_body(s->w, s->foot_body[i], &b);
+    const double c = cos(b.angle), sn = sin(b.angle);
+    const double fx = s->foot_dx[i], fy = s->foot_dy + s->geo.foot_mid_y;
+    const double low = d_lowest(b.y, c, sn, fx, fy, m->foot_r1, m->foot_r2);
+    if (m->water_model == AMPH_WATER_NONE) {
+        memset(f, 0, sizeof *f);
+        f->y_low = low;
+        return;
+    }
+    f->y_low = low;
+    amph_hydro_coef hc;
+    amph_hydro_coef_from_model(m, &hc);
     /* Every force acts at the centroid of the submerged part of the
        equivalent cuboid (width r2,eq, on the flat face), on its vertical
-       mid-line: the depth is found first from the lowest point, at rest. */
-    double depth = -f->y_low;
+       mid-line: the depth is found first from the lowest point. */
+    double depth = -low;
     if (depth < 0.0) depth = 0.0;
     if (depth > 2.0 * m->foot_r1) depth = 2.0 * m->foot_r1;
-    amph_bw_world_point(s->w, s->foot_body[i], s->foot_dx[i] + 0.5 * s->geo.r2eq,
-                        s->foot_dy + s->geo.foot_bottom_y + 0.5 * depth, &f->px, &f->py);
-    amph_bw_point_velocity(s->w, s->foot_body[i], f->px, f->py, &f->vx, &f->vy);
+    const double lx = fx + 0.5 * s->geo.r2eq, ly = s->foot_dy + s->geo.foot_bottom_y + 0.5 * depth;
+    f->px = b.x + c * lx - sn * ly;
+    f->py = b.y + sn * lx + c * ly;
+    f->vx = b.vx - b.w * (f->py - b.cy);
+    f->vy = b.vy + b.w * (f->px - b.cx);
     amph_hydro_out o;
-    amph_hydro_paper(&c, f->y_low, f->vx, f->vy, &o);
+    amph_hydro_paper(&hc, low, f->vx, f->vy, &o);
     f->fx_drag = o.fx_drag;
     f->fx_lift = o.fx_lift;
     f->fy_buoy = o.fy_buoy;
     f->fy_drag = o.fy_drag;
     f->fx = o.fx_drag + o.fx_lift;
     f->fy = o.fy_buoy + o.fy_drag;
-    if (m->added_mass && o.depth > 0.0 && m->dt > 0.0) {
+    if (m->added_mass && o.depth > 0.0) {
         /* eq 22 times L_p, against the foot's vertical acceleration of the
-           last step (explicit: stable while m_add is below the foot's share
-           of the robot's mass). */
+           last step (explicit: stable while m_add is well below the foot's
+           share of the robot's mass). */
         double ay = (f->vy - s->vy_prev[i]) / m->dt;
         f->fy += -amph_hydro_added_mass(m) * ay;
     }
@@ -301,7 +329,13 @@ int amph_sim_step(amph_sim *s, const amph_model *m, amph_err *err) {
     }
     for (int i = 0; i < 2; i++) foot_forces(s, m, i, 1);
 
-    amph_bw_step(s->w, m->dt, m->vel_iters, m->pos_iters);
+    if (s->profile) {
+        double t0 = wall_now();
+        amph_bw_step(s->w, m->dt, m->vel_iters, m->pos_iters);
+        s->box2d_s += wall_now() - t0;
+    } else {
+        amph_bw_step(s->w, m->dt, m->vel_iters, m->pos_iters);
+    }
     s->t += m->dt;
     amph_bw_follow(s->w, s->top, 0.2);
     double motor_impulse = 0.0;

@@ -74,6 +74,11 @@ double amph_sim_time(const amph_sim *s);
 /// sim, so that a bare Box2D step of the very same bodies and joints can be
 /// timed beside amph_sim_step.
 struct amph_bw *amph_sim_bridge(amph_sim *s);
+/// For benchmarks: when on, each step also times its own Box2D step (wall
+/// clock); amph_sim_box2d_seconds() returns the total since it was turned on.
+void amph_sim_profile(amph_sim *s, int on);
+/// Seconds spent inside Box2D's step since amph_sim_profile(s, 1).
+double amph_sim_box2d_seconds(const amph_sim *s);
 
 /* ---------------------------------------------------------------- trace */
 
@@ -130,6 +135,11 @@ int amph_experiment_point(const amph_model *m, double settle, double measure,
                           amph_metrics *out, amph_err *err);
 
 /* ---------------------------------------------------------------- scene */
+
+/// A frame between two steps: out = a + u (b - a) for every point, disc,
+/// arrow, time and speed (0 <= u <= 1); trails and chart come from b. Shapes
+/// that differ in count between a and b come from b. out may alias b.
+void amph_scene_lerp(const amph_scene *a, const amph_scene *b, double u, amph_scene *out);
 
 /// Samples kept for trails and the strip chart (one per step, newest last).
 #define AMPH_HISTORY_LEN 8192

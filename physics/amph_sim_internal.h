@@ -34,6 +34,8 @@ struct amph_sim {
     double rotor_inertia;  /* kg*m^2, the eccentric about its own centre */
     double vy_prev[2];
     amph_foot_forces foot[2];
+    int profile;           /* time the Box2D step (benchmarks) */
+    double box2d_s;
 };
 
 #endif

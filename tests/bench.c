@@ -67,6 +67,17 @@ int main(void) {
            "(target <= 1.3)\n",
            rounds, block, 1e6 * best_full, 1e6 * best_bare, best_full / best_bare);
     amph_sim_destroy(bare);
+    /* The bare world above turns freely (no gravity, no water) while the
+       floating robot only rocks, so their broad phases do different work.
+       Same world, same steps: the share of amph_sim_step spent in Box2D. */
+    amph_sim_profile(s, 1);
+    double a = now();
+    for (int k = 0; k < 100000; k++)
+        if (amph_sim_step(s, &m, &e) < 0) return fail("step", &e);
+    double total = now() - a, inside = amph_sim_box2d_seconds(s);
+    printf("same world, 100000 steps: %.3f us a step, of which Box2D's step %.3f us: ratio %.2f "
+           "(the timer calls count against amphibox)\n",
+           1e6 * total / 1e5, 1e6 * inside / 1e5, total / inside);
     amph_sim_destroy(s);
 
     /* 3. the demo sweep */

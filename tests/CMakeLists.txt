@@ -26,3 +26,21 @@ set_tests_properties(paper PROPERTIES TIMEOUT 1800)
 add_executable(amph_bench bench.c)
 target_compile_options(amph_bench PRIVATE ${AMPH_WARNINGS})
 target_link_libraries(amph_bench PRIVATE amph_console)
+
+# ---- console fuzzer (sandbox: console fuzz block) --------------------------
+# libFuzzer target for the console; needs clang. Build it in its own tree:
+#   CC=clang CXX=clang++ cmake -B build-fuzz -DAMPH_FUZZ=ON -DAMPH_SANITIZE=ON
+#   cmake --build build-fuzz --target amph_fuzz_console
+option(AMPH_FUZZ "Build the libFuzzer console target (clang only)" OFF)
+if(AMPH_FUZZ)
+  if(NOT CMAKE_C_COMPILER_ID MATCHES Clang)
+    message(FATAL_ERROR "AMPH_FUZZ needs clang (CC=clang CXX=clang++)")
+  endif()
+  # coverage feedback from the console library itself
+  target_compile_options(amph_console PRIVATE -fsanitize=fuzzer-no-link)
+  add_executable(amph_fuzz_console fuzz_console.c)
+  target_compile_options(amph_fuzz_console PRIVATE ${AMPH_WARNINGS} -fsanitize=fuzzer)
+  target_link_options(amph_fuzz_console PRIVATE -fsanitize=fuzzer)
+  target_link_libraries(amph_fuzz_console PRIVATE amph_console)
+endif()
+# ---- end of the console fuzz block ------------------------------------------

@@ -1,0 +1,154 @@
+// SPDX-License-Identifier: MIT
+// amphibox — the program: runs scripts and command strings in the order
+// given, then (with -i, or with no argument on a terminal) a REPL.
+//
+//   amphibox [SCRIPT.amph ...] [-c "COMMANDS"] [-i]
+//
+// Exit status: 0 on success, 1 when a command fails, 2 on a usage error.
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "console.h"
+#include "repl.h"
+
+#ifndef AMPH_VERSION
+#define AMPH_VERSION "unknown"
+#endif
+
+static void usage(FILE *f) {
+    fprintf(f,
+            "usage: amphibox [SCRIPT.amph ...] [-c \"COMMANDS\"] [-i]\n"
+            "\n"
+            "A planar sandbox of the vibration-driven amphibious robot.\n"
+            "Scripts and -c strings run in the order given; a script stops at its first error.\n"
+            "\n"
+            "  SCRIPT.amph   run the commands of a script file ('-' reads standard input)\n"
+            "  -c COMMANDS   run a command string, e.g. -c \"set motor.omega 30; run 20; metrics\"\n"
+            "  -i            then open the interactive console (the default with no argument\n"
+            "                on a terminal; without a terminal, commands are read from stdin)\n"
+            "  --help        show this help\n"
+            "  --version     show the version\n"
+            "\n"
+            "Type 'help' in the console for the commands, 'list' for the parameters.\n");
+}
+
+/// Reads all of standard input into a new string (NULL on error).
+static char *read_stdin(void) {
+    size_t cap = 4096, len = 0;
+    char *buf = malloc(cap);
+    while (buf) {
+        if (len + 1 >= cap) {
+            char *nb = realloc(buf, cap * 2);
+            if (!nb) break;
+            buf = nb;
+            cap *= 2;
+        }
+        size_t got = fread(buf + len, 1, cap - 1 - len, stdin);
+        len += got;
+        if (got == 0) {
+            if (ferror(stdin)) break;
+            buf[len] = '\0';
+            if (memchr(buf, '\0', len)) break;
+            return buf;
+        }
+    }
+    free(buf);
+    return NULL;
+}
+
+static int run_stdin(amph_console *c) {
+    char *text = read_stdin();
+    if (!text) {
+        fprintf(stderr, "amphibox: cannot read standard input (or it holds a NUL byte)\n");
+        return -1;
+    }
+    int rc = amph_console_exec(c, text, "<stdin>");
+    free(text);
+    return rc;
+}
+
+typedef struct action {
+    int kind; /* 's': script, 'c': command string */
+    const char *text;
+} action;
+
+int main(int argc, char **argv) {
+    action *acts = calloc((size_t)argc + 1, sizeof *acts);
+    if (!acts) {
+        fprintf(stderr, "amphibox: out of memory\n");
+        return 1;
+    }
+    int nacts = 0, interactive = 0, options_done = 0;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        if (!options_done && a[0] == '-' && a[1] != '\0') {
+            if (!strcmp(a, "--")) {
+                options_done = 1;
+            } else if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+                usage(stdout);
+                free(acts);
+                return 0;
+            } else if (!strcmp(a, "--version")) {
+                printf("amphibox %s\n", AMPH_VERSION);
+                free(acts);
+                return 0;
+            } else if (!strcmp(a, "-i")) {
+                interactive = 1;
+            } else if (!strcmp(a, "-c")) {
+                if (i + 1 >= argc) {
+                    fprintf(stderr, "amphibox: -c needs a command string (see --help)\n");
+                    free(acts);
+                    return 2;
+                }
+                acts[nacts++] = (action){'c', argv[++i]};
+            } else {
+                fprintf(stderr, "amphibox: unknown option '%s' (see --help)\n", a);
+                free(acts);
+                return 2;
+            }
+            continue;
+        }
+        acts[nacts++] = (action){'s', a};
+    }
+
+    amph_console *c = amph_console_create(stdout, stderr);
+    if (!c) {
+        fprintf(stderr, "amphibox: out of memory\n");
+        free(acts);
+        return 1;
+    }
+    int status = 0;
+    if (nacts == 0 && !interactive) {
+        if (isatty(STDIN_FILENO))
+            interactive = 1;
+        else
+            status = run_stdin(c) != 0;
+    }
+    for (int i = 0; i < nacts && !status && !amph_console_quit_requested(c); i++) {
+        if (acts[i].kind == 'c') {
+            status = amph_console_exec(c, acts[i].text, "-c") != 0;
+        } else if (!strcmp(acts[i].text, "-")) {
+            status = run_stdin(c) != 0;
+        } else {
+            amph_err err = {{0}};
+            int rc = amph_console_source(c, acts[i].text, &err);
+            if (rc == -1) fprintf(stderr, "amphibox: %s\n", err.msg);
+            status = rc != 0;
+        }
+    }
+    if (!status && interactive && !amph_console_quit_requested(c)) {
+        if (isatty(STDIN_FILENO))
+            printf("amphibox %s: 'help' lists the commands, 'list' the parameters, Ctrl-D or 'quit' ends.\n",
+                   AMPH_VERSION);
+        status = amph_repl(c, "amphibox> ") != 0;
+    }
+    if (fflush(stdout) != 0 && !status) {
+        fprintf(stderr, "amphibox: cannot write standard output\n");
+        status = 1;
+    }
+    amph_console_destroy(c);
+    free(acts);
+    return status;
+}

@@ -1,0 +1,24 @@
+// SPDX-License-Identifier: MIT
+// amphibox — the interactive console: readline with history
+// (~/.amphibox_history, best effort) and tab completion of command names,
+// parameter names and prefixes, enum choices and sweep options.
+//
+// Error contract: amph_repl returns 0 at `quit` or end of input; an error in a
+// command is printed and the REPL carries on.
+#ifndef AMPH_REPL_H
+#define AMPH_REPL_H
+
+#include "console.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/// Reads and runs lines until `quit` or end of input. Returns 0.
+int amph_repl(amph_console *c, const char *prompt);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,642 @@
+// SPDX-License-Identifier: MIT
+// amphibox — console tests: units, lexer, every command in-process (outputs
+// captured with tmpfile()), and bad inputs through the real program
+// (AMPH_BINARY), checking each message and exit status. Simulations are kept
+// short (about a second of simulated time) so the suite stays fast.
+#include <dirent.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "console.h"
+#include "ensure.h"
+#include "lexer.h"
+#include "sweep.h"
+#include "units.h"
+
+#ifndef AMPH_BINARY
+#error "AMPH_BINARY must name the amphibox program"
+#endif
+
+#define REL(x) (1e-12 * fabs(x))
+
+/* ---------------------------------------------------------------- helpers */
+
+/// Reads what was written to f since the last take, and empties f.
+static char *take(FILE *f) {
+    static char buf[1 << 16];
+    fflush(f);
+    long n = ftell(f);
+    rewind(f);
+    size_t got = n > 0 ? fread(buf, 1, sizeof buf - 1, f) : 0;
+    buf[got] = '\0';
+    rewind(f);
+    if (ftruncate(fileno(f), 0) != 0) buf[0] = '\0';
+    return buf;
+}
+
+typedef struct fixture {
+    amph_console *c;
+    FILE *out, *err;
+} fixture;
+
+static int fx_open(fixture *fx) {
+    fx->out = tmpfile();
+    fx->err = tmpfile();
+    fx->c = fx->out && fx->err ? amph_console_create(fx->out, fx->err) : NULL;
+    return fx->c ? 0 : -1;
+}
+
+static void fx_close(fixture *fx) {
+    amph_console_destroy(fx->c);
+    if (fx->out) fclose(fx->out);
+    if (fx->err) fclose(fx->err);
+}
+
+static int starts_with(const char *s, const char *prefix) { return strncmp(s, prefix, strlen(prefix)) == 0; }
+
+static int count_lines(const char *s) {
+    int n = 0;
+    for (; *s; s++) n += *s == '\n';
+    return n;
+}
+
+static int write_file(const char *path, const char *text) {
+    FILE *f = fopen(path, "w");
+    if (!f) return -1;
+    int ok = fputs(text, f) >= 0;
+    return (fclose(f) == 0 && ok) ? 0 : -1;
+}
+
+/// Runs the program with argv (argv[0] is ignored), stdin from `in` (may be
+/// NULL: empty), in directory cwd (may be NULL). Returns the exit status, or
+/// -1; out and err receive what it printed (NUL-terminated).
+static int run_program(const char *const *argv, const char *in, const char *cwd, char *out, size_t on, char *err,
+                       size_t en) {
+    FILE *fi = tmpfile(), *fo = tmpfile(), *fe = tmpfile();
+    if (!fi || !fo || !fe) return -1;
+    if (in) fputs(in, fi);
+    fflush(fi);
+    rewind(fi);
+    pid_t pid = fork();
+    if (pid < 0) return -1;
+    if (pid == 0) {
+        dup2(fileno(fi), 0);
+        dup2(fileno(fo), 1);
+        dup2(fileno(fe), 2);
+        if (cwd && chdir(cwd) != 0) _exit(126);
+        char *args[32];
+        int n = 0;
+        args[n++] = (char *)AMPH_BINARY;
+        for (int i = 1; argv[i] && n < 31; i++) args[n++] = (char *)argv[i];
+        args[n] = NULL;
+        execv(AMPH_BINARY, args);
+        _exit(127);
+    }
+    int st;
+    if (waitpid(pid, &st, 0) != pid) return -1;
+    size_t g;
+    rewind(fo);
+    g = fread(out, 1, on - 1, fo);
+    out[g] = '\0';
+    rewind(fe);
+    g = fread(err, 1, en - 1, fe);
+    err[g] = '\0';
+    fclose(fi);
+    fclose(fo);
+    fclose(fe);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+/// Runs `amphibox -c TEXT`; returns the exit status.
+static int run_c(const char *text, char *out, size_t on, char *err, size_t en) {
+    const char *argv[] = {"amphibox", "-c", text, NULL};
+    return run_program(argv, NULL, NULL, out, on, err, en);
+}
+
+/// 1 when dir holds a file whose name contains ".tmp.".
+static int has_temp_file(const char *dir) {
+    DIR *d = opendir(dir);
+    if (!d) return 0;
+    struct dirent *e;
+    int found = 0;
+    while ((e = readdir(d)) != NULL) found |= strstr(e->d_name, ".tmp.") != NULL;
+    closedir(d);
+    return found;
+}
+
+/* ---------------------------------------------------------------- units */
+
+AMPH_TEST(console, units_convert_to_si) {
+    double v;
+    ENSURE(amph_value_parse("0.7g", "rotor.m", "kg", &v, NULL) == 0);
+    ENSURE_NEAR(v, 0.0007, REL(0.0007));
+    ENSURE(amph_value_parse("1114g*mm^2", "robot.I_top", "kg*m^2", &v, NULL) == 0);
+    ENSURE_NEAR(v, 1.114e-6, REL(1.114e-6));
+    ENSURE(amph_value_parse("1114g.mm^2", NULL, "kg*m^2", &v, NULL) == 0);
+    ENSURE_NEAR(v, 1.114e-6, REL(1.114e-6));
+    ENSURE(amph_value_parse("24rad/s", NULL, "rad/s", &v, NULL) == 0);
+    ENSURE_NEAR(v, 24.0, REL(24.0));
+    ENSURE(amph_value_parse("200GPa", NULL, "Pa", &v, NULL) == 0);
+    ENSURE_NEAR(v, 200e9, REL(200e9));
+    ENSURE(amph_value_parse("90deg", NULL, "rad", &v, NULL) == 0);
+    ENSURE_NEAR(v, M_PI / 2, REL(M_PI / 2));
+    ENSURE(amph_value_parse("5e-5N*m", NULL, "N*m", &v, NULL) == 0);
+    ENSURE_NEAR(v, 5e-5, REL(5e-5));
+    ENSURE(amph_value_parse("2ms", NULL, "s", &v, NULL) == 0);
+    ENSURE_NEAR(v, 2e-3, REL(2e-3));
+    ENSURE(amph_value_parse("10mm", NULL, "m", &v, NULL) == 0);
+    ENSURE_NEAR(v, 0.01, REL(0.01));
+    ENSURE(amph_value_parse("300rpm", NULL, "rad/s", &v, NULL) == 0);
+    ENSURE_NEAR(v, 10 * M_PI, REL(10 * M_PI));
+    ENSURE(amph_value_parse("1g/cm^3", NULL, "kg/m^3", &v, NULL) == 0);
+    ENSURE_NEAR(v, 1000.0, REL(1000.0));
+    ENSURE(amph_value_parse("981cm/s^2", NULL, "m/s^2", &v, NULL) == 0);
+    ENSURE_NEAR(v, 9.81, REL(9.81));
+    ENSURE(amph_value_parse("0.17N*m/rad", NULL, "N*m/rad", &v, NULL) == 0);
+    ENSURE_NEAR(v, 0.17, REL(0.17));
+    ENSURE(amph_value_parse("20uN*m*s/rad", NULL, "N*m*s/rad", &v, NULL) == 0);
+    ENSURE_NEAR(v, 2e-5, REL(2e-5));
+    ENSURE(amph_value_parse("7\xc2\xb5m", NULL, "m", &v, NULL) == 0); /* µm */
+    ENSURE_NEAR(v, 7e-6, REL(7e-6));
+    ENSURE(amph_value_parse("3kJ", NULL, "N*m", &v, NULL) == 0);
+    ENSURE_NEAR(v, 3000.0, REL(3000.0));
+    ENSURE(amph_value_parse("-2.5e1", NULL, "m", &v, NULL) == 0); /* bare: SI */
+    ENSURE_NEAR(v, -25.0, REL(25.0));
+    ENSURE(amph_value_parse("4.3MN/m", NULL, "N/m", &v, NULL) == 0);
+    ENSURE_NEAR(v, 4.3e6, REL(4.3e6));
+}
+
+AMPH_TEST(console, units_reject_bad_input) {
+    amph_err err;
+    double v;
+    ENSURE(amph_value_parse("10g", "foot.r1", "m", &v, &err) < 0);
+    ENSURE(strcmp(err.msg, "foot.r1 wants m, got g (mass)") == 0);
+    ENSURE(amph_value_parse("3s", "foot.cx_back", "-", &v, &err) < 0);
+    ENSURE(strstr(err.msg, "wants a dimensionless number, got s (time)") != NULL);
+    ENSURE(amph_value_parse("10furlong", "foot.r1", "m", &v, &err) < 0);
+    ENSURE(strstr(err.msg, "unknown unit 'furlong'") != NULL);
+    ENSURE(amph_value_parse("1m/s/s", NULL, "m/s^2", &v, &err) < 0);
+    ENSURE(strstr(err.msg, "more than one '/'") != NULL);
+    ENSURE(amph_value_parse("1m^x", NULL, "m", &v, &err) < 0);
+    ENSURE(strstr(err.msg, "integer power") != NULL);
+    ENSURE(amph_value_parse("1m*", NULL, "m", &v, &err) < 0);
+    ENSURE(amph_value_parse("1kdeg", NULL, "rad", &v, &err) < 0); /* no prefix on deg */
+    ENSURE(amph_value_parse("abc", "foot.r1", "m", &v, &err) < 0);
+    ENSURE(strcmp(err.msg, "foot.r1: 'abc' is not a number") == 0);
+    ENSURE(amph_value_parse("nan", NULL, "m", &v, &err) < 0);
+    ENSURE(amph_value_parse("inf", NULL, "m", &v, &err) < 0);
+    ENSURE(amph_value_parse("1e999", NULL, "m", &v, &err) < 0);
+    ENSURE(amph_value_parse("", NULL, "m", &v, &err) < 0);
+    char buf[64];
+    ENSURE(strcmp(amph_dim_describe((amph_dim){1, 2, -2}, buf, sizeof buf), "torque or energy") == 0);
+    ENSURE(strcmp(amph_dim_describe((amph_dim){2, -1, 0}, buf, sizeof buf), "kg^2*m^-1") == 0);
+}
+
+/* ---------------------------------------------------------------- lexer */
+
+AMPH_TEST(console, lexer_splits_commands_and_words) {
+    const char *text = "set a 1; get a # comment; not a command\n"
+                       "\n"
+                       "  ;; echo \"x ; # y\" z\"w v\" \"q\\\"\\\\\" \"\"\n"
+                       "echo \"open\n";
+    amph_lexer lx;
+    amph_words w = {0};
+    amph_err err;
+    amph_lexer_init(&lx, text);
+    ENSURE(amph_lexer_next(&lx, &w, &err) == 1);
+    ENSURE(w.argc == 3 && w.line == 1 && !strcmp(w.argv[0], "set") && !strcmp(w.argv[2], "1"));
+    ENSURE(amph_lexer_next(&lx, &w, &err) == 1);
+    ENSURE(w.argc == 2 && !strcmp(w.argv[0], "get") && w.line == 1);
+    ENSURE(amph_lexer_next(&lx, &w, &err) == 1);
+    ENSURE(w.line == 3 && w.argc == 5);
+    ENSURE(!strcmp(w.argv[1], "x ; # y"));
+    ENSURE(!strcmp(w.argv[2], "zw v"));
+    ENSURE(!strcmp(w.argv[3], "q\"\\"));
+    ENSURE(!strcmp(w.argv[4], "") && w.argv[5] == NULL);
+    ENSURE(amph_lexer_next(&lx, &w, &err) < 0);
+    ENSURE(w.line == 4 && !strcmp(err.msg, "unterminated quote"));
+    amph_lexer_init(&lx, "  # only a comment\n\n;\n");
+    ENSURE(amph_lexer_next(&lx, &w, &err) == 0);
+    amph_words_free(&w);
+}
+
+/* ---------------------------------------------------------------- parameters */
+
+AMPH_TEST(console, set_and_get_with_units) {
+    fixture fx;
+    ENSURE(fx_open(&fx) == 0);
+    ENSURE(amph_console_exec(fx.c, "set foot.r1 10mm; get foot.r1", "-c") == 0);
+    ENSURE(!strcmp(take(fx.out), "foot.r1 0.01 m\n"));
+    const amph_model *m = amph_console_model(fx.c);
+    ENSURE(amph_console_exec(fx.c,
+                             "set rotor.m 0.7g; set robot.I_top 1114g*mm^2; set motor.omega 24rad/s\n"
+                             "set robot.E 200GPa; set rotor.angle0 90deg; set motor.torque 5e-5N*m; set sim.dt 2ms",
+                             "t.amph") == 0);
+    ENSURE_NEAR(m->rotor_m, 0.0007, REL(0.0007));
+    ENSURE_NEAR(m->I_top, 1.114e-6, REL(1.114e-6));
+    ENSURE_NEAR(m->motor_omega, 24.0, REL(24.0));
+    ENSURE_NEAR(m->beam_E, 200e9, REL(200e9));
+    ENSURE_NEAR(m->rotor_angle0, M_PI / 2, REL(M_PI / 2));
+    ENSURE_NEAR(m->motor_torque, 5e-5, REL(5e-5));
+    ENSURE_NEAR(m->dt, 2e-3, REL(2e-3));
+    ENSURE(amph_console_exec(fx.c, "get rotor.m; robot.I_top", "-c") == 0);
+    ENSURE(!strcmp(take(fx.out), "rotor.m 0.0007 kg\nrobot.I_top 1.114e-06 kg*m^2\n"));
+    ENSURE(take(fx.err)[0] == '\0');
+    fx_close(&fx);
+}
+
+AMPH_TEST(console, bare_name_prints_or_sets) {
+    fixture fx;
+    ENSURE(fx_open(&fx) == 0);
+    ENSURE(amph_console_exec(fx.c, "motor.omega", "repl") == 0);
+    ENSURE(!strcmp(take(fx.out), "motor.omega 24 rad/s\n"));
+    ENSURE(amph_console_exec(fx.c, "motor.omega 30rad/s; motor.omega", "repl") == 0);
+    ENSURE(!strcmp(take(fx.out), "motor.omega 30 rad/s\n"));
+    ENSURE(amph_console_exec(fx.c, "motor.omega 1 2", "repl") < 0);
+    ENSURE(strstr(take(fx.err), "repl: motor.omega: too many arguments") != NULL);
+    fx_close(&fx);
+}
+
+AMPH_TEST(console, enum_and_bool_values) {
+    fixture fx;
+    ENSURE(fx_open(&fx) == 0);
+    const amph_model *m = amph_console_model(fx.c);
+    ENSURE(amph_console_exec(fx.c, "set motor.mode torque; set water.model none; motor.mode; water.model", "-c") == 0);
+    ENSURE(m->motor_mode == AMPH_MOTOR_TORQUE && m->water_model == AMPH_WATER_NONE);
+    ENSURE(!strcmp(take(fx.out), "motor.mode torque -\nwater.model none -\n"));
+    ENSURE(amph_console_exec(fx.c, "set water.model paper; set motor.mode speed", "-c") == 0);
+    ENSURE(m->motor_mode == AMPH_MOTOR_SPEED && m->water_model == AMPH_WATER_PAPER);
+    const char *on[] = {"1", "on", "true"}, *off[] = {"0", "off", "false"};
+    char cmd[64];
+    for (int i = 0; i < 3; i++) {
+        snprintf(cmd, sizeof cmd, "set water.added_mass %s", on[i]);
+        ENSURE(amph_console_exec(fx.c, cmd, "-c") == 0 && m->added_mass == 1);
+        snprintf(cmd, sizeof cmd, "set water.added_mass %s", off[i]);
+        ENSURE(amph_console_exec(fx.c, cmd, "-c") == 0 && m->added_mass == 0);
+    }
+    ENSURE(amph_console_exec(fx.c, "set motor.mode fast", "-c") < 0);
+    ENSURE(!strcmp(take(fx.err), "-c: set: motor.mode: 'fast' is not one of speed|torque\n"));
+    ENSURE(amph_console_exec(fx.c, "set water.added_mass 2", "-c") < 0);
+    ENSURE(strstr(take(fx.err), "is not a boolean") != NULL);
+    ENSURE(amph_console_exec(fx.c, "set sim.vel_iters 2.5", "-c") < 0);
+    ENSURE(strstr(take(fx.err), "not a whole number") != NULL);
+    fx_close(&fx);
+}
+
+AMPH_TEST(console, list_shows_a_prefix) {
+    fixture fx;
+    ENSURE(fx_open(&fx) == 0);
+    ENSURE(amph_console_exec(fx.c, "list foot", "-c") == 0);
+    const char *out = take(fx.out);
+    size_t nfoot = 0;
+    for (size_t i = 0; i < amph_param_count(); i++) nfoot += starts_with(amph_param_at(i)->name, "foot.");
+    ENSURE(nfoot > 0 && count_lines(out) == (int)nfoot);
+    for (const char *line = out; *line; line = strchr(line, '\n') + 1) ENSURE(starts_with(line, "foot."));
+    ENSURE(strstr(out, "foot.r1") && strstr(out, "[0.0001, 0.2]") && strstr(out, "half-height of the D"));
+    ENSURE(amph_console_exec(fx.c, "list", "-c") == 0);
+    ENSURE(count_lines(take(fx.out)) == (int)amph_param_count());
+    ENSURE(amph_console_exec(fx.c, "list nothing", "-c") < 0);
+    ENSURE(strstr(take(fx.err), "list: no parameter starts with 'nothing'") != NULL);
+    fx_close(&fx);
+}
+
+AMPH_TEST(console, reset_one_or_all) {
+    fixture fx;
+    ENSURE(fx_open(&fx) == 0);
+    const amph_model *m = amph_console_model(fx.c);
+    ENSURE(amph_console_exec(fx.c, "set foot.r1 12mm; set foot.r2 8mm; reset foot.r1", "-c") == 0);
+    ENSURE(m->foot_r1 == 0.010 && fabs(m->foot_r2 - 0.008) < 1e-15);
+    ENSURE(amph_console_exec(fx.c, "reset", "-c") == 0);
+    amph_model d;
+    amph_model_default(&d);
+    ENSURE(memcmp(m, &d, sizeof d) == 0);
+    ENSURE(amph_console_exec(fx.c, "reset foot.rr", "-c") < 0);
+    ENSURE(!strcmp(take(fx.err), "-c: reset: unknown parameter 'foot.rr' (did you mean 'foot.r1'?)\n"));
+    fx_close(&fx);
+}
+
+/* ---------------------------------------------------------------- other commands */
+
+AMPH_TEST(console, echo_help_and_quit) {
+    fixture fx;
+    ENSURE(fx_open(&fx) == 0);
+    ENSURE(amph_console_exec(fx.c, "echo \"a  b\" c  # not printed\necho x;echo", "-c") == 0);
+    ENSURE(!strcmp(take(fx.out), "a  b c\nx\n\n"));
+    ENSURE(amph_console_exec(fx.c, "help", "-c") == 0);
+    const char *out = take(fx.out);
+    for (size_t i = 0; i < amph_command_count(); i++) ENSURE(strstr(out, amph_command_at(i)->name));
+    ENSURE(amph_console_exec(fx.c, "help sweep", "-c") == 0);
+    ENSURE(starts_with(take(fx.out), "sweep NAME FROM TO STEP"));
+    ENSURE(amph_console_exec(fx.c, "help foot.r1", "-c") == 0);
+    out = take(fx.out);
+    ENSURE(starts_with(out, "foot.r1 = 0.01 m, range [0.0001, 0.2] m, default 0.01 m, rebuilds the world\n"));
+    ENSURE(strstr(out, "half-height of the D"));
+    ENSURE(amph_console_exec(fx.c, "help swep", "-c") < 0);
+    ENSURE(strstr(take(fx.err), "(did you mean 'sweep'?)"));
+    ENSURE(amph_console_exec(fx.c, "echo before; quit; echo after", "-c") == 0);
+    ENSURE(!strcmp(take(fx.out), "before\n"));
+    ENSURE(amph_console_quit_requested(fx.c));
+    fx_close(&fx);
+}
+
+AMPH_TEST(console, modes_prints_one_line_each) {
+    fixture fx;
+    ENSURE(fx_open(&fx) == 0);
+    ENSURE(amph_console_exec(fx.c, "modes", "-c") == 0);
+    const char *out = take(fx.out);
+    const char *names[] = {"ground.twist",   "ground.heave", "ground.pitch", "floating.heave",
+                           "floating.pitch", "sim.heave",    "sim.pitch"};
+    ENSURE(count_lines(out) == 7);
+    const char *line = out;
+    for (int i = 0; i < 7; i++) {
+        ENSURE(starts_with(line, names[i]) && line[strlen(names[i])] == ' ');
+        const char *end = strchr(line, '\n');
+        ENSURE(end - line > 6 && !strncmp(end - 6, " rad/s", 6));
+        line = end + 1;
+    }
+    fx_close(&fx);
+}
+
+/* ---------------------------------------------------------------- running */
+
+AMPH_TEST(console, run_and_metrics) {
+    fixture fx;
+    ENSURE(fx_open(&fx) == 0);
+    ENSURE(amph_console_exec(fx.c, "metrics", "-c") < 0);
+    ENSURE(!strcmp(take(fx.err), "-c: metrics: no run yet (run SECONDS first)\n"));
+    ENSURE(amph_console_exec(fx.c, "set metrics.settle 0.2; run 1; metrics", "-c") == 0);
+    const char *out = take(fx.out);
+    const char *names[] = {"window ", "periods ", "speed ", "speed ", "pitch_min ", "pitch_max ",
+                           "pitch_amp ", "omega_mean ", "power ", "cot ", "phase_fy "};
+    const char *units[] = {" s", " -", " m/s", " BL/s", " deg", " deg", " deg", " rad/s", " W", " -", " deg"};
+    ENSURE(count_lines(out) == 11);
+    const char *line = out;
+    for (int i = 0; i < 11; i++) {
+        const char *end = strchr(line, '\n');
+        size_t ul = strlen(units[i]);
+        ENSURE(starts_with(line, names[i]));
+        ENSURE((size_t)(end - line) > ul && !strncmp(end - ul, units[i], ul));
+        line = end + 1;
+    }
+    const amph_trace *tr = amph_console_trace(fx.c);
+    ENSURE(tr->n >= 1000 && tr->n <= 1001); /* one sample per step, maybe one at the start */
+    fx_close(&fx);
+}
+
+AMPH_TEST(console, run_rebuilds_only_when_needed) {
+    fixture fx;
+    ENSURE(fx_open(&fx) == 0);
+    const amph_trace *tr = amph_console_trace(fx.c);
+    ENSURE(amph_console_exec(fx.c, "run 0.2", "-c") == 0);
+    ENSURE(take(fx.out)[0] == '\0');
+    /* rebuild = 0: the running world goes on; the trace holds the last run only */
+    ENSURE(amph_console_exec(fx.c, "set motor.omega 30; run 0.1", "-c") == 0);
+    ENSURE(take(fx.out)[0] == '\0');
+    ENSURE(tr->n >= 100 && tr->n <= 101 && tr->s[0].t > 0.2 - 1e-9);
+    /* rebuild = 1 */
+    ENSURE(amph_console_exec(fx.c, "set foot.r1 11mm; run 0.1", "-c") == 0);
+    ENSURE(!strcmp(take(fx.out), "world rebuilt (foot.r1 changed): t = 0\n"));
+    ENSURE(tr->n >= 100 && tr->n <= 101 && tr->s[0].t < 0.01);
+    ENSURE(amph_console_exec(fx.c, "reset; run 0.1", "-c") == 0);
+    ENSURE(!strcmp(take(fx.out), "world rebuilt (reset): t = 0\n"));
+    ENSURE(amph_console_exec(fx.c, "run -1", "-c") < 0);
+    ENSURE(!strcmp(take(fx.err), "-c: run: SECONDS must be a positive time, got -1 s\n"));
+    ENSURE(amph_console_exec(fx.c, "run 1kg", "-c") < 0);
+    ENSURE(!strcmp(take(fx.err), "-c: run: SECONDS wants s, got kg (mass)\n"));
+    fx_close(&fx);
+}
+
+AMPH_TEST(console, max_sim_seconds_limits_runs_and_sweeps) {
+    fixture fx;
+    ENSURE(fx_open(&fx) == 0);
+    ENSURE(isinf(amph_console_max_sim_seconds(fx.c)));
+    amph_console_set_max_sim_seconds(fx.c, 0.5);
+    ENSURE(amph_console_exec(fx.c, "run 1e9", "-c") < 0);
+    ENSURE(strstr(take(fx.err), "limit of 0.5 s"));
+    ENSURE(amph_console_exec(fx.c, "sweep motor.omega 10 50 0.5", "-c") < 0);
+    ENSURE(strstr(take(fx.err), "81 points of 30 s are 2430 s of simulation"));
+    ENSURE(amph_console_exec(fx.c, "run 0.1", "-c") == 0);
+    fx_close(&fx);
+}
+
+AMPH_TEST(console, consoles_are_independent) {
+    fixture a, b;
+    ENSURE(fx_open(&a) == 0);
+    ENSURE(fx_open(&b) == 0);
+    ENSURE(amph_console_exec(a.c, "set foot.r1 12mm", "-c") == 0);
+    ENSURE(amph_console_exec(b.c, "get foot.r1", "-c") == 0);
+    ENSURE(!strcmp(take(b.out), "foot.r1 0.01 m\n"));
+    ENSURE(fabs(amph_console_model(a.c)->foot_r1 - 0.012) < 1e-15);
+    fx_close(&a);
+    fx_close(&b);
+}
+
+AMPH_TEST(console, errors_name_where_and_line) {
+    fixture fx;
+    ENSURE(fx_open(&fx) == 0);
+    ENSURE(amph_console_exec(fx.c, "echo one\n\nset foot.r1 -0.01\necho two", "x.amph") < 0);
+    ENSURE(!strcmp(take(fx.out), "one\n"));
+    ENSURE(!strcmp(take(fx.err), "x.amph:3: set: foot.r1: value -0.01 m is out of range [0.0001, 0.2] m\n"));
+    ENSURE(amph_console_exec(fx.c, "motor.omga", "-c") < 0);
+    ENSURE(!strcmp(take(fx.err), "-c: unknown command or parameter 'motor.omga' (did you mean 'motor.omega'?)\n"));
+    ENSURE(amph_console_exec(fx.c, "foot", "repl") < 0);
+    ENSURE(strstr(take(fx.err), "try 'list foot'"));
+    ENSURE(amph_console_exec(fx.c, "echo a\nbogus", "-c") < 0);
+    ENSURE(starts_with(take(fx.err), "-c:2: unknown command or parameter 'bogus'"));
+    fx_close(&fx);
+}
+
+AMPH_TEST(console, source_resolves_against_the_script) {
+    char dir[] = "/tmp/amph_console_XXXXXX";
+    ENSURE(mkdtemp(dir) != NULL);
+    char sub[128], a[160], b[160], bad[160], cmd[256];
+    snprintf(sub, sizeof sub, "%s/sub", dir);
+    snprintf(a, sizeof a, "%s/a.amph", sub);
+    snprintf(b, sizeof b, "%s/b.amph", sub);
+    snprintf(bad, sizeof bad, "%s/bad.amph", sub);
+    ENSURE(mkdir(sub, 0777) == 0);
+    ENSURE(write_file(a, "echo a1\nsource b.amph\necho a2\n") == 0);
+    ENSURE(write_file(b, "# b\nset foot.r2 6mm\necho b1\n") == 0);
+    ENSURE(write_file(bad, "echo bad1\nsource b.amph; set foot.r1 1kg\necho bad2\n") == 0);
+    fixture fx;
+    ENSURE(fx_open(&fx) == 0);
+    amph_err err;
+    ENSURE(amph_console_source(fx.c, a, &err) == 0);
+    ENSURE(!strcmp(take(fx.out), "a1\nb1\na2\n"));
+    ENSURE(fabs(amph_console_model(fx.c)->foot_r2 - 0.006) < 1e-15);
+    ENSURE(amph_console_source(fx.c, bad, &err) == AMPH_CONSOLE_REPORTED);
+    ENSURE(!strcmp(take(fx.out), "bad1\nb1\n"));
+    snprintf(cmd, sizeof cmd, "%s:2: set: foot.r1 wants m, got kg (mass)\n", bad);
+    ENSURE(!strcmp(take(fx.err), cmd));
+    snprintf(cmd, sizeof cmd, "source %s/nope.amph", dir);
+    ENSURE(amph_console_exec(fx.c, cmd, "-c") < 0);
+    ENSURE(strstr(take(fx.err), "nope.amph': No such file or directory"));
+    ENSURE(amph_console_source(fx.c, "no/such/file.amph", &err) == -1);
+    ENSURE(!strcmp(err.msg, "cannot open 'no/such/file.amph': No such file or directory"));
+    /* a script that sources itself stops at the nesting limit */
+    ENSURE(write_file(a, "source a.amph\n") == 0);
+    ENSURE(amph_console_source(fx.c, a, &err) == AMPH_CONSOLE_REPORTED);
+    ENSURE(strstr(take(fx.err), "nest deeper than"));
+    fx_close(&fx);
+    remove(a);
+    remove(b);
+    remove(bad);
+    rmdir(sub);
+    rmdir(dir);
+}
+
+/* ---------------------------------------------------------------- sweeps */
+
+AMPH_TEST(console, sweep_counts_points) {
+    size_t n;
+    ENSURE(amph_sweep_count(10, 50, 0.5, &n, NULL) == 0 && n == 81);
+    ENSURE(amph_sweep_count(0, 1, 0.1, &n, NULL) == 0 && n == 11);
+    ENSURE(amph_sweep_count(4e-5, 2e-4, 2e-5, &n, NULL) == 0 && n == 9);
+    ENSURE(amph_sweep_count(3, 3, 1, &n, NULL) == 0 && n == 1);
+    ENSURE(amph_sweep_count(50, 10, -10, &n, NULL) == 0 && n == 5);
+    ENSURE(amph_sweep_count(10, 50, 0, &n, NULL) < 0);
+    ENSURE(amph_sweep_count(10, 50, -1, &n, NULL) < 0);
+    amph_sweep_def d = amph_sweep_default_def();
+    ENSURE(d.settle == 15.0 && d.measure == 15.0 && d.threads == 0);
+    d.from = 0;
+    d.to = 0.3;
+    d.step = 0.1;
+    ENSURE(amph_sweep_value(&d, 3) == 0.3); /* 3*0.1 would overshoot */
+}
+
+AMPH_TEST(console, sweep_parallel_matches_serial) {
+    fixture fx;
+    ENSURE(fx_open(&fx) == 0);
+    static char serial[1 << 14];
+    ENSURE(amph_console_exec(fx.c, "sweep motor.omega 20 30 5 settle 0.2 measure 0.8 threads 1", "-c") == 0);
+    snprintf(serial, sizeof serial, "%s", take(fx.out));
+    ENSURE(starts_with(serial, "motor.omega[rad/s],speed[m/s],speed[BL/s],pitch_min[deg],pitch_max[deg],"
+                               "omega_mean[rad/s],power[W],cot[-],phase_fy[deg]\n20,"));
+    ENSURE(count_lines(serial) == 4 && strstr(serial, "\n25,") && strstr(serial, "\n30,"));
+    ENSURE(amph_console_exec(fx.c, "sweep motor.omega 20 30 5 settle 0.2 measure 0.8 threads 3", "-c") == 0);
+    ENSURE(!strcmp(take(fx.out), serial));
+    fx_close(&fx);
+}
+
+AMPH_TEST(console, sweep_writes_a_file_atomically) {
+    char dir[] = "/tmp/amph_sweep_XXXXXX";
+    ENSURE(mkdtemp(dir) != NULL);
+    char path[160], cmd[320], sub[160];
+    snprintf(sub, sizeof sub, "%s/out", dir);
+    snprintf(path, sizeof path, "%s/out/s.csv", dir);
+    fixture fx;
+    ENSURE(fx_open(&fx) == 0);
+    snprintf(cmd, sizeof cmd, "sweep motor.omega 24 24 1 settle 0 measure 0.8 out %s", path);
+    ENSURE(amph_console_exec(fx.c, cmd, "-c") == 0);
+    char expect[256];
+    snprintf(expect, sizeof expect, "sweep: wrote %s (1 points, ", path);
+    ENSURE(starts_with(take(fx.out), expect));
+    struct stat st;
+    ENSURE(stat(path, &st) == 0 && st.st_size > 100);
+    ENSURE(!has_temp_file(sub));
+    /* the path is a directory: the sweep runs, the rename fails, no file is left */
+    snprintf(cmd, sizeof cmd, "sweep motor.omega 24 24 1 settle 0 measure 0.8 out %s", sub);
+    ENSURE(amph_console_exec(fx.c, cmd, "-c") < 0);
+    ENSURE(strstr(take(fx.err), "sweep: cannot write "));
+    ENSURE(!has_temp_file(dir) && !has_temp_file(sub));
+    /* a failing point: no file */
+    snprintf(cmd, sizeof cmd, "sweep motor.omega 24 600 500 settle 0 measure 0.8 out %s/bad.csv", sub);
+    ENSURE(amph_console_exec(fx.c, cmd, "-c") < 0);
+    ENSURE(strstr(take(fx.err), "-c: sweep: motor.omega = 524 rad/s: motor.omega: value 524 rad/s is out of range"));
+    snprintf(cmd, sizeof cmd, "%s/bad.csv", sub);
+    ENSURE(stat(cmd, &st) != 0 && !has_temp_file(sub));
+    fx_close(&fx);
+    remove(path);
+    rmdir(sub);
+    rmdir(dir);
+}
+
+/* ---------------------------------------------------------------- the program */
+
+#define OUT_ERR out, sizeof out, err, sizeof err
+
+AMPH_TEST(console, program_runs_commands) {
+    char out[4096], err[4096];
+    ENSURE(run_c("echo ok; set foot.r1 10mm; foot.r1", OUT_ERR) == 0);
+    ENSURE(!strcmp(out, "ok\nfoot.r1 0.01 m\n") && err[0] == '\0');
+    const char *v[] = {"amphibox", "--version", NULL};
+    ENSURE(run_program(v, NULL, NULL, OUT_ERR) == 0 && starts_with(out, "amphibox "));
+    const char *h[] = {"amphibox", "--help", NULL};
+    ENSURE(run_program(h, NULL, NULL, OUT_ERR) == 0 && starts_with(out, "usage: amphibox"));
+    const char *none[] = {"amphibox", NULL};
+    ENSURE(run_program(none, "echo from stdin\nmotor.omega\n", NULL, OUT_ERR) == 0);
+    ENSURE(!strcmp(out, "from stdin\nmotor.omega 24 rad/s\n"));
+    ENSURE(run_program(none, "echo a\n\nbogus\necho b\n", NULL, OUT_ERR) == 1);
+    ENSURE(!strcmp(out, "a\n") && starts_with(err, "<stdin>:3: unknown command or parameter 'bogus'"));
+    const char *bad[] = {"amphibox", "--frobnicate", NULL};
+    ENSURE(run_program(bad, NULL, NULL, OUT_ERR) == 2 && strstr(err, "unknown option '--frobnicate'"));
+}
+
+AMPH_TEST(console, program_reports_bad_input) {
+    char out[4096], err[4096];
+    static const struct {
+        const char *cmd, *msg;
+    } cases[] = {
+        {"frobnicate", "-c: unknown command or parameter 'frobnicate'\n"},
+        {"motor.omga", "-c: unknown command or parameter 'motor.omga' (did you mean 'motor.omega'?)\n"},
+        {"set motor.omga 3", "-c: set: unknown parameter 'motor.omga' (did you mean 'motor.omega'?)\n"},
+        {"set foot.r1 10furlong",
+         "-c: set: foot.r1: unknown unit 'furlong' (known: m g s rad N Pa W J Hz deg rpm; prefixes n u m c k M G)\n"},
+        {"set foot.r1 10g", "-c: set: foot.r1 wants m, got g (mass)\n"},
+        {"set foot.r1 -0.01", "-c: set: foot.r1: value -0.01 m is out of range [0.0001, 0.2] m\n"},
+        {"set foot.r1 abc", "-c: set: foot.r1: 'abc' is not a number\n"},
+        {"set foot.r1", "-c: set: missing argument (usage: set NAME VALUE)\n"},
+        {"modes now", "-c: modes: too many arguments (usage: modes)\n"},
+        {"source no_such_file.amph", "-c: source: cannot open 'no_such_file.amph': No such file or directory\n"},
+        {"echo \"abc", "-c: unterminated quote\n"},
+        {"run -1", "-c: run: SECONDS must be a positive time, got -1 s\n"},
+        {"run", "-c: run: missing argument (usage: run SECONDS)\n"},
+        {"sweep motor.omega 10 50 0", "-c: sweep: STEP must not be 0\n"},
+        {"sweep motor.omega 10 50 -1", "-c: sweep: STEP -1 goes away from TO (from 10 to 50 needs a positive step)\n"},
+        {"sweep motor.omega 10 50 1 out /etc/passwd/x.csv", "-c: sweep: cannot write /etc/passwd/x.csv: Not a directory\n"},
+        {"sweep motor.omega 10 50 1 speed 3", "-c: sweep: unknown option 'speed' (settle S, measure S, out FILE.csv, threads N)\n"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        int st = run_c(cases[i].cmd, OUT_ERR);
+        if (st != 1 || strcmp(err, cases[i].msg) != 0)
+            fprintf(stderr, "case '%s': status %d, stderr '%s'\n", cases[i].cmd, st, err);
+        ENSURE(st == 1);
+        ENSURE(!strcmp(err, cases[i].msg));
+        ENSURE(out[0] == '\0');
+    }
+    struct stat st;
+    ENSURE(stat("/etc/passwd", &st) == 0 && S_ISREG(st.st_mode));
+    ENSURE(!has_temp_file("/etc"));
+}
+
+AMPH_TEST(console, program_stops_a_script_at_its_first_error) {
+    char dir[] = "/tmp/amph_script_XXXXXX";
+    ENSURE(mkdtemp(dir) != NULL);
+    char path[160], expect[256], out[4096], err[4096];
+    snprintf(path, sizeof path, "%s/x.amph", dir);
+    ENSURE(write_file(path, "# a script\necho one\nset foot.r1 10g\necho two\n") == 0);
+    const char *argv[] = {"amphibox", path, "-c", "echo three", NULL};
+    ENSURE(run_program(argv, NULL, NULL, OUT_ERR) == 1);
+    ENSURE(!strcmp(out, "one\n"));
+    snprintf(expect, sizeof expect, "%s:3: set: foot.r1 wants m, got g (mass)\n", path);
+    ENSURE(!strcmp(err, expect));
+    /* relative to the current directory, and a missing script argument */
+    const char *rel[] = {"amphibox", "x.amph", NULL};
+    ENSURE(run_program(rel, NULL, dir, OUT_ERR) == 1);
+    ENSURE(!strcmp(err, "x.amph:3: set: foot.r1 wants m, got g (mass)\n"));
+    const char *missing[] = {"amphibox", "missing.amph", "-c", "echo never", NULL};
+    ENSURE(run_program(missing, NULL, dir, OUT_ERR) == 1);
+    ENSURE(out[0] == '\0' && !strcmp(err, "amphibox: cannot open 'missing.amph': No such file or directory\n"));
+    /* scripts and -c run in order */
+    ENSURE(write_file(path, "echo one\n") == 0);
+    const char *order[] = {"amphibox", "-c", "echo zero", "x.amph", "-c", "echo two", NULL};
+    ENSURE(run_program(order, NULL, dir, OUT_ERR) == 0);
+    ENSURE(!strcmp(out, "zero\none\ntwo\n"));
+    remove(path);
+    rmdir(dir);
+}

@@ -103,7 +103,8 @@ void amph_trace_free(amph_trace *tr);
 
 /// Steps for `seconds` of simulated time (rounded to whole steps), appending
 /// one sample per step to tr when tr is not NULL (its memory is reserved
-/// first, so the loop itself does not allocate).
+/// first, so the loop itself does not allocate). An empty trace first gets a
+/// sample of the starting state, so it holds steps + 1 samples.
 int amph_sim_run(amph_sim *s, const amph_model *m, double seconds, amph_trace *tr,
                  amph_err *err);
 
@@ -124,8 +125,9 @@ typedef struct amph_metrics {
 } amph_metrics;
 
 /// Computes the metrics from the samples with t >= t_begin. The window is cut
-/// to a whole number of eccentric turns ending at the last sample. Fails when
-/// the window holds no whole turn.
+/// to a whole number of eccentric turns ending at the last sample; when it
+/// holds no whole turn (a stalled or rocking eccentric) the whole span is used
+/// and `periods` is 0. Fails when fewer than two samples lie after t_begin.
 int amph_metrics_compute(const amph_trace *tr, double t_begin, const amph_model *m,
                          amph_metrics *out, amph_err *err);
 

@@ -30,6 +30,7 @@ static void usage(FILE *f) {
             "                on a terminal; without a terminal, commands are read from stdin)\n"
             "  --help        show this help\n"
             "  --version     show the version\n"
+            "  --params-md   print the parameter table as Markdown (the README's copy)\n"
             "\n"
             "Type 'help' in the console for the commands, 'list' for the parameters.\n");
 }
@@ -74,6 +75,24 @@ typedef struct action {
     const char *text;
 } action;
 
+/* The parameter table as Markdown, from the one table (README.md holds a
+   copy; a test checks that the two agree). */
+static void print_params_markdown(FILE *f) {
+    amph_model m;
+    amph_model_default(&m);
+    fprintf(f, "| name | default | unit | range | meaning |\n|---|---|---|---|---|\n");
+    for (size_t i = 0; i < amph_param_count(); i++) {
+        const amph_param *p = amph_param_at(i);
+        char val[64], range[128];
+        amph_param_format(&m, p, val, sizeof val);
+        amph_param_format_range(p, range, sizeof range);
+        for (char *c = range; *c; c++)
+            if (*c == '|') *c = '/';
+        fprintf(f, "| `%s` | %s | %s | %s | %s%s |\n", p->name, val, p->unit, range, p->doc,
+                p->rebuild ? " (rebuilds the world)" : "");
+    }
+}
+
 int main(int argc, char **argv) {
     action *acts = calloc((size_t)argc + 1, sizeof *acts);
     if (!acts) {
@@ -92,6 +111,10 @@ int main(int argc, char **argv) {
                 return 0;
             } else if (!strcmp(a, "--version")) {
                 printf("amphibox %s\n", AMPH_VERSION);
+                free(acts);
+                return 0;
+            } else if (!strcmp(a, "--params-md")) {
+                print_params_markdown(stdout);
                 free(acts);
                 return 0;
             } else if (!strcmp(a, "-i")) {

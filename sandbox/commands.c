@@ -242,8 +242,8 @@ static int cmd_sweep(amph_console *c, int argc, char **argv, amph_err *err) {
         } else if (amph_atomic_commit(&af, err) != 0) {
             rc = -1;
         } else {
-            fprintf(amph_console_out(c), "sweep: wrote %s (%zu points, %.1f s wall)\n", out_path, res.n,
-                    res.wall_s);
+            fprintf(amph_console_out(c), "sweep: wrote %s (%zu point%s, %.1f s wall)\n", out_path, res.n,
+                    res.n == 1 ? "" : "s", res.wall_s);
         }
     } else {
         FILE *out = amph_console_out(c);

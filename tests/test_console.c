@@ -534,7 +534,7 @@ AMPH_TEST(console, sweep_writes_a_file_atomically) {
     snprintf(cmd, sizeof cmd, "sweep motor.omega 24 24 1 settle 0 measure 0.8 out %s", path);
     ENSURE(amph_console_exec(fx.c, cmd, "-c") == 0);
     char expect[256];
-    snprintf(expect, sizeof expect, "sweep: wrote %s (1 points, ", path);
+    snprintf(expect, sizeof expect, "sweep: wrote %s (1 point, ", path);
     ENSURE(starts_with(take(fx.out), expect));
     struct stat st;
     ENSURE(stat(path, &st) == 0 && st.st_size > 100);
@@ -659,4 +659,39 @@ AMPH_TEST(console, readme_parameter_table_is_current) {
     int same = begin && end && (size_t)(end - begin - 22) == strlen(out) && memcmp(begin + 22, out, strlen(out)) == 0;
     if (!same) fprintf(stderr, "README.md's parameter table differs from `amphibox --params-md`\n");
     ENSURE(same);
+}
+
+AMPH_TEST(console, same_script_twice_same_bytes) {
+    /* Determinism end to end: the same script run twice by the real program
+       writes byte-identical CSV, in parallel (all cores) and serially. */
+    char dir[] = "/tmp/amph_det_XXXXXX";
+    ENSURE(mkdtemp(dir) != NULL);
+    char script[128], csv[3][160], body[1024];
+    snprintf(script, sizeof script, "%s/det.amph", dir);
+    for (int k = 0; k < 3; k++) snprintf(csv[k], sizeof csv[k], "%s/run%d.csv", dir, k);
+    snprintf(body, sizeof body,
+             "set motor.omega 30\n"
+             "sweep motor.omega 22 38 4 settle 3 measure 4 out %s/run0.csv\n"
+             "sweep motor.omega 22 38 4 settle 3 measure 4 out %s/run1.csv threads 1\n",
+             dir, dir);
+    ENSURE(write_file(script, body) == 0);
+    static char out[8192], err[8192];
+    const char *argv[] = {"amphibox", script, NULL};
+    ENSURE(run_program(argv, NULL, NULL, out, sizeof out, err, sizeof err) == 0);
+    ENSURE(rename(csv[0], csv[2]) == 0); /* keep the first parallel run */
+    ENSURE(run_program(argv, NULL, NULL, out, sizeof out, err, sizeof err) == 0);
+    static char bytes[3][8192];
+    size_t len[3];
+    for (int k = 0; k < 3; k++) {
+        FILE *f = fopen(csv[k], "rb");
+        ENSURE(f != NULL);
+        len[k] = fread(bytes[k], 1, sizeof bytes[k], f);
+        fclose(f);
+        remove(csv[k]);
+    }
+    remove(script);
+    rmdir(dir);
+    ENSURE(len[0] > 200 && count_lines(bytes[0]) == 6); /* header and 5 points */
+    ENSURE(len[0] == len[2] && memcmp(bytes[0], bytes[2], len[0]) == 0); /* parallel, twice */
+    ENSURE(len[0] == len[1] && memcmp(bytes[0], bytes[1], len[0]) == 0); /* parallel = serial */
 }

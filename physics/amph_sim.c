@@ -440,7 +440,8 @@ static void record(const amph_sim *s, amph_trace *tr) {
     p->fx_hind = st.hind.fx;
 }
 
-int amph_sim_run(amph_sim *s, const amph_model *m, double seconds, amph_trace *tr, amph_err *err) {
+int amph_sim_run_observed(amph_sim *s, const amph_model *m, double seconds, amph_trace *tr, amph_step_fn observe,
+                          void *ctx, amph_err *err) {
     if (!(seconds >= 0.0) || !isfinite(seconds)) return amph_errf(err, "run: time %g s is not >= 0", seconds);
     double steps_d = floor(seconds / m->dt + 0.5);
     if (steps_d > 1e9) return amph_errf(err, "run: %g s at sim.dt %g s is too many steps", seconds, m->dt);
@@ -452,8 +453,13 @@ int amph_sim_run(amph_sim *s, const amph_model *m, double seconds, amph_trace *t
     for (size_t k = 0; k < steps; k++) {
         if (amph_sim_step(s, m, err) < 0) return -1;
         if (tr) record(s, tr);
+        if (observe && observe(ctx, s, err) < 0) return -1;
     }
     return 0;
+}
+
+int amph_sim_run(amph_sim *s, const amph_model *m, double seconds, amph_trace *tr, amph_err *err) {
+    return amph_sim_run_observed(s, m, seconds, tr, NULL, NULL, err);
 }
 
 int amph_experiment_point(const amph_model *m, double settle, double measure, amph_metrics *out, amph_err *err) {

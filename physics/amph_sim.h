@@ -108,6 +108,14 @@ void amph_trace_free(amph_trace *tr);
 int amph_sim_run(amph_sim *s, const amph_model *m, double seconds, amph_trace *tr,
                  amph_err *err);
 
+/// Called after every step of amph_sim_run_observed; a negative return stops
+/// the run with that error.
+typedef int (*amph_step_fn)(void *ctx, const amph_sim *s, amph_err *err);
+
+/// amph_sim_run, calling `observe(ctx, s, err)` after each step (to film it).
+int amph_sim_run_observed(amph_sim *s, const amph_model *m, double seconds, amph_trace *tr,
+                          amph_step_fn observe, void *ctx, amph_err *err);
+
 /* ---------------------------------------------------------------- metrics */
 
 /// What a run measured over its window.

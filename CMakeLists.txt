@@ -48,15 +48,47 @@ add_library(amph_console STATIC
   sandbox/console.c
   sandbox/commands.c
   sandbox/sweep.c
+  sandbox/film.c
 )
 target_include_directories(amph_console PUBLIC sandbox)
 target_compile_options(amph_console PRIVATE ${AMPH_WARNINGS})
-target_link_libraries(amph_console PUBLIC amph_physics Threads::Threads)
+target_link_libraries(amph_console PUBLIC amph_physics amph_render Threads::Threads)
 
 add_executable(amphibox sandbox/main.c sandbox/repl.c)
 target_compile_options(amphibox PRIVATE ${AMPH_WARNINGS})
 target_compile_definitions(amphibox PRIVATE AMPH_VERSION="${PROJECT_VERSION}")
 target_link_libraries(amphibox PRIVATE amph_console PkgConfig::READLINE)
+
+# ---------------------------------------------------------------- renderer
+# Offscreen EGL + OpenGL ES 3.0 renderer, FreeType text, PNG and MP4 writers
+# (sandbox: renderer block). The shaders in assets/shaders/ are embedded into
+# a generated C file, so the program draws from any working folder.
+pkg_check_modules(AMPH_RENDER_DEPS REQUIRED IMPORTED_TARGET
+  egl glesv2 freetype2 libpng libavformat libavcodec libavutil libswscale)
+set(AMPH_SHADER_DIR ${PROJECT_SOURCE_DIR}/assets/shaders)
+file(GLOB AMPH_SHADER_FILES CONFIGURE_DEPENDS ${AMPH_SHADER_DIR}/*.vert ${AMPH_SHADER_DIR}/*.frag)
+list(SORT AMPH_SHADER_FILES)
+set(AMPH_SHADERS_C ${PROJECT_BINARY_DIR}/generated/amph_shaders.c)
+add_custom_command(OUTPUT ${AMPH_SHADERS_C}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${AMPH_SHADERS_C} -DDIR=${AMPH_SHADER_DIR}
+          -P ${AMPH_SHADER_DIR}/embed_shaders.cmake
+  DEPENDS ${AMPH_SHADER_FILES} ${AMPH_SHADER_DIR}/embed_shaders.cmake
+  COMMENT "Embedding shaders from assets/shaders"
+  VERBATIM)
+add_library(amph_render STATIC
+  sandbox/render_egl.c
+  sandbox/render_text.c
+  sandbox/render_draw.c
+  sandbox/file_sink.c
+  sandbox/png_write.c
+  sandbox/video_mp4.c
+  sandbox/recorder.c
+  ${AMPH_SHADERS_C}
+)
+target_include_directories(amph_render PUBLIC sandbox)
+target_compile_options(amph_render PRIVATE ${AMPH_WARNINGS})
+target_link_libraries(amph_render PUBLIC amph_physics PkgConfig::AMPH_RENDER_DEPS Threads::Threads m)
+# ---------------------------------------------------------------- end of the renderer block
 
 # ---------------------------------------------------------------- tests
 enable_testing()

@@ -4,16 +4,18 @@
 # Idempotent: quiet and quick when everything is present. Run as root.
 set -eu
 
+# build tools; physics (Box2D 2.4.1); console (readline); renderer: EGL and
+# OpenGL ES on Mesa's llvmpipe, FreeType with a Debian font, libpng, FFmpeg's
+# libraries (H.264 through libx264, pulled in by libavcodec)
 PACKAGES="
 cmake make gcc g++ pkg-config
 libbox2d-dev
 libreadline-dev
+libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri
+libfreetype-dev fonts-dejavu-core
+libpng-dev
+libavformat-dev libavcodec-dev libavutil-dev libswscale-dev
 "
-# The renderer's packages (EGL/GLES on Mesa's llvmpipe, fonts, PNG, FFmpeg).
-here=$(dirname "$0")
-if [ -f "$here/packages-render.txt" ]; then
-  PACKAGES="$PACKAGES $(grep -v '^#' "$here/packages-render.txt" | tr '\n' ' ')"
-fi
 
 missing=""
 for p in $PACKAGES; do

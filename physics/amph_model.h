@@ -91,6 +91,7 @@ typedef struct amph_model {
     int render_hud;                  ///< 1: heads-up display and strip chart
     int render_platform;             ///< amph_render_platform
     double render_force_scale;       ///< m of arrow per N of force
+    double render_force_gain_x;      ///< horizontal arrows drawn this many times longer
     int camera_follow;               ///< 1: the camera follows the robot
     double camera_x, camera_y;       ///< m, view centre when not following
     double camera_width;             ///< m, width of the view

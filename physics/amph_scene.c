@@ -104,7 +104,9 @@ void amph_scene_fill(const amph_sim *s, const amph_model *m, const amph_scene_hi
     amph_sim_state(s, &st);
     sc->time = st.t;
     sc->omega = st.rotor_speed;
-    sc->focus = (amph_vec2){st.com_x, 0.5 * st.com_y};
+    /* the camera follows along x only, so that heave shows against the
+       waterline */
+    sc->focus = (amph_vec2){st.com_x, m->camera_y};
     sc->npolys = sc->ncircles = sc->narrows = sc->ntrails = sc->nlabels = sc->nseries = 0;
 
     /* pool and banks */

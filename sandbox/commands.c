@@ -11,6 +11,7 @@
 
 #include "amph_modes.h"
 #include "console.h"
+#include "film.h"
 #include "sweep.h"
 #include "units.h"
 
@@ -118,6 +119,55 @@ static int cmd_run(amph_console *c, int argc, char **argv, amph_err *err) {
     return amph_console_run(c, seconds, err);
 }
 
+static int refuse_writes(amph_console *c, amph_err *err) {
+    return amph_console_writes_allowed(c) ? 0 : amph_errf(err, "writing files is turned off in this console");
+}
+
+static int cmd_snapshot(amph_console *c, int argc, char **argv, amph_err *err) {
+    if (refuse_writes(c, err) != 0) return -1;
+    amph_sim *s = amph_console_world(c, err);
+    if (!s) return -1;
+    if (amph_film_snapshot(amph_console_film(c), s, amph_console_model(c), argv[1], err) != 0) return -1;
+    const amph_model *m = amph_console_model(c);
+    fprintf(amph_console_out(c), "snapshot: wrote %s (%dx%d, t = %.3f s)\n", argv[1], m->render_width,
+            m->render_height, amph_sim_time(s));
+    return 0;
+}
+
+static int record_start(amph_console *c, const char *path, amph_err *err) {
+    if (refuse_writes(c, err) != 0) return -1;
+    return amph_film_start(amph_console_film(c), amph_console_model(c), path, err);
+}
+
+static int record_stop(amph_console *c, amph_err *err) {
+    amph_film *f = amph_console_film(c);
+    char path[4096];
+    snprintf(path, sizeof path, "%s", amph_film_path(f));
+    long frames = amph_film_frames(f);
+    int fps = amph_film_fps(f);
+    if (amph_film_stop(f, err) != 0) return -1;
+    fprintf(amph_console_out(c), "record: wrote %s (%ld frames, %.2f s at %d fps)\n", path, frames,
+            (double)frames / fps, fps);
+    return 0;
+}
+
+static int cmd_record(amph_console *c, int argc, char **argv, amph_err *err) {
+    if (argc == 3 && !strcmp(argv[1], "start")) return record_start(c, argv[2], err);
+    if (argc == 2 && !strcmp(argv[1], "stop")) return record_stop(c, err);
+    if (argc == 3) {
+        double seconds;
+        if (amph_value_parse(argv[2], "SECONDS", "s", &seconds, err) != 0) return -1;
+        if (!(seconds > 0.0)) return amph_errf(err, "SECONDS must be a positive time, got %g s", seconds);
+        if (record_start(c, argv[1], err) != 0) return -1;
+        if (amph_console_run(c, seconds, err) != 0) {
+            amph_film_abort(amph_console_film(c));
+            return -1;
+        }
+        return record_stop(c, err);
+    }
+    return amph_errf(err, "usage: record start FILE.mp4 | record stop | record FILE.mp4 SECONDS");
+}
+
 static int cmd_metrics(amph_console *c, int argc, char **argv, amph_err *err) {
     amph_metrics m;
     if (amph_console_metrics(c, &m, err) != 0) return -1;
@@ -220,8 +270,8 @@ static int cmd_sweep(amph_console *c, int argc, char **argv, amph_err *err) {
     if (out_path && !amph_console_writes_allowed(c))
         return amph_errf(err, "cannot write %s: writing files is off in this console", out_path);
     /* Open the output first, so that a bad path fails before the work. */
-    amph_atomic_file af;
-    if (out_path && amph_atomic_open(&af, out_path, err) != 0) return -1;
+    amph_sink sink;
+    if (out_path && amph_file_sink_open(&sink, out_path, err) != 0) return -1;
 
     progress_ctx pc = {amph_console_errout(c)};
     if (isatty(fileno(pc.tty))) {
@@ -230,24 +280,24 @@ static int cmd_sweep(amph_console *c, int argc, char **argv, amph_err *err) {
     }
     amph_sweep_result res;
     if (amph_sweep_run(amph_console_model(c), &def, &res, err) != 0) {
-        if (out_path) amph_atomic_abort(&af);
+        if (out_path) sink.finish(sink.ctx, 0, NULL);
         return -1;
     }
     int rc = 0;
-    errno = 0;
     if (out_path) {
-        if (amph_sweep_write_csv(&res, p, amph_write_to_file, af.fp) != 0) {
-            amph_atomic_abort(&af);
-            rc = amph_errf(err, "cannot write %s: %s", out_path, strerror(errno ? errno : EIO));
-        } else if (amph_atomic_commit(&af, err) != 0) {
+        if (amph_sweep_write_csv(&res, p, &sink) != 0) {
+            const char *why = sink.why ? sink.why(sink.ctx) : NULL;
+            rc = amph_errf(err, "cannot write '%s': %s", out_path, why ? why : "write failed");
+            sink.finish(sink.ctx, 0, NULL);
+        } else if (sink.finish(sink.ctx, 1, err) != 0) {
             rc = -1;
         } else {
             fprintf(amph_console_out(c), "sweep: wrote %s (%zu point%s, %.1f s wall)\n", out_path, res.n,
                     res.n == 1 ? "" : "s", res.wall_s);
         }
     } else {
-        FILE *out = amph_console_out(c);
-        if (amph_sweep_write_csv(&res, p, amph_write_to_file, out) != 0)
+        amph_sink out = amph_stdio_sink(amph_console_out(c));
+        if (amph_sweep_write_csv(&res, p, &out) != 0)
             rc = amph_errf(err, "cannot write the CSV: %s", strerror(errno ? errno : EIO));
     }
     amph_sweep_result_free(&res);
@@ -347,6 +397,11 @@ static const amph_command k_commands[] = {
     {"echo", "[TEXT...]", "print TEXT", 0, -1, AMPH_ARG_NONE, cmd_echo},
     {"help", "[COMMAND|NAME]", "list the commands, or explain one command or parameter", 0, 1, AMPH_ARG_NAME,
      cmd_help},
+    {"snapshot", "FILE.png", "write the current frame as a PNG (render.*, camera.*)", 1, 1, AMPH_ARG_FILE,
+     cmd_snapshot},
+    {"record", "start FILE.mp4 | stop | FILE.mp4 SECONDS",
+     "film the runs that follow into an H.264 MP4 at record.speed; the short form runs SECONDS", 1, 2,
+     AMPH_ARG_FILE, cmd_record},
     {"quit", "", "stop (the REPL, or the script)", 0, 0, AMPH_ARG_NONE, cmd_quit},
 };
 

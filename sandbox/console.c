@@ -10,6 +10,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "film.h"
 #include "lexer.h"
 
 /// Largest script `source` reads, bytes.
@@ -26,6 +27,7 @@ struct amph_console {
     FILE *out, *errout;
     amph_model model;
     amph_sim *sim;
+    amph_film *film;      ///< stills and clips of the world, and its recent past
     amph_trace trace;
     double run_t0;        ///< s, world time at the start of the last run
     int have_run;         ///< 1 once a run has filled the trace
@@ -46,6 +48,11 @@ amph_console *amph_console_create(FILE *out, FILE *errout) {
     c->out = out ? out : stdout;
     c->errout = errout ? errout : stderr;
     amph_model_default(&c->model);
+    c->film = amph_film_create();
+    if (!c->film) {
+        free(c);
+        return NULL;
+    }
     c->max_sim_seconds = INFINITY;
     c->writes_allowed = 1;
     return c;
@@ -53,6 +60,7 @@ amph_console *amph_console_create(FILE *out, FILE *errout) {
 
 void amph_console_destroy(amph_console *c) {
     if (!c) return;
+    amph_film_destroy(c->film);
     amph_sim_destroy(c->sim);
     amph_trace_free(&c->trace);
     free(c);
@@ -127,6 +135,7 @@ amph_sim *amph_console_world(amph_console *c, amph_err *err) {
     }
     c->rebuild = 0;
     c->rebuild_why[0] = '\0';
+    amph_film_forget(c->film);
     amph_trace_clear(&c->trace);
     c->have_run = 0;
     return c->sim;
@@ -146,10 +155,23 @@ int amph_console_run(amph_console *c, double seconds, amph_err *err) {
     amph_trace_clear(&c->trace);
     c->run_t0 = amph_sim_time(s);
     c->have_run = 1;
-    if (amph_sim_run(s, &c->model, seconds, &c->trace, err) != 0) {
+    if (amph_film_begin_run(c->film, s, &c->model, err) != 0) return -1;
+    int rc = amph_sim_run_observed(s, &c->model, seconds, &c->trace, amph_film_observe, c->film, err);
+    amph_film_end_run(c->film, s);
+    if (rc != 0) {
         mark_rebuild(c, "the last run failed");
         return -1;
     }
+    return 0;
+}
+
+amph_film *amph_console_film(amph_console *c) { return c->film; }
+
+int amph_console_finish(amph_console *c, amph_err *err) {
+    if (!amph_film_recording(c->film)) return 0;
+    long frames = amph_film_frames(c->film);
+    if (amph_film_stop(c->film, err) != 0) return -1;
+    fprintf(c->out, "record: clip finished at exit (%ld frames)\n", frames);
     return 0;
 }
 

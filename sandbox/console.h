@@ -161,6 +161,13 @@ const char *amph_console_suggest(const char *word, int which);
 /// (units.h). Does not range-check (amph_param_set does).
 int amph_console_parse_value(const amph_param *p, const char *text, double *value, amph_err *err);
 
+/// The console's camera (film.h): stills, clips and the recent past of its runs.
+struct amph_film *amph_console_film(amph_console *c);
+
+/// At the end of a successful program: finalises a clip left recording
+/// (prints one line saying so). 0 or negative.
+int amph_console_finish(amph_console *c, amph_err *err);
+
 #ifdef __cplusplus
 }
 #endif

@@ -167,6 +167,13 @@ int main(int argc, char **argv) {
                    AMPH_VERSION);
         status = amph_repl(c, "amphibox> ") != 0;
     }
+    if (!status) {
+        amph_err err = {{0}};
+        if (amph_console_finish(c, &err) != 0) {
+            fprintf(stderr, "amphibox: record: %s\n", err.msg);
+            status = 1;
+        }
+    }
     if (fflush(stdout) != 0 && !status) {
         fprintf(stderr, "amphibox: cannot write standard output\n");
         status = 1;

@@ -181,10 +181,6 @@ void amph_sweep_result_free(amph_sweep_result *r) {
 
 /* ---------------------------------------------------------------- CSV */
 
-int amph_write_to_file(void *ctx, const char *data, size_t n) {
-    return fwrite(data, 1, n, (FILE *)ctx) == n ? 0 : -1;
-}
-
 /// Appends one number (%.9g, NaN as "nan") and a separator.
 static int put_num(char *buf, size_t cap, size_t *len, double v, char sep) {
     int w;
@@ -197,13 +193,13 @@ static int put_num(char *buf, size_t cap, size_t *len, double v, char sep) {
     return 0;
 }
 
-int amph_sweep_write_csv(const amph_sweep_result *r, const amph_param *p, amph_write_fn write, void *ctx) {
+int amph_sweep_write_csv(const amph_sweep_result *r, const amph_param *p, const amph_sink *out) {
     char line[512];
     int w = snprintf(line, sizeof line,
                      "%s[%s],speed[m/s],speed[BL/s],pitch_min[deg],pitch_max[deg],omega_mean[rad/s],"
                      "power[W],cot[-],phase_fy[deg]\n",
                      p->name, p->unit);
-    if (w < 0 || (size_t)w >= sizeof line || write(ctx, line, (size_t)w) != 0) return -1;
+    if (w < 0 || (size_t)w >= sizeof line || out->write(out->ctx, line, (size_t)w) != 0) return -1;
     for (size_t i = 0; i < r->n; i++) {
         const amph_metrics *m = &r->m[i];
         double v[] = {r->x[i],    m->speed,      m->speed_bl, m->pitch_min, m->pitch_max,
@@ -211,106 +207,7 @@ int amph_sweep_write_csv(const amph_sweep_result *r, const amph_param *p, amph_w
         size_t nv = sizeof v / sizeof v[0], len = 0;
         for (size_t k = 0; k < nv; k++)
             if (put_num(line, sizeof line, &len, v[k], k + 1 < nv ? ',' : '\n') != 0) return -1;
-        if (write(ctx, line, len) != 0) return -1;
+        if (out->write(out->ctx, line, len) != 0) return -1;
     }
     return 0;
-}
-
-/* ---------------------------------------------------------------- atomic files */
-
-/// mkdir -p of the directory part of path. 0, or -1 with errno set.
-static int make_parents(const char *path) {
-    char *d = strdup(path);
-    if (!d) return -1;
-    char *slash = strrchr(d, '/');
-    if (!slash || slash == d) {
-        free(d);
-        return 0;
-    }
-    *slash = '\0';
-    /* Walk the components, creating each missing one. */
-    for (char *p = d + 1;; p++) {
-        if (*p != '/' && *p != '\0') continue;
-        char saved = *p;
-        *p = '\0';
-        struct stat st;
-        if (stat(d, &st) != 0) {
-            if (errno != ENOENT || (mkdir(d, 0777) != 0 && errno != EEXIST)) {
-                int e = errno;
-                free(d);
-                errno = e;
-                return -1;
-            }
-        } else if (!S_ISDIR(st.st_mode)) {
-            free(d);
-            errno = ENOTDIR;
-            return -1;
-        }
-        *p = saved;
-        if (saved == '\0') break;
-    }
-    free(d);
-    return 0;
-}
-
-int amph_atomic_open(amph_atomic_file *af, const char *path, amph_err *err) {
-    memset(af, 0, sizeof *af);
-    if (path[0] == '\0') return amph_errf(err, "cannot write '': empty file name");
-    size_t len = strlen(path);
-    if (path[len - 1] == '/') return amph_errf(err, "cannot write %s: %s", path, strerror(EISDIR));
-    if (make_parents(path) != 0) return amph_errf(err, "cannot write %s: %s", path, strerror(errno));
-    af->path = strdup(path);
-    af->tmp = malloc(len + sizeof ".tmp.XXXXXX");
-    if (!af->path || !af->tmp) {
-        amph_atomic_abort(af);
-        return amph_errf(err, "cannot write %s: %s", path, strerror(ENOMEM));
-    }
-    snprintf(af->tmp, len + sizeof ".tmp.XXXXXX", "%s.tmp.XXXXXX", path);
-    int fd = mkstemp(af->tmp);
-    if (fd < 0) {
-        int e = errno;
-        free(af->tmp);
-        af->tmp = NULL;
-        amph_atomic_abort(af);
-        return amph_errf(err, "cannot write %s: %s", path, strerror(e));
-    }
-    /* mkstemp makes 0600; give the file the usual 0666 & ~umask. */
-    mode_t mask = umask(0);
-    umask(mask);
-    if (fchmod(fd, 0666 & ~mask) != 0 || !(af->fp = fdopen(fd, "w"))) {
-        int e = errno;
-        close(fd);
-        amph_atomic_abort(af);
-        return amph_errf(err, "cannot write %s: %s", path, strerror(e));
-    }
-    return 0;
-}
-
-int amph_atomic_commit(amph_atomic_file *af, amph_err *err) {
-    int e = 0;
-    if (fflush(af->fp) != 0 || ferror(af->fp)) e = errno ? errno : EIO;
-    if (!e && fsync(fileno(af->fp)) != 0) e = errno;
-    if (fclose(af->fp) != 0 && !e) e = errno;
-    af->fp = NULL;
-    if (!e && rename(af->tmp, af->path) != 0) e = errno;
-    if (e) {
-        char *path = af->path;
-        af->path = NULL;
-        amph_atomic_abort(af);
-        amph_errf(err, "cannot write %s: %s", path, strerror(e));
-        free(path);
-        return -1;
-    }
-    free(af->tmp);
-    af->tmp = NULL;
-    amph_atomic_abort(af);
-    return 0;
-}
-
-void amph_atomic_abort(amph_atomic_file *af) {
-    if (af->fp) fclose(af->fp);
-    if (af->tmp) unlink(af->tmp);
-    free(af->tmp);
-    free(af->path);
-    memset(af, 0, sizeof *af);
 }

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // amphibox — parameter sweeps: one experiment point (amph_experiment_point)
 // per value, run in parallel with pthreads, results kept in order so that the
-// CSV is byte-identical whatever the number of threads; and atomic file output
-// (temporary file, fsync, rename).
+// CSV is byte-identical whatever the number of threads. Files are written
+// through an amph_sink (file_sink.h: atomic, temporary file then rename).
 //
 // Error contract: functions returning int give 0 on success and a negative
 // value on error, with a one-line message in *err.
@@ -15,6 +15,7 @@
 #include "amph_error.h"
 #include "amph_model.h"
 #include "amph_sim.h"
+#include "file_sink.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -67,37 +68,10 @@ void amph_sweep_result_free(amph_sweep_result *r);
 
 /* ---------------------------------------------------------------- CSV */
 
-/// A byte sink: writes n bytes, returns 0 or negative.
-typedef int (*amph_write_fn)(void *ctx, const char *data, size_t n);
-
-/// The amph_write_fn for a FILE * given as ctx.
-int amph_write_to_file(void *ctx, const char *data, size_t n);
-
-/// Writes the CSV: header `NAME[unit],speed[m/s],speed[BL/s],pitch_min[deg],
+/// Writes the CSV to out: header `NAME[unit],speed[m/s],speed[BL/s],pitch_min[deg],
 /// pitch_max[deg],omega_mean[rad/s],power[W],cot[-],phase_fy[deg]`, then one
 /// row per point with %.9g values (NaN as `nan`). Fails when a write fails.
-int amph_sweep_write_csv(const amph_sweep_result *r, const amph_param *p, amph_write_fn write,
-                         void *ctx);
-
-/* ---------------------------------------------------------------- atomic files */
-
-/// A file being written under a temporary name beside its final path.
-typedef struct amph_atomic_file {
-    char *path; ///< final path
-    char *tmp;  ///< temporary path, PATH.tmp.XXXXXX
-    FILE *fp;   ///< open on tmp
-} amph_atomic_file;
-
-/// Creates the missing parent directories of path (as mkdir -p), then opens a
-/// temporary file in path's directory. Fails with "cannot write PATH: <reason>".
-int amph_atomic_open(amph_atomic_file *af, const char *path, amph_err *err);
-
-/// Flushes, fsyncs and closes the temporary file, then renames it to the final
-/// path. On failure the temporary file is removed.
-int amph_atomic_commit(amph_atomic_file *af, amph_err *err);
-
-/// Closes and removes the temporary file (after an error). Safe after commit.
-void amph_atomic_abort(amph_atomic_file *af);
+int amph_sweep_write_csv(const amph_sweep_result *r, const amph_param *p, const amph_sink *out);
 
 #ifdef __cplusplus
 }

@@ -10,6 +10,7 @@ add_executable(amph_tests
   test_sim.c
   test_paper.c
   test_console.c
+  test_film.c
 )
 target_compile_options(amph_tests PRIVATE ${AMPH_WARNINGS})
 target_link_libraries(amph_tests PRIVATE amph_console)
@@ -17,9 +18,12 @@ target_compile_definitions(amph_tests PRIVATE
   AMPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" AMPH_BINARY="$<TARGET_FILE:amphibox>")
 add_dependencies(amph_tests amphibox)
 
-foreach(suite hydro model modes sim paper console)
+foreach(suite hydro model modes sim paper console film)
   add_test(NAME ${suite} COMMAND amph_tests ${suite}.)
 endforeach()
+# Filming opens EGL: one-time leaks inside Mesa/LLVM are suppressed, the project's own are not.
+set_tests_properties(film console PROPERTIES
+  ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
 set_tests_properties(paper PROPERTIES TIMEOUT 1800)
 
 # ---- benchmark (run by hand)
@@ -44,3 +48,17 @@ if(AMPH_FUZZ)
   target_link_libraries(amph_fuzz_console PRIVATE amph_console)
 endif()
 # ---- end of the console fuzz block ------------------------------------------
+
+# ---- renderer tests and benchmark (sandbox: renderer block) -----------------
+add_executable(amph_render_tests runner.c test_render.c)
+target_compile_options(amph_render_tests PRIVATE ${AMPH_WARNINGS})
+target_link_libraries(amph_render_tests PRIVATE amph_render)
+add_test(NAME render COMMAND amph_render_tests render.)
+# One-time leaks inside Mesa/LLVM and x264 are suppressed; the project's own are not.
+set_tests_properties(render PROPERTIES TIMEOUT 300
+  ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+
+add_executable(amph_bench_render bench_render.c)
+target_compile_options(amph_bench_render PRIVATE ${AMPH_WARNINGS})
+target_link_libraries(amph_bench_render PRIVATE amph_render)
+# ---- end of the renderer block ----------------------------------------------

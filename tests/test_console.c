@@ -118,13 +118,13 @@ static int run_c(const char *text, char *out, size_t on, char *err, size_t en) {
     return run_program(argv, NULL, NULL, out, on, err, en);
 }
 
-/// 1 when dir holds a file whose name contains ".tmp.".
+/// 1 when dir holds a temporary file (a name containing ".tmp").
 static int has_temp_file(const char *dir) {
     DIR *d = opendir(dir);
     if (!d) return 0;
     struct dirent *e;
     int found = 0;
-    while ((e = readdir(d)) != NULL) found |= strstr(e->d_name, ".tmp.") != NULL;
+    while ((e = readdir(d)) != NULL) found |= strstr(e->d_name, ".tmp") != NULL;
     closedir(d);
     return found;
 }
@@ -539,10 +539,10 @@ AMPH_TEST(console, sweep_writes_a_file_atomically) {
     struct stat st;
     ENSURE(stat(path, &st) == 0 && st.st_size > 100);
     ENSURE(!has_temp_file(sub));
-    /* the path is a directory: the sweep runs, the rename fails, no file is left */
+    /* the path is a directory: refused before the sweep runs, no file left */
     snprintf(cmd, sizeof cmd, "sweep motor.omega 24 24 1 settle 0 measure 0.8 out %s", sub);
     ENSURE(amph_console_exec(fx.c, cmd, "-c") < 0);
-    ENSURE(strstr(take(fx.err), "sweep: cannot write "));
+    ENSURE(strstr(take(fx.err), "is a folder, not a file"));
     ENSURE(!has_temp_file(dir) && !has_temp_file(sub));
     /* a failing point: no file */
     snprintf(cmd, sizeof cmd, "sweep motor.omega 24 600 500 settle 0 measure 0.8 out %s/bad.csv", sub);
@@ -598,7 +598,7 @@ AMPH_TEST(console, program_reports_bad_input) {
         {"run", "-c: run: missing argument (usage: run SECONDS)\n"},
         {"sweep motor.omega 10 50 0", "-c: sweep: STEP must not be 0\n"},
         {"sweep motor.omega 10 50 -1", "-c: sweep: STEP -1 goes away from TO (from 10 to 50 needs a positive step)\n"},
-        {"sweep motor.omega 10 50 1 out /etc/passwd/x.csv", "-c: sweep: cannot write /etc/passwd/x.csv: Not a directory\n"},
+        {"sweep motor.omega 10 50 1 out /etc/passwd/x.csv", "-c: sweep: cannot write '/etc/passwd/x.csv': a part of '/etc/passwd' is a file, not a folder\n"},
         {"sweep motor.omega 10 50 1 speed 3", "-c: sweep: unknown option 'speed' (settle S, measure S, out FILE.csv, threads N)\n"},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {

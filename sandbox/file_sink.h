@@ -1,0 +1,58 @@
+// SPDX-License-Identifier: MIT
+// amphibox — where encoders put their bytes: a set of stb-style callbacks
+// (amph_sink), and the one sink that writes a file atomically: a temporary file
+// in the destination's own folder, renamed over the destination on success and
+// removed on failure, so a failed write never leaves a file behind.
+//
+// Error contract: functions returning int give 0 on success and a negative
+// value on error, with a one-line message in *err.
+#ifndef AMPH_FILE_SINK_H
+#define AMPH_FILE_SINK_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#include "amph_error.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/// Byte output for the PNG and MP4 writers. Tests build their own to capture
+/// bytes or to fail a write on demand, as a full disk would.
+typedef struct amph_sink {
+    /// Writes n bytes at the current position; 0 on success, negative on failure.
+    int (*write)(void *ctx, const void *data, size_t n);
+    /// Moves the position (whence: SEEK_SET, SEEK_CUR, SEEK_END); returns the
+    /// new position in bytes from the start, or negative. NULL: not seekable.
+    int64_t (*seek)(void *ctx, int64_t offset, int whence);
+    /// Why the last write or seek failed (e.g. "No space left on device"), or
+    /// NULL. May itself be NULL.
+    const char *(*why)(void *ctx);
+    /// Ends the output and frees ctx: ok != 0 commits (0 or negative with err),
+    /// ok == 0 discards (returns 0). Called exactly once by whoever owns the
+    /// sink. May be NULL.
+    int (*finish)(void *ctx, int ok, amph_err *err);
+    void *ctx;
+} amph_sink;
+
+/// Opens an atomic file sink for `path`: creates a temporary file
+/// ".NAME.tmp-PID-N" beside it now, so a missing folder, a path through a
+/// regular file or an unwritable folder fails here, before any encoding.
+/// The last folder of the path may be missing and is then created (so that
+/// `out/fig9.csv` works in a fresh checkout); a folder missing further up is
+/// an error, as a mistyped path should be.
+/// finish(ok=1) flushes, fsyncs, closes and renames it onto `path`;
+/// finish(ok=0) or any failure removes it.
+int amph_file_sink_open(amph_sink *out, const char *path, amph_err *err);
+
+/// A sink writing to an open stdio stream (standard output): no seek, and
+/// finish only flushes. The stream stays open.
+amph_sink amph_stdio_sink(FILE *f);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

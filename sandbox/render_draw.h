@@ -1,0 +1,116 @@
+// SPDX-License-Identifier: MIT
+// amphibox — the renderer: draws one amph_scene (physics/amph_scene.h) into an
+// offscreen framebuffer with OpenGL ES 3.0 shaders (assets/shaders/, embedded
+// in the program at build time) and reads it back as RGBA8 rows, top first.
+//
+// What a frame shows: sky above scene.water_y; below it water between
+// water_x0 and water_x1 above floor_y and ground elsewhere; the waterline;
+// foot trails; polygons (fill, optional outline); circles; a translucent water
+// tint over what is submerged; force arrows (tail at `at`, length |f| times
+// force_scale); labels; and, with the HUD, a panel with time, omega and speed,
+// a strip chart of scene.series over scene.chart_span seconds and a scale bar
+// in millimetres (with the force scale when arrows are shown).
+//
+// Anti-aliasing (config aa): 1, the default, is edge-distance coverage: each
+// polygon edge gets a 1-px feather strip whose per-vertex coverage the GPU
+// interpolates, and discs and lines compute their distance in the fragment
+// shader. On llvmpipe at 1280x720 it costs about 10-20 % over none, where
+// 4x MSAA costs about three times the frame (tests/bench_render.c). 4 or 8 is
+// MSAA (discs and lines keep their coverage ramp), 0 is none.
+//
+// The renderer makes its gl's context current on the calling thread when it
+// is not (amph_gl_ensure_current).
+//
+// Error contract: functions returning int give 0 on success and a negative
+// value on error, with a one-line message in *err.
+#ifndef AMPH_RENDER_DRAW_H
+#define AMPH_RENDER_DRAW_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "amph_error.h"
+#include "amph_scene.h"
+#include "render_egl.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---------------------------------------------------------------- config */
+
+/// What the renderer needs; the parameter table's render.*, camera.* and
+/// record.speed map onto it. Start from amph_render_config_default().
+typedef struct amph_render_config {
+    int width, height;     ///< px, framebuffer size (render.width 1280, render.height 720)
+    int fps;               ///< video frames per second of video time (render.fps 60)
+    int aa;                ///< 0 none, 1 edge coverage (default), 4 or 8: MSAA samples (render.aa)
+    int platform;          ///< amph_gl_platform: auto, surfaceless or device
+    int show_forces;       ///< 1: force arrows (render.forces)
+    int show_trail;        ///< 1: foot trails (render.trail)
+    int show_hud;          ///< 1: HUD panel and scale bar (render.hud)
+    int show_chart;        ///< 1: strip chart of the feet's horizontal force (with the HUD)
+    int camera_follow;     ///< 1: centre on scene.focus; 0: on camera_x, camera_y
+    double camera_x;       ///< m, view centre when not following
+    double camera_y;       ///< m, view centre when not following
+    double camera_width;   ///< m, world width across the image (> 0)
+    double force_scale;    ///< m/N, arrow length per newton of force (> 0)
+    double force_gain_x;   ///< horizontal arrows (drag, lift) drawn this many times longer (render.force_gain_x)
+    double record_speed;   ///< simulated s per video s (record.speed): 1 real time, 0.1 ten times slower
+    double water_overlay;  ///< 0..1, opacity of the water tint over submerged bodies
+    const char *font_path; ///< TrueType font; NULL: AMPH_FONT_DEFAULT (DejaVuSans)
+} amph_render_config;
+
+/// 1280x720 px, 60 fps, aa 1, platform auto, arrows, trails, HUD and chart on,
+/// camera following with a 0.30 m wide view, 0.5 m/N, record_speed 1,
+/// water tint 0.25, the default font.
+amph_render_config amph_render_config_default(void);
+
+/// Checks every field's range (sizes 1..16384 px; aa 0, 1, 4 or 8; ...).
+int amph_render_config_check(const amph_render_config *cfg, amph_err *err);
+
+/// Simulated seconds between two video frames: record_speed / fps.
+double amph_render_frame_dt(const amph_render_config *cfg);
+
+/// Maps a world point (m) to framebuffer pixels (x right, y down, origin at
+/// the top-left corner of the image) for cfg's camera on scene s.
+void amph_render_world_to_px(const amph_render_config *cfg, const amph_scene *s, double x, double y, double *px,
+                             double *py);
+
+/* ---------------------------------------------------------------- renderer */
+
+/// Shaders, buffers, glyph atlas and framebuffer for one size.
+typedef struct amph_renderer amph_renderer;
+
+/// Makes a renderer on gl (current on the calling thread) for cfg: checks
+/// the size against the context's limits, compiles the shaders, builds the
+/// glyph atlas and the framebuffer. gl must outlive the renderer.
+int amph_renderer_open(amph_renderer **out, amph_gl *gl, const amph_render_config *cfg, amph_err *err);
+
+/// Frees the renderer's GL objects and memory (NULL is fine); gl stays open.
+void amph_renderer_close(amph_renderer *r);
+
+/// Changes what can change between frames (camera, show_*, force_scale,
+/// record_speed, water_overlay, fps); a different size, aa, platform or font
+/// is refused: open a new renderer for those.
+int amph_renderer_configure(amph_renderer *r, const amph_render_config *cfg, amph_err *err);
+
+/// The renderer's configuration.
+const amph_render_config *amph_renderer_config(const amph_renderer *r);
+
+/// Draws scene s into the framebuffer. Counts outside the scene's capacities
+/// are clamped and shapes with non-finite coordinates skipped.
+int amph_renderer_draw(amph_renderer *r, const amph_scene *s, amph_err *err);
+
+/// Reads the last frame into dst: height rows of width RGBA8 pixels, top row
+/// first, `stride` bytes apart (a multiple of 4, >= 4 * width).
+int amph_renderer_read_rgba(amph_renderer *r, uint8_t *dst, size_t stride, amph_err *err);
+
+/// Vertices in the last frame (shapes and glyph quads), for benchmarks.
+size_t amph_renderer_vertex_count(const amph_renderer *r);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,200 @@
+// SPDX-License-Identifier: MIT
+// Filming the simulated robot: a frame of the real scene checked pixel by
+// pixel, and the console's `snapshot` and `record` writing files (or, into a
+// path that cannot be written, failing and leaving nothing behind).
+#define _GNU_SOURCE
+#include <dirent.h>
+#include <dlfcn.h>
+#include <link.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "amph_sim.h"
+#include "console.h"
+#include "ensure.h"
+#include "render_draw.h"
+#include "render_egl.h"
+
+/* Keep Mesa's driver mapped to the end, so that LeakSanitizer can scan what
+   it holds (see test_render.c). */
+static int pin_module(struct dl_phdr_info *info, size_t size, void *data) {
+    (void)size, (void)data;
+    const char *n = info->dlpi_name;
+    if (n && (strstr(n, "_dri.so") || strstr(n, "libgallium") || strstr(n, "libEGL_mesa") || strstr(n, "libLLVM")))
+        dlopen(n, RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
+    return 0;
+}
+
+static const uint8_t *px_at(const uint8_t *img, const amph_render_config *c, const amph_scene *s, double x, double y) {
+    double px, py;
+    amph_render_world_to_px(c, s, x, y, &px, &py);
+    int ix = (int)floor(px), iy = (int)floor(py);
+    if (ix < 0) ix = 0;
+    if (iy < 0) iy = 0;
+    if (ix >= c->width) ix = c->width - 1;
+    if (iy >= c->height) iy = c->height - 1;
+    return img + 4 * ((size_t)iy * (size_t)c->width + (size_t)ix);
+}
+
+static int near(const uint8_t *p, amph_rgba c, int tol) {
+    int r = (int)lround(c.r * 255), g = (int)lround(c.g * 255), b = (int)lround(c.b * 255);
+    int ok = abs(p[0] - r) <= tol && abs(p[1] - g) <= tol && abs(p[2] - b) <= tol;
+    if (!ok) fprintf(stderr, "  pixel %d %d %d, expected %d %d %d (+-%d)\n", p[0], p[1], p[2], r, g, b, tol);
+    return ok;
+}
+
+AMPH_TEST(film, frame_of_the_floating_robot) {
+    /* The robot floating at rest (motor still, so that each foot carries half
+       the weight), drawn by the real renderer and read back: sky above the
+       waterline, water below it, the motor's colour on the motor, the
+       buoyancy arrow's colour on its shaft. */
+    amph_model m;
+    amph_model_default(&m);
+    m.motor_omega = 0.0;
+    amph_err e;
+    amph_sim *s = amph_sim_create(&m, &e);
+    ENSURE(s != NULL);
+    ENSURE(amph_sim_run(s, &m, 2.0, NULL, &e) == 0);
+    static amph_scene sc;
+    amph_scene_opts o = {1, 0.0, 1.0};
+    amph_scene_fill(s, &m, NULL, &o, &sc);
+    amph_state st;
+    amph_sim_state(s, &st);
+
+    amph_gl *gl = NULL;
+    int rc = amph_gl_open(&gl, AMPH_GL_AUTO, &e);
+    dl_iterate_phdr(pin_module, NULL);
+    if (rc < 0) fprintf(stderr, "%s\n", e.msg);
+    ENSURE(rc == 0);
+    amph_render_config cfg = amph_render_config_default();
+    cfg.show_hud = cfg.show_chart = 0;
+    cfg.camera_follow = 1;
+    amph_renderer *r = NULL;
+    ENSURE(amph_renderer_open(&r, gl, &cfg, &e) == 0);
+    uint8_t *img = malloc((size_t)cfg.width * (size_t)cfg.height * 4);
+    ENSURE(img != NULL);
+    ENSURE(amph_renderer_draw(r, &sc, &e) == 0 && amph_renderer_read_rgba(r, img, (size_t)cfg.width * 4, &e) == 0);
+
+    int ok = near(px_at(img, &cfg, &sc, st.com_x, 0.115), sc.sky, 6) &&          /* above the robot */
+             near(px_at(img, &cfg, &sc, st.com_x, -0.030), sc.water, 6);         /* below the feet */
+    /* the motor disc (4 mm radius), 2.5 mm from the axis away from the crank */
+    double ex = sc.circle[1].c.x - sc.circle[0].c.x, ey = sc.circle[1].c.y - sc.circle[0].c.y, el = hypot(ex, ey);
+    ok = ok && near(px_at(img, &cfg, &sc, sc.circle[0].c.x - 0.0025 * ex / el, sc.circle[0].c.y - 0.0025 * ey / el),
+                    sc.circle[0].fill, 10);
+    /* the longer buoyancy arrow (the two carry the weight, 0.074 N, so it is
+       0.037 N * 0.5 m/N = 18 mm long or more): a point 60 % up its shaft,
+       above the waterline where the water tint does not cover it */
+    const amph_scene_arrow *buoy = NULL;
+    for (int i = 0; i < sc.narrows; i++)
+        if (sc.arrow[i].kind == AMPH_ARROW_BUOY && (!buoy || sc.arrow[i].f.y > buoy->f.y)) buoy = &sc.arrow[i];
+    ok = ok && buoy != NULL;
+    if (buoy) {
+        double len = buoy->f.y * cfg.force_scale;
+        if (!(len > 0.012)) fprintf(stderr, "  buoyancy arrow %.4f m long\n", len);
+        ok = ok && len > 0.012 && near(px_at(img, &cfg, &sc, buoy->at.x, buoy->at.y + 0.6 * len), buoy->color, 40);
+    }
+    free(img);
+    amph_renderer_close(r);
+    amph_gl_close(gl);
+    amph_sim_destroy(s);
+    ENSURE(ok);
+}
+
+/* ---------------------------------------------------------------- console */
+
+static int file_size(const char *p) {
+    struct stat st;
+    return stat(p, &st) == 0 ? (int)st.st_size : -1;
+}
+
+static int entries(const char *dir) {
+    DIR *d = opendir(dir);
+    if (!d) return -1;
+    int n = 0;
+    struct dirent *e;
+    while ((e = readdir(d)) != NULL)
+        if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..")) n++;
+    closedir(d);
+    return n;
+}
+
+static char *slurp(FILE *f) {
+    static char buf[8192];
+    fflush(f);
+    rewind(f);
+    size_t n = fread(buf, 1, sizeof buf - 1, f);
+    buf[n] = '\0';
+    rewind(f);
+    if (ftruncate(fileno(f), 0) != 0) buf[0] = '\0';
+    return buf;
+}
+
+AMPH_TEST(film, snapshot_and_record_write_files) {
+    char dir[] = "/tmp/amph_film_XXXXXX";
+    ENSURE(mkdtemp(dir) != NULL);
+    FILE *out = tmpfile(), *err = tmpfile();
+    amph_console *c = amph_console_create(out, err);
+    ENSURE(c != NULL);
+    char cmd[512], png[160], mp4[160];
+    snprintf(png, sizeof png, "%s/frame.png", dir);
+    snprintf(mp4, sizeof mp4, "%s/clip.mp4", dir);
+    /* 0.5 s real time then 0.25 s at quarter speed: 30 + 60 = 90 frames */
+    snprintf(cmd, sizeof cmd,
+             "set render.width 320; set render.height 180; set motor.omega 34; run 0.5; snapshot %s;"
+             "record start %s; run 0.5; set record.speed 0.25; run 0.25; record stop",
+             png, mp4);
+    int rc = amph_console_exec(c, cmd, "-c");
+    dl_iterate_phdr(pin_module, NULL);
+    if (rc != 0) fprintf(stderr, "%s", slurp(err));
+    ENSURE(rc == 0);
+    const char *text = slurp(out);
+    ENSURE(strstr(text, "snapshot: wrote ") && strstr(text, "(320x180, t = 0.500 s)"));
+    ENSURE(strstr(text, "record: wrote ") && strstr(text, "(90 frames, 1.50 s at 60 fps)"));
+    ENSURE(file_size(png) > 1000 && file_size(mp4) > 1000);
+    ENSURE(entries(dir) == 2); /* no temporary file left */
+    amph_console_destroy(c);
+    fclose(out);
+    fclose(err);
+    remove(png);
+    remove(mp4);
+    rmdir(dir);
+}
+
+AMPH_TEST(film, unwritable_paths_leave_nothing) {
+    /* Tests run as root, so permissions prove nothing: a folder that is
+       missing two levels deep, and a path through a regular file. */
+    char dir[] = "/tmp/amph_film_XXXXXX";
+    ENSURE(mkdtemp(dir) != NULL);
+    char file[160];
+    snprintf(file, sizeof file, "%s/plain", dir);
+    FILE *f = fopen(file, "w");
+    ENSURE(f != NULL);
+    fclose(f);
+    static const char *const cmds[][2] = {{"snapshot", "/no/such/frame.png"}, {"snapshot", "/plain/frame.png"},
+                                          {"record", "/no/such/clip.mp4 0.1"}, {"record", "/plain/clip.mp4 0.1"},
+                                          {"record start", "/plain/clip.mp4"}};
+    for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++) {
+        FILE *out = tmpfile(), *err = tmpfile();
+        amph_console *c = amph_console_create(out, err);
+        ENSURE(c != NULL);
+        char cmd[256];
+        snprintf(cmd, sizeof cmd, "set render.width 64; set render.height 36; %s %s%s", cmds[i][0], dir, cmds[i][1]);
+        int rc = amph_console_exec(c, cmd, "-c");
+        dl_iterate_phdr(pin_module, NULL);
+        const char *msg = slurp(err);
+        int one_line = strchr(msg, '\n') == msg + strlen(msg) - 1;
+        if (rc == 0 || !one_line || !strstr(msg, "cannot")) fprintf(stderr, "  %s -> rc %d, '%s'\n", cmd, rc, msg);
+        amph_console_destroy(c);
+        fclose(out);
+        fclose(err);
+        ENSURE(rc != 0 && one_line && strstr(msg, "-c: ") == msg);
+    }
+    ENSURE(entries(dir) == 1); /* only the regular file */
+    remove(file);
+    rmdir(dir);
+}

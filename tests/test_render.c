@@ -1,0 +1,854 @@
+// SPDX-License-Identifier: MIT
+// amphibox — render suite: EGL platforms and limits, pixels of a known scene,
+// text, PNG and MP4 writers (read back with libpng and libavformat), and
+// failed writes that must leave no file behind.
+#define _GNU_SOURCE // dl_iterate_phdr, RTLD_NOLOAD
+#include <dirent.h>
+#include <dlfcn.h>
+#include <link.h>
+#include <errno.h>
+#include <libavcodec/avcodec.h>
+#include <libavformat/avformat.h>
+#include <libavutil/pixdesc.h>
+#include <libswscale/swscale.h>
+#include <png.h>
+#include <spawn.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "ensure.h"
+#include "file_sink.h"
+#include "png_write.h"
+#include "recorder.h"
+#include "render_draw.h"
+#include "render_egl.h"
+#include "render_text.h"
+#include "video_mp4.h"
+
+extern char **environ;
+
+/* ---------------------------------------------------------------- helpers */
+
+// Mesa unloads its driver (swrast_dri.so, libgallium, ...) at eglTerminate and
+// at exit; LeakSanitizer then no longer sees the driver's globals, and the
+// one-time allocations they hold show as leaks of "<unknown module>". Keeping
+// each loaded GL driver mapped until the process ends lets LSan scan them
+// (and lsan.supp covers what Mesa really keeps).
+static int pin_module(struct dl_phdr_info *info, size_t size, void *data) {
+    (void)size, (void)data;
+    const char *n = info->dlpi_name;
+    if (n && (strstr(n, "_dri.so") || strstr(n, "libgallium") || strstr(n, "libEGL_mesa") || strstr(n, "libLLVM")))
+        dlopen(n, RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE); // a reference that is never dropped
+    return 0;
+}
+
+static int gl_open(amph_gl **gl, int platform, amph_err *err) {
+    int rc = amph_gl_open(gl, platform, err);
+    dl_iterate_phdr(pin_module, NULL);
+    return rc;
+}
+
+static const amph_rgba SKY = {0.80f, 0.90f, 1.00f, 1}, WATER = {0.10f, 0.35f, 0.70f, 1},
+                       GROUND = {0.45f, 0.36f, 0.25f, 1}, BODY = {0.90f, 0.20f, 0.60f, 1},
+                       DISC = {0.20f, 0.85f, 0.30f, 1}, ARROW = {1.00f, 0.55f, 0.00f, 1};
+
+// A scene (the view: x within +-0.15 m, y within +-0.084 m): sky above y = 0,
+// water from x = -0.1 to 0.2 m down to y = -0.06 m, ground elsewhere, a square body above the water at (-0.08..-0.04, 0.02..0.06),
+// a disc at (0.06, 0.04) r 0.01, and an arrow from (0, -0.05) of 0.1 N to +x.
+static amph_scene *known_scene(void) {
+    amph_scene *s = calloc(1, sizeof *s);
+    s->time = 1.25;
+    s->omega = 120.0;
+    s->speed_bl = 0.42;
+    s->focus = (amph_vec2){0, 0};
+    s->water_x0 = -0.1, s->water_x1 = 0.2, s->water_y = 0.0, s->floor_y = -0.06;
+    s->sky = SKY, s->water = WATER, s->ground = GROUND;
+    s->npolys = 1;
+    amph_scene_poly *p = &s->poly[0];
+    p->n = 4;
+    p->p[0] = (amph_vec2){-0.08, 0.02};
+    p->p[1] = (amph_vec2){-0.04, 0.02};
+    p->p[2] = (amph_vec2){-0.04, 0.06};
+    p->p[3] = (amph_vec2){-0.08, 0.06};
+    p->fill = BODY;
+    p->convex = 1;
+    s->ncircles = 1;
+    s->circle[0] = (amph_scene_circle){{0.06, 0.04}, 0.01, DISC};
+    s->narrows = 1;
+    s->arrow[0] = (amph_scene_arrow){{0.0, -0.05}, {0.1, 0.0}, AMPH_ARROW_DRAG_X, ARROW};
+    s->nlabels = 1;
+    s->label[0] = (amph_scene_label){{0.0, 0.06}, "foot", {0, 0, 0, 1}};
+    s->nseries = 2;
+    s->chart_span = 0.1;
+    for (int k = 0; k < 2; k++) {
+        amph_scene_series *se = &s->series[k];
+        se->n = 100;
+        se->color = k ? (amph_rgba){1, 0.4f, 0.2f, 1} : (amph_rgba){0.3f, 0.8f, 1, 1};
+        snprintf(se->name, sizeof se->name, k ? "front" : "back");
+        for (int i = 0; i < se->n; i++) {
+            se->t[i] = s->time - 0.1 + 0.001 * i;
+            se->v[i] = 0.02 * sin(60.0 * se->t[i] + k);
+        }
+    }
+    s->ntrails = 1;
+    amph_scene_trail *tr = &s->trail[0];
+    tr->n = 200;
+    tr->color = (amph_rgba){0.1f, 0.1f, 0.1f, 1};
+    for (int i = 0; i < tr->n; i++) tr->p[i] = (amph_vec2){-0.05 + 0.0005 * i, -0.02 + 0.003 * sin(0.3 * i)};
+    return s;
+}
+
+static amph_render_config fixed_camera(int w, int h) {
+    amph_render_config c = amph_render_config_default();
+    c.width = w, c.height = h;
+    c.camera_follow = 0;
+    c.camera_x = 0, c.camera_y = 0, c.camera_width = 0.30;
+    c.force_scale = 0.5; // 0.1 N -> 50 mm
+    return c;
+}
+
+// The pixel at (x, y) px of a w-wide image; points outside it give an opaque
+// magenta that matches no colour of the scene.
+static int g_h = 720;
+static const uint8_t *pixel(const uint8_t *img, int w, double x, double y) {
+    static const uint8_t outside[4] = {255, 0, 255, 255};
+    if (!(x >= 0 && y >= 0 && x < w && y < g_h)) {
+        fprintf(stderr, "  pixel (%g, %g) is outside the image\n", x, y);
+        return outside;
+    }
+    return img + ((size_t)(int)y * (size_t)w + (size_t)(int)x) * 4;
+}
+
+static int near_rgb(const uint8_t *p, amph_rgba c, int tol) {
+    int r = (int)(c.r * 255 + 0.5f), g = (int)(c.g * 255 + 0.5f), b = (int)(c.b * 255 + 0.5f);
+    int ok = abs(p[0] - r) <= tol && abs(p[1] - g) <= tol && abs(p[2] - b) <= tol;
+    if (!ok) fprintf(stderr, "  pixel (%d,%d,%d) is not (%d,%d,%d) +-%d\n", p[0], p[1], p[2], r, g, b, tol);
+    return ok;
+}
+
+// Colour at the pixel holding world point (x, y).
+static const uint8_t *at_world(const uint8_t *img, const amph_render_config *c, const amph_scene *s, double x,
+                               double y) {
+    double px, py;
+    amph_render_world_to_px(c, s, x, y, &px, &py);
+    return pixel(img, c->width, px, py);
+}
+
+// Renders s at cfg into a new RGBA buffer (rows top first); NULL on failure.
+static uint8_t *render(const amph_render_config *cfg, const amph_scene *s, amph_err *err) {
+    amph_gl *gl = NULL;
+    amph_renderer *r = NULL;
+    uint8_t *img = malloc((size_t)cfg->width * (size_t)cfg->height * 4);
+    g_h = cfg->height;
+    if (gl_open(&gl, cfg->platform, err) || amph_renderer_open(&r, gl, cfg, err) ||
+        amph_renderer_draw(r, s, err) || amph_renderer_read_rgba(r, img, (size_t)cfg->width * 4, err)) {
+        free(img);
+        img = NULL;
+    }
+    amph_renderer_close(r);
+    amph_gl_close(gl);
+    return img;
+}
+
+typedef struct tmpdir {
+    char path[64];
+} tmpdir;
+
+static void tmp_make(tmpdir *t) {
+    snprintf(t->path, sizeof t->path, "/tmp/amph_render_XXXXXX");
+    if (!mkdtemp(t->path)) t->path[0] = '\0';
+}
+
+// Entries in the folder other than . and ..
+static int tmp_count(const tmpdir *t) {
+    DIR *d = opendir(t->path);
+    if (!d) return -1;
+    int n = 0;
+    struct dirent *e;
+    while ((e = readdir(d)))
+        if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..")) n++;
+    closedir(d);
+    return n;
+}
+
+static void tmp_remove(tmpdir *t) {
+    DIR *d = opendir(t->path);
+    if (!d) return;
+    struct dirent *e;
+    char p[512];
+    while ((e = readdir(d))) {
+        if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
+        snprintf(p, sizeof p, "%s/%s", t->path, e->d_name);
+        struct stat st;
+        if (stat(p, &st) == 0 && S_ISDIR(st.st_mode)) rmdir(p);
+        else unlink(p);
+    }
+    closedir(d);
+    rmdir(t->path);
+}
+
+static int exists(const char *p) {
+    struct stat st;
+    return stat(p, &st) == 0;
+}
+
+/// A sink into memory (seekable) that fails every write once `budget` bytes
+/// have been written, as a full disk would; optionally forwarding to `inner`.
+typedef struct fail_sink {
+    uint8_t *buf;
+    size_t size, cap, pos, written, budget;
+    int failed;
+    amph_sink inner; ///< inner.write == NULL: keep the bytes in buf
+} fail_sink;
+
+static int fail_write(void *ctx, const void *data, size_t n) {
+    fail_sink *f = ctx;
+    if (f->written + n > f->budget) {
+        f->failed = 1;
+        return -1;
+    }
+    f->written += n;
+    if (f->inner.write) return f->inner.write(f->inner.ctx, data, n);
+    if (f->pos + n > f->cap) {
+        size_t c = f->cap ? f->cap : 65536;
+        while (c < f->pos + n) c *= 2;
+        uint8_t *b = realloc(f->buf, c);
+        if (!b) return -1;
+        f->buf = b, f->cap = c;
+    }
+    memcpy(f->buf + f->pos, data, n);
+    f->pos += n;
+    if (f->pos > f->size) f->size = f->pos;
+    return 0;
+}
+
+static int64_t fail_seek(void *ctx, int64_t off, int whence) {
+    fail_sink *f = ctx;
+    if (f->inner.write) return f->inner.seek(f->inner.ctx, off, whence);
+    int64_t base = whence == SEEK_SET ? 0 : whence == SEEK_CUR ? (int64_t)f->pos : (int64_t)f->size;
+    if (base + off < 0) return -1;
+    f->pos = (size_t)(base + off);
+    return (int64_t)f->pos;
+}
+
+static const char *fail_why(void *ctx) {
+    fail_sink *f = ctx;
+    return f->failed ? "No space left on device (injected)" : NULL;
+}
+
+static int fail_finish(void *ctx, int ok, amph_err *err) {
+    fail_sink *f = ctx;
+    return f->inner.finish ? f->inner.finish(f->inner.ctx, ok, err) : 0;
+}
+
+static amph_sink fail_sink_of(fail_sink *f) { return (amph_sink){fail_write, fail_seek, fail_why, fail_finish, f}; }
+
+// A frame of moving coloured bands, so the encoder has bytes to write.
+static void test_pattern(uint8_t *img, int w, int h, int frame) {
+    for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++) {
+            uint8_t *p = img + ((size_t)y * (size_t)w + (size_t)x) * 4;
+            unsigned v = (unsigned)(x * 7 + y * 13 + frame * 31) ^ (unsigned)(x * y + frame * 977);
+            p[0] = (uint8_t)v, p[1] = (uint8_t)(v >> 3), p[2] = (uint8_t)(x + frame), p[3] = 255;
+        }
+}
+
+typedef struct probe {
+    int codec, width, height, pix_fmt;
+    int64_t packets;
+    double duration;
+    uint8_t first_rgb[2][3]; ///< decoded frame 0: pixel near the top centre, near the bottom centre
+} probe;
+
+// Reads an MP4 back with libavformat, counts its packets and decodes frame 0.
+static int probe_mp4(const char *path, probe *out) {
+    memset(out, 0, sizeof *out);
+    AVFormatContext *fc = NULL;
+    if (avformat_open_input(&fc, path, NULL, NULL) < 0) return -1;
+    if (avformat_find_stream_info(fc, NULL) < 0 || fc->nb_streams < 1) {
+        avformat_close_input(&fc);
+        return -1;
+    }
+    AVStream *st = fc->streams[0];
+    out->codec = st->codecpar->codec_id;
+    out->width = st->codecpar->width;
+    out->height = st->codecpar->height;
+    out->pix_fmt = st->codecpar->format;
+    out->duration = fc->duration > 0 ? (double)fc->duration / AV_TIME_BASE : 0;
+    const AVCodec *dec = avcodec_find_decoder(st->codecpar->codec_id);
+    AVCodecContext *dc = dec ? avcodec_alloc_context3(dec) : NULL;
+    int decoding = dc && avcodec_parameters_to_context(dc, st->codecpar) >= 0 && avcodec_open2(dc, dec, NULL) >= 0;
+    AVPacket *pkt = av_packet_alloc();
+    AVFrame *fr = av_frame_alloc();
+    int got = 0;
+    while (av_read_frame(fc, pkt) >= 0) {
+        if (pkt->stream_index == 0) {
+            out->packets++;
+            if (decoding && !got && avcodec_send_packet(dc, pkt) >= 0 && avcodec_receive_frame(dc, fr) >= 0) got = 1;
+        }
+        av_packet_unref(pkt);
+    }
+    if (decoding && !got) {
+        avcodec_send_packet(dc, NULL);
+        if (avcodec_receive_frame(dc, fr) >= 0) got = 1;
+    }
+    if (got) {
+        struct SwsContext *sws = sws_getContext(fr->width, fr->height, fr->format, fr->width, fr->height,
+                                                AV_PIX_FMT_RGB24, SWS_POINT, NULL, NULL, NULL);
+        const int *bt709 = sws_getCoefficients(SWS_CS_ITU709);
+        sws_setColorspaceDetails(sws, bt709, 0, bt709, 1, 0, 1 << 16, 1 << 16);
+        int stride = fr->width * 3;
+        uint8_t *rgb = malloc((size_t)stride * (size_t)fr->height);
+        uint8_t *dst[4] = {rgb, NULL, NULL, NULL};
+        int dst_stride[4] = {stride, 0, 0, 0};
+        sws_scale(sws, (const uint8_t *const *)fr->data, fr->linesize, 0, fr->height, dst, dst_stride);
+        memcpy(out->first_rgb[0], rgb + (size_t)(fr->height / 10) * (size_t)stride + (size_t)(fr->width / 2) * 3, 3);
+        memcpy(out->first_rgb[1], rgb + (size_t)(fr->height * 9 / 10) * (size_t)stride + (size_t)(fr->width / 2) * 3, 3);
+        free(rgb);
+        sws_freeContext(sws);
+    }
+    av_frame_free(&fr);
+    av_packet_free(&pkt);
+    avcodec_free_context(&dc);
+    avformat_close_input(&fc);
+    return got ? 0 : -1;
+}
+
+/* ---------------------------------------------------------------- config and names */
+
+AMPH_TEST(render, config_defaults_and_ranges) {
+    amph_render_config c = amph_render_config_default();
+    amph_err err = {{0}};
+    ENSURE(amph_render_config_check(&c, &err) == 0);
+    ENSURE(c.width == 1280 && c.height == 720 && c.fps == 60 && c.aa == 1 && c.platform == AMPH_GL_AUTO);
+    ENSURE_NEAR(amph_render_frame_dt(&c), 1.0 / 60.0, 1e-15);
+    c.aa = 2;
+    ENSURE(amph_render_config_check(&c, &err) < 0 && strstr(err.msg, "render.aa 2"));
+    c = amph_render_config_default();
+    c.camera_width = 0;
+    ENSURE(amph_render_config_check(&c, &err) < 0 && strstr(err.msg, "camera.width"));
+    ENSURE(amph_gl_platform_parse("device") == AMPH_GL_DEVICE);
+    ENSURE(amph_gl_platform_parse("surfaceless") == AMPH_GL_SURFACELESS);
+    ENSURE(amph_gl_platform_parse("auto") == AMPH_GL_AUTO);
+    ENSURE(amph_gl_platform_parse("x11") < 0);
+}
+
+AMPH_TEST(render, error_names_with_hex) {
+    ENSURE(!strcmp(amph_egl_error_name(0x3009), "EGL_BAD_MATCH"));
+    ENSURE(!strcmp(amph_egl_error_name(0x3001), "EGL_NOT_INITIALIZED"));
+    ENSURE(!strcmp(amph_egl_error_name(0x322B), "EGL_BAD_DEVICE_EXT"));
+    ENSURE(!strcmp(amph_gl_error_name(0x0502), "GL_INVALID_OPERATION"));
+    ENSURE(!strcmp(amph_gl_error_name(0x8CD6), "GL_FRAMEBUFFER_INCOMPLETE_ATTACHMENT"));
+    amph_err err = {{0}};
+    amph_gl *gl = NULL;
+    ENSURE(gl_open(&gl, 7, &err) < 0 && strstr(err.msg, "platform 7"));
+}
+
+/* ---------------------------------------------------------------- EGL */
+
+static void check_platform(int *amph_failed_, int platform) {
+    amph_gl *gl = NULL;
+    amph_err err = {{0}};
+    int rc = gl_open(&gl, platform, &err);
+    if (rc) fprintf(stderr, "  %s: %s\n", amph_gl_platform_name(platform), err.msg);
+    ENSURE(rc == 0);
+    const amph_gl_info *in = amph_gl_get_info(gl);
+    printf("     %s -> %s (device %d): %s | %s | max renderbuffer %d, viewport %dx%d, samples %d\n",
+           amph_gl_platform_name(platform), amph_gl_platform_name(in->platform), in->device_index, in->renderer,
+           in->version, in->max_renderbuffer_size, in->max_viewport[0], in->max_viewport[1], in->max_samples);
+    ENSURE(platform == AMPH_GL_AUTO || in->platform == platform);
+    ENSURE(strstr(in->version, "OpenGL ES 3") != NULL);
+    ENSURE(in->max_renderbuffer_size >= 2048 && in->max_viewport[0] >= 2048);
+    // two contexts on one display: closing one must leave the other working,
+    // and the renderer makes its own context current
+    amph_gl *gl2 = NULL;
+    ENSURE(gl_open(&gl2, platform, &err) == 0);
+    amph_gl_close(gl2);
+    amph_render_config c = fixed_camera(64, 36);
+    amph_renderer *r = NULL;
+    ENSURE(amph_renderer_open(&r, gl, &c, &err) == 0);
+    amph_scene *s = known_scene();
+    uint8_t img[64 * 36 * 4];
+    ENSURE(amph_renderer_draw(r, s, &err) == 0 && amph_renderer_read_rgba(r, img, 64 * 4, &err) == 0);
+    free(s);
+    ENSURE(amph_gl_release(gl, &err) == 0);
+    ENSURE(amph_renderer_draw(r, s = known_scene(), &err) == 0); // current again
+    free(s);
+    amph_renderer_close(r);
+    amph_gl_close(gl);
+}
+
+AMPH_TEST(render, egl_surfaceless) { check_platform(amph_failed_, AMPH_GL_SURFACELESS); }
+AMPH_TEST(render, egl_device) { check_platform(amph_failed_, AMPH_GL_DEVICE); }
+AMPH_TEST(render, egl_auto) { check_platform(amph_failed_, AMPH_GL_AUTO); }
+
+// With no EGL vendor at all (glvnd pointed at a file that does not exist) the
+// open fails with a clear message. Runs in a child process: glvnd reads its
+// vendor list once per process.
+AMPH_TEST(render, no_egl_child) {
+    if (!getenv("AMPH_TEST_NO_EGL")) return; // only meaningful in the child started by no_egl_message
+    amph_gl *gl = NULL;
+    amph_err err = {{0}};
+    int rc = gl_open(&gl, AMPH_GL_AUTO, &err);
+    printf("child message: %s\n", err.msg);
+    ENSURE(rc < 0 && gl == NULL);
+    ENSURE(strstr(err.msg, "no EGL") != NULL);
+}
+
+AMPH_TEST(render, no_egl_message) {
+    int fds[2];
+    ENSURE(pipe(fds) == 0);
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_adddup2(&fa, fds[1], 1);
+    posix_spawn_file_actions_addclose(&fa, fds[0]);
+    char *argv[] = {"amph_render_tests", "render.no_egl_child", NULL};
+    int n = 0;
+    for (char **e = environ; *e; e++) n++;
+    char **env = calloc((size_t)n + 3, sizeof *env);
+    int k = 0;
+    for (char **e = environ; *e; e++)
+        if (strncmp(*e, "__EGL_VENDOR_LIBRARY", 20)) env[k++] = *e;
+    env[k++] = "__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent/amph_no_vendor.json";
+    env[k++] = "AMPH_TEST_NO_EGL=1";
+    env[k] = NULL;
+    pid_t pid;
+    int rc = posix_spawn(&pid, "/proc/self/exe", &fa, NULL, argv, env);
+    posix_spawn_file_actions_destroy(&fa);
+    free(env);
+    close(fds[1]);
+    ENSURE(rc == 0);
+    char out[4096] = "";
+    size_t got = 0;
+    ssize_t m;
+    while (got < sizeof out - 1 && (m = read(fds[0], out + got, sizeof out - 1 - got)) > 0) got += (size_t)m;
+    out[got] = '\0';
+    close(fds[0]);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    char *msg = strstr(out, "child message: ");
+    if (msg) printf("     %.*s\n", (int)strcspn(msg, "\n"), msg);
+    ENSURE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    ENSURE(msg && strstr(msg, "no EGL"));
+}
+
+AMPH_TEST(render, size_limits_refused) {
+    amph_gl *gl = NULL;
+    amph_err err = {{0}};
+    ENSURE(gl_open(&gl, AMPH_GL_AUTO, &err) == 0);
+    const amph_gl_info *in = amph_gl_get_info(gl);
+    amph_render_config c = fixed_camera(in->max_renderbuffer_size + 2, 720);
+    amph_renderer *r = NULL;
+    int rc = amph_renderer_open(&r, gl, &c, &err);
+    if (in->max_renderbuffer_size + 2 <= 16384) {
+        ENSURE(rc < 0 && r == NULL);
+        ENSURE(strstr(err.msg, "GL_MAX_RENDERBUFFER_SIZE") || strstr(err.msg, "GL_MAX_VIEWPORT_DIMS"));
+    } else {
+        ENSURE(rc < 0 && strstr(err.msg, "16384")); // the config's own bound
+    }
+    ENSURE(amph_gl_check_size(gl, 1280, in->max_viewport[1] + 1, 0, &err) < 0);
+    ENSURE(strstr(err.msg, "GL_MAX_") != NULL);
+    if (in->max_samples < 8) {
+        c = fixed_camera(320, 180);
+        c.aa = 8;
+        ENSURE(amph_renderer_open(&r, gl, &c, &err) < 0 && strstr(err.msg, "GL_MAX_SAMPLES"));
+    }
+    amph_gl_close(gl);
+}
+
+/* ---------------------------------------------------------------- pixels */
+
+AMPH_TEST(render, known_scene_pixels) {
+    amph_scene *s = known_scene();
+    amph_render_config c = fixed_camera(1280, 720);
+    amph_err err = {{0}};
+    uint8_t *img = render(&c, s, &err);
+    if (!img) fprintf(stderr, "  %s\n", err.msg);
+    ENSURE(img != NULL);
+    // world y = 0 (the waterline) is row 360; 1 m = 1280 / 0.30 px
+    double px, py;
+    amph_render_world_to_px(&c, s, 0.0, 0.0, &px, &py);
+    ENSURE_NEAR(py, 360.0, 1e-9);
+    ENSURE_NEAR(px, 640.0, 1e-9);
+    // sky above the waterline, water below it (a row 40 px down), ground beside the pool and below its floor
+    ENSURE(near_rgb(pixel(img, 1280, 640, 330), SKY, 2));
+    ENSURE(near_rgb(pixel(img, 1280, 640, 300), SKY, 2));
+    ENSURE(near_rgb(pixel(img, 1280, 500, 400), WATER, 2));
+    ENSURE(near_rgb(pixel(img, 1280, 800, 500), WATER, 2));
+    ENSURE(near_rgb(at_world(img, &c, s, -0.12, -0.03), GROUND, 2)); // left of the pool (x -0.1)
+    ENSURE(near_rgb(at_world(img, &c, s, 0.05, -0.075), GROUND, 2)); // below its floor (y -0.06)
+    ENSURE(near_rgb(at_world(img, &c, s, -0.12, 0.01), SKY, 2));     // above the bank
+    // the body and the disc where they are
+    ENSURE(near_rgb(at_world(img, &c, s, -0.06, 0.04), BODY, 2));
+    ENSURE(near_rgb(at_world(img, &c, s, 0.06, 0.04), DISC, 2));
+    ENSURE(near_rgb(at_world(img, &c, s, 0.076, 0.04), SKY, 2)); // just right of the disc
+    // the arrow: 0.1 N * 0.5 m/N = 50 mm from (0, -0.05) along +x, under the water tint
+    const uint8_t *a = at_world(img, &c, s, 0.02, -0.05);
+    ENSURE(a[0] > 180 && a[1] > 90 && a[1] < 190 && a[2] < 110);
+    ENSURE(near_rgb(at_world(img, &c, s, 0.02, -0.045), WATER, 2)); // beside the shaft
+    // the HUD panel is darker than the sky behind it, with light text in it
+    const uint8_t *hud = pixel(img, 1280, 14, 14);
+    ENSURE(hud[0] < 120 && hud[1] < 120);
+    int light = 0;
+    for (int y = 12; y < 90; y++)
+        for (int x = 12; x < 200; x++) light += pixel(img, 1280, x, y)[0] > 200;
+    ENSURE(light > 100);
+    free(img);
+    free(s);
+}
+
+AMPH_TEST(render, follow_camera_and_toggles) {
+    amph_scene *s = known_scene();
+    s->focus = (amph_vec2){-0.06, 0.04}; // the body's centre
+    amph_render_config c = fixed_camera(320, 180);
+    c.camera_follow = 1;
+    c.show_forces = 0, c.show_hud = 0, c.show_trail = 0;
+    amph_err err = {{0}};
+    uint8_t *img = render(&c, s, &err);
+    ENSURE(img != NULL);
+    ENSURE(near_rgb(pixel(img, 320, 160, 90), BODY, 2)); // the body at the image centre
+    free(img);
+    // without the arrow the water under it is plain water
+    s->focus = (amph_vec2){0, 0};
+    img = render(&c, s, &err);
+    ENSURE(img != NULL);
+    ENSURE(near_rgb(at_world(img, &c, s, 0.02, -0.05), WATER, 2));
+    ENSURE(near_rgb(pixel(img, 320, 3, 3), SKY, 2)); // no HUD
+    free(img);
+    free(s);
+}
+
+// Edge coverage: a pixel half covered by the body's edge is a mix of body and
+// sky; with aa 0 every pixel is one or the other.
+AMPH_TEST(render, edge_coverage_antialiasing) {
+    amph_scene *s = known_scene();
+    s->narrows = s->nlabels = s->nseries = s->ntrails = 0;
+    // left edge of the body at x = -0.08 m -> px = 640 - 0.08 * 1280 / 0.3 = 298.67
+    amph_render_config c = fixed_camera(1280, 720);
+    c.show_hud = 0;
+    amph_err err = {{0}};
+    double px, py;
+    amph_render_world_to_px(&c, s, -0.08, 0.04, &px, &py);
+    int edge_x = (int)px; // pixel 298 spans 298..299; its centre 298.5 is 0.17 px outside
+    uint8_t *img = render(&c, s, &err);
+    ENSURE(img != NULL);
+    const uint8_t *e = pixel(img, 1280, edge_x, py);
+    int sky_g = (int)(SKY.g * 255 + 0.5f), body_g = (int)(BODY.g * 255 + 0.5f);
+    printf("     edge pixel x %d: (%d,%d,%d)\n", edge_x, e[0], e[1], e[2]);
+    ENSURE(e[1] < sky_g - 20 && e[1] > body_g + 20); // between the two colours
+    ENSURE(near_rgb(pixel(img, 1280, edge_x - 2, py), SKY, 2));
+    ENSURE(near_rgb(pixel(img, 1280, edge_x + 2, py), BODY, 2));
+    free(img);
+    c.aa = 0;
+    img = render(&c, s, &err);
+    ENSURE(img != NULL);
+    e = pixel(img, 1280, edge_x, py);
+    ENSURE(near_rgb(e, SKY, 2) || near_rgb(e, BODY, 2));
+    free(img);
+    free(s);
+}
+
+AMPH_TEST(render, msaa4) {
+    amph_scene *s = known_scene();
+    amph_render_config c = fixed_camera(640, 360);
+    c.aa = 4;
+    amph_err err = {{0}};
+    uint8_t *img = render(&c, s, &err);
+    if (!img) fprintf(stderr, "  %s\n", err.msg);
+    ENSURE(img != NULL);
+    ENSURE(near_rgb(at_world(img, &c, s, -0.06, 0.04), BODY, 2));
+    ENSURE(near_rgb(at_world(img, &c, s, 0.0, 0.03), SKY, 2));
+    ENSURE(near_rgb(at_world(img, &c, s, 0.1, -0.03), WATER, 2));
+    free(img);
+    free(s);
+}
+
+AMPH_TEST(render, text_atlas) {
+    amph_text_atlas *a = NULL;
+    amph_err err = {{0}};
+    int sizes[2] = {17, 13};
+    ENSURE(amph_text_atlas_open(&a, NULL, sizes, 2, &err) == 0);
+    int w, h;
+    const unsigned char *pix = amph_text_atlas_pixels(a, &w, &h);
+    long ink = 0;
+    for (int i = 0; i < w * h; i++) ink += pix[i] > 128;
+    ENSURE(w == 512 && h >= 256 && ink > 5000);
+    double asc, desc, lh;
+    amph_text_metrics(a, 0, &asc, &desc, &lh);
+    ENSURE_RANGE(asc, 10, 20);
+    ENSURE(amph_text_layout(a, 0, "\xCF\x89", 0, 0, NULL, NULL) > 5); // omega
+    ENSURE(amph_text_layout(a, 0, "WWW", 0, 0, NULL, NULL) > amph_text_layout(a, 0, "iii", 0, 0, NULL, NULL));
+    ENSURE(amph_text_layout(a, 1, "abc", 0, 0, NULL, NULL) < amph_text_layout(a, 0, "abc", 0, 0, NULL, NULL));
+    amph_text_atlas_close(a);
+    ENSURE(amph_text_atlas_open(&a, "/nonexistent/font.ttf", sizes, 2, &err) < 0);
+    ENSURE(strstr(err.msg, "/nonexistent/font.ttf") && strstr(err.msg, "fonts-dejavu-core"));
+}
+
+/* ---------------------------------------------------------------- PNG */
+
+static int read_png(const char *path, int *w, int *h, uint8_t **rgb) {
+    png_image im;
+    memset(&im, 0, sizeof im);
+    im.version = PNG_IMAGE_VERSION;
+    if (!png_image_begin_read_from_file(&im, path)) return -1;
+    im.format = PNG_FORMAT_RGB;
+    *rgb = malloc(PNG_IMAGE_SIZE(im));
+    if (!png_image_finish_read(&im, NULL, *rgb, 0, NULL)) {
+        free(*rgb);
+        png_image_free(&im);
+        return -1;
+    }
+    *w = (int)im.width, *h = (int)im.height;
+    return 0;
+}
+
+AMPH_TEST(render, png_snapshot_roundtrip) {
+    tmpdir t;
+    tmp_make(&t);
+    ENSURE(t.path[0]);
+    amph_scene *s = known_scene();
+    amph_render_config c = fixed_camera(640, 360);
+    amph_gl *gl = NULL;
+    amph_renderer *r = NULL;
+    amph_err err = {{0}};
+    ENSURE(gl_open(&gl, AMPH_GL_AUTO, &err) == 0);
+    ENSURE(amph_renderer_open(&r, gl, &c, &err) == 0);
+    char path[128];
+    snprintf(path, sizeof path, "%s/still.png", t.path);
+    int rc = amph_render_snapshot(r, s, path, &err);
+    if (rc) fprintf(stderr, "  %s\n", err.msg);
+    ENSURE(rc == 0);
+    ENSURE(tmp_count(&t) == 1); // the PNG and no temporary file
+    int w = 0, h = 0;
+    uint8_t *rgb = NULL;
+    ENSURE(read_png(path, &w, &h, &rgb) == 0);
+    ENSURE(w == 640 && h == 360);
+    double px, py;
+    amph_render_world_to_px(&c, s, -0.06, 0.04, &px, &py);
+    const uint8_t *p = rgb + ((size_t)py * 640 + (size_t)px) * 3;
+    ENSURE(abs(p[0] - 230) <= 2 && abs(p[1] - 51) <= 2 && abs(p[2] - 153) <= 2); // BODY
+    free(rgb);
+    // overwrite in place: still one file
+    ENSURE(amph_render_snapshot(r, s, path, &err) == 0);
+    ENSURE(tmp_count(&t) == 1);
+    amph_renderer_close(r);
+    amph_gl_close(gl);
+    free(s);
+    tmp_remove(&t);
+}
+
+AMPH_TEST(render, png_unwritable_paths) {
+    tmpdir t;
+    tmp_make(&t);
+    uint8_t img[16 * 8 * 4];
+    memset(img, 200, sizeof img);
+    amph_err err = {{0}};
+    char path[160], file[160];
+    // a missing folder (two levels: only a missing last folder is created)
+    snprintf(path, sizeof path, "%s/missing/deeper/still.png", t.path);
+    ENSURE(amph_png_write(path, img, 16, 8, 64, &err) < 0);
+    printf("     %s\n", err.msg);
+    ENSURE(strstr(err.msg, "does not exist") && !exists(path));
+    // a path through a regular file
+    snprintf(file, sizeof file, "%s/plain", t.path);
+    FILE *f = fopen(file, "w");
+    ENSURE(f != NULL);
+    fclose(f);
+    snprintf(path, sizeof path, "%s/plain/still.png", t.path);
+    ENSURE(amph_png_write(path, img, 16, 8, 64, &err) < 0);
+    printf("     %s\n", err.msg);
+    ENSURE(strstr(err.msg, "not a folder") && !exists(path));
+    // a folder in the way
+    snprintf(path, sizeof path, "%s/dir.png", t.path);
+    ENSURE(mkdir(path, 0755) == 0);
+    ENSURE(amph_png_write(path, img, 16, 8, 64, &err) < 0 && strstr(err.msg, "folder"));
+    ENSURE(tmp_count(&t) == 2); // plain and dir.png only
+    tmp_remove(&t);
+}
+
+AMPH_TEST(render, png_write_failure_leaves_no_file) {
+    tmpdir t;
+    tmp_make(&t);
+    enum { W = 256, H = 128 };
+    uint8_t *img = malloc(W * H * 4);
+    test_pattern(img, W, H, 0);
+    char path[160];
+    snprintf(path, sizeof path, "%s/still.png", t.path);
+    amph_err err = {{0}};
+    fail_sink fs = {.budget = 5000};
+    ENSURE(amph_file_sink_open(&fs.inner, path, &err) == 0);
+    ENSURE(tmp_count(&t) == 1); // the temporary file exists while writing
+    amph_sink sink = fail_sink_of(&fs);
+    ENSURE(amph_png_write_sink(&sink, img, W, H, W * 4, &err) < 0);
+    printf("     %s\n", err.msg);
+    ENSURE(strstr(err.msg, "No space left on device"));
+    sink.finish(sink.ctx, 0, NULL);
+    ENSURE(!exists(path) && tmp_count(&t) == 0);
+    // the same through memory with room enough: a PNG signature
+    fail_sink mem = {.budget = SIZE_MAX};
+    sink = fail_sink_of(&mem);
+    ENSURE(amph_png_write_sink(&sink, img, W, H, W * 4, &err) == 0);
+    ENSURE(mem.size > 100 && !memcmp(mem.buf, "\x89PNG\r\n\x1a\n", 8));
+    free(mem.buf);
+    free(img);
+    tmp_remove(&t);
+}
+
+/* ---------------------------------------------------------------- MP4 */
+
+// A 2 s clip (120 frames at 60 fps, 1280x720) through the threaded recorder,
+// read back with libavformat.
+AMPH_TEST(render, mp4_clip_readback) {
+    tmpdir t;
+    tmp_make(&t);
+    amph_scene *s = known_scene();
+    amph_render_config c = fixed_camera(1280, 720);
+    amph_gl *gl = NULL;
+    amph_renderer *r = NULL;
+    amph_recorder *rec = NULL;
+    amph_err err = {{0}};
+    ENSURE(gl_open(&gl, AMPH_GL_AUTO, &err) == 0);
+    ENSURE(amph_renderer_open(&r, gl, &c, &err) == 0);
+    char path[160];
+    snprintf(path, sizeof path, "%s/clip.mp4", t.path);
+    ENSURE(amph_recorder_open(&rec, r, path, &err) == 0);
+    ENSURE(!exists(path)); // only the temporary file until the clip is finished
+    double dt = amph_render_frame_dt(&c);
+    for (int i = 0; i < 120; i++) {
+        s->time = i * dt;
+        s->circle[0].c.x = 0.06 + 0.001 * i; // something moves
+        int rc = amph_recorder_frame(rec, s, &err);
+        if (rc) fprintf(stderr, "  frame %d: %s\n", i, err.msg);
+        ENSURE(rc == 0);
+    }
+    ENSURE(amph_recorder_frames(rec) == 120);
+    int rc = amph_recorder_close(rec, &err);
+    if (rc) fprintf(stderr, "  %s\n", err.msg);
+    ENSURE(rc == 0);
+    ENSURE(exists(path) && tmp_count(&t) == 1);
+    probe pr;
+    ENSURE(probe_mp4(path, &pr) == 0);
+    printf("     codec %s %dx%d %s, %lld packets, %.3f s; frame 0 top (%d,%d,%d) bottom (%d,%d,%d)\n",
+           avcodec_get_name(pr.codec), pr.width, pr.height, av_get_pix_fmt_name(pr.pix_fmt), (long long)pr.packets,
+           pr.duration, pr.first_rgb[0][0], pr.first_rgb[0][1], pr.first_rgb[0][2], pr.first_rgb[1][0],
+           pr.first_rgb[1][1], pr.first_rgb[1][2]);
+    ENSURE(pr.codec == AV_CODEC_ID_H264);
+    ENSURE(pr.width == 1280 && pr.height == 720 && pr.pix_fmt == AV_PIX_FMT_YUV420P);
+    ENSURE_RANGE((double)pr.packets, 119, 121);
+    ENSURE_NEAR(pr.duration, 2.0, 0.02);
+    // decoded frame 0: sky near the top, ground near the bottom (rows not flipped)
+    ENSURE(abs(pr.first_rgb[0][0] - 204) <= 8 && abs(pr.first_rgb[0][1] - 230) <= 8 && abs(pr.first_rgb[0][2] - 255) <= 8);
+    ENSURE(abs(pr.first_rgb[1][0] - 115) <= 8 && abs(pr.first_rgb[1][1] - 92) <= 8 && abs(pr.first_rgb[1][2] - 64) <= 8);
+    amph_renderer_close(r);
+    amph_gl_close(gl);
+    free(s);
+    tmp_remove(&t);
+}
+
+AMPH_TEST(render, mp4_unwritable_paths_and_odd_sizes) {
+    tmpdir t;
+    tmp_make(&t);
+    amph_mp4 *v = NULL;
+    amph_err err = {{0}};
+    char path[160], file[160];
+    snprintf(path, sizeof path, "%s/missing/deeper/clip.mp4", t.path); // two levels missing
+    ENSURE(amph_mp4_open(&v, path, 320, 180, 60, &err) < 0 && v == NULL);
+    printf("     %s\n", err.msg);
+    ENSURE(strstr(err.msg, "does not exist") && !exists(path));
+    snprintf(file, sizeof file, "%s/plain", t.path);
+    FILE *f = fopen(file, "w");
+    ENSURE(f != NULL);
+    fclose(f);
+    snprintf(path, sizeof path, "%s/plain/clip.mp4", t.path);
+    ENSURE(amph_mp4_open(&v, path, 320, 180, 60, &err) < 0);
+    printf("     %s\n", err.msg);
+    ENSURE(strstr(err.msg, "not a folder") && !exists(path));
+    snprintf(path, sizeof path, "%s/odd.mp4", t.path);
+    ENSURE(amph_mp4_open(&v, path, 321, 180, 60, &err) < 0);
+    printf("     %s\n", err.msg);
+    ENSURE(strstr(err.msg, "even") && !exists(path));
+    ENSURE(amph_mp4_open(&v, path, 320, 181, 60, &err) < 0 && strstr(err.msg, "even"));
+    amph_mp4_config cfg = amph_mp4_config_default(320, 180, 60);
+    cfg.preset = "warpspeed";
+    ENSURE(amph_mp4_open_ex(&v, path, &cfg, &err) < 0);
+    printf("     %s\n", err.msg);
+    ENSURE(!exists(path));
+    ENSURE(tmp_count(&t) == 1); // only `plain`
+    tmp_remove(&t);
+}
+
+// A full disk in the middle of a clip: the write callback fails after 150 kB.
+// Every later call fails, and nothing is left at the path, temp file included.
+AMPH_TEST(render, mp4_write_failure_mid_clip) {
+    tmpdir t;
+    tmp_make(&t);
+    enum { W = 320, H = 180 };
+    uint8_t *img = malloc(W * H * 4);
+    char path[160];
+    snprintf(path, sizeof path, "%s/clip.mp4", t.path);
+    amph_err err = {{0}};
+    fail_sink fs = {.budget = 150000};
+    ENSURE(amph_file_sink_open(&fs.inner, path, &err) == 0);
+    amph_mp4_config cfg = amph_mp4_config_default(W, H, 60);
+    amph_mp4 *v = NULL;
+    ENSURE(amph_mp4_open_sink(&v, fail_sink_of(&fs), &cfg, &err) == 0);
+    int failed_at = -1;
+    for (int i = 0; i < 240 && failed_at < 0; i++) {
+        test_pattern(img, W, H, i);
+        if (amph_mp4_push_rgba(v, img, W * 4, &err)) failed_at = i;
+    }
+    printf("     failed at frame %d: %s\n", failed_at, err.msg);
+    ENSURE(failed_at > 0);
+    ENSURE(strstr(err.msg, "No space left on device"));
+    ENSURE(amph_mp4_push_rgba(v, img, W * 4, &err) < 0); // stays failed
+    ENSURE(amph_mp4_close(v, &err) < 0);                  // close after a failure discards
+    ENSURE(!exists(path) && tmp_count(&t) == 0);
+    free(img);
+    tmp_remove(&t);
+}
+
+// The same through the threaded recorder, and abort() of a healthy clip.
+AMPH_TEST(render, recorder_failure_and_abort) {
+    tmpdir t;
+    tmp_make(&t);
+    amph_scene *s = known_scene();
+    amph_render_config c = fixed_camera(320, 180);
+    amph_gl *gl = NULL;
+    amph_renderer *r = NULL;
+    amph_err err = {{0}};
+    ENSURE(gl_open(&gl, AMPH_GL_AUTO, &err) == 0);
+    ENSURE(amph_renderer_open(&r, gl, &c, &err) == 0);
+    char path[160];
+    snprintf(path, sizeof path, "%s/clip.mp4", t.path);
+    fail_sink fs = {.budget = 60000};
+    ENSURE(amph_file_sink_open(&fs.inner, path, &err) == 0);
+    amph_mp4_config cfg = amph_mp4_config_default(320, 180, 60);
+    cfg.crf = 0; // lossless: many bytes a frame
+    amph_recorder *rec = NULL;
+    ENSURE(amph_recorder_open_sink(&rec, r, fail_sink_of(&fs), &cfg, &err) == 0);
+    uint8_t *img = malloc(320 * 180 * 4);
+    int failed = 0;
+    for (int i = 0; i < 300 && !failed; i++) {
+        test_pattern(img, 320, 180, i);
+        failed = amph_recorder_push_rgba(rec, img, 320 * 4, &err) != 0;
+    }
+    int rc = amph_recorder_close(rec, &err); // fails whether or not a push saw it first
+    printf("     %s\n", err.msg);
+    ENSURE(rc < 0 && strstr(err.msg, "No space left on device"));
+    ENSURE(!exists(path) && tmp_count(&t) == 0);
+    // abort of a clip that was going well
+    ENSURE(amph_recorder_open(&rec, r, path, &err) == 0);
+    for (int i = 0; i < 10; i++) ENSURE(amph_recorder_frame(rec, s, &err) == 0);
+    amph_recorder_abort(rec);
+    ENSURE(!exists(path) && tmp_count(&t) == 0);
+    free(img);
+    amph_renderer_close(r);
+    amph_gl_close(gl);
+    free(s);
+    tmp_remove(&t);
+}

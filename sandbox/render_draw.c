@@ -594,10 +594,6 @@ static void draw_scale_bar(amph_renderer *r) {
     double len = len_m * r->s;
     double x0 = 16 * ui, y = r->h - 18 * ui;
     c8 ink = rgba8(0.05f, 0.05f, 0.08f, 1), halo = rgba8(1, 1, 1, 0.75f);
-    fill_rect(r, x0 - 6 * ui, y - 30 * ui, x0 + len + 6 * ui + fmax(0, 120 * ui - len), y + 8 * ui, halo);
-    fill_rect(r, x0, y - 2 * ui, x0 + len, y + 2 * ui, ink);
-    fill_rect(r, x0, y - 7 * ui, x0 + 1.5 * ui, y + 2 * ui, ink);
-    fill_rect(r, x0 + len - 1.5 * ui, y - 7 * ui, x0 + len, y + 2 * ui, ink);
     char buf[128], a[32], b[32], c[32];
     double mm = len_m * 1e3;
     snprintf(a, sizeof a, mm >= 1 ? "%.0f mm" : "%.2g mm", mm);
@@ -609,6 +605,11 @@ static void draw_scale_bar(amph_renderer *r) {
         snprintf(buf, sizeof buf, "%s = %s N", a, (snprintf(b, sizeof b, "%.3g", len_m / r->cfg.force_scale), b));
     else
         snprintf(buf, sizeof buf, "%s", a);
+    double wide = fmax(len, text_width(r, FONT_SMALL, buf));
+    fill_rect(r, x0 - 6 * ui, y - 30 * ui, x0 + wide + 6 * ui, y + 8 * ui, halo);
+    fill_rect(r, x0, y - 2 * ui, x0 + len, y + 2 * ui, ink);
+    fill_rect(r, x0, y - 7 * ui, x0 + 1.5 * ui, y + 2 * ui, ink);
+    fill_rect(r, x0 + len - 1.5 * ui, y - 7 * ui, x0 + len, y + 2 * ui, ink);
     text(r, FONT_SMALL, buf, x0, y - 11 * ui, ink);
 }
 
@@ -651,7 +652,7 @@ static void draw_chart(amph_renderer *r, const amph_scene *s) {
     amph_text_metrics(r->atlas, FONT_SMALL, &asc, &desc, &lh);
     fill_rect(r, x0, y0, x0 + w, y0 + h, rgba8(0.02f, 0.03f, 0.06f, 0.62f));
     double px0 = x0 + 8 * ui, px1 = x0 + w - 48 * ui, py0 = y0 + 10 * ui + lh, py1 = y0 + h - 8 * ui;
-    if (px1 <= px0 + 10 || py1 <= py0 + 10) return;
+    if (px1 <= px0 + 10 || py1 <= py0 + 10) return; /* px1 is set again once the labels are known */
     // time window [t1 - span, t1]; with no span, the data's own range
     double t1 = s->time, span = s->chart_span;
     if (!(span > 0)) {
@@ -668,6 +669,12 @@ static void draw_chart(amph_renderer *r, const amph_scene *s) {
             if (s->series[k].t[i] >= t0 && s->series[k].t[i] <= t1 && isfinite(s->series[k].v[i]))
                 vmax = fmax(vmax, fabs(s->series[k].v[i]));
     vmax = nice_ceil(vmax > 0 ? vmax : 1e-3);
+    char lab_hi[72], lab_lo[72], v[64];
+    snprintf(lab_hi, sizeof lab_hi, "+%s", num(v, sizeof v, 1, 3, vmax));
+    snprintf(lab_lo, sizeof lab_lo, "%s", num(v, sizeof v, 1, 3, -vmax));
+    /* room on the right for the longer value label */
+    px1 = x0 + w - fmax(text_width(r, FONT_SMALL, lab_hi), text_width(r, FONT_SMALL, lab_lo)) - 12 * ui;
+    if (px1 <= px0 + 10) return;
     double mid = 0.5 * (py0 + py1), half = 0.5 * (py1 - py0);
     c8 grid = rgba8(1, 1, 1, 0.22f), axis = rgba8(1, 1, 1, 0.55f), ink = rgba8(0.85f, 0.90f, 0.95f, 1);
     line(r, px0, py0, px1, py0, 0.5 * ui, grid);
@@ -685,13 +692,11 @@ static void draw_chart(amph_renderer *r, const amph_scene *s) {
         }
         polyline(r, r->scratch, m, 0, 0.8 * ui, col(se->color), NULL);
     }
-    char buf[96], v[64];
+    char buf[96];
     double tx = px1 + 5 * ui;
-    snprintf(buf, sizeof buf, "+%s", num(v, sizeof v, 1, 3, vmax));
-    text(r, FONT_SMALL, buf, tx, py0 + asc * 0.45, ink);
+    text(r, FONT_SMALL, lab_hi, tx, py0 + asc * 0.45, ink);
     text(r, FONT_SMALL, "0", tx, mid + asc * 0.45, ink);
-    snprintf(buf, sizeof buf, "%s", num(v, sizeof v, 1, 3, -vmax));
-    text(r, FONT_SMALL, buf, tx, py1 + asc * 0.45, ink);
+    text(r, FONT_SMALL, lab_lo, tx, py1 + asc * 0.45, ink);
     snprintf(buf, sizeof buf, "foot Fx (N), last %.3g s", span);
     double x = x0 + 8 * ui, by = y0 + 6 * ui + asc;
     x += text(r, FONT_SMALL, buf, x, by, ink) + 10 * ui;

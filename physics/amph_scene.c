@@ -95,6 +95,31 @@ static void arrow(amph_scene *sc, double x, double y, double fx, double fy, int 
     sc->arrow[sc->narrows++] = (amph_scene_arrow){{x, y}, {fx, fy}, kind, kArrow[kind]};
 }
 
+/* ---------------------------------------------------------------- history */
+
+/* Ring index j samples before `last`. */
+static size_t back(size_t last, size_t j) { return (last + AMPH_HISTORY_LEN - j) % AMPH_HISTORY_LEN; }
+
+/* How many samples before the newest lie within `span` seconds of it. */
+static size_t within(const amph_scene_history *h, size_t have, size_t last, double span) {
+    size_t n = 0;
+    while (n + 1 < have && h->t[last] - h->t[back(last, n + 1)] <= span) n++;
+    return n;
+}
+
+/* Ring indices of the last n + 1 samples, oldest first, thinned evenly to at
+   most cap (the newest always kept). Returns the count. */
+static int pick(size_t last, size_t n, size_t *idx, int cap) {
+    size_t stride = n / (size_t)cap + 1;
+    int m = 0;
+    for (size_t j = n + 1; j-- > 0;) {
+        if (j % stride && j != 0) continue;
+        if (m >= cap) break;
+        idx[m++] = back(last, j);
+    }
+    return m;
+}
+
 /* ---------------------------------------------------------------- fill */
 
 void amph_scene_fill(const amph_sim *s, const amph_model *m, const amph_scene_history *h,
@@ -174,58 +199,37 @@ void amph_scene_fill(const amph_sim *s, const amph_model *m, const amph_scene_hi
                                                                                               : m->motor_omega)
                                            : 1.0;
     if (!h || h->n == 0) return;
-    size_t have = h->n < AMPH_HISTORY_LEN ? h->n : AMPH_HISTORY_LEN;
-    size_t last = (h->n - 1) % AMPH_HISTORY_LEN;
-    double tnow = h->t[last];
-    /* oldest sample index within `span` seconds, as a count back from last */
-#define BACK(j) ((last + AMPH_HISTORY_LEN - (j)) % AMPH_HISTORY_LEN)
-    size_t nspan = 0;
-    double window = opts ? opts->speed_window : 0.0;
-    while (nspan + 1 < have && tnow - h->t[BACK(nspan + 1)] <= window) nspan++;
+    const size_t have = h->n < AMPH_HISTORY_LEN ? h->n : AMPH_HISTORY_LEN;
+    const size_t last = (h->n - 1) % AMPH_HISTORY_LEN;
+    const double tnow = h->t[last];
+    size_t nspan = within(h, have, last, opts ? opts->speed_window : 0.0);
     if (nspan > 0) {
-        double dt = tnow - h->t[BACK(nspan)];
-        if (dt > 0.0) sc->speed_bl = (h->com_x[last] - h->com_x[BACK(nspan)]) / dt / m->L_h;
+        size_t k = back(last, nspan);
+        double dt = tnow - h->t[k];
+        if (dt > 0.0) sc->speed_bl = (h->com_x[last] - h->com_x[k]) / dt / m->L_h;
     }
     if (opts && opts->trail_s > 0.0) {
-        size_t nt = 0;
-        while (nt + 1 < have && tnow - h->t[BACK(nt + 1)] <= opts->trail_s) nt++;
+        size_t nt = within(h, have, last, opts->trail_s);
         for (int i = 0; i < 2 && sc->ntrails < AMPH_SCENE_MAX_TRAILS; i++) {
             amph_scene_trail *tr = &sc->trail[sc->ntrails++];
             tr->color = kTrail[i];
-            tr->n = 0;
-            size_t stride = nt / AMPH_SCENE_MAX_TRAIL_PTS + 1;
-            for (size_t j = nt + 1; j-- > 0;) {
-                if (j % stride && j != 0) continue;
-                if (tr->n >= AMPH_SCENE_MAX_TRAIL_PTS) break;
-                size_t k = BACK(j);
-                tr->p[tr->n++] = (amph_vec2){h->foot_x[i][k], h->foot_y[i][k]};
-            }
+            size_t idx[AMPH_SCENE_MAX_TRAIL_PTS];
+            tr->n = pick(last, nt, idx, AMPH_SCENE_MAX_TRAIL_PTS);
+            for (int j = 0; j < tr->n; j++) tr->p[j] = (amph_vec2){h->foot_x[i][idx[j]], h->foot_y[i][idx[j]]};
         }
     }
-    size_t nc = 0;
-    while (nc + 1 < have && tnow - h->t[BACK(nc + 1)] <= sc->chart_span) nc++;
+    size_t nc = within(h, have, last, sc->chart_span);
     static const char *names[2] = {"front Fx", "hind Fx"};
     for (int i = 0; i < 2; i++) {
         amph_scene_series *se = &sc->series[sc->nseries++];
         se->color = kTrail[i];
         snprintf(se->name, sizeof se->name, "%s", names[i]);
-        se->n = 0;
-        size_t stride = nc / AMPH_SCENE_MAX_CHART_PTS + 1;
-        for (size_t j = nc + 1; j-- > 0;) {
-            if (j % stride && j != 0) continue;
-            if (se->n >= AMPH_SCENE_MAX_CHART_PTS) break;
-            size_t k = BACK(j);
-            se->t[se->n] = h->t[k];
-            se->v[se->n] = h->fx[i][k];
-            se->n++;
+        size_t idx[AMPH_SCENE_MAX_CHART_PTS];
+        se->n = pick(last, nc, idx, AMPH_SCENE_MAX_CHART_PTS);
+        for (int j = 0; j < se->n; j++) {
+            se->t[j] = h->t[idx[j]];
+            se->v[j] = h->fx[i][idx[j]];
         }
-    }
-#undef BACK
-    if (sc->nlabels < AMPH_SCENE_MAX_LABELS) {
-        amph_scene_label *l = &sc->label[sc->nlabels++];
-        l->at = (amph_vec2){sc->water_x0 + 0.01, 0.005};
-        snprintf(l->text, sizeof l->text, "waterline");
-        l->color = kOutline;
     }
 }
 

@@ -60,5 +60,5 @@ set_tests_properties(render PROPERTIES TIMEOUT 300
 
 add_executable(amph_bench_render bench_render.c)
 target_compile_options(amph_bench_render PRIVATE ${AMPH_WARNINGS})
-target_link_libraries(amph_bench_render PRIVATE amph_render)
+target_link_libraries(amph_bench_render PRIVATE amph_console)
 # ---- end of the renderer block ----------------------------------------------

@@ -15,7 +15,9 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
+#include "console.h"
 #include "png_write.h"
 #include "recorder.h"
 #include "render_draw.h"
@@ -399,6 +401,33 @@ int main(int argc, char **argv) {
     snprintf(more, sizeof more, "(x264 thread busy %.0f %%)%s%s", b.extra, mp4 ? " -> " : "", mp4 ? mp4 : "");
     row(what, dt, cpu, more);
     printf("  (building the scene itself: %.3f ms/frame)\n", 1e3 * t_scene);
+    /* The console's `record` end to end: the simulated robot at 34 rad/s,
+       stepped, its scene built and interpolated at each frame time, drawn,
+       encoded and written, as a user runs it. */
+    {
+        char cmd[256], path[64];
+        snprintf(path, sizeof path, "/tmp/amph_bench_%ld.mp4", (long)getpid());
+        snprintf(cmd, sizeof cmd, "set render.width %d; set render.height %d; set motor.omega 34; run 2; record %s 10",
+                 w, h, path);
+        FILE *quiet = tmpfile();
+        amph_console *c = amph_console_create(quiet, stderr);
+        if (!c || !quiet) die("console", &err);
+        /* open the context and the renderer first, as an earlier snapshot would */
+        char warm[256], png_path[64];
+        snprintf(png_path, sizeof png_path, "/tmp/amph_bench_%ld.png", (long)getpid());
+        snprintf(warm, sizeof warm, "set render.width %d; set render.height %d; snapshot %s", w, h, png_path);
+        if (amph_console_exec(c, warm, "bench") != 0) return 1;
+        remove(png_path);
+        double t_start = now_s();
+        if (amph_console_exec(c, cmd, "bench") != 0) return 1;
+        double wall = now_s() - t_start;
+        amph_console_destroy(c);
+        fclose(quiet);
+        remove(path);
+        printf("  record end to end (console, 10 s clip at 60 fps, 600 frames)  %.1f frames/s   %.2f s wall: "
+               "real-time factor %.2f\n",
+               600.0 / wall, wall, 10.0 / wall);
+    }
     amph_renderer_close(b.r);
     amph_gl_close(b.gl);
     free(b.seq);

@@ -1,7 +1,11 @@
 // SPDX-License-Identifier: MIT
 // amphibox — offscreen EGL: display on the device or surfaceless platform, an
 // OpenGL ES 3.0 context without a surface, errors by name and hex code.
+#define _GNU_SOURCE /* dl_iterate_phdr, RTLD_NODELETE */
 #include "render_egl.h"
+
+#include <dlfcn.h>
+#include <link.h>
 
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
@@ -319,6 +323,20 @@ static int open_device(amph_gl *gl, const char *client_ext, amph_err *err) {
     return amph_errf(err, "%s", last.msg);
 }
 
+/* Mesa unloads its driver (swrast_dri.so, libgallium, LLVM) at eglTerminate
+   or at exit; LeakSanitizer then no longer sees the driver's globals, and the
+   one-time allocations they hold show as leaks of "<unknown module>". Keeping
+   each loaded GL driver mapped until the process ends lets a sanitizer build
+   scan them (tests/lsan.supp lists what Mesa keeps). A reference that is never
+   dropped, on modules already loaded: no cost otherwise. */
+static int pin_driver(struct dl_phdr_info *info, size_t size, void *data) {
+    (void)size, (void)data;
+    const char *n = info->dlpi_name;
+    if (n && (strstr(n, "_dri.so") || strstr(n, "libgallium") || strstr(n, "libEGL_mesa") || strstr(n, "libLLVM")))
+        dlopen(n, RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
+    return 0;
+}
+
 int amph_gl_open(amph_gl **out, int platform, amph_err *err) {
     *out = NULL;
     if (platform != AMPH_GL_AUTO && platform != AMPH_GL_SURFACELESS && platform != AMPH_GL_DEVICE)
@@ -352,6 +370,7 @@ int amph_gl_open(amph_gl **out, int platform, amph_err *err) {
         free(gl);
         return -1;
     }
+    dl_iterate_phdr(pin_driver, NULL);
     *out = gl;
     return 0;
 }

@@ -2,10 +2,7 @@
 // Filming the simulated robot: a frame of the real scene checked pixel by
 // pixel, and the console's `snapshot` and `record` writing files (or, into a
 // path that cannot be written, failing and leaving nothing behind).
-#define _GNU_SOURCE
 #include <dirent.h>
-#include <dlfcn.h>
-#include <link.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -19,16 +16,6 @@
 #include "ensure.h"
 #include "render_draw.h"
 #include "render_egl.h"
-
-/* Keep Mesa's driver mapped to the end, so that LeakSanitizer can scan what
-   it holds (see test_render.c). */
-static int pin_module(struct dl_phdr_info *info, size_t size, void *data) {
-    (void)size, (void)data;
-    const char *n = info->dlpi_name;
-    if (n && (strstr(n, "_dri.so") || strstr(n, "libgallium") || strstr(n, "libEGL_mesa") || strstr(n, "libLLVM")))
-        dlopen(n, RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
-    return 0;
-}
 
 static const uint8_t *px_at(const uint8_t *img, const amph_render_config *c, const amph_scene *s, double x, double y) {
     double px, py;
@@ -68,7 +55,6 @@ AMPH_TEST(film, frame_of_the_floating_robot) {
 
     amph_gl *gl = NULL;
     int rc = amph_gl_open(&gl, AMPH_GL_AUTO, &e);
-    dl_iterate_phdr(pin_module, NULL);
     if (rc < 0) fprintf(stderr, "%s\n", e.msg);
     ENSURE(rc == 0);
     amph_render_config cfg = amph_render_config_default();
@@ -149,7 +135,6 @@ AMPH_TEST(film, snapshot_and_record_write_files) {
              "record start %s; run 0.5; set record.speed 0.25; run 0.25; record stop",
              png, mp4);
     int rc = amph_console_exec(c, cmd, "-c");
-    dl_iterate_phdr(pin_module, NULL);
     if (rc != 0) fprintf(stderr, "%s", slurp(err));
     ENSURE(rc == 0);
     const char *text = slurp(out);
@@ -185,8 +170,7 @@ AMPH_TEST(film, unwritable_paths_leave_nothing) {
         char cmd[256];
         snprintf(cmd, sizeof cmd, "set render.width 64; set render.height 36; %s %s%s", cmds[i][0], dir, cmds[i][1]);
         int rc = amph_console_exec(c, cmd, "-c");
-        dl_iterate_phdr(pin_module, NULL);
-        const char *msg = slurp(err);
+            const char *msg = slurp(err);
         int one_line = strchr(msg, '\n') == msg + strlen(msg) - 1;
         if (rc == 0 || !one_line || !strstr(msg, "cannot")) fprintf(stderr, "  %s -> rc %d, '%s'\n", cmd, rc, msg);
         amph_console_destroy(c);

@@ -2,10 +2,7 @@
 // amphibox — render suite: EGL platforms and limits, pixels of a known scene,
 // text, PNG and MP4 writers (read back with libpng and libavformat), and
 // failed writes that must leave no file behind.
-#define _GNU_SOURCE // dl_iterate_phdr, RTLD_NOLOAD
 #include <dirent.h>
-#include <dlfcn.h>
-#include <link.h>
 #include <errno.h>
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
@@ -34,23 +31,8 @@ extern char **environ;
 
 /* ---------------------------------------------------------------- helpers */
 
-// Mesa unloads its driver (swrast_dri.so, libgallium, ...) at eglTerminate and
-// at exit; LeakSanitizer then no longer sees the driver's globals, and the
-// one-time allocations they hold show as leaks of "<unknown module>". Keeping
-// each loaded GL driver mapped until the process ends lets LSan scan them
-// (and lsan.supp covers what Mesa really keeps).
-static int pin_module(struct dl_phdr_info *info, size_t size, void *data) {
-    (void)size, (void)data;
-    const char *n = info->dlpi_name;
-    if (n && (strstr(n, "_dri.so") || strstr(n, "libgallium") || strstr(n, "libEGL_mesa") || strstr(n, "libLLVM")))
-        dlopen(n, RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE); // a reference that is never dropped
-    return 0;
-}
-
 static int gl_open(amph_gl **gl, int platform, amph_err *err) {
-    int rc = amph_gl_open(gl, platform, err);
-    dl_iterate_phdr(pin_module, NULL);
-    return rc;
+    return amph_gl_open(gl, platform, err); /* amph_gl_open keeps Mesa's driver mapped for LSan */
 }
 
 static const amph_rgba SKY = {0.80f, 0.90f, 1.00f, 1}, WATER = {0.10f, 0.35f, 0.70f, 1},

@@ -152,11 +152,6 @@ void amph_bw_revolute_motor(amph_bw *w, int joint, int enable, double speed, dou
     j->SetMaxMotorTorque((float)(max_torque * T));
 }
 
-double amph_bw_revolute_torque(const amph_bw *w, int joint, double dt) {
-    const b2RevoluteJoint *j = static_cast<const b2RevoluteJoint *>(w->joint[joint]);
-    return (double)j->GetMotorTorque((float)(1.0 / dt)) / T;
-}
-
 int amph_bw_add_weld(amph_bw *w, int a, int b, double x, double y, double stiffness, double damping) {
     b2WeldJointDef jd;
     jd.Initialize(w->body[a], w->body[b], to_b2(w, x, y));
@@ -168,6 +163,12 @@ int amph_bw_add_weld(amph_bw *w, int a, int b, double x, double y, double stiffn
 
 void amph_bw_apply_force(amph_bw *w, int body, double fx, double fy, double px, double py) {
     w->body[body]->ApplyForce(b2Vec2((float)(fx * F), (float)(fy * F)), to_b2(w, px, py), true);
+}
+
+void amph_bw_apply_impulse(amph_bw *w, int body, double jx, double jy, double px, double py, double ang) {
+    b2Body *b = w->body[body];
+    b->ApplyLinearImpulse(b2Vec2((float)(jx * F), (float)(jy * F)), to_b2(w, px, py), true);
+    b->ApplyAngularImpulse((float)(ang * T), true);
 }
 
 void amph_bw_apply_torque(amph_bw *w, int body, double t) { w->body[body]->ApplyTorque((float)(t * T), true); }

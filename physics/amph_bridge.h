@@ -54,14 +54,15 @@ int amph_bw_add_revolute(amph_bw *w, int a, int b, double x, double y);
 /// Drives a revolute joint at `speed` (rad/s, b relative to a) with at most
 /// max_torque (N*m); enable = 0 frees it.
 void amph_bw_revolute_motor(amph_bw *w, int joint, int enable, double speed, double max_torque);
-/// Motor torque of a revolute joint in the last step, N*m (on b).
-double amph_bw_revolute_torque(const amph_bw *w, int joint, double dt);
 /// Adds a weld joint at a world point with angular stiffness (N*m/rad) and
 /// damping (N*m*s/rad); stiffness 0 makes it rigid.
 int amph_bw_add_weld(amph_bw *w, int a, int b, double x, double y, double stiffness, double damping);
 
 /// Applies a force (N) at a world point (m) for the next step.
 void amph_bw_apply_force(amph_bw *w, int body, double fx, double fy, double px, double py);
+/// Applies at once a linear impulse (N*s) at a world point (m) and an angular
+/// impulse (N*m*s).
+void amph_bw_apply_impulse(amph_bw *w, int body, double jx, double jy, double px, double py, double ang);
 /// Applies a torque (N*m) for the next step.
 void amph_bw_apply_torque(amph_bw *w, int body, double t);
 /// Sets a body's velocity: linear at its centre of mass (m/s) and angular (rad/s).

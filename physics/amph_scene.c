@@ -168,17 +168,20 @@ void amph_scene_fill(const amph_sim *s, const amph_model *m, const amph_scene_hi
     double mx, my;
     amph_bw_world_point(s->w, s->top, 0.0, 0.0, &mx, &my);
     disc(sc, mx, my, kMotorRadius, kMotor);
+    double ex, ey;
+    amph_sim_eccentric(s, &ex, &ey);
     amph_scene_poly *crank = poly(sc);
-    if (crank) {
-        const double w = 0.6e-3;
-        put(s, crank, s->rotor, 0.0, -w);
-        put(s, crank, s->rotor, g->r_rotor, -w);
-        put(s, crank, s->rotor, g->r_rotor, w);
-        put(s, crank, s->rotor, 0.0, w);
+    double cl = hypot(ex - mx, ey - my);
+    if (crank && cl > 0.0) {
+        /* a 1.2 mm wide bar from the axis to the eccentric, counterclockwise */
+        const double hw = 0.6e-3, nx = -(ey - my) / cl * hw, ny = (ex - mx) / cl * hw;
+        crank->n = 4;
+        crank->p[0] = (amph_vec2){mx - nx, my - ny};
+        crank->p[1] = (amph_vec2){ex - nx, ey - ny};
+        crank->p[2] = (amph_vec2){ex + nx, ey + ny};
+        crank->p[3] = (amph_vec2){mx + nx, my + ny};
         crank->fill = kRotor;
     }
-    double ex, ey;
-    amph_bw_world_point(s->w, s->rotor, g->r_rotor, 0.0, &ex, &ey);
     disc(sc, ex, ey, kRotorRadius, kRotor);
     disc(sc, mx, my, 0.8e-3, kOutline);
 

@@ -13,9 +13,10 @@
 #include "amph_robot.h"
 #include "amph_sim_internal.h"
 
-/* Past these the state is a numerical runaway, not motion (m/s, rad/s). */
-static const double kRunawaySpeed = 5.0;
-static const double kRunawaySpin = 2000.0;
+/* Past these the state is a numerical runaway, not motion (m/s, rad/s, rad). */
+static const double kRunawaySpeed = 2.0;
+static const double kRunawaySpin = 200.0;
+static const double kMaxTurnPerStep = 0.25;
 
 
 
@@ -50,18 +51,31 @@ static double d_lowest(double oy, double c, double sn, double fx, double fy, dou
     double yc = oy + sn * fx + c * fy;
     /* arc point at parameter t: (r2 cos t, r1 sin t) in the body frame */
     double ax = -r2 * sn, ay = -r1 * c; /* direction of the minimising (cos t, sin t) */
-    if (ax >= 0.0) return yc - hypot(ax, ay);
+    if (ax >= 0.0) return yc - sqrt(ax * ax + ay * ay);
     /* the minimiser lies on the flat side: a corner of the face (t = +-pi/2) */
     double lo = yc - c * r1, hi = yc + c * r1;
     return lo < hi ? lo : hi;
 }
 
 /* Water forces on foot i from the current state; applies them when apply. */
-static void foot_forces(amph_sim *s, const amph_model *m, int i, int apply) {
-    amph_foot_forces *f = &s->foot[i];
+/* A body's state with the cosine and sine of its angle. */
+typedef struct posed {
     amph_body_state b;
-    amph_bw_body(s->w, s->foot_body[i], &b);
-    const double c = cos(b.angle), sn = sin(b.angle);
+    double c, sn;
+} posed;
+
+static posed pose_of(const amph_sim *s, int body) {
+    posed p;
+    amph_bw_body(s->w, body, &p.b);
+    p.c = cos(p.b.angle);
+    p.sn = sin(p.b.angle);
+    return p;
+}
+
+static void foot_forces(amph_sim *s, const amph_model *m, int i, const posed *p, int apply) {
+    amph_foot_forces *f = &s->foot[i];
+    const amph_body_state b = p->b;
+    const double c = p->c, sn = p->sn;
     const double fx = s->foot_dx[i], fy = s->foot_dy + s->geo.foot_mid_y;
     const double low = d_lowest(b.y, c, sn, fx, fy, m->foot_r1, m->foot_r2);
     if (m->water_model == AMPH_WATER_NONE) {
@@ -101,6 +115,120 @@ static void foot_forces(amph_sim *s, const amph_model *m, int i, int apply) {
     s->vy_prev[i] = f->vy;
     if (apply && (f->fx != 0.0 || f->fy != 0.0))
         amph_bw_apply_force(s->w, s->foot_body[i], f->fx, f->fy, f->px, f->py);
+}
+
+/* ---------------------------------------------------------------- eccentric */
+
+/* The eccentric is not a Box2D body. A body hung 25 mm from a revolute joint
+   with almost no inertia of its own is kept on its circle by projection, and
+   the projection takes a fraction (omega dt)^2 of its kinetic energy every
+   step: a drag growing as omega^3 dt (in vacuum 88 % of a motor's work lost at
+   1e-4 N*m); and Box2D's joint motor, solved by sequential impulses with the
+   joint's point constraint, runs about 3 % slow. So its mass rides on the top
+   body at the motor axis A (Box2D carries it, with gravity and the axis's own
+   acceleration), and what is left is integrated here, in double precision:
+
+     angle:   (I_o + m_p r^2) phi'' = tau + m_p [r x (g - a_A)]   about A,
+              phi the eccentric's absolute angle, theta = phi - frame angle;
+     frame:   the pin pushes the frame with -m_p u', u the eccentric's velocity
+              relative to A, and the motor twists it with -tau.
+
+   The push is applied as the impulse -m_p (u_new - u_old) each step, so the
+   robot's momentum is kept exactly. The frame's accelerations a_A and alpha
+   are the changes over the last step interval, and r is taken at the middle
+   of that interval, so that the two are centred in time. */
+
+/* Velocity u of the eccentric's centre relative to the axis (world, m/s),
+   for relative angle theta and speed theta_dot on a frame at angle a turning
+   at w: the chord it will run along in the next step of dt, over dt. Box2D
+   moves the frame by its velocity times dt, so taking the eccentric's momentum
+   along the same chord keeps the robot's centre of mass where momentum says,
+   not just its momentum. */
+static void ecc_velocity(double a, double w, double theta, double theta_dot, double r, double dt, double *ux,
+                         double *uy) {
+    double ph = a + theta, turn = (w + theta_dot) * dt;
+    *ux = r * (cos(ph + turn) - cos(ph)) / dt;
+    *uy = r * (sin(ph + turn) - sin(ph)) / dt;
+}
+
+/* Velocity of the motor axis (the top body's origin), m/s, the top body's
+   angle and angular velocity. */
+static void axis_motion(const amph_sim *s, double v[2], double *angle, double *w) {
+    amph_body_state b;
+    amph_bw_body(s->w, s->top, &b);
+    amph_bw_point_velocity(s->w, s->top, b.x, b.y, &v[0], &v[1]);
+    *angle = b.angle;
+    *w = b.w;
+}
+
+/* One step of the eccentric after Box2D's step: its new speed and angle, the
+   motor torque, and the impulses on the frame. */
+static void eccentric_step(amph_sim *s, const amph_model *m) {
+    const double dt = m->dt, mp = s->geo.m_rotor, rr = s->geo.r_rotor;
+    /* the eccentric turned with the frame through the Box2D step just done */
+    s->theta += s->theta_dot * dt;
+    double v[2], a, w;
+    axis_motion(s, v, &a, &w);
+    const double ax = (v[0] - s->axis_v[0]) / dt, ay = (v[1] - s->axis_v[1]) / dt;
+    const double alpha = (w - s->body_w) / dt;
+    /* r where the push that dominates a_A was worked out: one step back (the
+       frame and the eccentric each turned back by their speed times dt).
+       Taken anywhere else, the one-sided difference feeds energy in (or
+       takes it out) at a rate growing as omega^3 dt; here the robot's energy
+       in vacuum stays within 1 % of the motor's work. */
+    const double ph = a + s->theta, cph = cos(ph), sph = sin(ph);
+    const double back = (w + s->theta_dot) * dt, b2 = back * back;
+    const double cb = 1.0 - b2 / 2.0 + b2 * b2 / 24.0, sb = back * (1.0 - b2 / 6.0 + b2 * b2 / 120.0);
+    const double rx = rr * (cph * cb + sph * sb), ry = rr * (sph * cb - cph * sb);
+    const double load = mp * (rx * (-m->g - ay) - ry * (0.0 - ax)); /* m_p r x (g - a_A) */
+    const double I_A = s->rotor_inertia + mp * rr * rr;
+    double theta_dot, torque;
+    if (m->motor_mode == AMPH_MOTOR_SPEED) {
+        theta_dot = m->motor_omega;
+        torque = I_A * (alpha + (theta_dot - s->theta_dot) / dt) - load;
+    } else {
+        torque = m->motor_torque;
+        theta_dot = s->theta_dot + dt * ((torque + load) / I_A - alpha);
+    }
+    s->theta_dot = theta_dot; /* for the next step (the angle follows it there) */
+    s->motor_torque = torque;
+    s->motor_power = torque * theta_dot;
+    /* the motor's reaction, then the pin's push: the impulse that keeps the
+       momentum of frame and eccentric what it was before. The push turns the
+       frame a little, which changes u, so it is found by a few rounds on the
+       frame's velocities in double precision (each round shrinks the rest by
+       m_p r |A - c| / I, about 0.02), then applied once. */
+    amph_body_state b;
+    amph_bw_body(s->w, s->top, &b);
+    const double M = s->top_mass, I = s->top_inertia;
+    const double Px = M * b.vx + mp * s->u[0], Py = M * b.vy + mp * s->u[1];
+    const double lx = b.x - b.cx, ly = b.y - b.cy; /* A - c */
+    double vx = b.vx, vy = b.vy, wf = b.w - torque * dt / I, Jx = 0.0, Jy = 0.0, ux, uy;
+    /* u at the frame's speed wf (the chord of ecc_velocity), and its slope in
+       wf (the rounds move wf by 1e-3 rad/s at most, so the linear form is
+       exact to 1e-12) */
+    const double end = ph + (wf + s->theta_dot) * dt, cend = cos(end), send = sin(end);
+    ux = rr * (cend - cph) / dt;
+    uy = rr * (send - sph) / dt;
+    const double dux = -rr * send, duy = rr * cend;
+    const double w0 = wf;
+    for (int k = 0; k < 6; k++) {
+        double u_x = ux + dux * (wf - w0), u_y = uy + duy * (wf - w0);
+        double dx = Px - M * vx - mp * u_x, dy = Py - M * vy - mp * u_y;
+        vx += dx / M;
+        vy += dy / M;
+        wf += (lx * dy - ly * dx) / I;
+        Jx += dx;
+        Jy += dy;
+    }
+    amph_bw_apply_impulse(s->w, s->top, Jx, Jy, b.x, b.y, -torque * dt);
+    s->u[0] = ux + dux * (wf - w0);
+    s->u[1] = uy + duy * (wf - w0);
+    /* a_A and alpha of the next step are taken from the motion before this
+       push, so that their interval holds this push and the next Box2D step */
+    s->axis_v[0] = v[0];
+    s->axis_v[1] = v[1];
+    s->body_w = w;
 }
 
 /* ---------------------------------------------------------------- build */
@@ -199,7 +327,13 @@ static int build_robot(amph_sim *s, const amph_model *m) {
     static_pose(m, g, &y0, &phi);
     int r = 0;
     if (m->rigid) {
-        s->top = amph_bw_add_body(s->w, 0.0, y0, phi, g->m_body, g->com_x, g->com_y, g->I_body);
+        /* the eccentric's mass rides at the axis (the origin; see eccentric_step) */
+        const double M = g->m_body + g->m_rotor, cx = g->m_body * g->com_x / M, cy = g->m_body * g->com_y / M;
+        const double I = g->I_body + g->m_body * ((g->com_x - cx) * (g->com_x - cx) + (g->com_y - cy) * (g->com_y - cy)) +
+                         g->m_rotor * (cx * cx + cy * cy);
+        s->top = amph_bw_add_body(s->w, 0.0, y0, phi, M, cx, cy, I);
+        s->top_mass = M;
+        s->top_inertia = I;
         if (s->top < 0) return -1;
         r |= add_box_shape(s, s->top, -0.5 * m->L_h, -a, 0.5 * m->L_h, a, mu);
         for (int i = 0; i < 2; i++) {
@@ -212,7 +346,9 @@ static int build_robot(amph_sim *s, const amph_model *m) {
     } else {
         /* The top part (motor and spine), and each leg with its foot as a body
            whose origin is the leg's upper end, welded with stiffness k_theta. */
-        s->top = amph_bw_add_body(s->w, 0.0, y0, phi, g->m_top_part, 0.0, 0.0, g->I_top_part);
+        s->top = amph_bw_add_body(s->w, 0.0, y0, phi, g->m_top_part + g->m_rotor, 0.0, 0.0, g->I_top_part);
+        s->top_mass = g->m_top_part + g->m_rotor;
+        s->top_inertia = g->I_top_part;
         if (s->top < 0) return -1;
         r |= add_box_shape(s, s->top, -0.5 * m->L_h, -a, 0.5 * m->L_h, a, mu);
         for (int i = 0; i < 2; i++) {
@@ -228,24 +364,29 @@ static int build_robot(amph_sim *s, const amph_model *m) {
         s->foot_dy = 0.0;
     }
     r |= amph_bw_add_circle(s->w, s->top, 0.0, 0.0, kMotorRadius, mu, -1);
-    /* The eccentric: its own body turning about the motor axis; the whole of
-       its mass at r_p (a small disc, so that its inertia is not zero). */
-    double ra = phi + m->rotor_angle0;
-    double Irot = 0.5 * g->m_rotor * kRotorRadius * kRotorRadius;
-    double mr = g->m_rotor > 0.0 ? g->m_rotor : 1e-9;
-    s->rotor_inertia = Irot > 0.0 ? Irot : 1e-15;
-    s->rotor = amph_bw_add_body(s->w, 0.0, y0, ra, mr, g->r_rotor, 0.0, s->rotor_inertia);
-    if (s->rotor < 0) return -1;
-    r |= amph_bw_add_circle(s->w, s->rotor, g->r_rotor, 0.0, kRotorRadius, mu, -1);
-    s->rotor_joint = amph_bw_add_revolute(s->w, s->top, s->rotor, 0.0, y0);
-    if (s->rotor_joint < 0 || r < 0) return -1;
-    s->rel_prev = m->rotor_angle0;
-    s->rel_unwrapped = m->rotor_angle0;
+    if (r < 0) return -1;
+    /* the eccentric (see eccentric_step): its own inertia that of a small
+       disc, so that I_A is not zero when rotor.r is */
+    s->rotor_inertia = 0.5 * g->m_rotor * kRotorRadius * kRotorRadius + 1e-15;
+    s->theta = m->rotor_angle0;
+    s->theta_dot = 0.0;
+    s->u[0] = s->u[1] = 0.0;
     if (m->motor_mode == AMPH_MOTOR_TORQUE && m->motor_omega0 != 0.0) {
-        /* start spinning: the eccentric's centre moves on its circle */
-        double w0 = m->motor_omega0;
-        amph_bw_set_velocity(s->w, s->rotor, -w0 * g->r_rotor * sin(ra), w0 * g->r_rotor * cos(ra), w0);
+        /* start spinning, the frame recoiling so that the robot as a whole
+           stays at rest (its momentum kept) */
+        double ux, uy;
+        s->theta_dot = m->motor_omega0;
+        ecc_velocity(phi, 0.0, s->theta, s->theta_dot, g->r_rotor, m->dt, &ux, &uy);
+        double M = (m->rigid ? g->m_body : g->m_top_part + 2.0 * g->m_leg_part) + g->m_rotor;
+        for (int k = 0; k < (m->rigid ? 1 : 3); k++) {
+            int b = k == 0 ? s->top : s->foot_body[k - 1];
+            amph_bw_set_velocity(s->w, b, -g->m_rotor * ux / M, -g->m_rotor * uy / M, 0.0);
+        }
+        s->u[0] = ux;
+        s->u[1] = uy;
     }
+    double ang;
+    axis_motion(s, s->axis_v, &ang, &s->body_w);
     return 0;
 }
 
@@ -264,7 +405,10 @@ amph_sim *amph_sim_create(const amph_model *m, amph_err *err) {
         amph_sim_destroy(s);
         return NULL;
     }
-    for (int i = 0; i < 2; i++) foot_forces(s, m, i, 0);
+    for (int i = 0; i < 2; i++) {
+        posed p = pose_of(s, s->foot_body[i]);
+        foot_forces(s, m, i, &p, 0);
+    }
     return s;
 }
 
@@ -276,59 +420,14 @@ void amph_sim_destroy(amph_sim *s) {
 
 /* ---------------------------------------------------------------- step */
 
-/* Speed mode holds the eccentric's relative speed exactly. Box2D's joint
-   motor is solved by sequential impulses along with the joint's point
-   constraint, and with the eccentric's centre far from its axis those
-   converge slowly (about 3 % slow at 34 rad/s with 8 iterations). So after
-   each step the velocities of the top body and the eccentric are projected
-   onto "relative speed = omega, joint point at rest relative to both",
-   keeping their total linear momentum and their angular momentum: an internal
-   impulse, as a stiff motor would give. Returns the motor's angular impulse
-   on the eccentric about the axis, N*m*s. */
-static double hold_motor_speed(amph_sim *s, double omega) {
-    const amph_robot_geom *g = &s->geo;
-    const double M = s->rigid ? g->m_body : g->m_top_part;
-    const double IB = s->rigid ? g->I_body : g->I_top_part;
-    const double m = s->geo.m_rotor, IR = s->rotor_inertia;
-    amph_body_state b, r;
-    amph_bw_body(s->w, s->top, &b);
-    amph_bw_body(s->w, s->rotor, &r);
-    const double px = b.x, py = b.y; /* the axis is the top body's origin */
-    const double dx = r.cx - b.cx, dy = r.cy - b.cy, ex = r.cx - px, ey = r.cy - py;
-    /* momenta now, about the top body's centre of mass */
-    const double Px = M * b.vx + m * r.vx, Py = M * b.vy + m * r.vy;
-    const double L0 = IB * b.w + IR * r.w + m * (dx * r.vy - dy * r.vx);
-    /* relative velocity of the eccentric's centre from omega alone */
-    const double ux = -omega * ey, uy = omega * ex;
-    double Lw[2];
-    for (int k = 0; k < 2; k++) {
-        double w = (double)k;
-        double vrx_rel = -w * dy + ux, vry_rel = w * dx + uy; /* v_R - v_B */
-        double vbx = (Px - m * vrx_rel) / (M + m), vby = (Py - m * vry_rel) / (M + m);
-        double vrx = vbx + vrx_rel, vry = vby + vry_rel;
-        Lw[k] = IB * w + IR * (w + omega) + m * (dx * vry - dy * vrx);
-    }
-    const double wb = (L0 - Lw[0]) / (Lw[1] - Lw[0]);
-    const double vrx_rel = -wb * dy + ux, vry_rel = wb * dx + uy;
-    const double vbx = (Px - m * vrx_rel) / (M + m), vby = (Py - m * vry_rel) / (M + m);
-    const double vrx = vbx + vrx_rel, vry = vby + vry_rel, wr = wb + omega;
-    const double J = IR * (wr - r.w) + m * (ex * (vry - r.vy) - ey * (vrx - r.vx));
-    amph_bw_set_velocity(s->w, s->top, vbx, vby, wb);
-    amph_bw_set_velocity(s->w, s->rotor, vrx, vry, wr);
-    return J;
-}
-
 int amph_sim_step(amph_sim *s, const amph_model *m, amph_err *err) {
     amph_bw_set_gravity(s->w, 0.0, -m->g);
-    if (m->motor_mode == AMPH_MOTOR_SPEED) {
-        amph_bw_revolute_motor(s->w, s->rotor_joint, 1, m->motor_omega, kMotorMaxTorque);
-    } else {
-        amph_bw_revolute_motor(s->w, s->rotor_joint, 0, 0.0, 0.0);
-        amph_bw_apply_torque(s->w, s->rotor, m->motor_torque);
-        amph_bw_apply_torque(s->w, s->top, -m->motor_torque);
+    {
+        posed p = pose_of(s, s->foot_body[0]);
+        foot_forces(s, m, 0, &p, 1);
+        if (s->foot_body[1] != s->foot_body[0]) p = pose_of(s, s->foot_body[1]);
+        foot_forces(s, m, 1, &p, 1);
     }
-    for (int i = 0; i < 2; i++) foot_forces(s, m, i, 1);
-
     if (s->profile) {
         double t0 = wall_now();
         amph_bw_step(s->w, m->dt, m->vel_iters, m->pos_iters);
@@ -338,49 +437,49 @@ int amph_sim_step(amph_sim *s, const amph_model *m, amph_err *err) {
     }
     s->t += m->dt;
     amph_bw_follow(s->w, s->top, 0.2);
-    double motor_impulse = 0.0;
-    if (m->motor_mode == AMPH_MOTOR_SPEED) motor_impulse = hold_motor_speed(s, m->motor_omega);
+    eccentric_step(s, m);
 
-    amph_body_state top, rot;
-    amph_bw_body(s->w, s->top, &top);
-    amph_bw_body(s->w, s->rotor, &rot);
-    double rel = rot.angle - top.angle, d = rel - s->rel_prev;
-    d = remainder(d, 2.0 * M_PI);
-    s->rel_unwrapped += d;
-    s->rel_prev = rel;
-    if (fabs(rot.angle) > 4.0 * M_PI) {
-        int k = (int)lround(rot.angle / (2.0 * M_PI));
-        amph_bw_unwind(s->w, s->rotor, k);
-        s->rel_prev -= 2.0 * M_PI * k;
+    /* Box2D clamps each body to b2_maxTranslation (2 cm) and b2_maxRotation
+       (pi/2) a step, so a runaway stays finite: frames faster than
+       kRunawaySpeed or spinning faster than kRunawaySpin (this robot moves
+       below 0.2 m/s and pitches at a few rad/s), or an eccentric turning more
+       than kMaxTurnPerStep a step, are a simulation that has blown up. */
+    const int nb = s->rigid ? 1 : 3;
+    for (int k = 0; k < nb; k++) {
+        amph_body_state b;
+        amph_bw_body(s->w, k == 0 ? s->top : s->foot_body[k - 1], &b);
+        if (!isfinite(b.x) || !isfinite(b.y) || !isfinite(b.angle) || b.vx * b.vx + b.vy * b.vy > kRunawaySpeed * kRunawaySpeed ||
+            fabs(b.w) > kRunawaySpin || fabs(b.y) > 100.0)
+            return amph_errf(err, "sim: the simulation blew up at t = %.4f s (non-finite or runaway state); "
+                                  "try a smaller sim.dt", s->t);
     }
-    s->rotor_speed = rot.w - top.w;
-    s->motor_torque = m->motor_mode == AMPH_MOTOR_SPEED
-                          ? amph_bw_revolute_torque(s->w, s->rotor_joint, m->dt) + motor_impulse / m->dt
-                          : m->motor_torque;
-    s->motor_power = s->motor_torque * s->rotor_speed;
-
-    /* Box2D clamps each body to b2_maxTranslation a step (20 m/s here), so a
-       runaway stays finite: a frame faster than kRunawaySpeed (the robot's own
-       speeds are below 0.2 m/s, the eccentric's reaction below 1.5 m/s at the
-       highest motor.omega) is a simulation that has blown up. */
-    if (!isfinite(top.x) || !isfinite(top.y) || !isfinite(top.angle) || !isfinite(rot.w) ||
-        hypot(top.vx, top.vy) > kRunawaySpeed || fabs(top.w) > kRunawaySpin || fabs(top.y) > 100.0)
-        return amph_errf(err, "sim: the simulation blew up at t = %.4f s (non-finite or runaway state); "
-                              "try a smaller sim.dt", s->t);
+    if (!isfinite(s->theta_dot) || fabs(s->theta_dot) * m->dt > kMaxTurnPerStep)
+        return amph_errf(err, "sim: at t = %.4f s the eccentric turns %.3g rad a step (%.4g rad/s), more than %.2g: "
+                              "the simulation is not resolving it; lower sim.dt or the torque",
+                         s->t, fabs(s->theta_dot) * m->dt, s->theta_dot, kMaxTurnPerStep);
     return 0;
+}
+
+void amph_sim_eccentric(const amph_sim *s, double *x, double *y) {
+    amph_body_state b;
+    amph_bw_body(s->w, s->top, &b);
+    double ph = b.angle + s->theta;
+    *x = b.x + s->geo.r_rotor * cos(ph);
+    *y = b.y + s->geo.r_rotor * sin(ph);
 }
 
 void amph_sim_state(const amph_sim *s, amph_state *o) {
     memset(o, 0, sizeof *o);
     o->t = s->t;
-    int bodies[4] = {s->top, s->rotor, s->foot_body[0], s->foot_body[1]};
-    int nb = s->rigid ? 2 : 4;
+    const amph_robot_geom *g = &s->geo;
+    /* Box2D's bodies (the eccentric's mass riding at the axis on the top
+       one), then the eccentric's offset from the axis and its velocity */
+    const int nb = s->rigid ? 1 : 3;
+    const double mass[3] = {(s->rigid ? g->m_body : g->m_top_part) + g->m_rotor, g->m_leg_part, g->m_leg_part};
     double mt = 0.0;
-    const double mass[4] = {s->rigid ? s->geo.m_body : s->geo.m_top_part, s->geo.m_rotor, s->geo.m_leg_part,
-                            s->geo.m_leg_part};
     for (int k = 0; k < nb; k++) {
         amph_body_state b;
-        amph_bw_body(s->w, bodies[k], &b);
+        amph_bw_body(s->w, k == 0 ? s->top : s->foot_body[k - 1], &b);
         o->com_x += mass[k] * b.cx;
         o->com_y += mass[k] * b.cy;
         o->com_vx += mass[k] * b.vx;
@@ -392,12 +491,14 @@ void amph_sim_state(const amph_sim *s, amph_state *o) {
             o->body_y = b.y;
         }
     }
-    o->com_x /= mt;
-    o->com_y /= mt;
-    o->com_vx /= mt;
-    o->com_vy /= mt;
-    o->rotor_angle = s->rel_unwrapped;
-    o->rotor_speed = s->rotor_speed;
+    double ex, ey;
+    amph_sim_eccentric(s, &ex, &ey);
+    o->com_x = (o->com_x + g->m_rotor * (ex - o->body_x)) / mt;
+    o->com_y = (o->com_y + g->m_rotor * (ey - o->body_y)) / mt;
+    o->com_vx = (o->com_vx + g->m_rotor * s->u[0]) / mt;
+    o->com_vy = (o->com_vy + g->m_rotor * s->u[1]) / mt;
+    o->rotor_angle = s->theta;
+    o->rotor_speed = s->theta_dot;
     o->motor_torque = s->motor_torque;
     o->motor_power = s->motor_power;
     o->front = s->foot[AMPH_FRONT];

@@ -69,6 +69,8 @@ int amph_sim_step(amph_sim *s, const amph_model *m, amph_err *err);
 void amph_sim_state(const amph_sim *s, amph_state *out);
 /// Simulated time, s.
 double amph_sim_time(const amph_sim *s);
+/// World position of the eccentric mass, m.
+void amph_sim_eccentric(const amph_sim *s, double *x, double *y);
 
 /// For benchmarks: the Box2D world (bridge handle, amph_bridge.h) inside a
 /// sim, so that a bare Box2D step of the very same bodies and joints can be

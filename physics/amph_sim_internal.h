@@ -27,11 +27,15 @@ struct amph_sim {
     int foot_body[2];      /* body carrying each foot */
     double foot_dx[2];     /* x of each foot's flat face in its body's frame */
     double foot_dy;        /* y shift of the foot outline in its body's frame */
-    int rotor, rotor_joint;
     double t;
-    double rel_prev, rel_unwrapped;  /* eccentric angle relative to the top body */
-    double rotor_speed, motor_torque, motor_power;
-    double rotor_inertia;  /* kg*m^2, the eccentric about its own centre */
+    /* the eccentric, integrated in double precision (see eccentric_step) */
+    double theta, theta_dot;  /* rad, rad/s: angle and speed relative to the top body */
+    double u[2];              /* m/s: its velocity relative to the axis, world axes */
+    double axis_v[2];         /* m/s: the axis's velocity before the last push */
+    double body_w;            /* rad/s: the top body's angular velocity then */
+    double rotor_inertia;     /* kg*m^2: its own inertia about its centre */
+    double top_mass, top_inertia; /* kg, kg*m^2: the top body as Box2D has it (eccentric at the axis) */
+    double motor_torque, motor_power;
     double vy_prev[2];
     amph_foot_forces foot[2];
     int profile;           /* time the Box2D step (benchmarks) */

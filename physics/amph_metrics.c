@@ -77,7 +77,7 @@ int amph_metrics_compute(const amph_trace *tr, double t_begin, const amph_model 
     out->power = psum / (double)n;
     double weight = g.m_tot * m->g;
     out->cot = out->speed > 0.0 && weight > 0.0 ? out->power / (weight * out->speed) : NAN;
-    if (cabs(hf) > 0.0 && cabs(hh) > 0.0) {
+    if (periods > 0 && cabs(hf) > 0.0 && cabs(hh) > 0.0) { /* no turn, no first harmonic */
         double ph = (carg(hf) - carg(hh)) * 180.0 / M_PI;
         while (ph <= -180.0) ph += 360.0;
         while (ph > 180.0) ph -= 360.0;

@@ -130,7 +130,8 @@ typedef struct amph_param {
     size_t offset;       ///< offsetof(amph_model, field)
     double def, min, max;///< default and inclusive range, SI
     int rebuild;         ///< 1: changing it rebuilds the world
-    const char *choices; ///< AMPH_ENUM: names separated by '|', e.g. "speed|torque"
+    const char *choices; ///< AMPH_ENUM: names separated by '|', e.g. "speed|torque";
+                         ///< AMPH_INT: the only values allowed, e.g. "0|1|4|8" (or NULL)
     const char *doc;     ///< one line
 } amph_param;
 

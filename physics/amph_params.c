@@ -93,7 +93,8 @@ static const amph_param k_params[] = {
     INT("render.width", render_width, 1280, 16, 16384, 0, "frame width in pixels (even for video)"),
     INT("render.height", render_height, 720, 16, 16384, 0, "frame height in pixels (even for video)"),
     INT("render.fps", render_fps, 60, 1, 240, 0, "video frames per second of video time"),
-    INT("render.aa", render_aa, 1, 0, 8, 0, "anti-aliasing: 0 none, 1 edge coverage (fast on CPUs), 4 or 8 MSAA samples"),
+    {"render.aa", "-", AMPH_INT, OFF(render_aa), 1, 0, 8, 0, "0|1|4|8",
+     "anti-aliasing: 0 none, 1 edge coverage (fast on CPUs), 4 or 8 MSAA samples"},
     BOOL("render.forces", render_forces, 1, 0, "1: draw the water forces on each foot as arrows"),
     REAL("render.trail", "s", render_trail, 1.0, 0.0, 8.0, 0, "seconds of foot trail to draw (0: none)"),
     BOOL("render.hud", render_hud, 1, 0, "1: heads-up display (time, omega, speed), scale bar and force chart"),
@@ -131,7 +132,7 @@ double amph_param_get(const amph_model *m, const amph_param *p) {
 static void format_number(double v, char *buf, size_t n) { snprintf(buf, n, "%.6g", v); }
 
 void amph_param_format_range(const amph_param *p, char *buf, size_t n) {
-    if (p->kind == AMPH_ENUM) {
+    if (p->kind == AMPH_ENUM || (p->kind == AMPH_INT && p->choices)) {
         snprintf(buf, n, "%s", p->choices);
         return;
     }
@@ -158,12 +159,14 @@ int amph_param_set(amph_model *m, const amph_param *p, double v, amph_err *err) 
     }
     if (v != floor(v))
         return amph_errf(err, "%s: value %s is not a whole number (allowed %s)", p->name, val, range);
+    if (p->kind == AMPH_INT && p->choices && amph_param_choice(p, val) < 0)
+        return amph_errf(err, "%s: value %s is not one of %s", p->name, val, p->choices);
     *(int *)base = (int)v;
     return 0;
 }
 
 int amph_param_choice(const amph_param *p, const char *word) {
-    if (p->kind != AMPH_ENUM) return -1;
+    if (!p->choices) return -1;
     size_t wl = strlen(word);
     const char *c = p->choices;
     for (int i = 0; *c; i++) {

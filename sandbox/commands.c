@@ -127,10 +127,9 @@ static int cmd_snapshot(amph_console *c, int argc, char **argv, amph_err *err) {
     if (refuse_writes(c, err) != 0) return -1;
     amph_sim *s = amph_console_world(c, err);
     if (!s) return -1;
-    if (amph_film_snapshot(amph_console_film(c), s, amph_console_model(c), argv[1], err) != 0) return -1;
-    const amph_model *m = amph_console_model(c);
-    fprintf(amph_console_out(c), "snapshot: wrote %s (%dx%d, t = %.3f s)\n", argv[1], m->render_width,
-            m->render_height, amph_sim_time(s));
+    int w, h;
+    if (amph_film_snapshot(amph_console_film(c), s, amph_console_model(c), argv[1], &w, &h, err) != 0) return -1;
+    fprintf(amph_console_out(c), "snapshot: wrote %s (%dx%d, t = %.3f s)\n", argv[1], w, h, amph_sim_time(s));
     return 0;
 }
 

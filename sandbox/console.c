@@ -160,6 +160,7 @@ int amph_console_run(amph_console *c, double seconds, amph_err *err) {
     amph_film_end_run(c->film, s);
     if (rc != 0) {
         mark_rebuild(c, "the last run failed");
+        c->have_run = 0; /* `metrics` must not report on a run that failed */
         return -1;
     }
     return 0;

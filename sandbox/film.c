@@ -131,9 +131,12 @@ static void fill(amph_film *f, const amph_sim *s, const amph_model *m, amph_scen
     amph_scene_fill(s, m, f->hist, &o, out);
 }
 
-int amph_film_snapshot(amph_film *f, const amph_sim *s, const amph_model *m, const char *path, amph_err *err) {
+int amph_film_snapshot(amph_film *f, const amph_sim *s, const amph_model *m, const char *path, int *w, int *h,
+                       amph_err *err) {
     if (ensure_renderer(f, m, err) < 0) return -1;
     fill(f, s, m, f->cur);
+    if (w) *w = f->cfg.width;
+    if (h) *h = f->cfg.height;
     return amph_render_snapshot(f->r, f->cur, path, err);
 }
 

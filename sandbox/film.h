@@ -33,8 +33,10 @@ void amph_film_destroy(amph_film *f);
 /// Forgets the recorded past (the world was rebuilt).
 void amph_film_forget(amph_film *f);
 
-/// Draws the world as it is now into a PNG at path.
-int amph_film_snapshot(amph_film *f, const amph_sim *s, const amph_model *m, const char *path, amph_err *err);
+/// Draws the world as it is now into a PNG at path; *w and *h (may be NULL)
+/// get the size drawn (a clip being recorded keeps its own size).
+int amph_film_snapshot(amph_film *f, const amph_sim *s, const amph_model *m, const char *path, int *w, int *h,
+                       amph_err *err);
 
 /// Starts a clip at path (size, fps and encoder fixed until stop); frames are
 /// added by the runs that follow. Refused while one is recording.

@@ -161,3 +161,48 @@ AMPH_TEST(sim, metrics_whole_periods) {
     ENSURE(r.speed > 0.0);
     ENSURE_NEAR(r.cot, r.power / (7.5e-3 * 9.81 * r.speed), 1e-9 * r.cot);
 }
+
+#include "amph_bridge.h"
+#include "amph_robot.h"
+#include "amph_sim_internal.h"
+
+/* Kinetic energy of frame and eccentric, J (white box: the frame as Box2D
+   carries it, the eccentric's mass at the axis replaced by the real one). */
+static double kinetic_energy(const amph_sim *s) {
+    amph_body_state b;
+    amph_bw_body(s->w, s->top, &b);
+    double ax, ay;
+    amph_bw_point_velocity(s->w, s->top, b.x, b.y, &ax, &ay);
+    const double m = s->geo.m_rotor, ex = ax + s->u[0], ey = ay + s->u[1];
+    return 0.5 * s->top_mass * (b.vx * b.vx + b.vy * b.vy) + 0.5 * s->top_inertia * b.w * b.w -
+           0.5 * m * (ax * ax + ay * ay) + 0.5 * m * (ex * ex + ey * ey) +
+           0.5 * s->rotor_inertia * (b.w + s->theta_dot) * (b.w + s->theta_dot);
+}
+
+AMPH_TEST(sim, motor_work_becomes_kinetic_energy) {
+    /* In vacuum (no gravity, water or ground) a constant torque from rest:
+       every joule the motor puts in must show as kinetic energy of frame and
+       eccentric. Box2D's own joint would lose (omega dt)^2 of the eccentric's
+       energy every step (88 % of the work here); the tolerance is 2 %. */
+    amph_model m = defaults();
+    m.g = 0.0;
+    m.water_model = AMPH_WATER_NONE;
+    m.ground = 0;
+    m.motor_mode = AMPH_MOTOR_TORQUE;
+    m.motor_torque = 5e-5;
+    amph_err e;
+    amph_sim *s = amph_sim_create(&m, &e);
+    ENSURE(s != NULL);
+    double work = 0.0;
+    amph_state st;
+    for (int k = 0; k < 1000; k++) {
+        ENSURE(amph_sim_step(s, &m, &e) == 0);
+        amph_sim_state(s, &st);
+        work += st.motor_power * m.dt;
+    }
+    double ke = kinetic_energy(s);
+    amph_sim_destroy(s);
+    /* after 1 s the eccentric turns at about 130 rad/s: tau t / I_A roughly */
+    ENSURE(st.rotor_speed > 100.0);
+    ENSURE_NEAR(ke, work, 0.02 * work);
+}

@@ -4,6 +4,7 @@
 
 #include <errno.h>
 #include <fcntl.h>
+#include <signal.h>
 #include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -15,9 +16,59 @@ typedef struct file_sink {
     FILE *f;
     char *path, *temp;
     int err_no; ///< errno of the first failure, 0 if none
+    int slot;   ///< its entry in g_temps, or -1
+    char *made; ///< the folder it created, removed again on failure (or NULL)
 } file_sink;
 
 static atomic_uint g_counter;
+
+/* ---------------------------------------------------------------- signals */
+
+/* Temporary files being written now, so that a program stopped by a signal
+   (Ctrl-C in the middle of a sweep or a clip) removes them: unlink is
+   async-signal-safe, and a slot is published only once its name is whole. */
+#define MAX_TEMPS 16
+static char g_temps[MAX_TEMPS][4096];
+static char g_made[MAX_TEMPS][4096]; /* the folder made for it, or "" */
+static atomic_int g_temp_used[MAX_TEMPS];
+
+static int temp_register(const char *path, const char *made) {
+    for (int i = 0; i < MAX_TEMPS; i++) {
+        int expect = 0;
+        if (atomic_compare_exchange_strong(&g_temp_used[i], &expect, -1)) {
+            snprintf(g_temps[i], sizeof g_temps[i], "%s", path);
+            snprintf(g_made[i], sizeof g_made[i], "%s", made ? made : "");
+            atomic_store(&g_temp_used[i], 1);
+            return i;
+        }
+    }
+    return -1; /* more than MAX_TEMPS at once: written, but not cleaned on a signal */
+}
+
+static void temp_unregister(int slot) {
+    if (slot >= 0) atomic_store(&g_temp_used[slot], 0);
+}
+
+static void on_signal(int sig) {
+    for (int i = 0; i < MAX_TEMPS; i++)
+        if (atomic_load(&g_temp_used[i]) == 1) {
+            unlink(g_temps[i]);
+            if (g_made[i][0]) rmdir(g_made[i]);
+        }
+    signal(sig, SIG_DFL);
+    raise(sig);
+}
+
+void amph_file_sink_clean_on_signals(void) {
+    const int sigs[] = {SIGINT, SIGTERM, SIGHUP};
+    for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++) {
+        struct sigaction sa;
+        memset(&sa, 0, sizeof sa);
+        sa.sa_handler = on_signal;
+        sigemptyset(&sa.sa_mask);
+        sigaction(sigs[i], &sa, NULL);
+    }
+}
 
 static int fs_write(void *ctx, const void *data, size_t n) {
     file_sink *s = ctx;
@@ -52,6 +103,8 @@ static const char *fs_why(void *ctx) {
 }
 
 static void fs_free(file_sink *s) {
+    temp_unregister(s->slot);
+    free(s->made);
     free(s->path);
     free(s->temp);
     free(s);
@@ -77,7 +130,10 @@ static int fs_finish(void *ctx, int ok, amph_err *err) {
         r = amph_errf(err, "cannot replace '%s': %s", s->path, strerror(errno));
         ok = 0;
     }
-    if (!ok) unlink(s->temp);
+    if (!ok) {
+        unlink(s->temp);
+        if (s->made) rmdir(s->made); /* only if empty: nothing else was put there */
+    }
     fs_free(s);
     return r;
 }
@@ -93,6 +149,7 @@ int amph_file_sink_open(amph_sink *out, const char *path, amph_err *err) {
     size_t dirlen = slash ? (size_t)(slash - path) + 1 : 0; // keeps the '/'
     const char *base = slash ? slash + 1 : path;
     file_sink *s = calloc(1, sizeof *s);
+    if (s) s->slot = -1;
     if (s) s->path = strdup(path);
     if (s) s->temp = malloc(len + 64);
     if (!s || !s->path || !s->temp) {
@@ -109,13 +166,18 @@ int amph_file_sink_open(amph_sink *out, const char *path, amph_err *err) {
             char dir[4096];
             snprintf(dir, sizeof dir, "%.*s", (int)dirlen - 1, path);
             made_folder = 1;
-            if (mkdir(dir, 0777) == 0 || errno == EEXIST) continue;
+            if (mkdir(dir, 0777) == 0) {
+                s->made = strdup(dir);
+                continue;
+            }
+            if (errno == EEXIST) continue;
             errno = ENOENT;
         }
         if (fd < 0 && errno != EEXIST) break;
     }
     if (fd < 0) {
         int e = errno;
+        if (s->made) rmdir(s->made);
         char dir[512];
         snprintf(dir, sizeof dir, "%.*s", dirlen > 1 ? (int)dirlen - 1 : 1, dirlen ? path : ".");
         fs_free(s);
@@ -123,6 +185,7 @@ int amph_file_sink_open(amph_sink *out, const char *path, amph_err *err) {
         if (e == ENOTDIR) return amph_errf(err, "cannot write '%s': a part of '%s' is a file, not a folder", path, dir);
         return amph_errf(err, "cannot write '%s': %s", path, strerror(e));
     }
+    s->slot = temp_register(s->temp, s->made);
     s->f = fdopen(fd, "wb");
     if (!s->f) {
         int e = errno;

@@ -47,6 +47,11 @@ typedef struct amph_sink {
 /// finish(ok=0) or any failure removes it.
 int amph_file_sink_open(amph_sink *out, const char *path, amph_err *err);
 
+/// Makes SIGINT, SIGTERM and SIGHUP remove the temporary files of the sinks
+/// open at that moment before the program ends, so that an interrupted sweep
+/// or clip leaves no half-written file. Call once, early, from the program.
+void amph_file_sink_clean_on_signals(void);
+
 /// A sink writing to an open stdio stream (standard output): no seek, and
 /// finish only flushes. The stream stays open.
 amph_sink amph_stdio_sink(FILE *f);

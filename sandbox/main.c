@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "console.h"
+#include "file_sink.h"
 #include "repl.h"
 
 #ifndef AMPH_VERSION
@@ -94,6 +95,7 @@ static void print_params_markdown(FILE *f) {
 }
 
 int main(int argc, char **argv) {
+    amph_file_sink_clean_on_signals();
     action *acts = calloc((size_t)argc + 1, sizeof *acts);
     if (!acts) {
         fprintf(stderr, "amphibox: out of memory\n");

@@ -4,6 +4,8 @@
 // (AMPH_BINARY), checking each message and exit status. Simulations are kept
 // short (about a second of simulated time) so the suite stays fast.
 #include <dirent.h>
+#include <fcntl.h>
+#include <signal.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -694,4 +696,43 @@ AMPH_TEST(console, same_script_twice_same_bytes) {
     ENSURE(len[0] > 200 && count_lines(bytes[0]) == 6); /* header and 5 points */
     ENSURE(len[0] == len[2] && memcmp(bytes[0], bytes[2], len[0]) == 0); /* parallel, twice */
     ENSURE(len[0] == len[1] && memcmp(bytes[0], bytes[1], len[0]) == 0); /* parallel = serial */
+}
+
+AMPH_TEST(console, interrupted_program_leaves_no_file) {
+    /* Ctrl-C (SIGINT) or SIGTERM in the middle of a sweep writing a CSV: the
+       program ends by the signal and leaves neither the file nor its
+       temporary, nor the folder it made for it. */
+    static const int sigs[2] = {SIGINT, SIGTERM};
+    for (int k = 0; k < 2; k++) {
+        char dir[] = "/tmp/amph_signal_XXXXXX";
+        ENSURE(mkdtemp(dir) != NULL);
+        char out[160];
+        snprintf(out, sizeof out, "%s/made/f.csv", dir);
+        pid_t pid = fork();
+        ENSURE(pid >= 0);
+        if (pid == 0) {
+            int devnull = open("/dev/null", O_WRONLY);
+            if (devnull >= 0) {
+                dup2(devnull, 1);
+                dup2(devnull, 2);
+            }
+            char cmd[256];
+            snprintf(cmd, sizeof cmd, "sweep motor.omega 10 50 0.05 settle 15 measure 15 threads 1 out %s", out);
+            execl(AMPH_BINARY, "amphibox", "-c", cmd, (char *)NULL);
+            _exit(127);
+        }
+        usleep(400 * 1000); /* the sweep (801 points) is under way, the temporary open */
+        kill(pid, sigs[k]);
+        int st;
+        ENSURE(waitpid(pid, &st, 0) == pid);
+        ENSURE(WIFSIGNALED(st) && WTERMSIG(st) == sigs[k]);
+        DIR *d = opendir(dir);
+        ENSURE(d != NULL);
+        int n = 0;
+        struct dirent *e;
+        while ((e = readdir(d)) != NULL) n += strcmp(e->d_name, ".") && strcmp(e->d_name, "..");
+        closedir(d);
+        rmdir(dir);
+        ENSURE(n == 0);
+    }
 }

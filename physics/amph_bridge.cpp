@@ -138,20 +138,6 @@ static int add_joint(amph_bw *w, b2Joint *j) {
     return w->njoint++;
 }
 
-int amph_bw_add_revolute(amph_bw *w, int a, int b, double x, double y) {
-    b2RevoluteJointDef jd;
-    jd.Initialize(w->body[a], w->body[b], to_b2(w, x, y));
-    jd.collideConnected = false;
-    return add_joint(w, w->world.CreateJoint(&jd));
-}
-
-void amph_bw_revolute_motor(amph_bw *w, int joint, int enable, double speed, double max_torque) {
-    b2RevoluteJoint *j = static_cast<b2RevoluteJoint *>(w->joint[joint]);
-    j->EnableMotor(enable != 0);
-    j->SetMotorSpeed((float)speed);
-    j->SetMaxMotorTorque((float)(max_torque * T));
-}
-
 int amph_bw_add_weld(amph_bw *w, int a, int b, double x, double y, double stiffness, double damping) {
     b2WeldJointDef jd;
     jd.Initialize(w->body[a], w->body[b], to_b2(w, x, y));
@@ -176,11 +162,6 @@ void amph_bw_apply_torque(amph_bw *w, int body, double t) { w->body[body]->Apply
 void amph_bw_set_velocity(amph_bw *w, int body, double vx, double vy, double av) {
     w->body[body]->SetLinearVelocity(b2Vec2((float)(vx * L), (float)(vy * L)));
     w->body[body]->SetAngularVelocity((float)av);
-}
-
-void amph_bw_unwind(amph_bw *w, int body, int k) {
-    b2Body *b = w->body[body];
-    b->SetTransform(b->GetPosition(), b->GetAngle() - (float)(2.0 * M_PI * k));
 }
 
 void amph_bw_step(amph_bw *w, double dt, int vel_iters, int pos_iters) {

@@ -49,11 +49,6 @@ int amph_bw_add_polygon(amph_bw *w, int body, const double (*pts)[2], int n, dou
 /// Adds a circle for collision only (centre in body frame, radius, m).
 int amph_bw_add_circle(amph_bw *w, int body, double cx, double cy, double r, double friction, int group);
 
-/// Adds a revolute joint at a world point (m) between bodies a and b.
-int amph_bw_add_revolute(amph_bw *w, int a, int b, double x, double y);
-/// Drives a revolute joint at `speed` (rad/s, b relative to a) with at most
-/// max_torque (N*m); enable = 0 frees it.
-void amph_bw_revolute_motor(amph_bw *w, int joint, int enable, double speed, double max_torque);
 /// Adds a weld joint at a world point with angular stiffness (N*m/rad) and
 /// damping (N*m*s/rad); stiffness 0 makes it rigid.
 int amph_bw_add_weld(amph_bw *w, int a, int b, double x, double y, double stiffness, double damping);
@@ -67,10 +62,6 @@ void amph_bw_apply_impulse(amph_bw *w, int body, double jx, double jy, double px
 void amph_bw_apply_torque(amph_bw *w, int body, double t);
 /// Sets a body's velocity: linear at its centre of mass (m/s) and angular (rad/s).
 void amph_bw_set_velocity(amph_bw *w, int body, double vx, double vy, double av);
-/// Turns a body's angle by a whole number of turns without moving it (keeps
-/// the float angle small); k is the number of turns removed.
-void amph_bw_unwind(amph_bw *w, int body, int k);
-
 /// Advances the world by dt seconds.
 void amph_bw_step(amph_bw *w, double dt, int vel_iters, int pos_iters);
 /// Keeps Box2D's float coordinates small: when the focus body strays more than

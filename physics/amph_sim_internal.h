@@ -13,8 +13,6 @@
 static const double kPoolBehind = 2.0;
 static const double kBankLength = 1.0;
 static const double kSlabThickness = 0.05;
-/* The motor may apply any torque it needs to hold its speed (N*m). */
-static const double kMotorMaxTorque = 1.0;
 /* Visual and collision sizes that the paper does not give (m). */
 static const double kMotorRadius = 0.004;
 static const double kRotorRadius = 0.0025;

@@ -12,6 +12,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(AMPH_SANITIZE "Build every target with AddressSanitizer and UBSan" OFF)
+option(AMPHIBOX_RENDER "Build the offscreen renderer (EGL, OpenGL ES, FreeType, libpng, FFmpeg): stills and clips" ON)
 if(AMPH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -25,70 +26,110 @@ find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(READLINE REQUIRED IMPORTED_TARGET readline)
 
+# The layers, each a library that only uses the ones before it:
+#   amph_physics (Box2D only) <- amph_io <- amph_console (no GL, no libav)
+#   <- amph_render, amph_film (EGL, GLES, FreeType, libpng, libav*) <- amphibox
+
 # ---------------------------------------------------------------- physics
+# Public headers in physics/include/amphibox; the Box2D bridge and the sim's
+# internals are private to the library (and to its tests).
 add_library(amph_physics STATIC
-  physics/amph_params.c
-  physics/amph_robot.c
-  physics/amph_hydro.c
-  physics/amph_modes.c
-  physics/amph_sim.c
-  physics/amph_metrics.c
-  physics/amph_scene.c
-  physics/amph_bridge.cpp
+  physics/src/amph_clock.c
+  physics/src/amph_params.c
+  physics/src/amph_compile.c
+  physics/src/amph_robot.c
+  physics/src/amph_modes.c
+  physics/src/amph_sim.c
+  physics/src/amph_metrics.c
+  physics/src/amph_scene.c
+  physics/water/amph_hydro_paper.c
+  physics/world/amph_terrain.c
+  physics/bridge/amph_bridge.cpp
 )
-target_include_directories(amph_physics PUBLIC physics)
+target_include_directories(amph_physics
+  PUBLIC physics/include/amphibox
+  PRIVATE physics/src physics/bridge)
 target_compile_options(amph_physics PRIVATE ${AMPH_WARNINGS})
-target_link_libraries(amph_physics PRIVATE box2d::box2d PUBLIC m)
+target_compile_definitions(amph_physics PRIVATE AMPH_VERSION_STRING="${PROJECT_VERSION}")
+target_link_libraries(amph_physics PRIVATE box2d::box2d PUBLIC Threads::Threads m)
+# what the physics library's own tests and benchmarks may include
+add_library(amph_physics_private INTERFACE)
+target_include_directories(amph_physics_private INTERFACE physics/src physics/bridge)
 
-# ---------------------------------------------------------------- sandbox
-# The console, experiments and the program. (sandbox: console block)
+# ---------------------------------------------------------------- io
+# Where output bytes go: atomic files, standard output.
+add_library(amph_io STATIC sandbox/io/file_sink.c)
+target_include_directories(amph_io PUBLIC sandbox/io)
+target_compile_options(amph_io PRIVATE ${AMPH_WARNINGS})
+target_link_libraries(amph_io PUBLIC amph_physics)
+
+# ---------------------------------------------------------------- console
+# The console, its core commands, sweeps and the view settings: no GL, no libav.
 add_library(amph_console STATIC
-  sandbox/units.c
-  sandbox/lexer.c
-  sandbox/console.c
-  sandbox/commands.c
-  sandbox/sweep.c
-  sandbox/film.c
+  sandbox/console/units.c
+  sandbox/console/lexer.c
+  sandbox/console/view.c
+  sandbox/console/console.c
+  sandbox/console/commands.c
+  sandbox/console/sweep.c
+  sandbox/console/sweep_cmd.c
 )
-target_include_directories(amph_console PUBLIC sandbox)
+target_include_directories(amph_console PUBLIC sandbox/console)
 target_compile_options(amph_console PRIVATE ${AMPH_WARNINGS})
-target_link_libraries(amph_console PUBLIC amph_physics amph_render Threads::Threads)
-
-add_executable(amphibox sandbox/main.c sandbox/repl.c)
-target_compile_options(amphibox PRIVATE ${AMPH_WARNINGS})
-target_compile_definitions(amphibox PRIVATE AMPH_VERSION="${PROJECT_VERSION}")
-target_link_libraries(amphibox PRIVATE amph_console PkgConfig::READLINE)
+target_link_libraries(amph_console PUBLIC amph_physics amph_io Threads::Threads)
 
 # ---------------------------------------------------------------- renderer
-# Offscreen EGL + OpenGL ES 3.0 renderer, FreeType text, PNG and MP4 writers
-# (sandbox: renderer block). The shaders in assets/shaders/ are embedded into
-# a generated C file, so the program draws from any working folder.
-pkg_check_modules(AMPH_RENDER_DEPS REQUIRED IMPORTED_TARGET
-  egl glesv2 freetype2 libpng libavformat libavcodec libavutil libswscale)
-set(AMPH_SHADER_DIR ${PROJECT_SOURCE_DIR}/assets/shaders)
-file(GLOB AMPH_SHADER_FILES CONFIGURE_DEPENDS ${AMPH_SHADER_DIR}/*.vert ${AMPH_SHADER_DIR}/*.frag)
-list(SORT AMPH_SHADER_FILES)
-set(AMPH_SHADERS_C ${PROJECT_BINARY_DIR}/generated/amph_shaders.c)
-add_custom_command(OUTPUT ${AMPH_SHADERS_C}
-  COMMAND ${CMAKE_COMMAND} -DOUT=${AMPH_SHADERS_C} -DDIR=${AMPH_SHADER_DIR}
-          -P ${AMPH_SHADER_DIR}/embed_shaders.cmake
-  DEPENDS ${AMPH_SHADER_FILES} ${AMPH_SHADER_DIR}/embed_shaders.cmake
-  COMMENT "Embedding shaders from assets/shaders"
-  VERBATIM)
-add_library(amph_render STATIC
-  sandbox/render_egl.c
-  sandbox/render_text.c
-  sandbox/render_draw.c
-  sandbox/file_sink.c
-  sandbox/png_write.c
-  sandbox/video_mp4.c
-  sandbox/recorder.c
-  ${AMPH_SHADERS_C}
-)
-target_include_directories(amph_render PUBLIC sandbox)
-target_compile_options(amph_render PRIVATE ${AMPH_WARNINGS})
-target_link_libraries(amph_render PUBLIC amph_physics PkgConfig::AMPH_RENDER_DEPS Threads::Threads m)
-# ---------------------------------------------------------------- end of the renderer block
+# Offscreen EGL + OpenGL ES 3.0 renderer, FreeType text, PNG and MP4 writers,
+# and the film (the console module that draws and records the world). The
+# shaders in assets/shaders/ are embedded into a generated C file, so the
+# program draws from any working folder.
+if(AMPHIBOX_RENDER)
+  pkg_check_modules(AMPH_RENDER_DEPS REQUIRED IMPORTED_TARGET
+    egl glesv2 freetype2 libpng libavformat libavcodec libavutil libswscale)
+  set(AMPH_SHADER_DIR ${PROJECT_SOURCE_DIR}/assets/shaders)
+  file(GLOB AMPH_SHADER_FILES CONFIGURE_DEPENDS ${AMPH_SHADER_DIR}/*.vert ${AMPH_SHADER_DIR}/*.frag)
+  list(SORT AMPH_SHADER_FILES)
+  set(AMPH_SHADERS_C ${PROJECT_BINARY_DIR}/generated/amph_shaders.c)
+  add_custom_command(OUTPUT ${AMPH_SHADERS_C}
+    COMMAND ${CMAKE_COMMAND} -DOUT=${AMPH_SHADERS_C} -DDIR=${AMPH_SHADER_DIR}
+            -P ${AMPH_SHADER_DIR}/embed_shaders.cmake
+    DEPENDS ${AMPH_SHADER_FILES} ${AMPH_SHADER_DIR}/embed_shaders.cmake
+    COMMENT "Embedding shaders from assets/shaders"
+    VERBATIM)
+  add_library(amph_render STATIC
+    sandbox/render/render_egl.c
+    sandbox/render/render_text.c
+    sandbox/render/render_draw.c
+    sandbox/render/png_write.c
+    sandbox/render/video_mp4.c
+    sandbox/render/recorder.c
+    ${AMPH_SHADERS_C}
+  )
+  target_include_directories(amph_render PUBLIC sandbox/render)
+  target_compile_options(amph_render PRIVATE ${AMPH_WARNINGS})
+  target_link_libraries(amph_render PUBLIC amph_physics amph_io PkgConfig::AMPH_RENDER_DEPS Threads::Threads m)
+
+  add_library(amph_film STATIC sandbox/render/film.c sandbox/render/film_commands.c)
+  target_compile_options(amph_film PRIVATE ${AMPH_WARNINGS})
+  target_link_libraries(amph_film PUBLIC amph_render amph_console)
+endif()
+
+# ---------------------------------------------------------------- program
+# The modules of this build (the film, or commands saying there is none), and
+# the program: main and the REPL.
+if(AMPHIBOX_RENDER)
+  add_library(amph_app STATIC sandbox/app/app.c sandbox/app/with_render.c)
+  target_link_libraries(amph_app PUBLIC amph_console amph_film)
+else()
+  add_library(amph_app STATIC sandbox/app/app.c sandbox/app/no_render.c)
+  target_link_libraries(amph_app PUBLIC amph_console)
+endif()
+target_include_directories(amph_app PUBLIC sandbox/app)
+target_compile_options(amph_app PRIVATE ${AMPH_WARNINGS})
+
+add_executable(amphibox sandbox/app/main.c sandbox/app/repl.c)
+target_compile_options(amphibox PRIVATE ${AMPH_WARNINGS})
+target_link_libraries(amphibox PRIVATE amph_app PkgConfig::READLINE)
 
 # ---------------------------------------------------------------- tests
 enable_testing()

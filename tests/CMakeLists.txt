@@ -1,35 +1,38 @@
 # SPDX-License-Identifier: MIT
 # One runner per group, taking a name filter; each suite is its own ctest test.
 
-# ---- physics and console tests
+# ---- physics and console tests (every build)
 add_executable(amph_tests
   runner.c
   test_hydro.c
   test_model.c
   test_modes.c
   test_sim.c
+  test_terrain.c
+  test_determinism.c
   test_paper.c
   test_console.c
-  test_film.c
 )
 target_compile_options(amph_tests PRIVATE ${AMPH_WARNINGS})
-target_link_libraries(amph_tests PRIVATE amph_console)
+target_link_libraries(amph_tests PRIVATE amph_app amph_physics_private)
 target_compile_definitions(amph_tests PRIVATE
-  AMPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" AMPH_BINARY="$<TARGET_FILE:amphibox>")
+  AMPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" AMPH_BINARY="$<TARGET_FILE:amphibox>"
+  AMPH_HAS_RENDER=$<BOOL:${AMPHIBOX_RENDER}>)
 add_dependencies(amph_tests amphibox)
 
-foreach(suite hydro model modes sim paper console film)
+foreach(suite hydro model modes sim terrain determinism paper console)
   add_test(NAME ${suite} COMMAND amph_tests ${suite}.)
 endforeach()
-# Filming opens EGL: one-time leaks inside Mesa/LLVM are suppressed, the project's own are not.
-set_tests_properties(film console PROPERTIES
+# The console's tests run the program, which may open EGL: one-time leaks
+# inside Mesa/LLVM are suppressed, the project's own are not.
+set_tests_properties(console PROPERTIES
   ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
 set_tests_properties(paper PROPERTIES TIMEOUT 1800)
 
 # ---- benchmark (run by hand)
 add_executable(amph_bench bench.c)
 target_compile_options(amph_bench PRIVATE ${AMPH_WARNINGS})
-target_link_libraries(amph_bench PRIVATE amph_console)
+target_link_libraries(amph_bench PRIVATE amph_console amph_physics_private)
 
 # ---- console fuzzer (sandbox: console fuzz block) --------------------------
 # libFuzzer target for the console; needs clang. Build it in its own tree:
@@ -45,20 +48,23 @@ if(AMPH_FUZZ)
   add_executable(amph_fuzz_console fuzz_console.c)
   target_compile_options(amph_fuzz_console PRIVATE ${AMPH_WARNINGS} -fsanitize=fuzzer)
   target_link_options(amph_fuzz_console PRIVATE -fsanitize=fuzzer)
-  target_link_libraries(amph_fuzz_console PRIVATE amph_console)
+  target_link_libraries(amph_fuzz_console PRIVATE amph_app)
 endif()
 # ---- end of the console fuzz block ------------------------------------------
 
-# ---- renderer tests and benchmark (sandbox: renderer block) -----------------
-add_executable(amph_render_tests runner.c test_render.c)
-target_compile_options(amph_render_tests PRIVATE ${AMPH_WARNINGS})
-target_link_libraries(amph_render_tests PRIVATE amph_render)
-add_test(NAME render COMMAND amph_render_tests render.)
-# One-time leaks inside Mesa/LLVM and x264 are suppressed; the project's own are not.
-set_tests_properties(render PROPERTIES TIMEOUT 300
-  ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+# ---- renderer and film tests and benchmark (builds with the renderer) -------
+if(AMPHIBOX_RENDER)
+  add_executable(amph_render_tests runner.c test_render.c test_film.c)
+  target_compile_options(amph_render_tests PRIVATE ${AMPH_WARNINGS})
+  target_link_libraries(amph_render_tests PRIVATE amph_film)
+  add_test(NAME render COMMAND amph_render_tests render.)
+  add_test(NAME film COMMAND amph_render_tests film.)
+  # One-time leaks inside Mesa/LLVM and x264 are suppressed; the project's own are not.
+  set_tests_properties(render film PROPERTIES TIMEOUT 300
+    ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
 
-add_executable(amph_bench_render bench_render.c)
-target_compile_options(amph_bench_render PRIVATE ${AMPH_WARNINGS})
-target_link_libraries(amph_bench_render PRIVATE amph_console)
+  add_executable(amph_bench_render bench_render.c)
+  target_compile_options(amph_bench_render PRIVATE ${AMPH_WARNINGS})
+  target_link_libraries(amph_bench_render PRIVATE amph_film)
+endif()
 # ---- end of the renderer block ----------------------------------------------

@@ -11,13 +11,9 @@
 
 #include "amph_bridge.h"
 #include "amph_sim.h"
+#include "compiled.h"
 #include "sweep.h"
 
-static double now(void) {
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 static int fail(const char *what, const amph_err *e) {
     fprintf(stderr, "amph_bench: %s: %s\n", what, e->msg);
@@ -32,11 +28,12 @@ int main(void) {
     m.motor_omega = 34.0;
 
     /* 1. one world */
-    amph_sim *s = amph_sim_create(&m, &e);
+    amph_compiled s_cm;
+    amph_sim *s = sim_from(&m, &s_cm, &e);
     if (!s) return fail("create", &e);
-    double t0 = now();
-    if (amph_sim_run(s, &m, 60.0, NULL, &e) < 0) return fail("run", &e);
-    double wall = now() - t0;
+    double t0 = amph_clock_seconds();
+    if (amph_sim_run(s, &s_cm, 60.0, NULL, &e) < 0) return fail("run", &e);
+    double wall = amph_clock_seconds() - t0;
     printf("one world: 60 s simulated in %.3f s wall: %.0f simulated s per wall s (%.2f us a step)\n", wall,
            60.0 / wall, 1e6 * wall / 60000.0);
 
@@ -47,19 +44,20 @@ int main(void) {
     bare_m.g = 0.0;
     bare_m.water_model = AMPH_WATER_NONE;
     bare_m.ground = 0;
-    amph_sim *bare = amph_sim_create(&bare_m, &e);
+    amph_compiled bare_cm;
+    amph_sim *bare = sim_from(&bare_m, &bare_cm, &e);
     if (!bare) return fail("create bare", &e);
-    if (amph_sim_step(bare, &bare_m, &e) < 0) return fail("step bare", &e); /* motor on */
+    if (amph_sim_step(bare, &bare_cm, &e) < 0) return fail("step bare", &e); /* motor on */
     struct amph_bw *bw = amph_sim_bridge(bare);
     const int block = 20000, rounds = 7;
     double best_full = 1e9, best_bare = 1e9;
     for (int r = 0; r < rounds; r++) {
-        double a = now();
+        double a = amph_clock_seconds();
         for (int k = 0; k < block; k++)
-            if (amph_sim_step(s, &m, &e) < 0) return fail("step", &e);
-        double b = now();
+            if (amph_sim_step(s, &s_cm, &e) < 0) return fail("step", &e);
+        double b = amph_clock_seconds();
         for (int k = 0; k < block; k++) amph_bw_step(bw, bare_m.dt, bare_m.vel_iters, bare_m.pos_iters);
-        double c = now();
+        double c = amph_clock_seconds();
         if ((b - a) / block < best_full) best_full = (b - a) / block;
         if ((c - b) / block < best_bare) best_bare = (c - b) / block;
     }
@@ -71,10 +69,10 @@ int main(void) {
        floating robot only rocks, so their broad phases do different work.
        Same world, same steps: the share of amph_sim_step spent in Box2D. */
     amph_sim_profile(s, 1);
-    double a = now();
+    double a = amph_clock_seconds();
     for (int k = 0; k < 100000; k++)
-        if (amph_sim_step(s, &m, &e) < 0) return fail("step", &e);
-    double total = now() - a, inside = amph_sim_box2d_seconds(s);
+        if (amph_sim_step(s, &s_cm, &e) < 0) return fail("step", &e);
+    double total = amph_clock_seconds() - a, inside = amph_sim_box2d_seconds(s);
     printf("same world, 100000 steps: %.3f us a step, of which Box2D's step %.3f us: ratio %.2f "
            "(the timer calls count against amphibox)\n",
            1e6 * total / 1e5, 1e6 * inside / 1e5, total / inside);

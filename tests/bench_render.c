@@ -17,18 +17,15 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "amph_sim.h"
 #include "console.h"
 #include "png_write.h"
 #include "recorder.h"
+#include "film.h"
 #include "render_draw.h"
 #include "render_egl.h"
 #include "video_mp4.h"
 
-static double now_s(void) {
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 /* ---------------------------------------------------------------- a robot-like scene */
 
@@ -194,9 +191,9 @@ static void run_draw(bench *b) {
     double in_call = 0;
     for (int i = 0; i < b->frames; i++) {
         robot_scene(b->s, 1.0 + i / 60.0);
-        double t1 = now_s();
+        double t1 = amph_clock_seconds();
         if (amph_renderer_draw(b->r, b->s, &err)) die("draw", &err);
-        in_call += now_s() - t1;
+        in_call += amph_clock_seconds() - t1;
         glFinish(); // the rasteriser's work is counted
     }
     b->extra = 1e3 * in_call / b->frames;
@@ -254,14 +251,14 @@ static void run_recorder(bench *b) {
     amph_sink sink = {ns_write, ns_seek, NULL, NULL, &ns};
     if (b->mp4 && amph_file_sink_open(&sink, b->mp4, &err)) die("MP4 file", &err);
     if (amph_recorder_open_sink(&rec, b->r, sink, &b->mc, &err)) die("recorder", &err);
-    double t0 = now_s();
+    double t0 = amph_clock_seconds();
     for (int i = 0; i < b->frames; i++) {
         robot_scene(b->s, 1.0 + i / 60.0);
         if (amph_recorder_frame(rec, b->s, &err)) die("recorder frame", &err);
     }
     double enc = amph_recorder_encode_seconds(rec);
     if (amph_recorder_close(rec, &err)) die("recorder close", &err);
-    b->extra = 100.0 * enc / (now_s() - t0);
+    b->extra = 100.0 * enc / (amph_clock_seconds() - t0);
 }
 
 // Runs f `repeat` times; returns the best wall time per frame (s) and the
@@ -269,9 +266,9 @@ static void run_recorder(bench *b) {
 static double measure(bench *b, void (*f)(bench *), int repeat, double *cpu) {
     double best = 1e300, best_cpu = 0, best_extra = 0;
     for (int k = 0; k < repeat; k++) {
-        double c0 = cpu_s(), t0 = now_s();
+        double c0 = cpu_s(), t0 = amph_clock_seconds();
         f(b);
-        double dt = (now_s() - t0) / b->frames, dc = (cpu_s() - c0) / b->frames;
+        double dt = (amph_clock_seconds() - t0) / b->frames, dc = (cpu_s() - c0) / b->frames;
         if (dt < best) best = dt, best_cpu = dc, best_extra = b->extra;
     }
     b->extra = best_extra;
@@ -354,18 +351,18 @@ int main(int argc, char **argv) {
         free(b.s);
         return 0;
     }
-    double t0 = now_s();
+    double t0 = amph_clock_seconds();
     for (int i = 0; i < frames; i++) robot_scene(b.s, 1.0 + i / 60.0);
-    double t_scene = (now_s() - t0) / frames;
+    double t_scene = (amph_clock_seconds() - t0) / frames;
 
     amph_renderer_draw(b.r, b.s, &err);
     amph_renderer_read_rgba(b.r, b.pix, b.stride, &err);
     dt = measure(&b, run_read, repeat, &cpu);
     row("read-back (glReadPixels)", dt, cpu, "");
     if (png) {
-        t0 = now_s();
+        t0 = amph_clock_seconds();
         if (amph_png_write(png, b.pix, w, h, b.stride, &err)) die("PNG", &err);
-        printf("  PNG still %s: %.1f ms\n", png, 1e3 * (now_s() - t0));
+        printf("  PNG still %s: %.1f ms\n", png, 1e3 * (amph_clock_seconds() - t0));
     }
     dt = measure(&b, run_convert, repeat, &cpu);
     row("RGBA -> yuv420p (libswscale, bilinear)", dt, cpu, "");
@@ -411,16 +408,16 @@ int main(int argc, char **argv) {
                  w, h, path);
         FILE *quiet = tmpfile();
         amph_console *c = amph_console_create(quiet, stderr);
-        if (!c || !quiet) die("console", &err);
+        if (!c || !quiet || amph_film_register(c, &err) != 0) die("console", &err);
         /* open the context and the renderer first, as an earlier snapshot would */
         char warm[256], png_path[64];
         snprintf(png_path, sizeof png_path, "/tmp/amph_bench_%ld.png", (long)getpid());
         snprintf(warm, sizeof warm, "set render.width %d; set render.height %d; snapshot %s", w, h, png_path);
         if (amph_console_exec(c, warm, "bench") != 0) return 1;
         remove(png_path);
-        double t_start = now_s();
+        double t_start = amph_clock_seconds();
         if (amph_console_exec(c, cmd, "bench") != 0) return 1;
-        double wall = now_s() - t_start;
+        double wall = amph_clock_seconds() - t_start;
         amph_console_destroy(c);
         fclose(quiet);
         remove(path);

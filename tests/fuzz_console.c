@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "app.h"
 #include "console.h"
 
 /// Simulated seconds one fuzzed command may ask for.
@@ -35,7 +36,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     if (!text) return 0;
     memcpy(text, data, size);
     text[size] = '\0';
-    amph_console *c = amph_console_create(g_sink, g_sink);
+    amph_err err;
+    amph_console *c = amph_app_console_create(g_sink, g_sink, &err); /* every module of the build */
     if (c) {
         amph_console_set_max_sim_seconds(c, FUZZ_MAX_SIM_SECONDS);
         amph_console_allow_writes(c, 0);

@@ -301,9 +301,51 @@ AMPH_TEST(console, list_shows_a_prefix) {
     for (const char *line = out; *line; line = strchr(line, '\n') + 1) ENSURE(starts_with(line, "foot."));
     ENSURE(strstr(out, "foot.r1") && strstr(out, "[0.0001, 0.2]") && strstr(out, "half-height of the D"));
     ENSURE(amph_console_exec(fx.c, "list", "-c") == 0);
-    ENSURE(count_lines(take(fx.out)) == (int)amph_param_count());
+    ENSURE(count_lines(take(fx.out)) == (int)amph_console_param_count(fx.c)); /* physics and view tables */
     ENSURE(amph_console_exec(fx.c, "list nothing", "-c") < 0);
     ENSURE(strstr(take(fx.err), "list: no parameter starts with 'nothing'") != NULL);
+    fx_close(&fx);
+}
+
+AMPH_TEST(console, compiled_model_follows_the_spec) {
+    /* A parameter that needs no rebuild reaches the world between two runs
+       without a rebuild (and a reset of one does not rebuild either); one
+       that rebuilds says so; a view setting never touches the world. The
+       eccentric turns at exactly motor.omega in speed mode, so the trace's
+       last speed tells which value the steps used. */
+    fixture fx;
+    ENSURE(fx_open(&fx) == 0);
+    ENSURE(amph_console_exec(fx.c, "set motor.omega 20; run 0.2", "-c") == 0);
+    const amph_trace *tr = amph_console_trace(fx.c);
+    ENSURE_NEAR(tr->s[tr->n - 1].rotor_speed, 20.0, 0.0);
+    ENSURE(amph_console_exec(fx.c, "set motor.omega 30; run 0.2", "-c") == 0);
+    ENSURE_NEAR(tr->s[tr->n - 1].rotor_speed, 30.0, 0.0);
+    ENSURE_NEAR(tr->s[tr->n - 1].t, 0.4, 1e-9); /* the same world went on */
+    ENSURE(amph_console_exec(fx.c, "reset motor.omega; run 0.1; set render.width 640; set camera.y 0.1; run 0.1", "-c") == 0);
+    ENSURE_NEAR(tr->s[tr->n - 1].rotor_speed, 24.0, 0.0);
+    ENSURE_NEAR(tr->s[tr->n - 1].t, 0.6, 1e-9);
+    ENSURE(!strcmp(take(fx.out), ""));
+    ENSURE(amph_console_exec(fx.c, "set foot.r2 6mm; run 0.1", "-c") == 0);
+    ENSURE(!strcmp(take(fx.out), "world rebuilt (foot.r2 changed): t = 0\n"));
+    const amph_compiled *cm = amph_console_compiled(fx.c, NULL);
+    ENSURE(cm != NULL);
+    ENSURE_NEAR(cm->geom.foot[0].r2eq, M_PI * 0.006 / 4.0, 1e-15);
+    ENSURE_NEAR(cm->water.foot[1].r2eq, M_PI * 0.006 / 4.0, 1e-15);
+    /* a view setting is not a physics parameter: a sweep over it is refused */
+    ENSURE(amph_console_exec(fx.c, "sweep render.width 100 200 50", "-c") < 0);
+    ENSURE(strstr(take(fx.err), "render.width is a view setting") != NULL);
+    fx_close(&fx);
+}
+
+AMPH_TEST(console, modules_register_commands) {
+    fixture fx;
+    ENSURE(fx_open(&fx) == 0);
+    size_t n = amph_console_command_count(fx.c);
+    ENSURE(amph_console_command_find(fx.c, "sweep") && amph_console_command_find(fx.c, "set"));
+    static const amph_command dup[] = {{"sweep", "", "again", 0, 0, AMPH_ARG_NONE, NULL}};
+    amph_err e;
+    ENSURE(amph_console_add_commands(fx.c, dup, 1, &e) < 0 && strstr(e.msg, "'sweep' is registered twice"));
+    ENSURE(amph_console_command_count(fx.c) == n);
     fx_close(&fx);
 }
 
@@ -331,7 +373,8 @@ AMPH_TEST(console, echo_help_and_quit) {
     ENSURE(!strcmp(take(fx.out), "a  b c\nx\n\n"));
     ENSURE(amph_console_exec(fx.c, "help", "-c") == 0);
     const char *out = take(fx.out);
-    for (size_t i = 0; i < amph_command_count(); i++) ENSURE(strstr(out, amph_command_at(i)->name));
+    for (size_t i = 0; i < amph_console_command_count(fx.c); i++) /* commands are registered per console */
+        ENSURE(strstr(out, amph_console_command_at(fx.c, i)->name));
     ENSURE(amph_console_exec(fx.c, "help sweep", "-c") == 0);
     ENSURE(starts_with(take(fx.out), "sweep NAME FROM TO STEP"));
     ENSURE(amph_console_exec(fx.c, "help foot.r1", "-c") == 0);

@@ -12,7 +12,9 @@
 #include <unistd.h>
 
 #include "amph_sim.h"
+#include "compiled.h"
 #include "console.h"
+#include "film.h"
 #include "ensure.h"
 #include "render_draw.h"
 #include "render_egl.h"
@@ -44,12 +46,13 @@ AMPH_TEST(film, frame_of_the_floating_robot) {
     amph_model_default(&m);
     m.motor_omega = 0.0;
     amph_err e;
-    amph_sim *s = amph_sim_create(&m, &e);
+    amph_compiled s_cm;
+    amph_sim *s = sim_from(&m, &s_cm, &e);
     ENSURE(s != NULL);
-    ENSURE(amph_sim_run(s, &m, 2.0, NULL, &e) == 0);
+    ENSURE(amph_sim_run(s, &s_cm, 2.0, NULL, &e) == 0);
     static amph_scene sc;
-    amph_scene_opts o = {1, 0.0, 1.0};
-    amph_scene_fill(s, &m, NULL, &o, &sc);
+    amph_scene_opts o = {1, 0.0, 1.0, 0.045};
+    amph_scene_fill(s, NULL, &o, &sc); /* the world's own compiled model; camera.y was a model field */
     amph_state st;
     amph_sim_state(s, &st);
 
@@ -125,7 +128,7 @@ AMPH_TEST(film, snapshot_and_record_write_files) {
     ENSURE(mkdtemp(dir) != NULL);
     FILE *out = tmpfile(), *err = tmpfile();
     amph_console *c = amph_console_create(out, err);
-    ENSURE(c != NULL);
+    ENSURE(c != NULL && amph_film_register(c, NULL) == 0); /* the film is a module now */
     char cmd[512], png[160], mp4[160];
     snprintf(png, sizeof png, "%s/frame.png", dir);
     snprintf(mp4, sizeof mp4, "%s/clip.mp4", dir);
@@ -166,7 +169,7 @@ AMPH_TEST(film, unwritable_paths_leave_nothing) {
     for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++) {
         FILE *out = tmpfile(), *err = tmpfile();
         amph_console *c = amph_console_create(out, err);
-        ENSURE(c != NULL);
+        ENSURE(c != NULL && amph_film_register(c, NULL) == 0); /* the film is a module now */
         char cmd[256];
         snprintf(cmd, sizeof cmd, "set render.width 64; set render.height 36; %s %s%s", cmds[i][0], dir, cmds[i][1]);
         int rc = amph_console_exec(c, cmd, "-c");

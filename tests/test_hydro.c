@@ -64,5 +64,7 @@ AMPH_TEST(hydro, added_mass) {
     amph_model m;
     amph_model_default(&m);
     /* eq 22 times L_p, b_e = r2,eq/2: 1.4 * 0.5 * 1000 * pi * (2.7488936e-3)^2 * 0.09 */
-    ENSURE_NEAR(amph_hydro_added_mass(&m), 1.4955684e-3, 1e-9);
+    amph_hydro_coef c;
+    amph_hydro_coef_from_model(&m, &c); /* added mass takes the foot's coefficients now */
+    ENSURE_NEAR(amph_hydro_added_mass(&c, m.water_cv), 1.4955684e-3, 1e-9);
 }

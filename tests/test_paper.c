@@ -6,6 +6,7 @@
 #include <stdio.h>
 
 #include "amph_sim.h"
+#include "compiled.h"
 #include "ensure.h"
 
 static int point(double omega, double dt, amph_metrics *r) {
@@ -14,7 +15,7 @@ static int point(double omega, double dt, amph_metrics *r) {
     m.motor_omega = omega;
     m.dt = dt;
     amph_err e;
-    int rc = amph_experiment_point(&m, 15.0, 15.0, r, &e);
+    int rc = experiment(&m, 15.0, 15.0, r, &e);
     if (rc < 0) fprintf(stderr, "omega %g: %s\n", omega, e.msg);
     return rc;
 }

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "amph_sim.h"
+#include "compiled.h"
 #include "ensure.h"
 
 static amph_model defaults(void) {
@@ -21,9 +22,10 @@ AMPH_TEST(sim, static_draft) {
     amph_model m = defaults();
     m.motor_omega = 0.0;
     amph_err e;
-    amph_sim *s = amph_sim_create(&m, &e);
+    amph_compiled s_cm;
+    amph_sim *s = sim_from(&m, &s_cm, &e);
     ENSURE(s != NULL);
-    ENSURE(amph_sim_run(s, &m, 3.0, NULL, &e) == 0);
+    ENSURE(amph_sim_run(s, &s_cm, 3.0, NULL, &e) == 0);
     amph_state st;
     amph_sim_state(s, &st);
     double draft = -0.5 * (st.front.y_low + st.hind.y_low);
@@ -43,14 +45,15 @@ AMPH_TEST(sim, centre_of_mass_kept_without_forces) {
     m.ground = 0;
     m.motor_omega = 34.0;
     amph_err e;
-    amph_sim *s = amph_sim_create(&m, &e);
+    amph_compiled s_cm;
+    amph_sim *s = sim_from(&m, &s_cm, &e);
     ENSURE(s != NULL);
     amph_state st;
     amph_sim_state(s, &st);
     const double x0 = st.com_x, y0 = st.com_y;
     double worst = 0.0, axis_min = INFINITY, axis_max = -INFINITY;
     for (int k = 0; k < 5000; k++) {
-        ENSURE(amph_sim_step(s, &m, &e) == 0);
+        ENSURE(amph_sim_step(s, &s_cm, &e) == 0);
         amph_sim_state(s, &st);
         double d = fabs(st.com_x - x0);
         if (d > worst) worst = d;
@@ -70,7 +73,8 @@ static double torque_swing(double tau, double seconds, int *err) {
     m.motor_torque = tau;
     m.motor_omega0 = 0.0;
     amph_err e;
-    amph_sim *s = amph_sim_create(&m, &e);
+    amph_compiled s_cm;
+    amph_sim *s = sim_from(&m, &s_cm, &e);
     if (!s) {
         *err = 1;
         return 0.0;
@@ -78,7 +82,7 @@ static double torque_swing(double tau, double seconds, int *err) {
     double top = 0.0;
     amph_state st;
     for (double t = 0.0; t < seconds; t += m.dt) {
-        if (amph_sim_step(s, &m, &e) < 0) {
+        if (amph_sim_step(s, &s_cm, &e) < 0) {
             *err = 1;
             break;
         }
@@ -117,11 +121,12 @@ static uint64_t run_hash(void) {
     amph_model m = defaults();
     m.motor_omega = 30.0;
     amph_err e;
-    amph_sim *s = amph_sim_create(&m, &e);
+    amph_compiled s_cm;
+    amph_sim *s = sim_from(&m, &s_cm, &e);
     if (!s) return 0;
     amph_trace tr = {0};
     uint64_t h = 1469598103934665603ull;
-    if (amph_sim_run(s, &m, 2.0, &tr, &e) == 0) h = fnv(h, tr.s, tr.n * sizeof tr.s[0]);
+    if (amph_sim_run(s, &s_cm, 2.0, &tr, &e) == 0) h = fnv(h, tr.s, tr.n * sizeof tr.s[0]);
     amph_trace_free(&tr);
     amph_sim_destroy(s);
     return h;
@@ -140,9 +145,10 @@ AMPH_TEST(sim, blow_up_is_an_error) {
     m.added_mass = 1;
     m.water_cv = 10.0;
     amph_err e;
-    amph_sim *s = amph_sim_create(&m, &e);
+    amph_compiled s_cm;
+    amph_sim *s = sim_from(&m, &s_cm, &e);
     ENSURE(s != NULL);
-    int rc = amph_sim_run(s, &m, 5.0, NULL, &e);
+    int rc = amph_sim_run(s, &s_cm, 5.0, NULL, &e);
     amph_sim_destroy(s);
     ENSURE(rc < 0);
     ENSURE(strstr(e.msg, "blew up") != NULL);
@@ -154,7 +160,7 @@ AMPH_TEST(sim, metrics_whole_periods) {
     m.motor_omega = 20.0;
     amph_metrics r;
     amph_err e;
-    ENSURE(amph_experiment_point(&m, 2.0, 10.0, &r, &e) == 0);
+    ENSURE(experiment(&m, 2.0, 10.0, &r, &e) == 0);
     ENSURE(r.periods == 31);
     ENSURE_NEAR(r.t1 - r.t0, 31 * 2.0 * M_PI / 20.0, 0.01);
     ENSURE_NEAR(r.omega_mean, 20.0, 0.01 * 20.0);
@@ -173,7 +179,7 @@ static double kinetic_energy(const amph_sim *s) {
     amph_bw_body(s->w, s->top, &b);
     double ax, ay;
     amph_bw_point_velocity(s->w, s->top, b.x, b.y, &ax, &ay);
-    const double m = s->geo.m_rotor, ex = ax + s->u[0], ey = ay + s->u[1];
+    const double m = s->cm.geom.m_rotor, ex = ax + s->u[0], ey = ay + s->u[1];
     return 0.5 * s->top_mass * (b.vx * b.vx + b.vy * b.vy) + 0.5 * s->top_inertia * b.w * b.w -
            0.5 * m * (ax * ax + ay * ay) + 0.5 * m * (ex * ex + ey * ey) +
            0.5 * s->rotor_inertia * (b.w + s->theta_dot) * (b.w + s->theta_dot);
@@ -191,12 +197,13 @@ AMPH_TEST(sim, motor_work_becomes_kinetic_energy) {
     m.motor_mode = AMPH_MOTOR_TORQUE;
     m.motor_torque = 5e-5;
     amph_err e;
-    amph_sim *s = amph_sim_create(&m, &e);
+    amph_compiled s_cm;
+    amph_sim *s = sim_from(&m, &s_cm, &e);
     ENSURE(s != NULL);
     double work = 0.0;
     amph_state st;
     for (int k = 0; k < 1000; k++) {
-        ENSURE(amph_sim_step(s, &m, &e) == 0);
+        ENSURE(amph_sim_step(s, &s_cm, &e) == 0);
         amph_sim_state(s, &st);
         work += st.motor_power * m.dt;
     }
@@ -205,4 +212,23 @@ AMPH_TEST(sim, motor_work_becomes_kinetic_energy) {
     /* after 1 s the eccentric turns at about 130 rad/s: tau t / I_A roughly */
     ENSURE(st.rotor_speed > 100.0);
     ENSURE_NEAR(ke, work, 0.02 * work);
+}
+
+AMPH_TEST(sim, step_refuses_a_model_of_another_build) {
+    /* The world remembers the build key of its compiled model: a model whose
+       motor speed differs steps it (an option, not a build), one whose foot
+       differs is refused with a message saying to rebuild. */
+    amph_model m = defaults();
+    amph_compiled a, b, c;
+    amph_err e;
+    amph_sim *s = sim_from(&m, &a, &e);
+    ENSURE(s != NULL);
+    m.motor_omega = 31.0;
+    ENSURE(amph_compile(&m, &b, &e) == 0 && b.build_key == a.build_key);
+    ENSURE(amph_sim_step(s, &b, &e) == 0);
+    m.foot_r1 = 0.012;
+    ENSURE(amph_compile(&m, &c, &e) == 0 && c.build_key != a.build_key);
+    ENSURE(amph_sim_step(s, &c, &e) < 0 && strstr(e.msg, "another build") && strstr(e.msg, "rebuild"));
+    ENSURE(amph_sim_update(s, &c, &e) < 0);
+    amph_sim_destroy(s);
 }

@@ -1,0 +1,238 @@
+// SPDX-License-Identifier: MIT
+// amphibox — the Box2D 2.4.1 bridge: the one file that includes Box2D.
+// SI at the API, Box2D units inside: 1 unit = 1 cm (AMPH_B2_LENGTH), 1 unit of
+// mass = 1 g (AMPH_B2_MASS), seconds. Derived scales are below; nothing else in
+// the project converts units for Box2D.
+#include "amph_bridge.h"
+
+#include <box2d/box2d.h>
+
+#include <cmath>
+#include <new>
+
+namespace {
+
+constexpr double L = AMPH_B2_LENGTH;          // length
+constexpr double M = AMPH_B2_MASS;            // mass
+constexpr double F = M * L;                   // force: kg m/s^2 -> g cm/s^2
+constexpr double T = M * L * L;               // torque and inertia
+constexpr int kMaxBodies = 32;
+constexpr int kMaxJoints = 16;
+
+}  // namespace
+
+struct amph_bw {
+    b2World world;
+    b2Body *body[kMaxBodies];
+    int nbody = 0;
+    b2Joint *joint[kMaxJoints];
+    int njoint = 0;
+    int nshape = 0;
+    double ox = 0.0;  // world x (m) of Box2D's origin
+    explicit amph_bw(b2Vec2 g) : world(g) {}
+};
+
+static b2Vec2 to_b2(const amph_bw *w, double x, double y) {
+    return b2Vec2((float)((x - w->ox) * L), (float)(y * L));
+}
+
+extern "C" {
+
+amph_bw *amph_bw_create(double gx, double gy) {
+    amph_bw *w = new (std::nothrow) amph_bw(b2Vec2((float)(gx * L), (float)(gy * L)));
+    if (!w) return nullptr;
+    w->world.SetAllowSleeping(false);
+    return w;
+}
+
+void amph_bw_destroy(amph_bw *w) { delete w; }
+
+void amph_bw_set_gravity(amph_bw *w, double gx, double gy) {
+    w->world.SetGravity(b2Vec2((float)(gx * L), (float)(gy * L)));
+}
+
+static bool body_ok(const amph_bw *w, int body) { return body >= 0 && body < w->nbody; }
+
+static int add(amph_bw *w, b2Body *b) {
+    if (!b) return -1;
+    if (w->nbody == kMaxBodies) {
+        w->world.DestroyBody(b);
+        return -1;
+    }
+    w->body[w->nbody] = b;
+    return w->nbody++;
+}
+
+int amph_bw_add_static_body(amph_bw *w) {
+    b2BodyDef bd;
+    bd.type = b2_staticBody;
+    bd.position = to_b2(w, 0.0, 0.0);
+    return add(w, w->world.CreateBody(&bd));
+}
+
+int amph_bw_add_static_box(amph_bw *w, double cx, double cy, double hw, double hh, double friction) {
+    if (!(hw > 0.0) || !(hh > 0.0)) return -1;
+    b2BodyDef bd;
+    bd.type = b2_staticBody;
+    bd.position = to_b2(w, cx, cy);
+    int id = add(w, w->world.CreateBody(&bd));
+    if (id < 0) return id;
+    b2PolygonShape box;
+    box.SetAsBox((float)(hw * L), (float)(hh * L));
+    b2FixtureDef fd;
+    fd.shape = &box;
+    fd.friction = (float)friction;
+    if (!w->body[id]->CreateFixture(&fd)) return -1;
+    w->nshape++;
+    return id;
+}
+
+int amph_bw_add_body(amph_bw *w, double x, double y, double a, double mass, double cx, double cy, double I) {
+    b2BodyDef bd;
+    bd.type = b2_dynamicBody;
+    bd.position = to_b2(w, x, y);
+    bd.angle = (float)a;
+    bd.allowSleep = false;
+    b2Body *b = w->world.CreateBody(&bd);
+    int id = add(w, b);
+    if (id < 0) return id;
+    b2MassData md;
+    md.mass = (float)(mass * M);
+    md.center = b2Vec2((float)(cx * L), (float)(cy * L));
+    md.I = (float)((I + mass * (cx * cx + cy * cy)) * T);  // about the body origin
+    b->SetMassData(&md);
+    return id;
+}
+
+
+int amph_bw_add_polygon(amph_bw *w, int body, const double (*pts)[2], int n, double friction, int group) {
+    if (!body_ok(w, body) || n < 3 || n > b2_maxPolygonVertices) return -1;
+    b2Vec2 v[b2_maxPolygonVertices];
+    for (int i = 0; i < n; i++) v[i] = b2Vec2((float)(pts[i][0] * L), (float)(pts[i][1] * L));
+    b2PolygonShape poly;
+    poly.Set(v, n);
+    b2Body *b = w->body[body];
+    b2MassData keep;
+    b->GetMassData(&keep);
+    b2FixtureDef fd;
+    fd.shape = &poly;
+    fd.density = 0.0f;
+    fd.friction = (float)friction;
+    fd.filter.groupIndex = (int16)group;
+    b2Fixture *f = b->CreateFixture(&fd);
+    if (b->GetType() == b2_dynamicBody) b->SetMassData(&keep);
+    return f ? w->nshape++ : -1;
+}
+
+int amph_bw_add_circle(amph_bw *w, int body, double cx, double cy, double r, double friction, int group) {
+    if (!body_ok(w, body) || !(r > 0.0)) return -1;
+    b2CircleShape c;
+    c.m_p = b2Vec2((float)(cx * L), (float)(cy * L));
+    c.m_radius = (float)(r * L);
+    b2Body *b = w->body[body];
+    b2MassData keep;
+    b->GetMassData(&keep);
+    b2FixtureDef fd;
+    fd.shape = &c;
+    fd.density = 0.0f;
+    fd.friction = (float)friction;
+    fd.filter.groupIndex = (int16)group;
+    b2Fixture *f = b->CreateFixture(&fd);
+    if (b->GetType() == b2_dynamicBody) b->SetMassData(&keep);
+    return f ? w->nshape++ : -1;
+}
+
+static int add_joint(amph_bw *w, b2Joint *j) {
+    if (!j) return -1;
+    if (w->njoint == kMaxJoints) {
+        w->world.DestroyJoint(j);
+        return -1;
+    }
+    w->joint[w->njoint] = j;
+    return w->njoint++;
+}
+
+int amph_bw_add_weld(amph_bw *w, int a, int b, double x, double y, double stiffness, double damping) {
+    if (!body_ok(w, a) || !body_ok(w, b) || a == b) return -1;
+    b2WeldJointDef jd;
+    jd.Initialize(w->body[a], w->body[b], to_b2(w, x, y));
+    jd.stiffness = (float)(stiffness * T);
+    jd.damping = (float)(damping * T);
+    jd.collideConnected = false;
+    return add_joint(w, w->world.CreateJoint(&jd));
+}
+
+void amph_bw_apply_force(amph_bw *w, int body, double fx, double fy, double px, double py) {
+    w->body[body]->ApplyForce(b2Vec2((float)(fx * F), (float)(fy * F)), to_b2(w, px, py), true);
+}
+
+void amph_bw_apply_impulse(amph_bw *w, int body, double jx, double jy, double px, double py, double ang) {
+    b2Body *b = w->body[body];
+    b->ApplyLinearImpulse(b2Vec2((float)(jx * F), (float)(jy * F)), to_b2(w, px, py), true);
+    b->ApplyAngularImpulse((float)(ang * T), true);
+}
+
+void amph_bw_apply_torque(amph_bw *w, int body, double t) { w->body[body]->ApplyTorque((float)(t * T), true); }
+
+void amph_bw_set_velocity(amph_bw *w, int body, double vx, double vy, double av) {
+    w->body[body]->SetLinearVelocity(b2Vec2((float)(vx * L), (float)(vy * L)));
+    w->body[body]->SetAngularVelocity((float)av);
+}
+
+void amph_bw_step(amph_bw *w, double dt, int vel_iters, int pos_iters) {
+    w->world.Step((float)dt, vel_iters, pos_iters);
+}
+
+void amph_bw_follow(amph_bw *w, int focus_body, double reach) {
+    double x = (double)w->body[focus_body]->GetPosition().x / L;
+    if (std::fabs(x) <= reach) return;
+    w->world.ShiftOrigin(b2Vec2((float)(x * L), 0.0f));
+    w->ox += x;
+}
+
+void amph_bw_body(const amph_bw *w, int body, amph_body_state *o) {
+    const b2Body *b = w->body[body];
+    b2Vec2 p = b->GetPosition(), c = b->GetWorldCenter(), v = b->GetLinearVelocity();
+    o->x = p.x / L + w->ox;
+    o->y = p.y / L;
+    o->angle = b->GetAngle();
+    o->cx = c.x / L + w->ox;
+    o->cy = c.y / L;
+    o->vx = v.x / L;
+    o->vy = v.y / L;
+    o->w = b->GetAngularVelocity();
+}
+
+void amph_bw_world_point(const amph_bw *w, int body, double lx, double ly, double *x, double *y) {
+    // In double, from the body's float pose, so that small offsets keep their precision.
+    const b2Body *b = w->body[body];
+    double a = b->GetAngle(), c = std::cos(a), s = std::sin(a);
+    b2Vec2 p = b->GetPosition();
+    *x = p.x / L + w->ox + c * lx - s * ly;
+    *y = p.y / L + s * lx + c * ly;
+}
+
+void amph_bw_point_velocity(const amph_bw *w, int body, double px, double py, double *vx, double *vy) {
+    const b2Body *b = w->body[body];
+    b2Vec2 c = b->GetWorldCenter(), v = b->GetLinearVelocity();
+    double om = b->GetAngularVelocity();
+    double rx = px - (c.x / L + w->ox), ry = py - c.y / L;
+    *vx = v.x / L - om * ry;
+    *vy = v.y / L + om * rx;
+}
+
+void amph_bw_global_init(void) {
+    // b2Contact's shape registry is filled on the first contact; make one here.
+    amph_bw *w = amph_bw_create(0.0, -9.81);
+    if (!w) return;
+    amph_bw_add_static_box(w, 0.0, -0.5, 1.0, 0.5, 0.5);
+    int b = amph_bw_add_body(w, 0.0, 0.005, 0.0, 0.01, 0.0, 0.0, 1e-7);
+    amph_bw_add_circle(w, b, 0.0, 0.0, 0.01, 0.5, 0);
+    const double sq[4][2] = {{-0.01, -0.01}, {0.01, -0.01}, {0.01, 0.01}, {-0.01, 0.01}};
+    int b2 = amph_bw_add_body(w, 0.05, 0.005, 0.0, 0.01, 0.0, 0.0, 1e-7);
+    amph_bw_add_polygon(w, b2, sq, 4, 0.5, 0);
+    amph_bw_step(w, 1e-3, 8, 3);
+    amph_bw_destroy(w);
+}
+
+}  // extern "C"

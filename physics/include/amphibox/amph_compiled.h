@@ -1,0 +1,94 @@
+// SPDX-License-Identifier: MIT
+// amphibox — the compiled model: what building and stepping a world use, and
+// all they use. The parameter table (amph_model.h) is the editable spec; the
+// compile step turns it into this const struct, as MuJoCo's mj_compile turns
+// an mjSpec into an mjModel: derived geometry, each foot's outline and mass
+// properties, its water coefficients, the terrain, and the options that may
+// change between steps. A world remembers the build key of the compiled
+// model it was built from and refuses a step under one of another build.
+//
+// Error contract: functions returning int give 0 on success and a negative
+// value on error, with a one-line message in *err.
+#ifndef AMPH_COMPILED_H
+#define AMPH_COMPILED_H
+
+#include <stdint.h>
+
+#include "amph_error.h"
+#include "amph_export.h"
+#include "amph_hydro.h"
+#include "amph_model.h"
+#include "amph_robot.h"
+#include "amph_terrain.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/// Scene layout of the default pool, m: it runs from this far behind the
+/// start to world.pool_length ahead of it, with banks of flat ground on both
+/// sides and a slab under everything.
+#define AMPH_POOL_BEHIND 2.0
+#define AMPH_POOL_BANK 1.0
+#define AMPH_POOL_SLAB 0.05
+
+/// Physics options: may change between two steps of one world.
+typedef struct amph_option {
+    double dt;       ///< s, time step
+    int vel_iters;   ///< Box2D velocity iterations
+    int pos_iters;   ///< Box2D position iterations
+    double g;        ///< m/s^2, gravitational acceleration (down)
+    double settle;   ///< s, skipped at the start of a run by the metrics
+} amph_option;
+
+/// The motor: may change between two steps (omega0 and the starting angle
+/// act when the world is built).
+typedef struct amph_motor {
+    int mode;        ///< amph_motor_mode
+    double omega;    ///< rad/s, speed mode
+    double torque;   ///< N*m, torque mode
+    double omega0;   ///< rad/s, initial relative speed in torque mode (build)
+    double angle0;   ///< rad, initial eccentric angle (build)
+} amph_motor;
+
+/// The water on one foot: which model, its coefficients, its added mass.
+typedef struct amph_water {
+    int model;                 ///< amph_water_model
+    int added_mass;            ///< 1: apply m_add[i] against each foot's vertical acceleration
+    amph_hydro_coef foot[2];   ///< front [0] and hind [1]
+    double m_add[2];           ///< kg, eq 22 times L_p, per foot
+} amph_water;
+
+/// The robot's frame as Box2D builds it.
+typedef struct amph_frame {
+    int rigid;          ///< 1: one rigid body; 0: legs on soft weld joints
+    double k_theta;     ///< N*m/rad, leg-spine stiffness (rigid 0)
+    double c_theta;     ///< N*m*s/rad, leg-spine damping (rigid 0)
+    double L_h, L_v;    ///< m, spine and leg length
+    double beam_a;      ///< m, beam thickness in the plane
+} amph_frame;
+
+/// Everything a world is built and stepped from. Plain data: copy it freely.
+typedef struct amph_compiled {
+    uint64_t build_key;     ///< hash of every parameter that shapes the world
+    amph_option opt;
+    amph_motor motor;
+    amph_frame frame;
+    amph_robot_geom geom;   ///< masses, inertias and the two feet
+    amph_water water;
+    amph_terrain terrain;
+    double draft;           ///< m, static draft of each foot (paper's water model)
+} amph_compiled;
+
+/// Checks the spec (amph_model_check) and compiles it into out.
+AMPH_API int amph_compile(const amph_model *spec, amph_compiled *out, amph_err *err);
+
+/// The build key of a spec: an FNV-1a hash of the values of every parameter
+/// whose table row says it rebuilds the world.
+AMPH_API uint64_t amph_build_key(const amph_model *spec);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,172 @@
+// SPDX-License-Identifier: MIT
+// amphibox — the spec: every physics parameter of the robot, the water, the
+// world and the simulation, in SI units, with the defaults of Table 1 of the
+// reference paper. One table (amph_params.c) lists each parameter once; the
+// console, `list`, `help`, validation and completion are all generated from it.
+// View settings (render, camera, record) are not here: they belong to the
+// program that draws (its own table, in the same console namespace).
+// amph_compile (amph_compiled.h) turns a spec into the model a world uses.
+//
+// Error contract: functions returning int give 0 on success and a negative value
+// on error, with a one-line message in *err.
+#ifndef AMPH_MODEL_H
+#define AMPH_MODEL_H
+
+#include <stddef.h>
+
+#include "amph_error.h"
+#include "amph_export.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---------------------------------------------------------------- enums */
+
+/// How the motor drives the eccentric.
+typedef enum amph_motor_mode {
+    AMPH_MOTOR_SPEED = 0,  ///< constant angular speed relative to the body
+    AMPH_MOTOR_TORQUE = 1, ///< constant torque, from initial speed motor.omega0
+} amph_motor_mode;
+
+/// Which water model acts on the feet.
+typedef enum amph_water_model {
+    AMPH_WATER_PAPER = 0, ///< Section 4 of the paper, eqs 38-45
+    AMPH_WATER_NONE = 1,  ///< no water forces at all
+} amph_water_model;
+
+/* ---------------------------------------------------------------- model */
+
+/// Every parameter, SI units. Filled with defaults by amph_model_default().
+typedef struct amph_model {
+    /* motor */
+    int motor_mode;      ///< amph_motor_mode
+    double motor_omega;  ///< rad/s, speed mode; + counterclockwise
+    double motor_torque; ///< N*m, torque mode; + counterclockwise
+    double motor_omega0; ///< rad/s, initial relative speed in torque mode
+    /* robot (U-shaped beam and motor) */
+    double m_motor;   ///< kg
+    double m_spine;   ///< kg
+    double m_leg;     ///< kg, each leg
+    double L_v;       ///< m, leg length
+    double L_h;       ///< m, spine length (also the body length for BL/s)
+    double k_theta;   ///< N*m/rad, leg-spine torsional stiffness
+    double c_theta;   ///< N*m*s/rad, leg-spine torsional damping (robot.rigid 0)
+    double k_L;       ///< N/m, axial leg stiffness (modes only)
+    double I_top;     ///< kg*m^2, motor + spine about the spine centre
+    double beam_a;    ///< m, beam section thickness (in the plane)
+    double beam_b;    ///< m, beam section width (out of the plane)
+    double beam_E;    ///< Pa, Young's modulus of the beam
+    int rigid;        ///< 1: one rigid body; 0: legs on soft weld joints
+    /* rotor (eccentric mass) */
+    double rotor_m;      ///< kg
+    double rotor_r;      ///< m, eccentricity r_p
+    double rotor_angle0; ///< rad, initial angle from the body's +x axis
+    /* feet */
+    double foot_m;      ///< kg, each foot
+    double foot_r1;     ///< m, half-height of the D (flat face is 2*r1)
+    double foot_r2;     ///< m, bulge of the D
+    double foot_length; ///< m, axial length L_p (out of the plane)
+    double foot_attach; ///< -, height of the leg joint on the flat face, 0 bottom .. 1 top
+    double cx_fwd, cx_back, cy_fwd, cy_back, cl; ///< -, drag and lift coefficients
+    /* water */
+    double water_rho;  ///< kg/m^3
+    int water_model;   ///< amph_water_model
+    int added_mass;    ///< 1: apply eq 22 added mass (times L_p) to each foot
+    double water_cv;   ///< -, added-mass coefficient c_V
+    /* world */
+    double g;           ///< m/s^2
+    int ground;         ///< 1: pool floor and banks collide with the robot
+    double friction;    ///< -, Coulomb friction robot/ground
+    double pool_length; ///< m
+    double pool_depth;  ///< m
+    /* simulation */
+    double dt;     ///< s, time step
+    int vel_iters; ///< Box2D velocity iterations
+    int pos_iters; ///< Box2D position iterations
+    /* metrics */
+    double settle; ///< s, skipped at the start of a run by `metrics`
+} amph_model;
+
+/// Fills m with the defaults (Table 1 of the paper and the world defaults).
+AMPH_API void amph_model_default(amph_model *m);
+
+/// Checks relations between parameters that single ranges cannot
+/// (for example the static draft must fit on the foot). 0 or negative.
+AMPH_API int amph_model_check(const amph_model *m, amph_err *err);
+
+/* ---------------------------------------------------------------- table */
+
+/// The kind of value a parameter holds.
+typedef enum amph_param_kind {
+    AMPH_REAL = 0, ///< a double
+    AMPH_INT = 1,  ///< an int with a range
+    AMPH_BOOL = 2, ///< an int, 0 or 1
+    AMPH_ENUM = 3, ///< an int indexing `choices`
+} amph_param_kind;
+
+/// One row of the parameter table.
+typedef struct amph_param {
+    const char *name;    ///< dotted name, e.g. "foot.cx_back"
+    const char *unit;    ///< SI unit as text: "m", "kg", "rad/s", "N*m", "-" ...
+    amph_param_kind kind;
+    size_t offset;       ///< offsetof(the struct the table describes, field)
+    double def, min, max;///< default and inclusive range, SI
+    int rebuild;         ///< 1: changing it rebuilds the world
+    const char *choices; ///< AMPH_ENUM: names separated by '|', e.g. "speed|torque";
+                         ///< AMPH_INT: the only values allowed, e.g. "0|1|4|8" (or NULL)
+    const char *doc;     ///< one line
+} amph_param;
+
+/// Row makers for a table describing struct T (field f of T).
+#define AMPH_ROW_REAL(T, name, unit, f, def, lo, hi, rb, doc) \
+    {name, unit, AMPH_REAL, offsetof(T, f), def, lo, hi, rb, NULL, doc}
+#define AMPH_ROW_INT(T, name, f, def, lo, hi, rb, doc) {name, "-", AMPH_INT, offsetof(T, f), def, lo, hi, rb, NULL, doc}
+#define AMPH_ROW_INT_OF(T, name, f, def, lo, hi, values, rb, doc) \
+    {name, "-", AMPH_INT, offsetof(T, f), def, lo, hi, rb, values, doc}
+#define AMPH_ROW_BOOL(T, name, f, def, rb, doc) {name, "-", AMPH_BOOL, offsetof(T, f), def, 0, 1, rb, NULL, doc}
+#define AMPH_ROW_ENUM(T, name, f, def, choices, nchoices, rb, doc) \
+    {name, "-", AMPH_ENUM, offsetof(T, f), def, 0, (nchoices) - 1, rb, choices, doc}
+
+/// Number of rows in the table.
+AMPH_API size_t amph_param_count(void);
+/// Row i (0 <= i < count).
+AMPH_API const amph_param *amph_param_at(size_t i);
+/// Row by exact name, or NULL.
+AMPH_API const amph_param *amph_param_find(const char *name);
+
+/// Reads a parameter's value as a double (ints and enums as their integer).
+AMPH_API double amph_param_get(const amph_model *m, const amph_param *p);
+/// Sets a parameter after checking its range (and integrality for int kinds).
+/// The message names the parameter, the value, the unit and the range.
+AMPH_API int amph_param_set(amph_model *m, const amph_param *p, double v, amph_err *err);
+/// Resolves an enum choice name ("torque") to its index; negative if none.
+AMPH_API int amph_param_choice(const amph_param *p, const char *word);
+/// Formats the value (enums by name, reals with %.6g) into buf.
+AMPH_API void amph_param_format(const amph_model *m, const amph_param *p, char *buf, size_t n);
+/// Formats the range as text ("[0, 1]", "speed|torque") into buf.
+AMPH_API void amph_param_format_range(const amph_param *p, char *buf, size_t n);
+
+/* ---------------------------------------------------------------- any table */
+
+/* The same rows describe other structs too (the program's view settings):
+   these work on the struct at `base` that a row's offset points into. */
+
+/// Reads row p of the struct at base as a double.
+AMPH_API double amph_param_value(const void *base, const amph_param *p);
+/// Sets row p of the struct at base after checking range and integrality.
+AMPH_API int amph_param_store(void *base, const amph_param *p, double v, amph_err *err);
+/// Formats row p of the struct at base (enums by name, reals with %.6g).
+AMPH_API void amph_param_format_value(const void *base, const amph_param *p, char *buf, size_t n);
+/// Formats the value v as row p shows it (enums by name, ints, reals %.6g).
+AMPH_API void amph_param_format_number(const amph_param *p, double v, char *buf, size_t n);
+/// Fills the struct at base with the defaults of rows[0..n).
+AMPH_API void amph_param_defaults(void *base, const amph_param *rows, size_t n);
+/// Checks that every row of rows[0..n) holds a value in its range.
+AMPH_API int amph_param_check_all(const void *base, const amph_param *rows, size_t n, amph_err *err);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

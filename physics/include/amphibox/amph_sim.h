@@ -1,0 +1,186 @@
+// SPDX-License-Identifier: MIT
+// amphibox — the simulation: a Box2D world holding the robot and the pool,
+// built from a compiled model and stepped under it (MuJoCo style: const
+// model, mutable state). Box2D's one-time set-up runs inside the library,
+// once (pthread_once), before the first world is made.
+//
+// Error contract: functions returning int give 0 on success and a negative value
+// on error, with a one-line message in *err. Stepping never allocates.
+#ifndef AMPH_SIM_H
+#define AMPH_SIM_H
+
+#include <stddef.h>
+
+#include "amph_clock.h"
+#include "amph_compiled.h"
+#include "amph_error.h"
+#include "amph_export.h"
+#include "amph_model.h"
+#include "amph_metrics.h"
+#include "amph_scene.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/// Opaque simulation state (world, bodies, time).
+typedef struct amph_sim amph_sim;
+
+/// Water forces on one foot in the last step, N, world axes.
+typedef struct amph_foot_forces {
+    double fx_drag;  ///< horizontal drag (eqs 38-39 without lift)
+    double fx_lift;  ///< lift, eq 40 (always forward, as printed)
+    double fy_buoy;  ///< buoyancy, eqs 42-43
+    double fy_drag;  ///< vertical drag, eqs 44-45
+    double fx, fy;   ///< totals
+    double px, py;   ///< point of application, m
+    double y_low;    ///< m, height of the foot's lowest point above the waterline
+    double vx, vy;   ///< m/s, velocity of the application point
+} amph_foot_forces;
+
+/// A snapshot of the state, SI units, world axes (x forward, y up).
+typedef struct amph_state {
+    double t;              ///< s
+    double com_x, com_y;   ///< m, centre of mass of the whole robot
+    double com_vx, com_vy; ///< m/s
+    double pitch;          ///< rad, body angle, + nose up (counterclockwise)
+    double rotor_angle;    ///< rad, eccentric angle relative to the body, unwrapped
+    double rotor_speed;    ///< rad/s, relative to the body
+    double motor_torque;   ///< N*m, on the eccentric from the motor
+    double motor_power;    ///< W, torque times relative speed
+    amph_foot_forces front, hind;
+    double body_x, body_y; ///< m, motor axis (spine centre)
+} amph_state;
+
+/// Which foot.
+enum { AMPH_FRONT = 0, AMPH_HIND = 1 };
+
+/// Creates one world from a compiled model; the robot starts at rest at its
+/// static equilibrium in the water. Thread-safe. Returns NULL on error.
+AMPH_API amph_sim *amph_sim_create(const amph_compiled *cm, amph_err *err);
+/// Frees the world. NULL is accepted.
+AMPH_API void amph_sim_destroy(amph_sim *s);
+
+/// Runs Box2D's one-time lazy set-up (its contact registry) if it has not
+/// run yet. amph_sim_create calls it; calling it again does nothing.
+AMPH_API void amph_sim_global_init(void);
+
+/// Advances one step of cm->opt.dt under cm, which must come from a spec with
+/// the same build key as the world's (options, motor and water coefficients
+/// may differ: they act from this step on). Never allocates. Fails (negative)
+/// on a model of another build, and when the state stops being finite or
+/// leaves the scene.
+AMPH_API int amph_sim_step(amph_sim *s, const amph_compiled *cm, amph_err *err);
+
+/// The compiled model the world was built from (with the options, motor and
+/// water of the last amph_sim_update).
+AMPH_API const amph_compiled *amph_sim_model(const amph_sim *s);
+
+/// Takes the options, motor and water coefficients of cm (of the same build)
+/// as the world's own, between two steps. Refuses a model of another build.
+AMPH_API int amph_sim_update(amph_sim *s, const amph_compiled *cm, amph_err *err);
+
+/// Reads the state after the last step.
+AMPH_API void amph_sim_state(const amph_sim *s, amph_state *out);
+/// Simulated time, s.
+AMPH_API double amph_sim_time(const amph_sim *s);
+/// World position of the eccentric mass, m.
+AMPH_API void amph_sim_eccentric(const amph_sim *s, double *x, double *y);
+
+/// For benchmarks: the Box2D world (bridge handle, a private header) inside
+/// a sim, so that a bare Box2D step of the very same bodies and joints can be
+/// timed beside amph_sim_step.
+AMPH_API struct amph_bw *amph_sim_bridge(amph_sim *s);
+/// For benchmarks: when on, each step also times its own Box2D step (wall
+/// clock); amph_sim_box2d_seconds() returns the total since it was turned on.
+AMPH_API void amph_sim_profile(amph_sim *s, int on);
+/// Seconds spent inside Box2D's step since amph_sim_profile(s, 1).
+AMPH_API double amph_sim_box2d_seconds(const amph_sim *s);
+
+
+/* ---------------------------------------------------------------- trace */
+
+/// One sample per step: what the metrics need.
+typedef struct amph_sample {
+    double t, com_x, pitch, rotor_angle, rotor_speed, motor_power;
+    double fy_front, fy_hind, fx_front, fx_hind;
+} amph_sample;
+
+/// A growable list of samples, reserved before stepping.
+typedef struct amph_trace {
+    amph_sample *s;
+    size_t n, cap;
+} amph_trace;
+
+/// Makes room for at least n more samples. 0 or negative (out of memory).
+AMPH_API int amph_trace_reserve(amph_trace *tr, size_t more, amph_err *err);
+/// Empties the trace (keeps its memory).
+AMPH_API void amph_trace_clear(amph_trace *tr);
+/// Frees the trace's memory.
+AMPH_API void amph_trace_free(amph_trace *tr);
+
+/// Steps for `seconds` of simulated time (rounded to whole steps), appending
+/// one sample per step to tr when tr is not NULL (its memory is reserved
+/// first, so the loop itself does not allocate). An empty trace first gets a
+/// sample of the starting state, so it holds steps + 1 samples.
+AMPH_API int amph_sim_run(amph_sim *s, const amph_compiled *cm, double seconds, amph_trace *tr,
+                          amph_err *err);
+
+/// Called after every step of amph_sim_run_observed; a negative return stops
+/// the run with that error.
+typedef int (*amph_step_fn)(void *ctx, const amph_sim *s, amph_err *err);
+
+/// amph_sim_run, calling `observe(ctx, s, err)` after each step (to film it).
+AMPH_API int amph_sim_run_observed(amph_sim *s, const amph_compiled *cm, double seconds, amph_trace *tr,
+                                   amph_step_fn observe, void *ctx, amph_err *err);
+
+/* ---------------------------------------------------------------- experiments */
+
+/// Runs one experiment point in a fresh world: settle, then measure, and fills
+/// out (amph_metrics.h). Thread-safe.
+AMPH_API int amph_experiment_point(const amph_compiled *cm, double settle, double measure,
+                                   amph_metrics *out, amph_err *err);
+
+/* ---------------------------------------------------------------- scene */
+
+/// A frame between two steps: out = a + u (b - a) for every point, disc,
+/// arrow, time and speed (0 <= u <= 1); trails and chart come from b. Shapes
+/// that differ in count between a and b come from b. out may alias b.
+AMPH_API void amph_scene_lerp(const amph_scene *a, const amph_scene *b, double u, amph_scene *out);
+
+/// Samples kept for trails and the strip chart (one per step, newest last).
+#define AMPH_HISTORY_LEN 8192
+
+/// What a frame shows of the past: each foot's path and horizontal force.
+/// Push once a step (amph_scene_history_push) while filming.
+typedef struct amph_scene_history {
+    size_t n;     ///< samples pushed so far (the ring holds the last AMPH_HISTORY_LEN)
+    double t[AMPH_HISTORY_LEN];
+    double foot_x[2][AMPH_HISTORY_LEN], foot_y[2][AMPH_HISTORY_LEN]; ///< m, middle of each flat face
+    double fx[2][AMPH_HISTORY_LEN];                                  ///< N, horizontal water force
+    double com_x[AMPH_HISTORY_LEN];                                  ///< m
+} amph_scene_history;
+
+/// Forgets every sample.
+AMPH_API void amph_scene_history_reset(amph_scene_history *h);
+/// Appends the sim's current state.
+AMPH_API void amph_scene_history_push(amph_scene_history *h, const amph_sim *s);
+
+/// What to put in a frame.
+typedef struct amph_scene_opts {
+    int forces;          ///< 1: force arrows on each foot
+    double trail_s;      ///< s of foot trail to draw (0: none)
+    double speed_window; ///< s over which the HUD speed is averaged
+    double focus_y;      ///< m, height of the point a following camera centres on
+} amph_scene_opts;
+
+/// Fills a frame from the sim (its own compiled model) and the history (h may
+/// be NULL). Never allocates.
+AMPH_API void amph_scene_fill(const amph_sim *s, const amph_scene_history *h, const amph_scene_opts *opts,
+                              amph_scene *out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,46 @@
+// SPDX-License-Identifier: MIT
+// amphibox — the compile step: the spec (parameter table) into the const
+// model that building and stepping use (amph_compiled.h).
+#include "amph_compiled.h"
+
+#include <string.h>
+
+int amph_compile(const amph_model *m, amph_compiled *c, amph_err *err) {
+    if (amph_model_check(m, err) < 0) return -1;
+    memset(c, 0, sizeof *c);
+    c->build_key = amph_build_key(m);
+
+    c->opt.dt = m->dt;
+    c->opt.vel_iters = m->vel_iters;
+    c->opt.pos_iters = m->pos_iters;
+    c->opt.g = m->g;
+    c->opt.settle = m->settle;
+
+    c->motor.mode = m->motor_mode;
+    c->motor.omega = m->motor_omega;
+    c->motor.torque = m->motor_torque;
+    c->motor.omega0 = m->motor_omega0;
+    c->motor.angle0 = m->rotor_angle0;
+
+    c->frame.rigid = m->rigid;
+    c->frame.k_theta = m->k_theta;
+    c->frame.c_theta = m->c_theta;
+    c->frame.L_h = m->L_h;
+    c->frame.L_v = m->L_v;
+    c->frame.beam_a = m->beam_a;
+
+    amph_robot_geometry(m, &c->geom);
+
+    c->water.model = m->water_model;
+    c->water.added_mass = m->added_mass;
+    for (int i = 0; i < 2; i++) {
+        amph_hydro_coef_from_model(m, &c->water.foot[i]);
+        c->water.m_add[i] = amph_hydro_added_mass(&c->water.foot[i], m->water_cv);
+    }
+    c->draft = amph_robot_static_draft(m);
+
+    if (amph_terrain_pool(&c->terrain, AMPH_POOL_BEHIND, m->pool_length, AMPH_POOL_BANK, m->pool_depth,
+                          AMPH_POOL_SLAB, m->friction, m->ground, err) != 0)
+        return -1;
+    return 0;
+}

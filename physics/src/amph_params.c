@@ -1,0 +1,258 @@
+// SPDX-License-Identifier: MIT
+// amphibox — the one parameter table. Defaults are Table 1 of the reference
+// paper (Section 2) and the coefficients of Section 4; everything is SI.
+#include <math.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "amph_compiled.h"
+#include "amph_model.h"
+#include "amph_robot.h"
+
+const char *amph_version(void) { return AMPH_VERSION_STRING; }
+
+int amph_errf(amph_err *err, const char *fmt, ...) {
+    if (err) {
+        va_list ap;
+        va_start(ap, fmt);
+        vsnprintf(err->msg, sizeof err->msg, fmt, ap);
+        va_end(ap);
+    }
+    return -1;
+}
+
+#define REAL(...) AMPH_ROW_REAL(amph_model, __VA_ARGS__)
+#define INT(...) AMPH_ROW_INT(amph_model, __VA_ARGS__)
+#define BOOL(...) AMPH_ROW_BOOL(amph_model, __VA_ARGS__)
+#define ENUM(...) AMPH_ROW_ENUM(amph_model, __VA_ARGS__)
+
+static const amph_param k_params[] = {
+    /* motor */
+    ENUM("motor.mode", motor_mode, AMPH_MOTOR_SPEED, "speed|torque", 2, 0,
+         "speed: constant eccentric speed motor.omega; torque: constant torque motor.torque"),
+    REAL("motor.omega", "rad/s", motor_omega, 24.0, -500.0, 500.0, 0,
+         "eccentric speed relative to the body in speed mode, + counterclockwise (front foot at +x)"),
+    REAL("motor.torque", "N*m", motor_torque, 5e-5, -0.01, 0.01, 0,
+         "constant motor torque in torque mode, + counterclockwise"),
+    REAL("motor.omega0", "rad/s", motor_omega0, 0.0, -500.0, 500.0, 1,
+         "initial eccentric speed relative to the body in torque mode"),
+    /* robot */
+    REAL("robot.m_motor", "kg", m_motor, 3e-3, 1e-6, 1.0, 1, "motor mass, at the spine centre (Table 1)"),
+    REAL("robot.m_spine", "kg", m_spine, 1e-3, 1e-6, 1.0, 1, "spine mass, uniform along L_h (Table 1)"),
+    REAL("robot.m_leg", "kg", m_leg, 1e-3, 1e-6, 1.0, 1, "mass of each leg, uniform along L_v (Table 1)"),
+    REAL("robot.L_v", "m", L_v, 0.075, 0.005, 1.0, 1, "leg length (Table 1)"),
+    REAL("robot.L_h", "m", L_h, 0.085, 0.005, 1.0, 1, "spine length; also the body length of BL/s (Table 1)"),
+    REAL("robot.k_theta", "N*m/rad", k_theta, 0.17, 1e-6, 1e3, 1,
+         "leg-spine torsional stiffness (Section 3.1; robot.rigid 0)"),
+    REAL("robot.c_theta", "N*m*s/rad", c_theta, 2e-5, 0.0, 1.0, 1,
+         "leg-spine torsional damping (robot.rigid 0; not in the paper)"),
+    REAL("robot.k_L", "N/m", k_L, 4.3e6, 1.0, 1e12, 0, "axial leg stiffness k_s = k_L (Section 3.1; modes only)"),
+    REAL("robot.I_top", "kg*m^2", I_top, 1.114e-6, 0.0, 1.0, 1,
+         "moment of inertia of motor and spine about the spine centre (Table 1)"),
+    REAL("robot.beam_a", "m", beam_a, 0.8e-3, 1e-5, 0.05, 1, "beam section thickness, in the plane (Table 1)"),
+    REAL("robot.beam_b", "m", beam_b, 2e-3, 1e-5, 0.05, 0, "beam section width, out of the plane (Table 1)"),
+    REAL("robot.E", "Pa", beam_E, 200e9, 1e6, 1e13, 0, "Young's modulus of the spring steel (Table 1)"),
+    BOOL("robot.rigid", rigid, 1, 1, "1: beam, motor and feet are one rigid body (Section 4); 0: legs on soft joints"),
+    /* rotor */
+    REAL("rotor.m", "kg", rotor_m, 0.7e-3, 0.0, 1.0, 1, "eccentric mass m_p (Table 1)"),
+    REAL("rotor.r", "m", rotor_r, 0.025, 0.0, 0.5, 1, "eccentricity r_p (Table 1)"),
+    REAL("rotor.angle0", "rad", rotor_angle0, -M_PI / 2, -2 * M_PI, 2 * M_PI, 1,
+         "initial eccentric angle from the body's +x axis (-pi/2: hanging down)"),
+    /* feet */
+    REAL("foot.m", "kg", foot_m, 0.4e-3, 1e-7, 1.0, 1, "mass of each foot m_f = m_h (Table 1)"),
+    REAL("foot.r1", "m", foot_r1, 0.010, 1e-4, 0.2, 1, "half-height of the D: the flat face is 2 r1 tall (Table 1)"),
+    REAL("foot.r2", "m", foot_r2, 0.007, 1e-4, 0.2, 1, "bulge of the D, forward of the flat face (Table 1)"),
+    REAL("foot.length", "m", foot_length, 0.090, 1e-3, 1.0, 1, "axial length L_p, out of the plane (Table 1)"),
+    REAL("foot.attach", "-", foot_attach, 0.5, 0.0, 1.0, 1,
+         "where the leg meets the flat face, as a fraction of its height from the bottom"),
+    REAL("foot.cx_fwd", "-", cx_fwd, 1.15, 0.0, 100.0, 0, "horizontal drag coefficient moving forward c_x,f (Section 4)"),
+    REAL("foot.cx_back", "-", cx_back, 2.15, 0.0, 100.0, 0, "horizontal drag coefficient moving backward c_x,b (Section 4)"),
+    REAL("foot.cy_fwd", "-", cy_fwd, 0.8, 0.0, 100.0, 0, "vertical drag coefficient moving up c_y,f (Section 4)"),
+    REAL("foot.cy_back", "-", cy_back, 0.8, 0.0, 100.0, 0, "vertical drag coefficient moving down c_y,b (Section 4)"),
+    REAL("foot.cl", "-", cl, 0.045, 0.0, 100.0, 0, "lift coefficient under vertical flow c_l (eq 40)"),
+    /* water */
+    REAL("water.rho", "kg/m^3", water_rho, 1000.0, 1.0, 2e4, 1, "water density"),
+    ENUM("water.model", water_model, AMPH_WATER_PAPER, "paper|none", 2, 1,
+         "paper: eqs 38-45 of Section 4; none: no water forces"),
+    BOOL("water.added_mass", added_mass, 0, 0, "1: each foot carries the added mass of eq 22 times L_p (off in Section 4)"),
+    REAL("water.cv", "-", water_cv, 1.4, 0.0, 10.0, 0, "added-mass coefficient c_V (eq 22)"),
+    /* world */
+    REAL("world.g", "m/s^2", g, 9.81, 0.0, 100.0, 0, "gravitational acceleration"),
+    BOOL("world.ground", ground, 1, 1, "1: the pool floor and banks collide with the robot; 0: no ground contact"),
+    REAL("world.friction", "-", friction, 0.6, 0.0, 10.0, 1, "Coulomb friction between robot and ground"),
+    REAL("world.pool_length", "m", pool_length, 10.0, 0.5, 1000.0, 1, "length of the pool ahead of the robot"),
+    REAL("world.pool_depth", "m", pool_depth, 0.10, 0.03, 10.0, 1, "depth of the pool"),
+    /* simulation */
+    REAL("sim.dt", "s", dt, 1e-3, 1e-5, 1e-2, 0, "time step"),
+    INT("sim.vel_iters", vel_iters, 8, 1, 500, 0, "Box2D velocity iterations per step"),
+    INT("sim.pos_iters", pos_iters, 3, 1, 500, 0, "Box2D position iterations per step"),
+    /* metrics */
+    REAL("metrics.settle", "s", settle, 5.0, 0.0, 1e5, 0, "time skipped at the start of a run by `metrics`"),
+};
+
+#define NPARAMS (sizeof k_params / sizeof k_params[0])
+
+size_t amph_param_count(void) { return NPARAMS; }
+
+const amph_param *amph_param_at(size_t i) { return i < NPARAMS ? &k_params[i] : NULL; }
+
+const amph_param *amph_param_find(const char *name) {
+    for (size_t i = 0; i < NPARAMS; i++)
+        if (strcmp(k_params[i].name, name) == 0) return &k_params[i];
+    return NULL;
+}
+
+double amph_param_value(const void *base, const amph_param *p) {
+    const char *at = (const char *)base + p->offset;
+    if (p->kind == AMPH_REAL) return *(const double *)at;
+    return (double)*(const int *)at;
+}
+
+double amph_param_get(const amph_model *m, const amph_param *p) { return amph_param_value(m, p); }
+
+static void format_number(double v, char *buf, size_t n) { snprintf(buf, n, "%.6g", v); }
+
+void amph_param_format_range(const amph_param *p, char *buf, size_t n) {
+    if (p->kind == AMPH_ENUM || (p->kind == AMPH_INT && p->choices)) {
+        snprintf(buf, n, "%s", p->choices);
+        return;
+    }
+    char lo[32], hi[32];
+    format_number(p->min, lo, sizeof lo);
+    format_number(p->max, hi, sizeof hi);
+    snprintf(buf, n, "[%s, %s]", lo, hi);
+}
+
+int amph_param_set(amph_model *m, const amph_param *p, double v, amph_err *err) {
+    return amph_param_store(m, p, v, err);
+}
+
+int amph_param_store(void *m, const amph_param *p, double v, amph_err *err) {
+    char range[128], val[32];
+    amph_param_format_range(p, range, sizeof range);
+    format_number(v, val, sizeof val);
+    const char *unit = strcmp(p->unit, "-") == 0 ? "" : p->unit;
+    const char *sep = unit[0] ? " " : "";
+    if (!isfinite(v))
+        return amph_errf(err, "%s: value %s is not a finite number", p->name, val);
+    if (v < p->min || v > p->max)
+        return amph_errf(err, "%s: value %s%s%s is out of range %s%s%s", p->name, val, sep, unit, range, sep, unit);
+    char *base = (char *)m + p->offset;
+    if (p->kind == AMPH_REAL) {
+        *(double *)base = v;
+        return 0;
+    }
+    if (v != floor(v))
+        return amph_errf(err, "%s: value %s is not a whole number (allowed %s)", p->name, val, range);
+    if (p->kind == AMPH_INT && p->choices && amph_param_choice(p, val) < 0)
+        return amph_errf(err, "%s: value %s is not one of %s", p->name, val, p->choices);
+    *(int *)base = (int)v;
+    return 0;
+}
+
+int amph_param_choice(const amph_param *p, const char *word) {
+    if (!p->choices) return -1;
+    size_t wl = strlen(word);
+    const char *c = p->choices;
+    for (int i = 0; *c; i++) {
+        const char *bar = strchr(c, '|');
+        size_t len = bar ? (size_t)(bar - c) : strlen(c);
+        if (len == wl && strncmp(c, word, len) == 0) return i;
+        if (!bar) break;
+        c = bar + 1;
+    }
+    return -1;
+}
+
+void amph_param_format(const amph_model *m, const amph_param *p, char *buf, size_t n) {
+    amph_param_format_value(m, p, buf, n);
+}
+
+void amph_param_format_value(const void *m, const amph_param *p, char *buf, size_t n) {
+    amph_param_format_number(p, amph_param_value(m, p), buf, n);
+}
+
+void amph_param_format_number(const amph_param *p, double v, char *buf, size_t n) {
+    if (p->kind == AMPH_ENUM) {
+        const char *c = p->choices;
+        for (int i = 0; i < (int)v && c; i++) {
+            c = strchr(c, '|');
+            if (c) c++;
+        }
+        if (!c) c = "?";
+        const char *bar = strchr(c, '|');
+        int len = bar ? (int)(bar - c) : (int)strlen(c);
+        snprintf(buf, n, "%.*s", len, c);
+        return;
+    }
+    if (p->kind != AMPH_REAL) {
+        snprintf(buf, n, "%d", (int)v);
+        return;
+    }
+    format_number(v, buf, n);
+}
+
+void amph_param_defaults(void *base, const amph_param *rows, size_t n) {
+    for (size_t i = 0; i < n; i++) {
+        const amph_param *p = &rows[i];
+        char *at = (char *)base + p->offset;
+        if (p->kind == AMPH_REAL)
+            *(double *)at = p->def;
+        else
+            *(int *)at = (int)p->def;
+    }
+}
+
+int amph_param_check_all(const void *base, const amph_param *rows, size_t n, amph_err *err) {
+    /* Every value must lie in its own range (a caller may have written the
+       struct directly). */
+    for (size_t i = 0; i < n; i++) {
+        const amph_param *p = &rows[i];
+        double v = amph_param_value(base, p);
+        if (!(v >= p->min && v <= p->max)) {
+            char range[128], val[32];
+            amph_param_format_range(p, range, sizeof range);
+            format_number(v, val, sizeof val);
+            return amph_errf(err, "%s: value %s is out of range %s", p->name, val, range);
+        }
+    }
+    return 0;
+}
+
+void amph_model_default(amph_model *m) {
+    memset(m, 0, sizeof *m);
+    amph_param_defaults(m, k_params, NPARAMS);
+}
+
+uint64_t amph_build_key(const amph_model *m) {
+    /* FNV-1a over the name and value of every row that rebuilds the world */
+    uint64_t h = 1469598103934665603ull;
+    for (size_t i = 0; i < NPARAMS; i++) {
+        const amph_param *p = &k_params[i];
+        if (!p->rebuild) continue;
+        double v = amph_param_value(m, p);
+        unsigned char bytes[sizeof v];
+        memcpy(bytes, &v, sizeof v);
+        for (const char *c = p->name; *c; c++) h = (h ^ (unsigned char)*c) * 1099511628211ull;
+        for (size_t k = 0; k < sizeof v; k++) h = (h ^ bytes[k]) * 1099511628211ull;
+    }
+    return h;
+}
+
+int amph_model_check(const amph_model *m, amph_err *err) {
+    if (amph_param_check_all(m, k_params, NPARAMS, err) != 0) return -1;
+    if (m->water_model != AMPH_WATER_NONE && m->g > 0.0) {
+        double draft = amph_robot_static_draft(m);
+        if (!(draft < 2.0 * m->foot_r1))
+            return amph_errf(err,
+                             "model: the robot sinks: static draft %.4g m exceeds the foot height 2*foot.r1 = %.4g m",
+                             draft, 2.0 * m->foot_r1);
+    }
+    if (m->rotor_r >= m->L_v)
+        return amph_errf(err, "model: rotor.r %.4g m must be shorter than the legs robot.L_v %.4g m", m->rotor_r,
+                         m->L_v);
+    return 0;
+}

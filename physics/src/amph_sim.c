@@ -1,0 +1,592 @@
+// SPDX-License-Identifier: MIT
+// amphibox — builds the robot and the pool in a Box2D world (through the
+// bridge) and steps it: motor, water forces per foot, Box2D step, probes.
+#include "amph_sim.h"
+
+#include <math.h>
+#include <pthread.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "amph_bridge.h"
+#include "amph_clock.h"
+#include "amph_hydro.h"
+#include "amph_sim_internal.h"
+
+/* Past these the state is a numerical runaway, not motion (m/s, rad/s, rad). */
+static const double kRunawaySpeed = 2.0;
+static const double kRunawaySpin = 200.0;
+static const double kMaxTurnPerStep = 0.25;
+
+
+
+static pthread_once_t g_box2d_once = PTHREAD_ONCE_INIT;
+
+void amph_sim_global_init(void) { pthread_once(&g_box2d_once, amph_bw_global_init); }
+
+const amph_compiled *amph_sim_model(const amph_sim *s) { return &s->cm; }
+
+int amph_sim_update(amph_sim *s, const amph_compiled *cm, amph_err *err) {
+    if (cm->build_key != s->cm.build_key)
+        return amph_errf(err, "sim: the new model is of another build than the world: rebuild it instead");
+    s->cm.opt = cm->opt;
+    s->cm.motor = cm->motor;
+    s->cm.water = cm->water;
+    return 0;
+}
+
+double amph_sim_time(const amph_sim *s) { return s->t; }
+
+struct amph_bw *amph_sim_bridge(amph_sim *s) { return s->w; }
+
+void amph_sim_profile(amph_sim *s, int on) {
+    s->profile = on;
+    s->box2d_s = 0.0;
+}
+
+double amph_sim_box2d_seconds(const amph_sim *s) { return s->box2d_s; }
+
+
+/* ---------------------------------------------------------------- water */
+
+/* Lowest point of a D-shaped foot, m: the half ellipse (semi-axes r2 along
+   the body's x, r1 along its y, centred at body point (fx, fy)) on a body at
+   (ox, oy) turned by (c, s) = (cos, sin) of its angle. On the arc the lowest
+   point is where the tangent is horizontal, at y_c - sqrt((r2 s)^2 + (r1 c)^2),
+   if that point lies on the curved half; otherwise it is a corner of the flat
+   face. Exact for the ellipse, and cheaper than scanning the outline. */
+static double d_lowest(double oy, double c, double sn, double fx, double fy, double r1, double r2) {
+    double yc = oy + sn * fx + c * fy;
+    /* arc point at parameter t: (r2 cos t, r1 sin t) in the body frame */
+    double ax = -r2 * sn, ay = -r1 * c; /* direction of the minimising (cos t, sin t) */
+    if (ax >= 0.0) return yc - sqrt(ax * ax + ay * ay);
+    /* the minimiser lies on the flat side: a corner of the face (t = +-pi/2) */
+    double lo = yc - c * r1, hi = yc + c * r1;
+    return lo < hi ? lo : hi;
+}
+
+/* Water forces on foot i from the current state; applies them when apply. */
+/* A body's state with the cosine and sine of its angle. */
+typedef struct posed {
+    amph_body_state b;
+    double c, sn;
+} posed;
+
+static posed pose_of(const amph_sim *s, int body) {
+    posed p;
+    amph_bw_body(s->w, body, &p.b);
+    p.c = cos(p.b.angle);
+    p.sn = sin(p.b.angle);
+    return p;
+}
+
+static void foot_forces(amph_sim *s, const amph_compiled *cm, int i, const posed *p, int apply) {
+    amph_foot_forces *f = &s->foot[i];
+    const amph_foot_geom *fg = &s->cm.geom.foot[i];
+    const amph_body_state b = p->b;
+    const double c = p->c, sn = p->sn;
+    const double fx = s->foot_dx[i], fy = s->foot_dy + fg->mid_y;
+    const double low = d_lowest(b.y, c, sn, fx, fy, fg->r1, fg->r2);
+    if (cm->water.model == AMPH_WATER_NONE) {
+        memset(f, 0, sizeof *f);
+        f->y_low = low;
+        return;
+    }
+    f->y_low = low;
+    const amph_hydro_coef *hc = &cm->water.foot[i];
+    /* Every force acts at the centroid of the submerged part of the
+       equivalent cuboid (width r2,eq, on the flat face), on its vertical
+       mid-line: the depth is found first from the lowest point. */
+    double depth = -low;
+    if (depth < 0.0) depth = 0.0;
+    if (depth > 2.0 * fg->r1) depth = 2.0 * fg->r1;
+    const double lx = fx + 0.5 * fg->r2eq, ly = s->foot_dy + fg->bottom_y + 0.5 * depth;
+    f->px = b.x + c * lx - sn * ly;
+    f->py = b.y + sn * lx + c * ly;
+    f->vx = b.vx - b.w * (f->py - b.cy);
+    f->vy = b.vy + b.w * (f->px - b.cx);
+    amph_hydro_out o;
+    amph_hydro_paper(hc, low, f->vx, f->vy, &o);
+    f->fx_drag = o.fx_drag;
+    f->fx_lift = o.fx_lift;
+    f->fy_buoy = o.fy_buoy;
+    f->fy_drag = o.fy_drag;
+    f->fx = o.fx_drag + o.fx_lift;
+    f->fy = o.fy_buoy + o.fy_drag;
+    if (cm->water.added_mass && o.depth > 0.0) {
+        /* eq 22 times L_p, against the foot's vertical acceleration of the
+           last step (explicit: stable while m_add is well below the foot's
+           share of the robot's mass). */
+        double ay = (f->vy - s->vy_prev[i]) / cm->opt.dt;
+        f->fy += -cm->water.m_add[i] * ay;
+    }
+    s->vy_prev[i] = f->vy;
+    if (apply && (f->fx != 0.0 || f->fy != 0.0))
+        amph_bw_apply_force(s->w, s->foot_body[i], f->fx, f->fy, f->px, f->py);
+}
+
+/* ---------------------------------------------------------------- eccentric */
+
+/* The eccentric is not a Box2D body. A body hung 25 mm from a revolute joint
+   with almost no inertia of its own is kept on its circle by projection, and
+   the projection takes a fraction (omega dt)^2 of its kinetic energy every
+   step: a drag growing as omega^3 dt (in vacuum 88 % of a motor's work lost at
+   1e-4 N*m); and Box2D's joint motor, solved by sequential impulses with the
+   joint's point constraint, runs about 3 % slow. So its mass rides on the top
+   body at the motor axis A (Box2D carries it, with gravity and the axis's own
+   acceleration), and what is left is integrated here, in double precision:
+
+     angle:   (I_o + m_p r^2) phi'' = tau + m_p [r x (g - a_A)]   about A,
+              phi the eccentric's absolute angle, theta = phi - frame angle;
+     frame:   the pin pushes the frame with -m_p u', u the eccentric's velocity
+              relative to A, and the motor twists it with -tau.
+
+   The push is applied as the impulse -m_p (u_new - u_old) each step, so the
+   robot's momentum is kept exactly. The frame's accelerations a_A and alpha
+   are the changes over the last step interval, and r is taken at the middle
+   of that interval, so that the two are centred in time. */
+
+/* Velocity u of the eccentric's centre relative to the axis (world, m/s),
+   for relative angle theta and speed theta_dot on a frame at angle a turning
+   at w: the chord it will run along in the next step of dt, over dt. Box2D
+   moves the frame by its velocity times dt, so taking the eccentric's momentum
+   along the same chord keeps the robot's centre of mass where momentum says,
+   not just its momentum. */
+static void ecc_velocity(double a, double w, double theta, double theta_dot, double r, double dt, double *ux,
+                         double *uy) {
+    double ph = a + theta, turn = (w + theta_dot) * dt;
+    *ux = r * (cos(ph + turn) - cos(ph)) / dt;
+    *uy = r * (sin(ph + turn) - sin(ph)) / dt;
+}
+
+/* Velocity of the motor axis (the top body's origin), m/s, the top body's
+   angle and angular velocity. */
+static void axis_motion(const amph_sim *s, double v[2], double *angle, double *w) {
+    amph_body_state b;
+    amph_bw_body(s->w, s->top, &b);
+    amph_bw_point_velocity(s->w, s->top, b.x, b.y, &v[0], &v[1]);
+    *angle = b.angle;
+    *w = b.w;
+}
+
+/* One step of the eccentric after Box2D's step: its new speed and angle, the
+   motor torque, and the impulses on the frame. */
+static void eccentric_step(amph_sim *s, const amph_compiled *cm) {
+    const double dt = cm->opt.dt, mp = s->cm.geom.m_rotor, rr = s->cm.geom.r_rotor;
+    /* the eccentric turned with the frame through the Box2D step just done */
+    s->theta += s->theta_dot * dt;
+    double v[2], a, w;
+    axis_motion(s, v, &a, &w);
+    const double ax = (v[0] - s->axis_v[0]) / dt, ay = (v[1] - s->axis_v[1]) / dt;
+    const double alpha = (w - s->body_w) / dt;
+    /* r where the push that dominates a_A was worked out: one step back (the
+       frame and the eccentric each turned back by their speed times dt).
+       Taken anywhere else, the one-sided difference feeds energy in (or
+       takes it out) at a rate growing as omega^3 dt; here the robot's energy
+       in vacuum stays within 1 % of the motor's work. */
+    const double ph = a + s->theta, cph = cos(ph), sph = sin(ph);
+    const double back = (w + s->theta_dot) * dt, b2 = back * back;
+    const double cb = 1.0 - b2 / 2.0 + b2 * b2 / 24.0, sb = back * (1.0 - b2 / 6.0 + b2 * b2 / 120.0);
+    const double rx = rr * (cph * cb + sph * sb), ry = rr * (sph * cb - cph * sb);
+    const double load = mp * (rx * (-cm->opt.g - ay) - ry * (0.0 - ax)); /* m_p r x (g - a_A) */
+    const double I_A = s->rotor_inertia + mp * rr * rr;
+    double theta_dot, torque;
+    if (cm->motor.mode == AMPH_MOTOR_SPEED) {
+        theta_dot = cm->motor.omega;
+        torque = I_A * (alpha + (theta_dot - s->theta_dot) / dt) - load;
+    } else {
+        torque = cm->motor.torque;
+        theta_dot = s->theta_dot + dt * ((torque + load) / I_A - alpha);
+    }
+    s->theta_dot = theta_dot; /* for the next step (the angle follows it there) */
+    s->motor_torque = torque;
+    s->motor_power = torque * theta_dot;
+    /* the motor's reaction, then the pin's push: the impulse that keeps the
+       momentum of frame and eccentric what it was before. The push turns the
+       frame a little, which changes u, so it is found by a few rounds on the
+       frame's velocities in double precision (each round shrinks the rest by
+       m_p r |A - c| / I, about 0.02), then applied once. */
+    amph_body_state b;
+    amph_bw_body(s->w, s->top, &b);
+    const double M = s->top_mass, I = s->top_inertia;
+    const double Px = M * b.vx + mp * s->u[0], Py = M * b.vy + mp * s->u[1];
+    const double lx = b.x - b.cx, ly = b.y - b.cy; /* A - c */
+    double vx = b.vx, vy = b.vy, wf = b.w - torque * dt / I, Jx = 0.0, Jy = 0.0, ux, uy;
+    /* u at the frame's speed wf (the chord of ecc_velocity), and its slope in
+       wf (the rounds move wf by 1e-3 rad/s at most, so the linear form is
+       exact to 1e-12) */
+    const double end = ph + (wf + s->theta_dot) * dt, cend = cos(end), send = sin(end);
+    ux = rr * (cend - cph) / dt;
+    uy = rr * (send - sph) / dt;
+    const double dux = -rr * send, duy = rr * cend;
+    const double w0 = wf;
+    for (int k = 0; k < 6; k++) {
+        double u_x = ux + dux * (wf - w0), u_y = uy + duy * (wf - w0);
+        double dx = Px - M * vx - mp * u_x, dy = Py - M * vy - mp * u_y;
+        vx += dx / M;
+        vy += dy / M;
+        wf += (lx * dy - ly * dx) / I;
+        Jx += dx;
+        Jy += dy;
+    }
+    amph_bw_apply_impulse(s->w, s->top, Jx, Jy, b.x, b.y, -torque * dt);
+    s->u[0] = ux + dux * (wf - w0);
+    s->u[1] = uy + duy * (wf - w0);
+    /* a_A and alpha of the next step are taken from the motion before this
+       push, so that their interval holds this push and the next Box2D step */
+    s->axis_v[0] = v[0];
+    s->axis_v[1] = v[1];
+    s->body_w = w;
+}
+
+/* ---------------------------------------------------------------- build */
+
+/* Net vertical force (N) and torque about the system's centre of mass (N*m)
+   of buoyancy and weight with the frame origin at (0, y0), angle phi. */
+static void pose_residual(const amph_compiled *cm, double y0, double phi, double *fy, double *tz) {
+    const amph_robot_geom *g = &cm->geom;
+    double cs = cos(phi), sn = sin(phi);
+    /* system centre of mass, eccentric at rotor.angle0 */
+    double ra = phi + cm->motor.angle0;
+    double cx = (g->m_body * (cs * g->com_x - sn * g->com_y) + g->m_rotor * g->r_rotor * cos(ra)) / g->m_tot;
+    double cy = y0 + (g->m_body * (sn * g->com_x + cs * g->com_y) + g->m_rotor * g->r_rotor * sin(ra)) / g->m_tot;
+    *fy = -g->m_tot * cm->opt.g;
+    *tz = 0.0;
+    for (int i = 0; i < 2; i++) {
+        const amph_foot_geom *f = &g->foot[i];
+        double low = INFINITY;
+        for (int k = 0; k < f->n_outline; k++) {
+            double lx = f->x + f->outline[k][0], ly = f->outline[k][1];
+            double y = y0 + sn * lx + cs * ly;
+            if (y < low) low = y;
+        }
+        amph_hydro_out o;
+        amph_hydro_paper(&cm->water.foot[i], low, 0.0, 0.0, &o);
+        double lx = f->x + 0.5 * f->r2eq, ly = f->bottom_y + 0.5 * o.depth;
+        double px = cs * lx - sn * ly;
+        (void)cy;
+        *fy += o.fy_buoy;
+        *tz += (px - cx) * o.fy_buoy;
+    }
+}
+
+/* Static equilibrium in the water: Newton on (heave, pitch), rigid frame. */
+static void static_pose(const amph_compiled *cm, double *y0, double *phi) {
+    *phi = 0.0;
+    *y0 = -cm->geom.foot[0].bottom_y - cm->draft;
+    if (cm->water.model == AMPH_WATER_NONE || cm->opt.g <= 0.0) return;
+    for (int it = 0; it < 30; it++) {
+        double f, t, fa, ta, fb, tb;
+        const double hy = 1e-6, hp = 1e-5;
+        pose_residual(cm, *y0, *phi, &f, &t);
+        if (fabs(f) < 1e-12 && fabs(t) < 1e-14) break;
+        pose_residual(cm, *y0 + hy, *phi, &fa, &ta);
+        pose_residual(cm, *y0, *phi + hp, &fb, &tb);
+        double j11 = (fa - f) / hy, j12 = (fb - f) / hp, j21 = (ta - t) / hy, j22 = (tb - t) / hp;
+        double det = j11 * j22 - j12 * j21;
+        if (!(fabs(det) > 0.0)) break;
+        double dy = (f * j22 - t * j12) / det, dp = (j11 * t - j21 * f) / det;
+        if (dy > 0.005) dy = 0.005;
+        if (dy < -0.005) dy = -0.005;
+        if (dp > 0.05) dp = 0.05;
+        if (dp < -0.05) dp = -0.05;
+        *y0 -= dy;
+        *phi -= dp;
+    }
+}
+
+static int add_foot_shape(amph_sim *s, int foot, int body, double dx, double dy, double friction) {
+    /* Collision: the D as one convex 8-gon (Box2D's limit): the two face
+       corners and six points on the arc. The hydro module keeps the fine
+       outline. */
+    const amph_foot_geom *g = &s->cm.geom.foot[foot];
+    double pts[8][2];
+    const int n = 8;
+    for (int k = 0; k < n; k++) {
+        int src = (int)lround((double)k * (double)(g->n_outline - 1) / (double)(n - 1));
+        pts[k][0] = dx + g->outline[src][0];
+        pts[k][1] = dy + g->outline[src][1];
+    }
+    return amph_bw_add_polygon(s->w, body, (const double(*)[2])pts, n, friction, -1);
+}
+
+static int add_box_shape(amph_sim *s, int body, double x0, double y0, double x1, double y1, double friction) {
+    const double pts[4][2] = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+    return amph_bw_add_polygon(s->w, body, pts, 4, friction, -1);
+}
+
+/* The ground: one static body holding the terrain's convex pieces. */
+static int build_terrain(amph_sim *s) {
+    const amph_terrain *t = &s->cm.terrain;
+    if (!t->ground || t->npieces == 0) return 0;
+    int b = amph_bw_add_static_body(s->w);
+    if (b < 0) return -1;
+    for (int i = 0; i < t->npieces; i++)
+        if (amph_bw_add_polygon(s->w, b, (const double(*)[2])t->piece[i].p, t->piece[i].n, t->friction, 0) < 0)
+            return -1;
+    return 0;
+}
+
+static int build_robot(amph_sim *s) {
+    const amph_compiled *cm = &s->cm;
+    const amph_robot_geom *g = &cm->geom;
+    const amph_frame *fr = &cm->frame;
+    const double mu = cm->terrain.friction, a = 0.5 * fr->beam_a;
+    double y0, phi;
+    static_pose(cm, &y0, &phi);
+    int r = 0;
+    if (fr->rigid) {
+        /* the eccentric's mass rides at the axis (the origin; see eccentric_step) */
+        const double M = g->m_body + g->m_rotor, cx = g->m_body * g->com_x / M, cy = g->m_body * g->com_y / M;
+        const double I = g->I_body + g->m_body * ((g->com_x - cx) * (g->com_x - cx) + (g->com_y - cy) * (g->com_y - cy)) +
+                         g->m_rotor * (cx * cx + cy * cy);
+        s->top = amph_bw_add_body(s->w, 0.0, y0, phi, M, cx, cy, I);
+        s->top_mass = M;
+        s->top_inertia = I;
+        if (s->top < 0) return -1;
+        r |= add_box_shape(s, s->top, -0.5 * fr->L_h, -a, 0.5 * fr->L_h, a, mu);
+        for (int i = 0; i < 2; i++) {
+            const double lx = g->foot[i].x;
+            s->foot_body[i] = s->top;
+            s->foot_dx[i] = lx;
+            r |= add_box_shape(s, s->top, lx - a, -fr->L_v, lx + a, 0.0, mu);
+            r |= add_foot_shape(s, i, s->top, lx, 0.0, mu);
+        }
+        s->foot_dy = 0.0;
+    } else {
+        /* The top part (motor and spine), and each leg with its foot as a body
+           whose origin is the leg's upper end, welded with stiffness k_theta. */
+        s->top = amph_bw_add_body(s->w, 0.0, y0, phi, g->m_top_part + g->m_rotor, 0.0, 0.0, g->I_top_part);
+        s->top_mass = g->m_top_part + g->m_rotor;
+        s->top_inertia = g->I_top_part;
+        if (s->top < 0) return -1;
+        r |= add_box_shape(s, s->top, -0.5 * fr->L_h, -a, 0.5 * fr->L_h, a, mu);
+        for (int i = 0; i < 2; i++) {
+            double ox = cos(phi) * g->foot[i].x, oy = y0 + sin(phi) * g->foot[i].x;
+            int b = amph_bw_add_body(s->w, ox, oy, phi, g->m_leg_part, g->leg_com_dx, g->leg_com_y, g->I_leg_part);
+            if (b < 0) return -1;
+            s->foot_body[i] = b;
+            s->foot_dx[i] = 0.0;
+            r |= add_box_shape(s, b, -a, -fr->L_v, a, 0.0, mu);
+            r |= add_foot_shape(s, i, b, 0.0, 0.0, mu);
+            if (amph_bw_add_weld(s->w, s->top, b, ox, oy, fr->k_theta, fr->c_theta) < 0) return -1;
+        }
+        s->foot_dy = 0.0;
+    }
+    r |= amph_bw_add_circle(s->w, s->top, 0.0, 0.0, kMotorRadius, mu, -1);
+    if (r < 0) return -1;
+    /* the eccentric (see eccentric_step): its own inertia that of a small
+       disc, so that I_A is not zero when rotor.r is */
+    s->rotor_inertia = 0.5 * g->m_rotor * kRotorRadius * kRotorRadius + 1e-15;
+    s->nbodies = fr->rigid ? 1 : 3;
+    s->theta = cm->motor.angle0;
+    s->theta_dot = 0.0;
+    s->u[0] = s->u[1] = 0.0;
+    if (cm->motor.mode == AMPH_MOTOR_TORQUE && cm->motor.omega0 != 0.0) {
+        /* start spinning, the frame recoiling so that the robot as a whole
+           stays at rest (its momentum kept) */
+        double ux, uy;
+        s->theta_dot = cm->motor.omega0;
+        ecc_velocity(phi, 0.0, s->theta, s->theta_dot, g->r_rotor, cm->opt.dt, &ux, &uy);
+        double M = (fr->rigid ? g->m_body : g->m_top_part + 2.0 * g->m_leg_part) + g->m_rotor;
+        for (int k = 0; k < s->nbodies; k++) {
+            int b = k == 0 ? s->top : s->foot_body[k - 1];
+            amph_bw_set_velocity(s->w, b, -g->m_rotor * ux / M, -g->m_rotor * uy / M, 0.0);
+        }
+        s->u[0] = ux;
+        s->u[1] = uy;
+    }
+    double ang;
+    axis_motion(s, s->axis_v, &ang, &s->body_w);
+    return 0;
+}
+
+amph_sim *amph_sim_create(const amph_compiled *cm, amph_err *err) {
+    amph_sim_global_init();
+    amph_sim *s = calloc(1, sizeof *s);
+    if (!s) {
+        amph_errf(err, "sim: out of memory");
+        return NULL;
+    }
+    s->cm = *cm;
+    s->rigid = cm->frame.rigid;
+    s->w = amph_bw_create(0.0, -cm->opt.g);
+    if (!s->w || build_terrain(s) < 0 || build_robot(s) < 0) {
+        amph_errf(err, "sim: Box2D refused to build the world");
+        amph_sim_destroy(s);
+        return NULL;
+    }
+    for (int i = 0; i < 2; i++) {
+        posed p = pose_of(s, s->foot_body[i]);
+        foot_forces(s, &s->cm, i, &p, 0);
+    }
+    return s;
+}
+
+void amph_sim_destroy(amph_sim *s) {
+    if (!s) return;
+    amph_bw_destroy(s->w);
+    free(s);
+}
+
+/* ---------------------------------------------------------------- step */
+
+int amph_sim_step(amph_sim *s, const amph_compiled *cm, amph_err *err) {
+    if (cm->build_key != s->cm.build_key)
+        return amph_errf(err, "sim: the model handed to this step is of another build than the world "
+                              "(a parameter that rebuilds the world changed): rebuild it first");
+    const amph_option *o = &cm->opt;
+    amph_bw_set_gravity(s->w, 0.0, -o->g);
+    {
+        posed p = pose_of(s, s->foot_body[0]);
+        foot_forces(s, cm, 0, &p, 1);
+        if (s->foot_body[1] != s->foot_body[0]) p = pose_of(s, s->foot_body[1]);
+        foot_forces(s, cm, 1, &p, 1);
+    }
+    if (s->profile) {
+        double t0 = amph_clock_seconds();
+        amph_bw_step(s->w, o->dt, o->vel_iters, o->pos_iters);
+        s->box2d_s += amph_clock_seconds() - t0;
+    } else {
+        amph_bw_step(s->w, o->dt, o->vel_iters, o->pos_iters);
+    }
+    s->t += o->dt;
+    amph_bw_follow(s->w, s->top, 0.2);
+    eccentric_step(s, cm);
+
+    /* Box2D clamps each body to b2_maxTranslation (2 cm) and b2_maxRotation
+       (pi/2) a step, so a runaway stays finite: frames faster than
+       kRunawaySpeed or spinning faster than kRunawaySpin (this robot moves
+       below 0.2 m/s and pitches at a few rad/s), or an eccentric turning more
+       than kMaxTurnPerStep a step, are a simulation that has blown up. */
+    for (int k = 0; k < s->nbodies; k++) {
+        amph_body_state b;
+        amph_bw_body(s->w, k == 0 ? s->top : s->foot_body[k - 1], &b);
+        if (!isfinite(b.x) || !isfinite(b.y) || !isfinite(b.angle) || b.vx * b.vx + b.vy * b.vy > kRunawaySpeed * kRunawaySpeed ||
+            fabs(b.w) > kRunawaySpin || fabs(b.y) > 100.0)
+            return amph_errf(err, "sim: the simulation blew up at t = %.4f s (non-finite or runaway state); "
+                                  "try a smaller sim.dt", s->t);
+    }
+    if (!isfinite(s->theta_dot) || fabs(s->theta_dot) * o->dt > kMaxTurnPerStep)
+        return amph_errf(err, "sim: at t = %.4f s the eccentric turns %.3g rad a step (%.4g rad/s), more than %.2g: "
+                              "the simulation is not resolving it; lower sim.dt or the torque",
+                         s->t, fabs(s->theta_dot) * o->dt, s->theta_dot, kMaxTurnPerStep);
+    return 0;
+}
+
+void amph_sim_eccentric(const amph_sim *s, double *x, double *y) {
+    amph_body_state b;
+    amph_bw_body(s->w, s->top, &b);
+    double ph = b.angle + s->theta;
+    *x = b.x + s->cm.geom.r_rotor * cos(ph);
+    *y = b.y + s->cm.geom.r_rotor * sin(ph);
+}
+
+void amph_sim_state(const amph_sim *s, amph_state *o) {
+    memset(o, 0, sizeof *o);
+    o->t = s->t;
+    const amph_robot_geom *g = &s->cm.geom;
+    /* Box2D's bodies (the eccentric's mass riding at the axis on the top
+       one), then the eccentric's offset from the axis and its velocity */
+    const int nb = s->nbodies;
+    const double mass[3] = {(s->rigid ? g->m_body : g->m_top_part) + g->m_rotor, g->m_leg_part, g->m_leg_part};
+    double mt = 0.0;
+    for (int k = 0; k < nb; k++) {
+        amph_body_state b;
+        amph_bw_body(s->w, k == 0 ? s->top : s->foot_body[k - 1], &b);
+        o->com_x += mass[k] * b.cx;
+        o->com_y += mass[k] * b.cy;
+        o->com_vx += mass[k] * b.vx;
+        o->com_vy += mass[k] * b.vy;
+        mt += mass[k];
+        if (k == 0) {
+            o->pitch = b.angle;
+            o->body_x = b.x;
+            o->body_y = b.y;
+        }
+    }
+    double ex, ey;
+    amph_sim_eccentric(s, &ex, &ey);
+    o->com_x = (o->com_x + g->m_rotor * (ex - o->body_x)) / mt;
+    o->com_y = (o->com_y + g->m_rotor * (ey - o->body_y)) / mt;
+    o->com_vx = (o->com_vx + g->m_rotor * s->u[0]) / mt;
+    o->com_vy = (o->com_vy + g->m_rotor * s->u[1]) / mt;
+    o->rotor_angle = s->theta;
+    o->rotor_speed = s->theta_dot;
+    o->motor_torque = s->motor_torque;
+    o->motor_power = s->motor_power;
+    o->front = s->foot[AMPH_FRONT];
+    o->hind = s->foot[AMPH_HIND];
+}
+
+/* ---------------------------------------------------------------- trace */
+
+int amph_trace_reserve(amph_trace *tr, size_t more, amph_err *err) {
+    if (tr->n + more <= tr->cap) return 0;
+    size_t cap = tr->n + more;
+    amph_sample *p = realloc(tr->s, cap * sizeof *p);
+    if (!p) return amph_errf(err, "sim: out of memory for %zu samples", cap);
+    tr->s = p;
+    tr->cap = cap;
+    return 0;
+}
+
+void amph_trace_clear(amph_trace *tr) { tr->n = 0; }
+
+void amph_trace_free(amph_trace *tr) {
+    free(tr->s);
+    tr->s = NULL;
+    tr->n = tr->cap = 0;
+}
+
+static void record(const amph_sim *s, amph_trace *tr) {
+    amph_state st;
+    amph_sim_state(s, &st);
+    amph_sample *p = &tr->s[tr->n++];
+    p->t = st.t;
+    p->com_x = st.com_x;
+    p->pitch = st.pitch;
+    p->rotor_angle = st.rotor_angle;
+    p->rotor_speed = st.rotor_speed;
+    p->motor_power = st.motor_power;
+    p->fy_front = st.front.fy;
+    p->fy_hind = st.hind.fy;
+    p->fx_front = st.front.fx;
+    p->fx_hind = st.hind.fx;
+}
+
+int amph_sim_run_observed(amph_sim *s, const amph_compiled *cm, double seconds, amph_trace *tr,
+                          amph_step_fn observe, void *ctx, amph_err *err) {
+    if (!(seconds >= 0.0) || !isfinite(seconds)) return amph_errf(err, "run: time %g s is not >= 0", seconds);
+    const double dt = cm->opt.dt;
+    double steps_d = floor(seconds / dt + 0.5);
+    if (steps_d > 1e9) return amph_errf(err, "run: %g s at sim.dt %g s is too many steps", seconds, dt);
+    size_t steps = (size_t)steps_d;
+    if (tr) {
+        if (amph_trace_reserve(tr, steps + 1, err) < 0) return -1;
+        if (tr->n == 0) record(s, tr);
+    }
+    for (size_t k = 0; k < steps; k++) {
+        if (amph_sim_step(s, cm, err) < 0) return -1;
+        if (tr) record(s, tr);
+        if (observe && observe(ctx, s, err) < 0) return -1;
+    }
+    return 0;
+}
+
+int amph_sim_run(amph_sim *s, const amph_compiled *cm, double seconds, amph_trace *tr, amph_err *err) {
+    return amph_sim_run_observed(s, cm, seconds, tr, NULL, NULL, err);
+}
+
+int amph_experiment_point(const amph_compiled *cm, double settle, double measure, amph_metrics *out,
+                          amph_err *err) {
+    amph_sim *s = amph_sim_create(cm, err);
+    if (!s) return -1;
+    amph_trace tr = {0};
+    int rc = amph_sim_run(s, cm, settle, NULL, err);
+    if (rc == 0) rc = amph_sim_run(s, cm, measure, &tr, err);
+    if (rc == 0) rc = amph_metrics_compute(&tr, amph_sim_time(s) - measure - 0.5 * cm->opt.dt, cm, out, err);
+    amph_trace_free(&tr);
+    amph_sim_destroy(s);
+    return rc;
+}

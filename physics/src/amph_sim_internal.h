@@ -1,0 +1,39 @@
+// SPDX-License-Identifier: MIT
+// amphibox — the sim's state, shared by the files of the physics library that
+// read it (amph_sim.c steps it, amph_scene.c draws it). Not a public header.
+#ifndef AMPH_SIM_INTERNAL_H
+#define AMPH_SIM_INTERNAL_H
+
+#include "amph_bridge.h"
+#include "amph_compiled.h"
+#include "amph_sim.h"
+
+/* Visual and collision sizes that the paper does not give (m). */
+static const double kMotorRadius = 0.004;
+static const double kRotorRadius = 0.0025;
+
+struct amph_sim {
+    amph_bw *w;
+    amph_compiled cm;      /* the compiled model the world was built from */
+    int rigid;
+    int top;               /* body holding the motor (the whole frame if rigid) */
+    int foot_body[2];      /* body carrying each foot */
+    double foot_dx[2];     /* x of each foot's flat face in its body's frame */
+    double foot_dy;        /* y shift of the foot outline in its body's frame */
+    int nbodies;           /* robot bodies: 1 rigid, 3 jointed (top first) */
+    double t;
+    /* the eccentric, integrated in double precision (see eccentric_step) */
+    double theta, theta_dot;  /* rad, rad/s: angle and speed relative to the top body */
+    double u[2];              /* m/s: its velocity relative to the axis, world axes */
+    double axis_v[2];         /* m/s: the axis's velocity before the last push */
+    double body_w;            /* rad/s: the top body's angular velocity then */
+    double rotor_inertia;     /* kg*m^2: its own inertia about its centre */
+    double top_mass, top_inertia; /* kg, kg*m^2: the top body as Box2D has it (eccentric at the axis) */
+    double motor_torque, motor_power;
+    double vy_prev[2];
+    amph_foot_forces foot[2];
+    int profile;           /* time the Box2D step (benchmarks) */
+    double box2d_s;
+};
+
+#endif

@@ -1,0 +1,97 @@
+// SPDX-License-Identifier: MIT
+// amphibox — the terrain: a ground profile cut into convex pieces for Box2D
+// and the water it holds, as polygons (see amph_terrain.h).
+#include "amph_terrain.h"
+
+#include <math.h>
+#include <string.h>
+
+double amph_terrain_height(const amph_terrain *t, double x) {
+    if (t->nprofile <= 0) return t->base_y;
+    if (x <= t->profile[0][0]) return t->profile[0][1];
+    for (int i = 1; i < t->nprofile; i++) {
+        const double *a = t->profile[i - 1], *b = t->profile[i];
+        if (x <= b[0]) {
+            if (b[0] == a[0]) return b[1];
+            return a[1] + (x - a[0]) / (b[0] - a[0]) * (b[1] - a[1]);
+        }
+    }
+    return t->profile[t->nprofile - 1][1];
+}
+
+/* The ground under the segment a-b, down to the base, counterclockwise. */
+static void piece_under(const double *a, const double *b, double base, amph_ground_piece *p) {
+    int n = 0;
+    p->p[n][0] = a[0], p->p[n][1] = base, n++;
+    p->p[n][0] = b[0], p->p[n][1] = base, n++;
+    if (b[1] > base) p->p[n][0] = b[0], p->p[n][1] = b[1], n++;
+    if (a[1] > base) p->p[n][0] = a[0], p->p[n][1] = a[1], n++;
+    p->n = n;
+}
+
+/* Where segment a-b crosses the height y (a and b on either side of it). */
+static double cross_x(const double *a, const double *b, double y) {
+    if (b[1] == a[1]) return a[0];
+    return a[0] + (y - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
+}
+
+int amph_terrain_build(amph_terrain *t, amph_err *err) {
+    if (t->nprofile < 2 || t->nprofile > AMPH_TERRAIN_MAX_PROFILE)
+        return amph_errf(err, "terrain: the ground profile needs 2 to %d points, got %d", AMPH_TERRAIN_MAX_PROFILE,
+                         t->nprofile);
+    for (int i = 0; i < t->nprofile; i++) {
+        const double *p = t->profile[i];
+        if (!isfinite(p[0]) || !isfinite(p[1]))
+            return amph_errf(err, "terrain: profile point %d is not finite", i + 1);
+        if (i > 0 && p[0] < t->profile[i - 1][0])
+            return amph_errf(err, "terrain: profile point %d (x = %g m) lies behind the one before it", i + 1, p[0]);
+        if (p[1] < t->base_y)
+            return amph_errf(err, "terrain: profile point %d (y = %g m) lies below the base %g m", i + 1, p[1],
+                             t->base_y);
+    }
+    t->npieces = 0;
+    for (int i = 1; i < t->nprofile; i++) {
+        const double *a = t->profile[i - 1], *b = t->profile[i];
+        if (!(b[0] > a[0])) continue; /* a vertical step: the pieces beside it bound it */
+        if (a[1] <= t->base_y && b[1] <= t->base_y) continue;
+        piece_under(a, b, t->base_y, &t->piece[t->npieces++]);
+    }
+    /* water: every run of profile points below the waterline, closed by the
+       waterline between where the profile goes under and comes back up */
+    const double wy = t->water_y;
+    t->nwater = 0;
+    for (int i = 0; i < t->nprofile;) {
+        if (!(t->profile[i][1] < wy)) {
+            i++;
+            continue;
+        }
+        if (t->nwater == AMPH_TERRAIN_MAX_WATER)
+            return amph_errf(err, "terrain: more than %d separate bodies of water", AMPH_TERRAIN_MAX_WATER);
+        amph_water_region *r = &t->water[t->nwater++];
+        r->n = 0;
+        double x_in = i > 0 ? cross_x(t->profile[i - 1], t->profile[i], wy) : t->profile[i][0];
+        r->p[r->n][0] = x_in, r->p[r->n][1] = wy, r->n++;
+        int j = i;
+        for (; j < t->nprofile && t->profile[j][1] < wy; j++) {
+            r->p[r->n][0] = t->profile[j][0], r->p[r->n][1] = t->profile[j][1], r->n++;
+        }
+        double x_out = j < t->nprofile ? cross_x(t->profile[j - 1], t->profile[j], wy) : t->profile[j - 1][0];
+        r->p[r->n][0] = x_out, r->p[r->n][1] = wy, r->n++;
+        i = j;
+    }
+    return 0;
+}
+
+int amph_terrain_pool(amph_terrain *t, double behind, double ahead, double bank, double depth, double thickness,
+                      double friction, int ground, amph_err *err) {
+    memset(t, 0, sizeof *t);
+    const double x0 = -behind, x1 = ahead;
+    const double pts[6][2] = {{x0 - bank, 0.0}, {x0, 0.0}, {x0, -depth}, {x1, -depth}, {x1, 0.0}, {x1 + bank, 0.0}};
+    t->nprofile = 6;
+    memcpy(t->profile, pts, sizeof pts);
+    t->base_y = -depth - thickness;
+    t->water_y = 0.0;
+    t->friction = friction;
+    t->ground = ground;
+    return amph_terrain_build(t, err);
+}

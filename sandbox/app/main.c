@@ -1,0 +1,190 @@
+// SPDX-License-Identifier: MIT
+// amphibox — the program: runs scripts and command strings in the order
+// given, then (with -i, or with no argument on a terminal) a REPL.
+//
+//   amphibox [SCRIPT.amph ...] [-c "COMMANDS"] [-i]
+//
+// Exit status: 0 on success, 1 when a command fails, 2 on a usage error.
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "amph_export.h"
+#include "app.h"
+#include "console.h"
+#include "file_sink.h"
+#include "repl.h"
+
+static void usage(FILE *f) {
+    fprintf(f,
+            "usage: amphibox [SCRIPT.amph ...] [-c \"COMMANDS\"] [-i]\n"
+            "\n"
+            "A planar sandbox of the vibration-driven amphibious robot.\n"
+            "Scripts and -c strings run in the order given; a script stops at its first error.\n"
+            "\n"
+            "  SCRIPT.amph   run the commands of a script file ('-' reads standard input)\n"
+            "  -c COMMANDS   run a command string, e.g. -c \"set motor.omega 30; run 20; metrics\"\n"
+            "  -i            then open the interactive console (the default with no argument\n"
+            "                on a terminal; without a terminal, commands are read from stdin)\n"
+            "  --help        show this help\n"
+            "  --version     show the version\n"
+            "  --params-md   print the parameter table as Markdown (the README's copy)\n"
+            "\n"
+            "Type 'help' in the console for the commands, 'list' for the parameters.\n");
+}
+
+/// Reads all of standard input into a new string (NULL on error).
+static char *read_stdin(void) {
+    size_t cap = 4096, len = 0;
+    char *buf = malloc(cap);
+    while (buf) {
+        if (len + 1 >= cap) {
+            char *nb = realloc(buf, cap * 2);
+            if (!nb) break;
+            buf = nb;
+            cap *= 2;
+        }
+        size_t got = fread(buf + len, 1, cap - 1 - len, stdin);
+        len += got;
+        if (got == 0) {
+            if (ferror(stdin)) break;
+            buf[len] = '\0';
+            if (memchr(buf, '\0', len)) break;
+            return buf;
+        }
+    }
+    free(buf);
+    return NULL;
+}
+
+static int run_stdin(amph_console *c) {
+    char *text = read_stdin();
+    if (!text) {
+        fprintf(stderr, "amphibox: cannot read standard input (or it holds a NUL byte)\n");
+        return -1;
+    }
+    int rc = amph_console_exec(c, text, "<stdin>");
+    free(text);
+    return rc;
+}
+
+typedef struct action {
+    int kind; /* 's': script, 'c': command string */
+    const char *text;
+} action;
+
+/* The parameter tables (physics, then view) as Markdown (README.md holds a
+   copy; a test checks that the two agree). */
+static void print_params_markdown(const amph_console *c, FILE *f) {
+    fprintf(f, "| name | default | unit | range | meaning |\n|---|---|---|---|---|\n");
+    for (size_t i = 0; i < amph_console_param_count(c); i++) {
+        const amph_param *p = amph_console_param_at(c, i);
+        char val[64], range[128];
+        amph_param_format_number(p, p->def, val, sizeof val);
+        amph_param_format_range(p, range, sizeof range);
+        for (char *ch = range; *ch; ch++)
+            if (*ch == '|') *ch = '/';
+        fprintf(f, "| `%s` | %s | %s | %s | %s%s |\n", p->name, val, p->unit, range, p->doc,
+                p->rebuild ? " (rebuilds the world)" : "");
+    }
+}
+
+int main(int argc, char **argv) {
+    amph_file_sink_clean_on_signals();
+    action *acts = calloc((size_t)argc + 1, sizeof *acts);
+    if (!acts) {
+        fprintf(stderr, "amphibox: out of memory\n");
+        return 1;
+    }
+    int nacts = 0, interactive = 0, options_done = 0;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        if (!options_done && a[0] == '-' && a[1] != '\0') {
+            if (!strcmp(a, "--")) {
+                options_done = 1;
+            } else if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+                usage(stdout);
+                free(acts);
+                return 0;
+            } else if (!strcmp(a, "--version")) {
+                printf("amphibox %s%s\n", amph_version(), amph_app_has_renderer() ? "" : " (no renderer)");
+                free(acts);
+                return 0;
+            } else if (!strcmp(a, "--params-md")) {
+                amph_console *pc = amph_console_create(NULL, NULL);
+                if (!pc) {
+                    fprintf(stderr, "amphibox: out of memory\n");
+                    free(acts);
+                    return 1;
+                }
+                print_params_markdown(pc, stdout);
+                amph_console_destroy(pc);
+                free(acts);
+                return 0;
+            } else if (!strcmp(a, "-i")) {
+                interactive = 1;
+            } else if (!strcmp(a, "-c")) {
+                if (i + 1 >= argc) {
+                    fprintf(stderr, "amphibox: -c needs a command string (see --help)\n");
+                    free(acts);
+                    return 2;
+                }
+                acts[nacts++] = (action){'c', argv[++i]};
+            } else {
+                fprintf(stderr, "amphibox: unknown option '%s' (see --help)\n", a);
+                free(acts);
+                return 2;
+            }
+            continue;
+        }
+        acts[nacts++] = (action){'s', a};
+    }
+
+    amph_err cerr = {{0}};
+    amph_console *c = amph_app_console_create(stdout, stderr, &cerr);
+    if (!c) {
+        fprintf(stderr, "amphibox: %s\n", cerr.msg);
+        free(acts);
+        return 1;
+    }
+    int status = 0;
+    if (nacts == 0 && !interactive) {
+        if (isatty(STDIN_FILENO))
+            interactive = 1;
+        else
+            status = run_stdin(c) != 0;
+    }
+    for (int i = 0; i < nacts && !status && !amph_console_quit_requested(c); i++) {
+        if (acts[i].kind == 'c') {
+            status = amph_console_exec(c, acts[i].text, "-c") != 0;
+        } else if (!strcmp(acts[i].text, "-")) {
+            status = run_stdin(c) != 0;
+        } else {
+            amph_err err = {{0}};
+            int rc = amph_console_source(c, acts[i].text, &err);
+            if (rc == -1) fprintf(stderr, "amphibox: %s\n", err.msg);
+            status = rc != 0;
+        }
+    }
+    if (!status && interactive && !amph_console_quit_requested(c)) {
+        if (isatty(STDIN_FILENO))
+            printf("amphibox %s: 'help' lists the commands, 'list' the parameters, Ctrl-D or 'quit' ends.\n",
+                   amph_version());
+        status = amph_repl(c, "amphibox> ") != 0;
+    }
+    if (!status) {
+        amph_err err = {{0}};
+        if (amph_console_finish(c, &err) != 0) {
+            fprintf(stderr, "amphibox: %s\n", err.msg);
+            status = 1;
+        }
+    }
+    if (fflush(stdout) != 0 && !status) {
+        fprintf(stderr, "amphibox: cannot write standard output\n");
+        status = 1;
+    }
+    amph_console_destroy(c);
+    free(acts);
+    return status;
+}

@@ -1,0 +1,27 @@
+// SPDX-License-Identifier: MIT
+// amphibox — the film's commands in a build without a renderer
+// (AMPHIBOX_RENDER=OFF): `snapshot` and `record` exist, so that help lists
+// them and a script that films stops with a message saying why, instead of
+// "unknown command".
+#include "app.h"
+
+#include "console.h"
+
+static int cmd_no_renderer(amph_console *c, int argc, char **argv, amph_err *err) {
+    return amph_errf(err, "this amphibox was built without a renderer (AMPHIBOX_RENDER=OFF): "
+                          "rebuild with -DAMPHIBOX_RENDER=ON to make stills and clips");
+}
+
+static const amph_command k_no_film[] = {
+    {"snapshot", "FILE.png", "write the current frame as a PNG (not in this build: no renderer)", 1, 1,
+     AMPH_ARG_FILE, cmd_no_renderer},
+    {"record", "start FILE.mp4 | stop | FILE.mp4 SECONDS",
+     "film the runs that follow into an MP4 (not in this build: no renderer)", 1, 2, AMPH_ARG_FILE,
+     cmd_no_renderer},
+};
+
+int amph_app_register_modules(amph_console *c, amph_err *err) {
+    return amph_console_add_commands(c, k_no_film, sizeof k_no_film / sizeof k_no_film[0], err);
+}
+
+int amph_app_has_renderer(void) { return 0; }

@@ -1,0 +1,254 @@
+// SPDX-License-Identifier: MIT
+// amphibox — the console's core commands: parameters, running, metrics,
+// modes, scripts and help. One row per command; a command's function sees
+// only console.h. Other modules register their own rows the same way
+// (sweep_cmd.c, and the film's in the renderer layer).
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include <unistd.h>
+
+#include "amph_modes.h"
+#include "console.h"
+#include "units.h"
+
+/* ---------------------------------------------------------------- helpers */
+
+/// Formats a value of p: reals with %.9g, others as the table does.
+static void format_number(const amph_param *p, double v, char *buf, size_t n) {
+    if (p->kind == AMPH_REAL)
+        snprintf(buf, n, "%.9g", v);
+    else
+        amph_param_format_number(p, v, buf, n);
+}
+
+/// Formats a parameter's current value.
+static void format_value(const amph_console *c, const amph_param *p, char *buf, size_t n) {
+    format_number(p, amph_console_param_get(c, p), buf, n);
+}
+
+/// Looks up a parameter, failing with a suggestion.
+static const amph_param *find_param(const amph_console *c, const char *name, amph_err *err) {
+    const amph_param *p = amph_console_param_find(c, name);
+    if (p) return p;
+    const char *s = amph_console_suggest(c, name, AMPH_SUGGEST_PARAMS);
+    if (s)
+        amph_errf(err, "unknown parameter '%s' (did you mean '%s'?)", name, s);
+    else
+        amph_errf(err, "unknown parameter '%s' (list shows them all)", name);
+    return NULL;
+}
+
+int amph_console_parse_value(const amph_param *p, const char *text, double *value, amph_err *err) {
+    if (p->kind == AMPH_ENUM) {
+        int k = amph_param_choice(p, text);
+        if (k < 0) return amph_errf(err, "%s: '%s' is not one of %s", p->name, text, p->choices);
+        *value = k;
+        return 0;
+    }
+    if (p->kind == AMPH_BOOL) {
+        static const char *const yes[] = {"1", "on", "true", "yes"};
+        static const char *const no[] = {"0", "off", "false", "no"};
+        for (size_t i = 0; i < sizeof yes / sizeof yes[0]; i++) {
+            if (strcasecmp(text, yes[i]) == 0) return *value = 1.0, 0;
+            if (strcasecmp(text, no[i]) == 0) return *value = 0.0, 0;
+        }
+        return amph_errf(err, "%s: '%s' is not a boolean (0/1, on/off, true/false)", p->name, text);
+    }
+    return amph_value_parse(text, p->name, p->unit, value, err);
+}
+
+static void put_metric(FILE *out, const char *name, double v, const char *unit) {
+    if (isnan(v))
+        fprintf(out, "%s nan %s\n", name, unit);
+    else
+        fprintf(out, "%s %.6g %s\n", name, v, unit);
+}
+
+/* ---------------------------------------------------------------- parameters */
+
+static int cmd_set(amph_console *c, int argc, char **argv, amph_err *err) {
+    const amph_param *p = find_param(c, argv[1], err);
+    if (!p) return -1;
+    double v;
+    if (amph_console_parse_value(p, argv[2], &v, err) != 0) return -1;
+    return amph_console_set_param(c, p, v, err);
+}
+
+static int cmd_get(amph_console *c, int argc, char **argv, amph_err *err) {
+    const amph_param *p = find_param(c, argv[1], err);
+    if (!p) return -1;
+    char val[64];
+    format_value(c, p, val, sizeof val);
+    fprintf(amph_console_out(c), "%s %s %s\n", p->name, val, p->unit);
+    return 0;
+}
+
+static int cmd_list(amph_console *c, int argc, char **argv, amph_err *err) {
+    const char *prefix = argc > 1 ? argv[1] : "";
+    size_t pl = strlen(prefix);
+    FILE *out = amph_console_out(c);
+    int shown = 0;
+    for (size_t i = 0; i < amph_console_param_count(c); i++) {
+        const amph_param *p = amph_console_param_at(c, i);
+        if (strncmp(p->name, prefix, pl) != 0) continue;
+        char val[64], range[160];
+        format_value(c, p, val, sizeof val);
+        amph_param_format_range(p, range, sizeof range);
+        fprintf(out, "%-20s %-12s %-10s %-24s %s\n", p->name, val, p->unit, range, p->doc);
+        shown++;
+    }
+    if (shown == 0) {
+        const char *s = amph_console_suggest(c, prefix, AMPH_SUGGEST_PARAMS);
+        if (s) return amph_errf(err, "no parameter starts with '%s' (did you mean '%s'?)", prefix, s);
+        return amph_errf(err, "no parameter starts with '%s'", prefix);
+    }
+    return 0;
+}
+
+static int cmd_reset(amph_console *c, int argc, char **argv, amph_err *err) {
+    const amph_param *p = NULL;
+    if (argc > 1 && !(p = find_param(c, argv[1], err))) return -1;
+    amph_console_reset(c, p);
+    return 0;
+}
+
+/* ---------------------------------------------------------------- simulation */
+
+static int cmd_run(amph_console *c, int argc, char **argv, amph_err *err) {
+    double seconds;
+    if (amph_value_parse(argv[1], "SECONDS", "s", &seconds, err) != 0) return -1;
+    return amph_console_run(c, seconds, err);
+}
+
+static int cmd_metrics(amph_console *c, int argc, char **argv, amph_err *err) {
+    amph_metrics m;
+    if (amph_console_metrics(c, &m, err) != 0) return -1;
+    FILE *out = amph_console_out(c);
+    fprintf(out, "window %.6g..%.6g s\n", m.t0, m.t1);
+    fprintf(out, "periods %d -\n", m.periods);
+    for (size_t i = 0; i < amph_metric_count(); i++) {
+        const amph_metric_def *d = amph_metric_at(i);
+        put_metric(out, d->name, amph_metric_value(&m, d), d->unit);
+    }
+    return 0;
+}
+
+static int cmd_modes(amph_console *c, int argc, char **argv, amph_err *err) {
+    amph_modes md;
+    amph_modes_compute(amph_console_model(c), &md);
+    const struct {
+        const char *name;
+        double v;
+    } rows[] = {
+        {"ground.twist", md.ground_twist},     {"ground.heave", md.ground_heave},
+        {"ground.pitch", md.ground_pitch},     {"floating.heave", md.floating_heave},
+        {"floating.pitch", md.floating_pitch}, {"sim.heave", md.sim_heave},
+        {"sim.pitch", md.sim_pitch},
+    };
+    FILE *out = amph_console_out(c);
+    for (size_t i = 0; i < sizeof rows / sizeof rows[0]; i++) {
+        if (isnan(rows[i].v))
+            fprintf(out, "%s nan rad/s\n", rows[i].name);
+        else
+            fprintf(out, "%s %.1f rad/s\n", rows[i].name, rows[i].v);
+    }
+    return 0;
+}
+
+/* ---------------------------------------------------------------- scripts and help */
+
+static int cmd_source(amph_console *c, int argc, char **argv, amph_err *err) {
+    return amph_console_source(c, argv[1], err);
+}
+
+static int cmd_echo(amph_console *c, int argc, char **argv, amph_err *err) {
+    FILE *out = amph_console_out(c);
+    for (int i = 1; i < argc; i++) fprintf(out, "%s%s", i > 1 ? " " : "", argv[i]);
+    fputc('\n', out);
+    return 0;
+}
+
+static int cmd_quit(amph_console *c, int argc, char **argv, amph_err *err) {
+    amph_console_request_quit(c);
+    return 0;
+}
+
+static void help_param(amph_console *c, const amph_param *p) {
+    char val[64], range[160], def[64];
+    const char *unit = strcmp(p->unit, "-") == 0 ? "" : p->unit;
+    const char *sp = unit[0] ? " " : "";
+    format_value(c, p, val, sizeof val);
+    amph_param_format_range(p, range, sizeof range);
+    format_number(p, p->def, def, sizeof def);
+    FILE *out = amph_console_out(c);
+    fprintf(out, "%s = %s%s%s, %s %s%s%s, default %s%s%s%s\n", p->name, val, sp, unit,
+            p->kind == AMPH_ENUM ? "one of" : "range", range, p->kind == AMPH_ENUM ? "" : sp,
+            p->kind == AMPH_ENUM ? "" : unit, def, sp, unit, p->rebuild ? ", rebuilds the world" : "");
+    fprintf(out, "  %s\n", p->doc);
+}
+
+static int cmd_help(amph_console *c, int argc, char **argv, amph_err *err) {
+    FILE *out = amph_console_out(c);
+    if (argc > 1) {
+        const amph_command *cmd = amph_console_command_find(c, argv[1]);
+        if (cmd) {
+            fprintf(out, "%s%s%s\n  %s\n", cmd->name, cmd->usage[0] ? " " : "", cmd->usage, cmd->doc);
+            return 0;
+        }
+        const amph_param *p = amph_console_param_find(c, argv[1]);
+        if (p) {
+            help_param(c, p);
+            return 0;
+        }
+        const char *s = amph_console_suggest(c, argv[1], AMPH_SUGGEST_COMMANDS | AMPH_SUGGEST_PARAMS);
+        if (s) return amph_errf(err, "no command or parameter '%s' (did you mean '%s'?)", argv[1], s);
+        return amph_errf(err, "no command or parameter '%s'", argv[1]);
+    }
+    fprintf(out, "commands (one a line or separated by ';'; '#' starts a comment):\n");
+    for (size_t i = 0; i < amph_console_command_count(c); i++) {
+        const amph_command *cmd = amph_console_command_at(c, i);
+        char head[128];
+        snprintf(head, sizeof head, "%s %s", cmd->name, cmd->usage);
+        if (strlen(head) > 22)
+            fprintf(out, "  %s\n  %-22s %s\n", head, "", cmd->doc);
+        else
+            fprintf(out, "  %-22s %s\n", head, cmd->doc);
+    }
+    fprintf(out, "parameters: typing NAME prints it, NAME VALUE sets it; 'list [PREFIX]' shows them,\n"
+                 "  'help NAME' explains one.\n"
+                 "units: m g s rad N Pa W J Hz deg rpm, prefixes n u m c k M G, '*' or '.', one '/', '^N':\n"
+                 "  10mm 0.7g 24rad/s 5e-5N*m 200GPa 1114g*mm^2 90deg 2ms; a bare number is SI;\n"
+                 "  rpm and Hz count turns (1 Hz = 2*pi rad/s).\n");
+    return 0;
+}
+
+/* ---------------------------------------------------------------- the table */
+
+static const amph_command k_commands[] = {
+    {"set", "NAME VALUE", "set a parameter; VALUE may carry a unit (10mm, 24rad/s, torque)", 2, 2, AMPH_ARG_PARAM,
+     cmd_set},
+    {"get", "NAME", "print a parameter: name, value, unit (typing NAME does the same)", 1, 1, AMPH_ARG_PARAM, cmd_get},
+    {"list", "[PREFIX]", "list parameters (name, value, unit, range, doc), e.g. list foot", 0, 1, AMPH_ARG_PARAM,
+     cmd_list},
+    {"reset", "[NAME]", "reset one parameter, or all (and rebuild the world), to the default", 0, 1, AMPH_ARG_PARAM,
+     cmd_reset},
+    {"run", "SECONDS", "simulate for SECONDS (the world is built or rebuilt first if needed)", 1, 1, AMPH_ARG_NONE,
+     cmd_run},
+    {"metrics", "", "measure the last run from its start + metrics.settle: speed, pitch, power, cot", 0, 0,
+     AMPH_ARG_NONE, cmd_metrics},
+    {"modes", "", "natural frequencies of Section 3 and of the simulated model, rad/s", 0, 0, AMPH_ARG_NONE,
+     cmd_modes},
+    {"source", "FILE", "run the commands of FILE, then go on (relative: here, then the script's directory)", 1, 1,
+     AMPH_ARG_FILE, cmd_source},
+    {"echo", "[TEXT...]", "print TEXT", 0, -1, AMPH_ARG_NONE, cmd_echo},
+    {"help", "[COMMAND|NAME]", "list the commands, or explain one command or parameter", 0, 1, AMPH_ARG_NAME,
+     cmd_help},
+    {"quit", "", "stop (the REPL, or the script)", 0, 0, AMPH_ARG_NONE, cmd_quit},
+};
+
+int amph_console_core_register(amph_console *c, amph_err *err) {
+    return amph_console_add_commands(c, k_commands, sizeof k_commands / sizeof k_commands[0], err);
+}

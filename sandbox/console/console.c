@@ -1,0 +1,607 @@
+// SPDX-License-Identifier: MIT
+// amphibox — the console instance: running text, sourcing files, the spec
+// and the view, the compiled model, the lazily built world, the last run's
+// trace, and the registries of commands and modules.
+#include "console.h"
+
+#include <errno.h>
+#include <stdarg.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "lexer.h"
+
+/// Largest script `source` reads, bytes.
+#define MAX_SCRIPT_BYTES (64u << 20)
+
+/// One text being run: where it comes from, and the directory of its file.
+typedef struct frame {
+    const char *where;
+    char *dir;      ///< directory of the script (NULL for -c and repl)
+    int show_line;  ///< 1: error lines name the line
+} frame;
+
+struct amph_console {
+    FILE *out, *errout;
+    amph_model model;     ///< the spec
+    amph_view view;       ///< view settings (never seen by the physics)
+    amph_compiled cm;     ///< compiled from model when cm_ok and !cm_stale
+    int cm_ok, cm_stale;
+    amph_sim *sim;
+    amph_trace trace;
+    double run_t0;        ///< s, world time at the start of the last run
+    int have_run;         ///< 1 once a run has filled the trace
+    int rebuild;          ///< 1: rebuild the world before its next use
+    char rebuild_why[160];///< what marked it, for the "world rebuilt" line
+    double max_sim_seconds;
+    int writes_allowed;   ///< 1: commands may write files
+    int quit;
+    int depth;
+    frame frames[AMPH_CONSOLE_MAX_DEPTH];
+    const amph_command *cmds[AMPH_CONSOLE_MAX_COMMANDS];
+    size_t ncmds;
+    amph_console_module mods[AMPH_CONSOLE_MAX_MODULES];
+    size_t nmods;
+};
+
+/* ---------------------------------------------------------------- life */
+
+amph_console *amph_console_create(FILE *out, FILE *errout) {
+    amph_console *c = calloc(1, sizeof *c);
+    if (!c) return NULL;
+    c->out = out ? out : stdout;
+    c->errout = errout ? errout : stderr;
+    amph_model_default(&c->model);
+    amph_view_default(&c->view);
+    c->cm_stale = 1;
+    c->max_sim_seconds = INFINITY;
+    c->writes_allowed = 1;
+    amph_err err;
+    if (amph_console_core_register(c, &err) != 0 || amph_sweep_register(c, &err) != 0) {
+        amph_console_destroy(c);
+        return NULL;
+    }
+    return c;
+}
+
+void amph_console_destroy(amph_console *c) {
+    if (!c) return;
+    for (size_t i = c->nmods; i-- > 0;)
+        if (c->mods[i].destroy) c->mods[i].destroy(c->mods[i].ctx);
+    amph_sim_destroy(c->sim);
+    amph_trace_free(&c->trace);
+    free(c);
+}
+
+FILE *amph_console_out(const amph_console *c) { return c->out; }
+FILE *amph_console_errout(const amph_console *c) { return c->errout; }
+
+void amph_console_set_max_sim_seconds(amph_console *c, double seconds) { c->max_sim_seconds = seconds; }
+double amph_console_max_sim_seconds(const amph_console *c) { return c->max_sim_seconds; }
+
+void amph_console_allow_writes(amph_console *c, int allowed) { c->writes_allowed = allowed != 0; }
+int amph_console_writes_allowed(const amph_console *c) { return c->writes_allowed; }
+
+int amph_console_quit_requested(const amph_console *c) { return c->quit; }
+void amph_console_request_quit(amph_console *c) { c->quit = 1; }
+
+/* ---------------------------------------------------------------- registries */
+
+int amph_console_add_commands(amph_console *c, const amph_command *rows, size_t n, amph_err *err) {
+    for (size_t i = 0; i < n; i++) {
+        if (amph_console_command_find(c, rows[i].name))
+            return amph_errf(err, "command '%s' is registered twice", rows[i].name);
+        if (c->ncmds == AMPH_CONSOLE_MAX_COMMANDS)
+            return amph_errf(err, "more than %d commands", AMPH_CONSOLE_MAX_COMMANDS);
+        c->cmds[c->ncmds++] = &rows[i];
+    }
+    return 0;
+}
+
+size_t amph_console_command_count(const amph_console *c) { return c->ncmds; }
+
+const amph_command *amph_console_command_at(const amph_console *c, size_t i) {
+    return i < c->ncmds ? c->cmds[i] : NULL;
+}
+
+const amph_command *amph_console_command_find(const amph_console *c, const char *name) {
+    for (size_t i = 0; i < c->ncmds; i++)
+        if (strcmp(c->cmds[i]->name, name) == 0) return c->cmds[i];
+    return NULL;
+}
+
+int amph_console_add_module(amph_console *c, const amph_console_module *m, amph_err *err) {
+    if (c->nmods == AMPH_CONSOLE_MAX_MODULES) return amph_errf(err, "more than %d modules", AMPH_CONSOLE_MAX_MODULES);
+    c->mods[c->nmods++] = *m;
+    return 0;
+}
+
+void *amph_console_module_ctx(const amph_console *c, const char *name) {
+    for (size_t i = 0; i < c->nmods; i++)
+        if (c->mods[i].name && strcmp(c->mods[i].name, name) == 0) return c->mods[i].ctx;
+    return NULL;
+}
+
+/* ---------------------------------------------------------------- parameters */
+
+/* Physics rows first (the spec's table), then the view's. */
+size_t amph_console_param_count(const amph_console *c) { return amph_param_count() + amph_view_param_count(); }
+
+const amph_param *amph_console_param_at(const amph_console *c, size_t i) {
+    if (i < amph_param_count()) return amph_param_at(i);
+    i -= amph_param_count();
+    return i < amph_view_param_count() ? &amph_view_params()[i] : NULL;
+}
+
+const amph_param *amph_console_param_find(const amph_console *c, const char *name) {
+    const amph_param *p = amph_param_find(name);
+    if (p) return p;
+    const amph_param *v = amph_view_params();
+    for (size_t i = 0; i < amph_view_param_count(); i++)
+        if (strcmp(v[i].name, name) == 0) return &v[i];
+    return NULL;
+}
+
+int amph_console_param_is_physics(const amph_param *p) {
+    return p && amph_param_count() > 0 && p >= amph_param_at(0) && p <= amph_param_at(amph_param_count() - 1);
+}
+
+/* The struct a row's offset points into. */
+static void *base_of(amph_console *c, const amph_param *p) {
+    return amph_console_param_is_physics(p) ? (void *)&c->model : (void *)&c->view;
+}
+
+double amph_console_param_get(const amph_console *c, const amph_param *p) {
+    return amph_param_value(base_of((amph_console *)c, p), p);
+}
+
+/* ---------------------------------------------------------------- model and world */
+
+const amph_model *amph_console_model(const amph_console *c) { return &c->model; }
+const amph_view *amph_console_view(const amph_console *c) { return &c->view; }
+
+const amph_compiled *amph_console_compiled(amph_console *c, amph_err *err) {
+    if (c->cm_stale) {
+        c->cm_ok = amph_compile(&c->model, &c->cm, err) == 0;
+        c->cm_stale = !c->cm_ok;
+        if (!c->cm_ok) return NULL;
+    }
+    return &c->cm;
+}
+
+/// Adds a reason ("foot.r1 changed") to the pending rebuild, once each.
+static void mark_rebuild(amph_console *c, const char *why) {
+    if (!c->rebuild) c->rebuild_why[0] = '\0';
+    c->rebuild = 1;
+    char *w = c->rebuild_why;
+    size_t len = strlen(w), wl = strlen(why);
+    /* already listed? */
+    for (const char *s = w; (s = strstr(s, why)) != NULL; s += wl) {
+        int starts = s == w || s[-1] == ' ';
+        int ends = s[wl] == '\0' || s[wl] == ',';
+        if (starts && ends) return;
+    }
+    if (len >= 4 && strcmp(w + len - 3, "...") == 0) return;
+    if (len + wl + 3 < sizeof c->rebuild_why)
+        snprintf(w + len, sizeof c->rebuild_why - len, "%s%s", len ? ", " : "", why);
+    else if (len + 6 < sizeof c->rebuild_why)
+        snprintf(w + len, sizeof c->rebuild_why - len, ", ...");
+}
+
+/* A physics row changed: compile again before the next use, and rebuild the
+   world if the row says so. */
+static void physics_changed(amph_console *c, const amph_param *p, const char *verb) {
+    c->cm_stale = 1;
+    if (p->rebuild) {
+        char why[96];
+        snprintf(why, sizeof why, "%s %s", p->name, verb);
+        mark_rebuild(c, why);
+    }
+}
+
+int amph_console_set_param(amph_console *c, const amph_param *p, double value, amph_err *err) {
+    if (amph_param_store(base_of(c, p), p, value, err) != 0) return -1;
+    if (amph_console_param_is_physics(p)) physics_changed(c, p, "changed");
+    return 0;
+}
+
+void amph_console_reset(amph_console *c, const amph_param *p) {
+    if (p) {
+        amph_param_store(base_of(c, p), p, p->def, NULL);
+        if (amph_console_param_is_physics(p)) physics_changed(c, p, "reset");
+    } else {
+        amph_model_default(&c->model);
+        amph_view_default(&c->view);
+        c->cm_stale = 1;
+        mark_rebuild(c, "reset");
+    }
+}
+
+amph_sim *amph_console_world(amph_console *c, amph_err *err) {
+    const amph_compiled *cm = amph_console_compiled(c, err);
+    if (!cm) return NULL;
+    if (c->sim && !c->rebuild && amph_sim_model(c->sim)->build_key == cm->build_key) {
+        /* options, motor and water coefficients take effect from the next step */
+        if (amph_sim_update(c->sim, cm, err) != 0) return NULL;
+        return c->sim;
+    }
+    int rebuilt = c->sim != NULL;
+    amph_sim *s = amph_sim_create(cm, err);
+    if (!s) return NULL;
+    amph_sim_destroy(c->sim);
+    c->sim = s;
+    if (rebuilt) {
+        if (!c->rebuild_why[0]) snprintf(c->rebuild_why, sizeof c->rebuild_why, "the model changed");
+        fprintf(c->out, "world rebuilt (%s): t = 0\n", c->rebuild_why);
+    }
+    c->rebuild = 0;
+    c->rebuild_why[0] = '\0';
+    for (size_t i = 0; i < c->nmods; i++)
+        if (c->mods[i].world_changed) c->mods[i].world_changed(c->mods[i].ctx);
+    amph_trace_clear(&c->trace);
+    c->have_run = 0;
+    return c->sim;
+}
+
+/* After every step: each module's observer, in the order registered. */
+static int observe_all(void *ctx, const amph_sim *s, amph_err *err) {
+    amph_console *c = ctx;
+    for (size_t i = 0; i < c->nmods; i++)
+        if (c->mods[i].step && c->mods[i].step(c->mods[i].ctx, s, err) < 0) return -1;
+    return 0;
+}
+
+int amph_console_run(amph_console *c, double seconds, amph_err *err) {
+    if (!isfinite(seconds) || seconds <= 0.0)
+        return amph_errf(err, "SECONDS must be a positive time, got %g s", seconds);
+    if (seconds > c->max_sim_seconds)
+        return amph_errf(err, "%g s is more than this console's limit of %g s", seconds, c->max_sim_seconds);
+    double steps = seconds / c->model.dt;
+    if (steps > AMPH_CONSOLE_MAX_RUN_STEPS)
+        return amph_errf(err, "%g s at sim.dt %g s is %.3g steps, more than one run may record (%.3g); split it",
+                         seconds, c->model.dt, steps, AMPH_CONSOLE_MAX_RUN_STEPS);
+    amph_sim *s = amph_console_world(c, err);
+    if (!s) return -1;
+    amph_trace_clear(&c->trace);
+    c->run_t0 = amph_sim_time(s);
+    c->have_run = 1;
+    size_t begun = 0;
+    int rc = 0;
+    for (; begun < c->nmods && rc == 0; begun++)
+        if (c->mods[begun].run_begin) rc = c->mods[begun].run_begin(c->mods[begun].ctx, c, s, err);
+    int any_step = 0;
+    for (size_t i = 0; i < c->nmods; i++) any_step |= c->mods[i].step != NULL;
+    if (rc == 0)
+        rc = amph_sim_run_observed(s, amph_sim_model(s), seconds, &c->trace, any_step ? observe_all : NULL, c, err);
+    for (size_t i = 0; i < begun; i++)
+        if (c->mods[i].run_end) c->mods[i].run_end(c->mods[i].ctx, c, s);
+    if (rc != 0) {
+        mark_rebuild(c, "the last run failed");
+        c->have_run = 0; /* `metrics` must not report on a run that failed */
+        return -1;
+    }
+    return 0;
+}
+
+int amph_console_finish(amph_console *c, amph_err *err) {
+    for (size_t i = 0; i < c->nmods; i++)
+        if (c->mods[i].finish && c->mods[i].finish(c->mods[i].ctx, c, err) != 0) return -1;
+    return 0;
+}
+
+const amph_trace *amph_console_trace(const amph_console *c) { return &c->trace; }
+
+int amph_console_metrics(amph_console *c, amph_metrics *out, amph_err *err) {
+    if (!c->have_run || c->trace.n == 0 || !c->sim) return amph_errf(err, "no run yet (run SECONDS first)");
+    /* the run's own model (its body length and weight), this spec's settle */
+    return amph_metrics_compute(&c->trace, c->run_t0 + c->model.settle, amph_sim_model(c->sim), out, err);
+}
+
+/* ---------------------------------------------------------------- suggestions */
+
+/// Edit distance (Levenshtein), case-insensitive, capped at 64 characters.
+static int edit_distance(const char *a, const char *b) {
+    size_t la = strlen(a), lb = strlen(b);
+    if (la > 64 || lb > 64) return 1 << 20;
+    int row[65];
+    for (size_t j = 0; j <= lb; j++) row[j] = (int)j;
+    for (size_t i = 1; i <= la; i++) {
+        int diag = row[0];
+        row[0] = (int)i;
+        for (size_t j = 1; j <= lb; j++) {
+            int ca = a[i - 1], cb = b[j - 1];
+            if (ca >= 'A' && ca <= 'Z') ca += 'a' - 'A';
+            if (cb >= 'A' && cb <= 'Z') cb += 'a' - 'A';
+            int best = diag + (ca != cb);
+            if (row[j] + 1 < best) best = row[j] + 1;
+            if (row[j - 1] + 1 < best) best = row[j - 1] + 1;
+            diag = row[j];
+            row[j] = best;
+        }
+    }
+    return row[lb];
+}
+
+static void consider(const char *word, const char *name, const char **best, int *best_d) {
+    size_t wl = strlen(word);
+    int d = edit_distance(word, name);
+    /* A name that word begins (motor.om -> motor.omega) is as near as one edit. */
+    if (wl >= 3 && strncmp(name, word, wl) == 0 && d > 1) d = 1;
+    if (d < *best_d) {
+        *best_d = d;
+        *best = name;
+    }
+}
+
+const char *amph_console_suggest(const amph_console *c, const char *word, int which) {
+    const char *best = NULL;
+    int best_d = 1 << 20;
+    if (which & AMPH_SUGGEST_COMMANDS)
+        for (size_t i = 0; i < c->ncmds; i++) consider(word, c->cmds[i]->name, &best, &best_d);
+    if (which & AMPH_SUGGEST_PARAMS)
+        for (size_t i = 0; i < amph_console_param_count(c); i++)
+            consider(word, amph_console_param_at(c, i)->name, &best, &best_d);
+    int wl = (int)strlen(word);
+    int limit = wl / 3 > 2 ? wl / 3 : 2;
+    if (best_d > limit || best_d >= wl) return NULL;
+    return best;
+}
+
+/* ---------------------------------------------------------------- running text */
+
+static void report(amph_console *c, const frame *f, int line, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+
+/// Prints one error line: "WHERE[:LINE]: message".
+static void report(amph_console *c, const frame *f, int line, const char *fmt, ...) {
+    fflush(c->out);
+    if (f->show_line)
+        fprintf(c->errout, "%s:%d: ", f->where, line);
+    else
+        fprintf(c->errout, "%s: ", f->where);
+    va_list ap;
+    va_start(ap, fmt);
+    vfprintf(c->errout, fmt, ap);
+    va_end(ap);
+    fputc('\n', c->errout);
+    fflush(c->errout);
+}
+
+/// Runs one command (a command row, or a parameter read or set).
+static int dispatch(amph_console *c, const frame *f, const amph_words *w) {
+    amph_err err = {{0}};
+    const char *name = w->argv[0];
+    const amph_command *cmd = amph_console_command_find(c, name);
+    char *set_argv[4], verb[4];
+    int argc = w->argc;
+    char **argv = w->argv;
+    if (!cmd) {
+        const amph_param *p = amph_console_param_find(c, name);
+        if (!p) {
+            char hint[128] = "";
+            /* a group name such as "foot": point at `list foot` */
+            size_t nl = strlen(name);
+            for (size_t i = 0; i < amph_console_param_count(c) && nl > 0 && nl < 64; i++) {
+                const char *pn = amph_console_param_at(c, i)->name;
+                if (strncmp(pn, name, nl) == 0 && pn[nl] == '.') {
+                    snprintf(hint, sizeof hint, " (a group of parameters: try 'list %s')", name);
+                    break;
+                }
+            }
+            const char *s =
+                hint[0] ? NULL : amph_console_suggest(c, name, AMPH_SUGGEST_COMMANDS | AMPH_SUGGEST_PARAMS);
+            if (s) snprintf(hint, sizeof hint, " (did you mean '%s'?)", s);
+            report(c, f, w->line, "unknown command or parameter '%s'%s", name, hint);
+            return -1;
+        }
+        /* Quake cvar style: NAME prints it, NAME VALUE sets it. */
+        if (argc > 2) {
+            report(c, f, w->line, "%s: too many arguments (write a unit without a space: 10mm)", name);
+            return -1;
+        }
+        snprintf(verb, sizeof verb, "%s", argc == 1 ? "get" : "set");
+        cmd = amph_console_command_find(c, verb);
+        set_argv[0] = verb;
+        set_argv[1] = argv[0];
+        set_argv[2] = argc > 1 ? argv[1] : NULL;
+        set_argv[3] = NULL;
+        argv = set_argv;
+        argc++;
+    }
+    int nargs = argc - 1;
+    if (nargs < cmd->min_args || (cmd->max_args >= 0 && nargs > cmd->max_args)) {
+        report(c, f, w->line, "%s: %s (usage: %s%s%s)", cmd->name,
+               nargs < cmd->min_args ? "missing argument" : "too many arguments", cmd->name,
+               cmd->usage[0] ? " " : "", cmd->usage);
+        return -1;
+    }
+    int rc = cmd->fn(c, argc, argv, &err);
+    if (rc == AMPH_CONSOLE_REPORTED) return rc;
+    if (rc < 0) {
+        /* a message from below may already name the command ("metrics: ...") */
+        size_t nl = strlen(cmd->name);
+        int named = strncmp(err.msg, cmd->name, nl) == 0 && err.msg[nl] == ':';
+        if (named)
+            report(c, f, w->line, "%s", err.msg);
+        else
+            report(c, f, w->line, "%s: %s", cmd->name, err.msg);
+        return -1;
+    }
+    return 0;
+}
+
+/// Runs text under frame f (already pushed).
+static int exec_frame(amph_console *c, const frame *f, const char *text) {
+    amph_lexer lx;
+    amph_words w = {0};
+    if (strncmp(text, "\xef\xbb\xbf", 3) == 0) text += 3; /* a UTF-8 byte-order mark */
+    amph_lexer_init(&lx, text);
+    int rc = 0;
+    while (!c->quit) {
+        amph_err err = {{0}};
+        int got = amph_lexer_next(&lx, &w, &err);
+        if (got < 0) {
+            report(c, f, w.line, "%s", err.msg);
+            rc = -1;
+            break;
+        }
+        if (got == 0) break;
+        rc = dispatch(c, f, &w);
+        if (rc < 0) break;
+    }
+    amph_words_free(&w);
+    fflush(c->out);
+    return rc;
+}
+
+static int push_frame(amph_console *c, const char *where, const char *dir, int show_line, amph_err *err) {
+    if (c->depth >= AMPH_CONSOLE_MAX_DEPTH)
+        return amph_errf(err, "scripts nest deeper than %d (does a script source itself?)", AMPH_CONSOLE_MAX_DEPTH);
+    frame *f = &c->frames[c->depth];
+    f->where = where;
+    f->dir = NULL;
+    if (dir && !(f->dir = strdup(dir))) return amph_errf(err, "out of memory");
+    f->show_line = show_line;
+    c->depth++;
+    return 0;
+}
+
+static void pop_frame(amph_console *c) {
+    c->depth--;
+    free(c->frames[c->depth].dir);
+    c->frames[c->depth].dir = NULL;
+}
+
+int amph_console_exec(amph_console *c, const char *text, const char *where) {
+    int file_like = strcmp(where, "-c") != 0 && strcmp(where, "repl") != 0;
+    const char *nl = strchr(text, '\n');
+    int one_line = !nl || nl[1] == '\0';
+    amph_err err = {{0}};
+    if (push_frame(c, where, NULL, file_like || !one_line, &err) != 0) {
+        fflush(c->out);
+        fprintf(c->errout, "%s: %s\n", where, err.msg);
+        return -1;
+    }
+    int rc = exec_frame(c, &c->frames[c->depth - 1], text);
+    pop_frame(c);
+    return rc < 0 ? -1 : 0;
+}
+
+/// Reads a whole script (regular file or pipe, without NUL bytes). *missing is
+/// set to 1 when the file does not exist.
+static int read_script(const char *path, char **text, int *missing, amph_err *err) {
+    FILE *fp = fopen(path, "rb");
+    *missing = 0;
+    if (!fp) {
+        int e = errno;
+        *missing = e == ENOENT;
+        return amph_errf(err, "cannot open '%s': %s", path, strerror(e));
+    }
+    struct stat st;
+    if (fstat(fileno(fp), &st) == 0 && !S_ISREG(st.st_mode) && !S_ISFIFO(st.st_mode)) {
+        fclose(fp);
+        return amph_errf(err, "cannot open '%s': %s", path,
+                         S_ISDIR(st.st_mode) ? "Is a directory" : "not a regular file");
+    }
+    size_t cap = 4096, len = 0;
+    char *buf = malloc(cap);
+    if (!buf) {
+        fclose(fp);
+        return amph_errf(err, "out of memory");
+    }
+    for (;;) {
+        if (len + 1 >= cap) {
+            if (cap >= MAX_SCRIPT_BYTES) {
+                free(buf);
+                fclose(fp);
+                return amph_errf(err, "cannot read '%s': larger than %u MiB", path, MAX_SCRIPT_BYTES >> 20);
+            }
+            char *nb = realloc(buf, cap * 2);
+            if (!nb) {
+                free(buf);
+                fclose(fp);
+                return amph_errf(err, "out of memory");
+            }
+            buf = nb;
+            cap *= 2;
+        }
+        size_t got = fread(buf + len, 1, cap - 1 - len, fp);
+        len += got;
+        if (got == 0) break;
+    }
+    int bad = ferror(fp);
+    int saved = errno;
+    fclose(fp);
+    if (bad) {
+        free(buf);
+        return amph_errf(err, "cannot read '%s': %s", path, strerror(saved));
+    }
+    buf[len] = '\0';
+    if (memchr(buf, '\0', len)) {
+        free(buf);
+        return amph_errf(err, "cannot read '%s': it holds a NUL byte (not a text script)", path);
+    }
+    *text = buf;
+    return 0;
+}
+
+/// The directory part of path ("." when it has none), into a new string.
+static char *dir_of(const char *path) {
+    const char *slash = strrchr(path, '/');
+    if (!slash) return strdup(".");
+    if (slash == path) return strdup("/");
+    size_t n = (size_t)(slash - path);
+    char *d = malloc(n + 1);
+    if (d) {
+        memcpy(d, path, n);
+        d[n] = '\0';
+    }
+    return d;
+}
+
+int amph_console_source(amph_console *c, const char *path, amph_err *err) {
+    const char *dir = NULL;
+    for (int i = c->depth - 1; i >= 0 && !dir; i--) dir = c->frames[i].dir;
+    char *text = NULL;
+    char *resolved = NULL;
+    int missing;
+    int rc = read_script(path, &text, &missing, err);
+    if (rc != 0 && missing && path[0] != '/' && dir && strcmp(dir, ".") != 0) {
+        amph_err err2;
+        size_t n = strlen(dir) + strlen(path) + 2;
+        resolved = malloc(n);
+        if (!resolved) return amph_errf(err, "out of memory");
+        snprintf(resolved, n, "%s/%s", dir, path);
+        if (read_script(resolved, &text, &missing, &err2) == 0)
+            rc = 0;
+        else if (!missing)
+            *err = err2;
+        else
+            amph_errf(err, "cannot open '%s' (nor '%s'): %s", path, resolved, strerror(ENOENT));
+    }
+    if (rc != 0) {
+        free(resolved);
+        return -1;
+    }
+    const char *name = resolved ? resolved : path;
+    char *d = dir_of(name);
+    if (!d) {
+        free(text);
+        free(resolved);
+        return amph_errf(err, "out of memory");
+    }
+    rc = push_frame(c, name, d, 1, err);
+    free(d);
+    if (rc == 0) {
+        rc = exec_frame(c, &c->frames[c->depth - 1], text) < 0 ? AMPH_CONSOLE_REPORTED : 0;
+        pop_frame(c);
+    }
+    free(text);
+    free(resolved);
+    return rc;
+}

@@ -1,0 +1,240 @@
+// SPDX-License-Identifier: MIT
+// amphibox — the command console: Quake-style commands and parameters in one
+// namespace, driving one spec (the physics parameter table), the view
+// settings, the model compiled from the spec and one lazily built world.
+//
+//   amph_console *c = amph_console_create(stdout, stderr);
+//   amph_console_exec(c, "set foot.r1 10mm; run 2; metrics", "-c");
+//   amph_console_destroy(c);
+//
+// An instance struct (no globals), so a program or a test may hold several.
+// Modules register their commands (Quake's Cmd_AddCommand: one table row per
+// command, so help and completion stay generated) and their hooks: the
+// console's own core commands and `sweep` come with every console; the
+// program adds the film's (`snapshot`, `record`) where it was built with a
+// renderer. A run calls each module's step observer after every step. This
+// library links no GL, EGL or libav.
+//
+// Error contract: functions returning int give 0 on success and a negative
+// value on error. amph_console_exec prints its own errors, one line each, to
+// the console's error stream; the others fill *err and print nothing, except
+// that errors inside a sourced file are printed where they happen and reported
+// as AMPH_CONSOLE_REPORTED.
+#ifndef AMPH_CONSOLE_H
+#define AMPH_CONSOLE_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "amph_compiled.h"
+#include "amph_error.h"
+#include "amph_model.h"
+#include "amph_sim.h"
+#include "view.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/// Opaque console: model, world, last run's trace, output streams.
+typedef struct amph_console amph_console;
+
+/// Returned by a command (or amph_console_source) that failed and has already
+/// printed its message.
+#define AMPH_CONSOLE_REPORTED (-2)
+
+/// Deepest nesting of `source` (a script that sources itself stops here).
+#define AMPH_CONSOLE_MAX_DEPTH 32
+
+/// Most modules and most command rows one console holds.
+#define AMPH_CONSOLE_MAX_MODULES 16
+#define AMPH_CONSOLE_MAX_COMMANDS 128
+
+/// Most steps one `run` may record: the trace holds one sample (80 bytes) per
+/// step, so this is 800 MB, or 2.8 hours at sim.dt = 1 ms.
+#define AMPH_CONSOLE_MAX_RUN_STEPS 1e7
+
+/* ---------------------------------------------------------------- life */
+
+/// Creates a console with the default model and view, no world, and its core
+/// and sweep commands. out receives normal output, errout the error lines
+/// (NULL: stdout, stderr). NULL when out of memory.
+amph_console *amph_console_create(FILE *out, FILE *errout);
+/// Frees the console and its world. NULL is accepted.
+void amph_console_destroy(amph_console *c);
+
+/* ---------------------------------------------------------------- running text */
+
+/// Runs every command of text. where names the source in error lines: "-c",
+/// "repl" or a file name (then lines count from 1, "FILE:LINE: ..."; for
+/// one-line "-c" and "repl" text the line is left out). Stops at the first
+/// error (printed) and returns negative; stops early, returning 0, at `quit`.
+int amph_console_exec(amph_console *c, const char *text, const char *where);
+
+/// Runs a script file. A relative path is tried against the current directory,
+/// then against the directory of the script now running (if any). A file that
+/// cannot be read fails with "cannot open 'PATH': <reason>" in *err; an error
+/// inside it is printed and returns AMPH_CONSOLE_REPORTED.
+int amph_console_source(amph_console *c, const char *path, amph_err *err);
+
+/// 1 after a `quit` command.
+int amph_console_quit_requested(const amph_console *c);
+/// Asks the console to stop running text (what `quit` does).
+void amph_console_request_quit(amph_console *c);
+
+/* ---------------------------------------------------------------- model and world */
+
+/// The current spec (read-only; change it with amph_console_set_param).
+const amph_model *amph_console_model(const amph_console *c);
+/// The current view settings (read-only; change them with amph_console_set_param).
+const amph_view *amph_console_view(const amph_console *c);
+
+/// The model compiled from the current spec (compiled again when a
+/// parameter changed since). NULL, with the reason, when the spec does not
+/// compile (for example a robot that sinks).
+const amph_compiled *amph_console_compiled(amph_console *c, amph_err *err);
+
+/// Any parameter, physics or view, by exact name; NULL if none.
+const amph_param *amph_console_param_find(const amph_console *c, const char *name);
+/// Number of parameters (physics rows first, then view rows).
+size_t amph_console_param_count(const amph_console *c);
+/// Parameter i (0 <= i < count), or NULL.
+const amph_param *amph_console_param_at(const amph_console *c, size_t i);
+/// 1 when p is a physics parameter (a row of the spec's table).
+int amph_console_param_is_physics(const amph_param *p);
+/// The current value of p as a double.
+double amph_console_param_get(const amph_console *c, const amph_param *p);
+
+/// Sets one parameter (validated by the table). A physics row with
+/// rebuild = 1 marks the world for rebuilding at its next use; any other
+/// physics row is compiled and handed to the world between two steps; a
+/// view row never touches the world.
+int amph_console_set_param(amph_console *c, const amph_param *p, double value, amph_err *err);
+
+/// Resets one parameter (p) to its default, marking the world for
+/// rebuilding only if that row rebuilds it, or, with p NULL, every parameter
+/// and the world.
+void amph_console_reset(amph_console *c, const amph_param *p);
+
+/// The world, created from the compiled model on first use and rebuilt when
+/// marked (printing "world rebuilt (NAME changed): t = 0"). NULL on error.
+amph_sim *amph_console_world(amph_console *c, amph_err *err);
+
+/// Steps the world for `seconds` (s, > 0, within the run limit), keeping the
+/// samples of this run only, calling every module's hooks (run_begin, step
+/// after each step, run_end). A failed run marks the world for rebuilding.
+int amph_console_run(amph_console *c, double seconds, amph_err *err);
+
+/// The last run's samples (empty before the first run).
+const amph_trace *amph_console_trace(const amph_console *c);
+
+/// Computes the metrics of the last run from its start plus metrics.settle.
+int amph_console_metrics(amph_console *c, amph_metrics *out, amph_err *err);
+
+/* ---------------------------------------------------------------- streams and limits */
+
+/// Normal output stream.
+FILE *amph_console_out(const amph_console *c);
+/// Error stream.
+FILE *amph_console_errout(const amph_console *c);
+
+/// Limits the simulated time one command may ask for, s: a `run`'s SECONDS,
+/// or a sweep's points times (settle + measure). Default: no limit (INFINITY).
+void amph_console_set_max_sim_seconds(amph_console *c, double seconds);
+/// The limit set by amph_console_set_max_sim_seconds, s.
+double amph_console_max_sim_seconds(const amph_console *c);
+
+/// Allows (1, the default) or forbids (0) commands that write files, such as
+/// `sweep ... out FILE`; a fuzzing harness forbids them.
+void amph_console_allow_writes(amph_console *c, int allowed);
+/// 1 when commands may write files. A command that writes checks this first.
+int amph_console_writes_allowed(const amph_console *c);
+
+/* ---------------------------------------------------------------- commands */
+
+/// What a command's first argument names, for the REPL's completion.
+typedef enum amph_arg_kind {
+    AMPH_ARG_NONE = 0,  ///< free text or a number
+    AMPH_ARG_PARAM = 1, ///< a parameter name (or a prefix of one)
+    AMPH_ARG_NAME = 2,  ///< a command or a parameter name
+    AMPH_ARG_FILE = 3,  ///< a file name
+} amph_arg_kind;
+
+/// A command's function: argv[0] is the command's name, argv[1..argc-1] its
+/// arguments (already counted against min_args and max_args). It writes its
+/// error (without the command's name) into *err and returns negative.
+typedef int (*amph_command_fn)(amph_console *c, int argc, char **argv, amph_err *err);
+
+/// One row of the command table.
+typedef struct amph_command {
+    const char *name;    ///< e.g. "sweep"
+    const char *usage;   ///< arguments, e.g. "NAME FROM TO STEP [settle S] ..."
+    const char *doc;     ///< one line
+    int min_args;        ///< fewest arguments
+    int max_args;        ///< most arguments, -1: no limit
+    amph_arg_kind arg;   ///< what the first argument names
+    amph_command_fn fn;
+} amph_command;
+
+/// Registers n command rows (kept by pointer: rows must outlive the console).
+/// Fails when a name is taken or the registry is full.
+int amph_console_add_commands(amph_console *c, const amph_command *rows, size_t n, amph_err *err);
+/// Number of registered commands.
+size_t amph_console_command_count(const amph_console *c);
+/// Command i in the order registered (0 <= i < count), or NULL.
+const amph_command *amph_console_command_at(const amph_console *c, size_t i);
+/// Command by exact name, or NULL.
+const amph_command *amph_console_command_find(const amph_console *c, const char *name);
+
+/// Which names amph_console_suggest considers (flags, or-ed).
+enum { AMPH_SUGGEST_COMMANDS = 1, AMPH_SUGGEST_PARAMS = 2 };
+
+/// The command and/or parameter name nearest to word (edit distance, or a name
+/// that word begins), or NULL when none is near enough to suggest.
+const char *amph_console_suggest(const amph_console *c, const char *word, int which);
+
+/* ---------------------------------------------------------------- modules */
+
+/// A module's hooks; any may be NULL. ctx is the module's own state.
+typedef struct amph_console_module {
+    const char *name; ///< e.g. "film"
+    void *ctx;
+    /// Before a run's first step (a failure stops the run before it starts).
+    int (*run_begin)(void *ctx, amph_console *c, const amph_sim *s, amph_err *err);
+    /// After every step of a run (an amph_step_fn): a failure stops the run.
+    int (*step)(void *ctx, const amph_sim *s, amph_err *err);
+    /// After a run, failed or not.
+    void (*run_end)(void *ctx, amph_console *c, const amph_sim *s);
+    /// The world was built anew: forget what was kept of the old one.
+    void (*world_changed)(void *ctx);
+    /// At the end of a successful program (amph_console_finish).
+    int (*finish)(void *ctx, amph_console *c, amph_err *err);
+    /// When the console is destroyed.
+    void (*destroy)(void *ctx);
+} amph_console_module;
+
+/// Registers a module (copied); its destroy hook runs with the console's.
+int amph_console_add_module(amph_console *c, const amph_console_module *m, amph_err *err);
+/// The ctx of the module registered under name, or NULL.
+void *amph_console_module_ctx(const amph_console *c, const char *name);
+
+/// Parses VALUE for parameter p: a choice name for enums, 0/1/on/off/true/false
+/// for bools, otherwise a number with an optional unit of p's dimension
+/// (units.h). Does not range-check (amph_param_set does).
+int amph_console_parse_value(const amph_param *p, const char *text, double *value, amph_err *err);
+
+/// At the end of a successful program: runs every module's finish hook (the
+/// film finalises a clip left recording and says so). 0 or negative.
+int amph_console_finish(amph_console *c, amph_err *err);
+
+/// Registers the core commands (set, get, list, ..., help, quit); done by
+/// amph_console_create.
+int amph_console_core_register(amph_console *c, amph_err *err);
+/// Registers `sweep` (sweep_cmd.c); done by amph_console_create.
+int amph_sweep_register(amph_console *c, amph_err *err);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

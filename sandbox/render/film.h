@@ -1,0 +1,80 @@
+// SPDX-License-Identifier: MIT
+// amphibox — filming the console's world: PNG stills (`snapshot`) and MP4
+// clips (`record`). It keeps the recent past of every run (foot trails, the
+// feet's forces), opens the EGL context and the renderer when first needed,
+// maps the view settings render.*, camera.* and record.speed onto the
+// renderer, and samples frames by simulated time: frame k of a clip shows the
+// state at video time k / render.fps, interpolated between the two physics
+// steps around it, each run played at the record.speed in force when it
+// started.
+//
+// Error contract: functions returning int give 0 on success and a negative
+// value on error, with a one-line message in *err; a failed still or clip
+// leaves no file behind.
+#ifndef AMPH_FILM_H
+#define AMPH_FILM_H
+
+#include "amph_error.h"
+#include "amph_sim.h"
+#include "view.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/// A camera on one console's world.
+typedef struct amph_film amph_film;
+
+/// Makes a film (no GL yet). NULL when out of memory.
+amph_film *amph_film_create(void);
+/// Discards an unfinished clip, closes the renderer and the context.
+void amph_film_destroy(amph_film *f);
+
+/// Forgets the recorded past (the world was rebuilt).
+void amph_film_forget(amph_film *f);
+
+/// Draws the world as it is now into a PNG at path; *w and *h (may be NULL)
+/// get the size drawn (a clip being recorded keeps its own size).
+int amph_film_snapshot(amph_film *f, const amph_sim *s, const amph_view *v, const char *path, int *w, int *h,
+                       amph_err *err);
+
+/// Starts a clip at path (size, fps and encoder fixed until stop); frames are
+/// added by the runs that follow. Refused while one is recording.
+int amph_film_start(amph_film *f, const amph_view *v, const char *path, amph_err *err);
+/// Finalises the clip (renames it onto its path). Refused when none is open.
+int amph_film_stop(amph_film *f, amph_err *err);
+/// Drops the clip being recorded, leaving no file.
+void amph_film_abort(amph_film *f);
+/// 1 while a clip is open.
+int amph_film_recording(const amph_film *f);
+/// Frames in the open clip so far.
+long amph_film_frames(const amph_film *f);
+/// The open clip's path ("" when none).
+const char *amph_film_path(const amph_film *f);
+/// The open clip's frames per second (0 when none).
+int amph_film_fps(const amph_film *f);
+
+/// Before a run's first step: notes the start and, while recording, takes the
+/// record.speed for this run and draws a frame due at its start. v must stay
+/// valid until amph_film_end_run.
+int amph_film_begin_run(amph_film *f, const amph_sim *s, const amph_view *v, amph_err *err);
+/// After each step (an amph_step_fn; ctx is the film): keeps the past and
+/// draws the frames that fall within the step.
+int amph_film_observe(void *film, const amph_sim *s, amph_err *err);
+/// After a run (failed or not).
+void amph_film_end_run(amph_film *f, const amph_sim *s);
+
+/* ---------------------------------------------------------------- console */
+
+struct amph_console;
+
+/// Registers the film with a console: the `snapshot` and `record` commands,
+/// and a module whose step observer keeps the past of every run and films it
+/// (film_commands.c).
+int amph_film_register(struct amph_console *c, amph_err *err);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,112 @@
+// SPDX-License-Identifier: MIT
+// amphibox — the film's console module: `snapshot` and `record`, and the
+// hooks that keep the past of every run and film it (film.h).
+#include <stdio.h>
+#include <string.h>
+
+#include "console.h"
+#include "film.h"
+#include "units.h"
+
+static amph_film *film_of(amph_console *c) { return amph_console_module_ctx(c, "film"); }
+
+static int refuse_writes(amph_console *c, amph_err *err) {
+    return amph_console_writes_allowed(c) ? 0 : amph_errf(err, "writing files is turned off in this console");
+}
+
+static int cmd_snapshot(amph_console *c, int argc, char **argv, amph_err *err) {
+    if (refuse_writes(c, err) != 0) return -1;
+    amph_sim *s = amph_console_world(c, err);
+    if (!s) return -1;
+    int w, h;
+    if (amph_film_snapshot(film_of(c), s, amph_console_view(c), argv[1], &w, &h, err) != 0) return -1;
+    fprintf(amph_console_out(c), "snapshot: wrote %s (%dx%d, t = %.3f s)\n", argv[1], w, h, amph_sim_time(s));
+    return 0;
+}
+
+static int record_start(amph_console *c, const char *path, amph_err *err) {
+    if (refuse_writes(c, err) != 0) return -1;
+    return amph_film_start(film_of(c), amph_console_view(c), path, err);
+}
+
+static int record_stop(amph_console *c, amph_err *err) {
+    amph_film *f = film_of(c);
+    char path[4096];
+    snprintf(path, sizeof path, "%s", amph_film_path(f));
+    long frames = amph_film_frames(f);
+    int fps = amph_film_fps(f);
+    if (amph_film_stop(f, err) != 0) return -1;
+    fprintf(amph_console_out(c), "record: wrote %s (%ld frames, %.2f s at %d fps)\n", path, frames,
+            (double)frames / fps, fps);
+    return 0;
+}
+
+static int cmd_record(amph_console *c, int argc, char **argv, amph_err *err) {
+    if (argc == 3 && !strcmp(argv[1], "start")) return record_start(c, argv[2], err);
+    if (argc == 2 && !strcmp(argv[1], "stop")) return record_stop(c, err);
+    if (argc == 3) {
+        double seconds;
+        if (amph_value_parse(argv[2], "SECONDS", "s", &seconds, err) != 0) return -1;
+        if (!(seconds > 0.0)) return amph_errf(err, "SECONDS must be a positive time, got %g s", seconds);
+        if (record_start(c, argv[1], err) != 0) return -1;
+        if (amph_console_run(c, seconds, err) != 0) {
+            amph_film_abort(film_of(c));
+            return -1;
+        }
+        return record_stop(c, err);
+    }
+    return amph_errf(err, "usage: record start FILE.mp4 | record stop | record FILE.mp4 SECONDS");
+}
+
+static const amph_command k_film_commands[] = {
+    {"snapshot", "FILE.png", "write the current frame as a PNG (render.*, camera.*)", 1, 1, AMPH_ARG_FILE,
+     cmd_snapshot},
+    {"record", "start FILE.mp4 | stop | FILE.mp4 SECONDS",
+     "film the runs that follow into an H.264 MP4 at record.speed; the short form runs SECONDS", 1, 2,
+     AMPH_ARG_FILE, cmd_record},
+};
+
+/* ---------------------------------------------------------------- hooks */
+
+static int hook_run_begin(void *ctx, amph_console *c, const amph_sim *s, amph_err *err) {
+    return amph_film_begin_run(ctx, s, amph_console_view(c), err);
+}
+
+static void hook_run_end(void *ctx, amph_console *c, const amph_sim *s) { amph_film_end_run(ctx, s); }
+
+static void hook_world_changed(void *ctx) { amph_film_forget(ctx); }
+
+static int hook_finish(void *ctx, amph_console *c, amph_err *err) {
+    amph_film *f = ctx;
+    if (!amph_film_recording(f)) return 0;
+    long frames = amph_film_frames(f);
+    if (amph_film_stop(f, err) != 0) {
+        char msg[sizeof err->msg];
+        snprintf(msg, sizeof msg, "%s", err->msg);
+        return amph_errf(err, "record: %s", msg);
+    }
+    fprintf(amph_console_out(c), "record: clip finished at exit (%ld frames)\n", frames);
+    return 0;
+}
+
+static void hook_destroy(void *ctx) { amph_film_destroy(ctx); }
+
+int amph_film_register(amph_console *c, amph_err *err) {
+    amph_film *f = amph_film_create();
+    if (!f) return amph_errf(err, "film: out of memory");
+    amph_console_module mod = {
+        .name = "film",
+        .ctx = f,
+        .run_begin = hook_run_begin,
+        .step = amph_film_observe,
+        .run_end = hook_run_end,
+        .world_changed = hook_world_changed,
+        .finish = hook_finish,
+        .destroy = hook_destroy,
+    };
+    if (amph_console_add_module(c, &mod, err) != 0) {
+        amph_film_destroy(f);
+        return -1;
+    }
+    return amph_console_add_commands(c, k_film_commands, sizeof k_film_commands / sizeof k_film_commands[0], err);
+}

@@ -1,0 +1,24 @@
+// SPDX-License-Identifier: MIT
+// Test helpers: the sim API takes a compiled model (amph_compile), so tests
+// that edit a spec compile it here on the way in.
+#ifndef AMPH_TEST_COMPILED_H
+#define AMPH_TEST_COMPILED_H
+
+#include "amph_compiled.h"
+#include "amph_sim.h"
+
+/* Compiles m into *cm and builds a world from it; NULL (with the reason in
+   *e) when either fails. */
+static inline amph_sim *sim_from(const amph_model *m, amph_compiled *cm, amph_err *e) {
+    if (amph_compile(m, cm, e) != 0) return NULL;
+    return amph_sim_create(cm, e);
+}
+
+/* amph_experiment_point on the compiled m. */
+static inline int experiment(const amph_model *m, double settle, double measure, amph_metrics *out, amph_err *e) {
+    amph_compiled cm;
+    if (amph_compile(m, &cm, e) != 0) return -1;
+    return amph_experiment_point(&cm, settle, measure, out, e);
+}
+
+#endif

@@ -1,0 +1,91 @@
+// SPDX-License-Identifier: MIT
+// Determinism pinned, as Box2D's own determinism test does: the state of a
+// fixed run, and the CSV of a fixed sweep on one thread and on several, hash
+// to values written here. A change that moves any result by one bit fails
+// it; when a change is meant to move results, run this suite, check the new
+// results by the other tests, and write the new hashes here. The values were
+// first taken from the code before the compiled model was introduced, and
+// the refactor left them unchanged.
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "compiled.h"
+#include "ensure.h"
+#include "file_sink.h"
+#include "sweep.h"
+
+static uint64_t fnv(uint64_t h, const void *p, size_t n) {
+    const unsigned char *b = p;
+    for (size_t i = 0; i < n; i++) h = (h ^ b[i]) * 1099511628211ull;
+    return h;
+}
+
+/* 10 s at 34 rad/s, default model: every sample of the trace and the final
+   state. */
+static uint64_t state_hash(void) {
+    amph_model m;
+    amph_model_default(&m);
+    m.motor_omega = 34.0;
+    amph_compiled cm;
+    amph_err e;
+    amph_sim *s = sim_from(&m, &cm, &e);
+    if (!s) return 0;
+    amph_trace tr = {0};
+    uint64_t h = 1469598103934665603ull;
+    if (amph_sim_run(s, &cm, 10.0, &tr, &e) == 0) {
+        h = fnv(h, tr.s, tr.n * sizeof tr.s[0]);
+        amph_state st;
+        amph_sim_state(s, &st);
+        h = fnv(h, &st, sizeof st);
+    } else {
+        h = 0;
+    }
+    amph_trace_free(&tr);
+    amph_sim_destroy(s);
+    return h;
+}
+
+AMPH_TEST(determinism, state_of_a_fixed_run) {
+    uint64_t h = state_hash();
+    if (h != 0xf6cac174449f71c9ull) fprintf(stderr, "  state hash 0x%016llx\n", (unsigned long long)h);
+    ENSURE(h == 0xf6cac174449f71c9ull);
+}
+
+/* Collects written bytes into a hash. */
+typedef struct hash_sink {
+    uint64_t h;
+} hash_sink;
+
+static int hash_write(void *ctx, const void *data, size_t n) {
+    hash_sink *hs = ctx;
+    hs->h = fnv(hs->h, data, n);
+    return 0;
+}
+
+static uint64_t sweep_hash(int threads) {
+    amph_model m;
+    amph_model_default(&m);
+    amph_sweep_def def = amph_sweep_default_def();
+    def.param = amph_param_find("motor.omega");
+    def.from = 30.0, def.to = 36.0, def.step = 0.5;
+    def.settle = 2.0, def.measure = 3.0;
+    def.threads = threads;
+    amph_sweep_result res;
+    amph_err e;
+    if (amph_sweep_run(&m, &def, &res, &e) != 0) return 0;
+    hash_sink hs = {1469598103934665603ull};
+    amph_sink sink = {hash_write, NULL, NULL, NULL, &hs};
+    int rc = amph_sweep_write_csv(&res, def.param, &sink);
+    amph_sweep_result_free(&res);
+    return rc == 0 ? hs.h : 0;
+}
+
+AMPH_TEST(determinism, sweep_csv_on_one_and_three_threads) {
+    uint64_t one = sweep_hash(1), three = sweep_hash(3);
+    if (one != 0x0371372ba7c424ceull || three != one)
+        fprintf(stderr, "  sweep hash 0x%016llx (1 thread), 0x%016llx (3 threads)\n", (unsigned long long)one,
+                (unsigned long long)three);
+    ENSURE(three == one);
+    ENSURE(one == 0x0371372ba7c424ceull);
+}

@@ -1,0 +1,100 @@
+// SPDX-License-Identifier: MIT
+// The terrain: the default pool's pieces and water worked out by hand, a
+// sloping shore's water area against geometry, refused profiles, and the
+// robot standing on the Box2D ground built from the pieces.
+#include <math.h>
+#include <string.h>
+
+#include "amph_terrain.h"
+#include "compiled.h"
+#include "ensure.h"
+
+/* Signed area of a polygon (counterclockwise positive), m^2. */
+static double area(const double (*p)[2], int n) {
+    double a = 0.0;
+    for (int i = 0; i < n; i++) {
+        const double *u = p[i], *v = p[(i + 1) % n];
+        a += u[0] * v[1] - v[0] * u[1];
+    }
+    return 0.5 * a;
+}
+
+AMPH_TEST(terrain, default_pool) {
+    /* Banks 1 m wide level with the waterline, a floor 0.10 m down from
+       x = -2 to 10 m, a 0.05 m slab: three pieces (the two vertical walls
+       make none) of 1 x 0.15, 12 x 0.05 and 1 x 0.15 m^2, and one rectangle
+       of water 12 x 0.10 m^2. */
+    amph_terrain t;
+    amph_err e;
+    ENSURE(amph_terrain_pool(&t, 2.0, 10.0, 1.0, 0.10, 0.05, 0.6, 1, &e) == 0);
+    ENSURE(t.npieces == 3);
+    ENSURE_NEAR(area((const double(*)[2])t.piece[0].p, t.piece[0].n), 0.15, 1e-12);
+    ENSURE_NEAR(area((const double(*)[2])t.piece[1].p, t.piece[1].n), 0.60, 1e-12);
+    ENSURE_NEAR(area((const double(*)[2])t.piece[2].p, t.piece[2].n), 0.15, 1e-12);
+    ENSURE(t.nwater == 1 && t.water[0].n == 4);
+    ENSURE_NEAR(area((const double(*)[2])t.water[0].p, t.water[0].n), 1.2, 1e-12);
+    ENSURE_NEAR(t.water[0].p[0][0], -2.0, 0.0);
+    ENSURE_NEAR(t.water[0].p[3][0], 10.0, 0.0);
+    ENSURE_NEAR(amph_terrain_height(&t, 0.0), -0.10, 1e-15);
+    ENSURE_NEAR(amph_terrain_height(&t, -2.5), 0.0, 1e-15);
+    ENSURE_NEAR(amph_terrain_height(&t, 50.0), 0.0, 1e-15);
+}
+
+AMPH_TEST(terrain, sloping_shore) {
+    /* Flat bottom 0.1 m down to x = 0, then a slope up to 0.05 m at
+       x = 0.5: it meets the waterline at x = 0.1/0.15 * 0.5 = 1/3 m. The
+       water is a 1 x 0.1 rectangle plus a triangle of 1/3 x 0.1 / 2. */
+    amph_terrain t;
+    memset(&t, 0, sizeof t);
+    const double prof[4][2] = {{-1.0, -0.1}, {0.0, -0.1}, {0.5, 0.05}, {1.0, 0.05}};
+    t.nprofile = 4;
+    memcpy(t.profile, prof, sizeof prof);
+    t.base_y = -0.2;
+    amph_err e;
+    ENSURE(amph_terrain_build(&t, &e) == 0);
+    ENSURE(t.nwater == 1);
+    const amph_water_region *w = &t.water[0];
+    ENSURE_NEAR(w->p[w->n - 1][0], 1.0 / 3.0, 1e-12);
+    ENSURE_NEAR(area((const double(*)[2])w->p, w->n), 0.1 + 0.5 * (1.0 / 3.0) * 0.1, 1e-12);
+    ENSURE_NEAR(amph_terrain_height(&t, 0.25), -0.025, 1e-12);
+    for (int i = 0; i < t.npieces; i++) ENSURE(area((const double(*)[2])t.piece[i].p, t.piece[i].n) > 0.0);
+}
+
+AMPH_TEST(terrain, refused_profiles) {
+    amph_terrain t;
+    memset(&t, 0, sizeof t);
+    const double back[3][2] = {{0.0, 0.0}, {1.0, -0.1}, {0.5, 0.0}};
+    t.nprofile = 3;
+    memcpy(t.profile, back, sizeof back);
+    t.base_y = -1.0;
+    amph_err e;
+    ENSURE(amph_terrain_build(&t, &e) < 0 && strstr(e.msg, "point 3") && strstr(e.msg, "behind"));
+    t.profile[2][0] = 2.0;
+    t.base_y = -0.05;
+    ENSURE(amph_terrain_build(&t, &e) < 0 && strstr(e.msg, "below the base"));
+    t.nprofile = 1;
+    ENSURE(amph_terrain_build(&t, &e) < 0 && strstr(e.msg, "2 to"));
+}
+
+AMPH_TEST(terrain, robot_stands_on_the_floor) {
+    /* No water: the robot drops onto the pool floor, built as Box2D polygons
+       from the terrain's pieces, and comes to rest with its feet on it:
+       the feet's lowest points within 0.3 mm of y = -pool_depth (Box2D's
+       polygon skin is 2 x 0.05 mm at 1 unit = 1 cm). */
+    amph_model m;
+    amph_model_default(&m);
+    m.water_model = AMPH_WATER_NONE;
+    m.pool_depth = 0.04;
+    m.motor_omega = 0.0;
+    amph_compiled cm;
+    amph_err e;
+    amph_sim *s = sim_from(&m, &cm, &e);
+    ENSURE(s != NULL);
+    ENSURE(amph_sim_run(s, &cm, 2.0, NULL, &e) == 0);
+    amph_state st;
+    amph_sim_state(s, &st);
+    amph_sim_destroy(s);
+    ENSURE_NEAR(st.front.y_low, -0.04, 3e-4);
+    ENSURE_NEAR(st.hind.y_low, -0.04, 3e-4);
+    ENSURE_SMALL(st.com_vy, 1e-3);
+}

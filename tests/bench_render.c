@@ -60,11 +60,11 @@ static void poly_foot(amph_scene_poly *p, double x, double y, double r1, double 
 }
 
 static void robot_scene(amph_scene *s, double t) {
-    memset(s, 0, sizeof *s);
+    amph_scene_clear(s);
     double omega = 110.0, x0 = 0.02 * t;
     double bob = 0.002 * sin(omega * t), tilt = 0.03 * sin(omega * t + 0.6);
     s->time = t, s->omega = omega, s->speed_bl = 0.47;
-    s->water_x0 = -0.12, s->water_x1 = 10.0, s->water_y = 0.0, s->floor_y = -0.045;
+    amph_scene_add_water_rect(s, -0.12, 10.0, -0.045, 0.0);
     s->sky = (amph_rgba){0.86f, 0.92f, 0.98f, 1};
     s->water = (amph_rgba){0.16f, 0.42f, 0.72f, 1};
     s->ground = (amph_rgba){0.55f, 0.45f, 0.32f, 1};
@@ -313,7 +313,7 @@ int main(int argc, char **argv) {
     const char *lp = getenv("LP_NUM_THREADS");
     printf("amph_bench_render: %dx%d, %d frames, best of %d; %s on the %s platform; LP_NUM_THREADS %s\n", w, h,
            frames, repeat, in->renderer, amph_gl_platform_name(in->platform), lp ? lp : "unset (one per core)");
-    b.s = malloc(sizeof *b.s);
+    b.s = amph_scene_create(NULL);
     robot_scene(b.s, 1.0);
     amph_render_config cfg = amph_render_config_default();
     cfg.width = w, cfg.height = h;
@@ -348,7 +348,7 @@ int main(int argc, char **argv) {
         amph_renderer_close(b.r);
         amph_gl_close(b.gl);
         free(b.pix);
-        free(b.s);
+        amph_scene_destroy(b.s);
         return 0;
     }
     double t0 = amph_clock_seconds();
@@ -429,6 +429,6 @@ int main(int argc, char **argv) {
     amph_gl_close(b.gl);
     free(b.seq);
     free(b.pix);
-    free(b.s);
+    amph_scene_destroy(b.s);
     return 0;
 }

@@ -50,9 +50,9 @@ AMPH_TEST(film, frame_of_the_floating_robot) {
     amph_sim *s = sim_from(&m, &s_cm, &e);
     ENSURE(s != NULL);
     ENSURE(amph_sim_run(s, &s_cm, 2.0, NULL, &e) == 0);
-    static amph_scene sc;
+    amph_scene *sc = amph_scene_create(NULL); /* scenes are made with their capacities now */
     amph_scene_opts o = {1, 0.0, 1.0, 0.045};
-    amph_scene_fill(s, NULL, &o, &sc); /* the world's own compiled model; camera.y was a model field */
+    amph_scene_fill(s, NULL, &o, sc); /* the world's own compiled model; camera.y was a model field */
     amph_state st;
     amph_sim_state(s, &st);
 
@@ -67,30 +67,31 @@ AMPH_TEST(film, frame_of_the_floating_robot) {
     ENSURE(amph_renderer_open(&r, gl, &cfg, &e) == 0);
     uint8_t *img = malloc((size_t)cfg.width * (size_t)cfg.height * 4);
     ENSURE(img != NULL);
-    ENSURE(amph_renderer_draw(r, &sc, &e) == 0 && amph_renderer_read_rgba(r, img, (size_t)cfg.width * 4, &e) == 0);
+    ENSURE(amph_renderer_draw(r, sc, &e) == 0 && amph_renderer_read_rgba(r, img, (size_t)cfg.width * 4, &e) == 0);
 
-    int ok = near(px_at(img, &cfg, &sc, st.com_x, 0.115), sc.sky, 6) &&          /* above the robot */
-             near(px_at(img, &cfg, &sc, st.com_x, -0.030), sc.water, 6);         /* below the feet */
+    int ok = near(px_at(img, &cfg, sc, st.com_x, 0.115), sc->sky, 6) &&          /* above the robot */
+             near(px_at(img, &cfg, sc, st.com_x, -0.030), sc->water, 6);         /* below the feet */
     /* the motor disc (4 mm radius), 2.5 mm from the axis away from the crank */
-    double ex = sc.circle[1].c.x - sc.circle[0].c.x, ey = sc.circle[1].c.y - sc.circle[0].c.y, el = hypot(ex, ey);
-    ok = ok && near(px_at(img, &cfg, &sc, sc.circle[0].c.x - 0.0025 * ex / el, sc.circle[0].c.y - 0.0025 * ey / el),
-                    sc.circle[0].fill, 10);
+    double ex = sc->circle[1].c.x - sc->circle[0].c.x, ey = sc->circle[1].c.y - sc->circle[0].c.y, el = hypot(ex, ey);
+    ok = ok && near(px_at(img, &cfg, sc, sc->circle[0].c.x - 0.0025 * ex / el, sc->circle[0].c.y - 0.0025 * ey / el),
+                    sc->circle[0].fill, 10);
     /* the longer buoyancy arrow (the two carry the weight, 0.074 N, so it is
        0.037 N * 0.5 m/N = 18 mm long or more): a point 60 % up its shaft,
        above the waterline where the water tint does not cover it */
     const amph_scene_arrow *buoy = NULL;
-    for (int i = 0; i < sc.narrows; i++)
-        if (sc.arrow[i].kind == AMPH_ARROW_BUOY && (!buoy || sc.arrow[i].f.y > buoy->f.y)) buoy = &sc.arrow[i];
+    for (int i = 0; i < sc->narrows; i++)
+        if (sc->arrow[i].kind == AMPH_ARROW_BUOY && (!buoy || sc->arrow[i].f.y > buoy->f.y)) buoy = &sc->arrow[i];
     ok = ok && buoy != NULL;
     if (buoy) {
         double len = buoy->f.y * cfg.force_scale;
         if (!(len > 0.012)) fprintf(stderr, "  buoyancy arrow %.4f m long\n", len);
-        ok = ok && len > 0.012 && near(px_at(img, &cfg, &sc, buoy->at.x, buoy->at.y + 0.6 * len), buoy->color, 40);
+        ok = ok && len > 0.012 && near(px_at(img, &cfg, sc, buoy->at.x, buoy->at.y + 0.6 * len), buoy->color, 40);
     }
     free(img);
     amph_renderer_close(r);
     amph_gl_close(gl);
     amph_sim_destroy(s);
+    amph_scene_destroy(sc);
     ENSURE(ok);
 }
 

@@ -8,6 +8,7 @@
 #include <libavformat/avformat.h>
 #include <libavutil/pixdesc.h>
 #include <libswscale/swscale.h>
+#include <math.h>
 #include <png.h>
 #include <spawn.h>
 #include <stdint.h>
@@ -18,6 +19,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "amph_terrain.h"
 #include "ensure.h"
 #include "file_sink.h"
 #include "png_write.h"
@@ -43,12 +45,12 @@ static const amph_rgba SKY = {0.80f, 0.90f, 1.00f, 1}, WATER = {0.10f, 0.35f, 0.
 // water from x = -0.1 to 0.2 m down to y = -0.06 m, ground elsewhere, a square body above the water at (-0.08..-0.04, 0.02..0.06),
 // a disc at (0.06, 0.04) r 0.01, and an arrow from (0, -0.05) of 0.1 N to +x.
 static amph_scene *known_scene(void) {
-    amph_scene *s = calloc(1, sizeof *s);
+    amph_scene *s = amph_scene_create(NULL); /* scenes are made with their capacities now */
     s->time = 1.25;
     s->omega = 120.0;
     s->speed_bl = 0.42;
     s->focus = (amph_vec2){0, 0};
-    s->water_x0 = -0.1, s->water_x1 = 0.2, s->water_y = 0.0, s->floor_y = -0.06;
+    amph_scene_add_water_rect(s, -0.1, 0.2, -0.06, 0.0); /* water is a polygon now */
     s->sky = SKY, s->water = WATER, s->ground = GROUND;
     s->npolys = 1;
     amph_scene_poly *p = &s->poly[0];
@@ -357,10 +359,10 @@ static void check_platform(int *amph_failed_, int platform) {
     amph_scene *s = known_scene();
     uint8_t img[64 * 36 * 4];
     ENSURE(amph_renderer_draw(r, s, &err) == 0 && amph_renderer_read_rgba(r, img, 64 * 4, &err) == 0);
-    free(s);
+    amph_scene_destroy(s);
     ENSURE(amph_gl_release(gl, &err) == 0);
     ENSURE(amph_renderer_draw(r, s = known_scene(), &err) == 0); // current again
-    free(s);
+    amph_scene_destroy(s);
     amph_renderer_close(r);
     amph_gl_close(gl);
 }
@@ -481,7 +483,7 @@ AMPH_TEST(render, known_scene_pixels) {
         for (int x = 12; x < 200; x++) light += pixel(img, 1280, x, y)[0] > 200;
     ENSURE(light > 100);
     free(img);
-    free(s);
+    amph_scene_destroy(s);
 }
 
 AMPH_TEST(render, follow_camera_and_toggles) {
@@ -502,7 +504,7 @@ AMPH_TEST(render, follow_camera_and_toggles) {
     ENSURE(near_rgb(at_world(img, &c, s, 0.02, -0.05), WATER, 2));
     ENSURE(near_rgb(pixel(img, 320, 3, 3), SKY, 2)); // no HUD
     free(img);
-    free(s);
+    amph_scene_destroy(s);
 }
 
 // Edge coverage: a pixel half covered by the body's edge is a mix of body and
@@ -532,7 +534,7 @@ AMPH_TEST(render, edge_coverage_antialiasing) {
     e = pixel(img, 1280, edge_x, py);
     ENSURE(near_rgb(e, SKY, 2) || near_rgb(e, BODY, 2));
     free(img);
-    free(s);
+    amph_scene_destroy(s);
 }
 
 AMPH_TEST(render, msaa4) {
@@ -547,7 +549,7 @@ AMPH_TEST(render, msaa4) {
     ENSURE(near_rgb(at_world(img, &c, s, 0.0, 0.03), SKY, 2));
     ENSURE(near_rgb(at_world(img, &c, s, 0.1, -0.03), WATER, 2));
     free(img);
-    free(s);
+    amph_scene_destroy(s);
 }
 
 AMPH_TEST(render, text_atlas) {
@@ -620,7 +622,7 @@ AMPH_TEST(render, png_snapshot_roundtrip) {
     ENSURE(tmp_count(&t) == 1);
     amph_renderer_close(r);
     amph_gl_close(gl);
-    free(s);
+    amph_scene_destroy(s);
     tmp_remove(&t);
 }
 
@@ -728,7 +730,7 @@ AMPH_TEST(render, mp4_clip_readback) {
     ENSURE(abs(pr.first_rgb[1][0] - 115) <= 8 && abs(pr.first_rgb[1][1] - 92) <= 8 && abs(pr.first_rgb[1][2] - 64) <= 8);
     amph_renderer_close(r);
     amph_gl_close(gl);
-    free(s);
+    amph_scene_destroy(s);
     tmp_remove(&t);
 }
 
@@ -831,6 +833,99 @@ AMPH_TEST(render, recorder_failure_and_abort) {
     free(img);
     amph_renderer_close(r);
     amph_gl_close(gl);
-    free(s);
+    amph_scene_destroy(s);
     tmp_remove(&t);
+}
+
+/* ---------------------------------------------------------------- general scenes */
+
+// A sloping shore: the water is the polygon the terrain gives (not a
+// rectangle), the ground its convex pieces; each pixel is what lies there.
+AMPH_TEST(render, terrain_polygons) {
+    amph_terrain t;
+    memset(&t, 0, sizeof t);
+    const double prof[4][2] = {{-0.2, -0.06}, {0.0, -0.06}, {0.1, 0.03}, {0.2, 0.03}};
+    t.nprofile = 4;
+    memcpy(t.profile, prof, sizeof prof);
+    t.base_y = -0.1;
+    amph_err err = {{0}};
+    ENSURE(amph_terrain_build(&t, &err) == 0 && t.nwater == 1);
+    amph_scene *s = amph_scene_create(NULL);
+    ENSURE(s != NULL);
+    s->sky = SKY, s->water = WATER, s->ground = GROUND;
+    s->water_y = 0.0;
+    amph_scene_poly *w = amph_scene_add_poly(s->water_poly, &s->nwater, s->caps.water);
+    for (int k = 0; k < t.water[0].n; k++) w->p[w->n++] = (amph_vec2){t.water[0].p[k][0], t.water[0].p[k][1]};
+    w->convex = 0;
+    for (int i = 0; i < t.npieces; i++) {
+        amph_scene_poly *g = amph_scene_add_poly(s->ground_poly, &s->nground, s->caps.ground);
+        for (int k = 0; k < t.piece[i].n; k++) g->p[g->n++] = (amph_vec2){t.piece[i].p[k][0], t.piece[i].p[k][1]};
+        g->fill = GROUND;
+    }
+    amph_render_config c = fixed_camera(640, 360);
+    c.show_hud = 0;
+    uint8_t *img = render(&c, s, &err);
+    if (!img) fprintf(stderr, "  %s\n", err.msg);
+    ENSURE(img != NULL);
+    ENSURE(near_rgb(at_world(img, &c, s, -0.05, -0.03), WATER, 3));  // in the pool
+    ENSURE(near_rgb(at_world(img, &c, s, 0.09, -0.01), GROUND, 3));  // under the slope, below the waterline
+    ENSURE(near_rgb(at_world(img, &c, s, 0.13, 0.02), GROUND, 3));   // the shore above the waterline
+    ENSURE(near_rgb(at_world(img, &c, s, 0.13, 0.05), SKY, 3));      // above the shore
+    ENSURE(near_rgb(at_world(img, &c, s, 0.05, 0.01), SKY, 3));      // above the water, left of the shore
+    ENSURE(near_rgb(at_world(img, &c, s, -0.05, -0.08), GROUND, 3)); // below the pool's floor
+    free(img);
+    amph_scene_destroy(s);
+}
+
+// The lowest row of the chart panel (darker than the sky) in column x.
+static int panel_bottom(const uint8_t *img, int w, int x) {
+    int last = -1;
+    for (int y = 0; y < 200; y++)
+        if (pixel(img, w, x, y)[0] < 120 && pixel(img, w, x, y)[1] < 120 && pixel(img, w, x, y)[2] < 140) last = y;
+    return last;
+}
+
+// Capacities are the scene's own: a 500-point polygon fills, six chart
+// series wrap their legend onto more lines (a taller panel), and an arrow
+// with no colour of its own takes the palette's.
+AMPH_TEST(render, capacities_series_and_palette) {
+    amph_scene_caps caps = amph_scene_default_caps();
+    caps.poly_pts = 600;
+    amph_scene *s = amph_scene_create(&caps);
+    amph_scene *two = known_scene();
+    ENSURE(s != NULL && two != NULL);
+    amph_scene_copy(s, two);
+    s->narrows = 0;
+    amph_scene_poly *p = amph_scene_add_poly(s->poly, &s->npolys, s->caps.polys);
+    ENSURE(p && p->cap == 600);
+    for (int k = 0; k < 500; k++)
+        p->p[p->n++] = (amph_vec2){0.03 + 0.015 * cos(2 * M_PI * k / 500), 0.05 + 0.015 * sin(2 * M_PI * k / 500)};
+    p->fill = BODY;
+    p->convex = 0;
+    for (int k = 2; k < 6; k++) {
+        amph_scene_series *se = &s->series[s->nseries++];
+        *se = (amph_scene_series){0, se->cap, se->t, se->v, {0.5f, 0.9f, 0.3f, 1}, "", ""};
+        snprintf(se->name, sizeof se->name, "series number %d", k);
+        snprintf(se->unit, sizeof se->unit, "m/s");
+        se->n = two->series[0].n;
+        memcpy(se->t, two->series[0].t, (size_t)se->n * sizeof *se->t);
+        memcpy(se->v, two->series[0].v, (size_t)se->n * sizeof *se->v);
+    }
+    s->narrows = 1;
+    s->arrow[0] = (amph_scene_arrow){{-0.1, 0.02}, {0.0, 0.1}, AMPH_ARROW_BUOY, {0, 0, 0, 0}};
+    amph_render_config c = fixed_camera(1280, 720);
+    amph_err err = {{0}};
+    uint8_t *img = render(&c, s, &err), *img2 = render(&c, two, &err);
+    ENSURE(img != NULL && img2 != NULL);
+    ENSURE(near_rgb(at_world(img, &c, s, 0.03, 0.05), BODY, 2));
+    ENSURE(near_rgb(at_world(img, &c, s, 0.03, 0.068), SKY, 2));
+    ENSURE(near_rgb(at_world(img, &c, s, -0.1, 0.045), amph_arrow_color(AMPH_ARROW_BUOY), 40));
+    int x = 1280 - 12 - 384 + 4; // inside the chart panel's left edge
+    int b6 = panel_bottom(img, 1280, x), b2 = panel_bottom(img2, 1280, x);
+    if (!(b6 > b2 + 8)) fprintf(stderr, "  panel bottom %d px with 6 series, %d with 2\n", b6, b2);
+    ENSURE(b2 > 100 && b6 > b2 + 8);
+    free(img);
+    free(img2);
+    amph_scene_destroy(s);
+    amph_scene_destroy(two);
 }

@@ -232,3 +232,45 @@ AMPH_TEST(sim, step_refuses_a_model_of_another_build) {
     ENSURE(amph_sim_update(s, &c, &e) < 0);
     amph_sim_destroy(s);
 }
+
+AMPH_TEST(sim, scene_lerp_copies_deeply) {
+    /* Two scenes of one world a step apart: the frame between them lies
+       halfway for every point, in memory of its own (writing it leaves b as
+       it was), and a scene too small for b takes what fits. */
+    amph_model m = defaults();
+    m.motor_omega = 34.0;
+    amph_compiled cm;
+    amph_err e;
+    amph_sim *s = sim_from(&m, &cm, &e);
+    ENSURE(s != NULL);
+    amph_scene *a = amph_scene_create(NULL), *b = amph_scene_create(NULL), *out = amph_scene_create(NULL);
+    ENSURE(a && b && out);
+    amph_scene_opts o = {1, 0.0, 1.0, 0.0};
+    ENSURE(amph_sim_run(s, &cm, 0.5, NULL, &e) == 0);
+    amph_scene_fill(s, NULL, &o, a);
+    ENSURE(amph_sim_step(s, &cm, &e) == 0);
+    amph_scene_fill(s, NULL, &o, b);
+    ENSURE(a->npolys == b->npolys && b->npolys > 3 && b->nground == 1 && b->ground_poly[0].n == 8 && b->nwater == 1);
+    amph_scene_lerp(a, b, 0.5, out);
+    ENSURE(out->poly[0].p != b->poly[0].p);
+    for (int i = 0; i < b->npolys; i++)
+        for (int k = 0; k < b->poly[i].n; k++) {
+            ENSURE_NEAR(out->poly[i].p[k].x, 0.5 * (a->poly[i].p[k].x + b->poly[i].p[k].x), 1e-15);
+            ENSURE_NEAR(out->poly[i].p[k].y, 0.5 * (a->poly[i].p[k].y + b->poly[i].p[k].y), 1e-15);
+        }
+    ENSURE_NEAR(out->time, 0.5 * (a->time + b->time), 1e-15);
+    double keep = b->poly[0].p[0].x;
+    out->poly[0].p[0].x = 99.0;
+    ENSURE(b->poly[0].p[0].x == keep);
+    amph_scene_caps small = amph_scene_default_caps();
+    small.polys = 2, small.poly_pts = 3;
+    amph_scene *tiny = amph_scene_create(&small);
+    ENSURE(tiny != NULL);
+    amph_scene_copy(tiny, b);
+    ENSURE(tiny->npolys == 2 && tiny->poly[1].n <= 3 && tiny->nground == 1);
+    amph_scene_destroy(tiny);
+    amph_scene_destroy(a);
+    amph_scene_destroy(b);
+    amph_scene_destroy(out);
+    amph_sim_destroy(s);
+}

@@ -3,7 +3,9 @@
 // parts as polygons and discs, the pool, the water forces as arrows, the
 // feet's trails and the strip chart of their horizontal forces.
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "amph_sim_internal.h"
@@ -16,15 +18,191 @@ static const amph_rgba kMotor = {0.85f, 0.55f, 0.15f, 1.0f};
 static const amph_rgba kRotor = {0.80f, 0.12f, 0.12f, 1.0f};
 static const amph_rgba kFoot = {0.96f, 0.90f, 0.55f, 1.0f};
 static const amph_rgba kOutline = {0.10f, 0.10f, 0.10f, 1.0f};
-static const amph_rgba kNone = {0.0f, 0.0f, 0.0f, 0.0f};
 /* one colour per force kind (amph_arrow_kind) and per foot trail */
-static const amph_rgba kArrow[4] = {
+static const amph_rgba kArrow[AMPH_ARROW_KINDS] = {
     {0.90f, 0.20f, 0.55f, 1.0f}, /* horizontal drag: magenta */
     {0.10f, 0.75f, 0.30f, 1.0f}, /* lift: green */
     {0.10f, 0.85f, 0.95f, 1.0f}, /* buoyancy: cyan */
     {0.98f, 0.85f, 0.10f, 1.0f}, /* vertical drag: yellow */
 };
+static const char *const kArrowName[AMPH_ARROW_KINDS] = {"horizontal drag", "lift", "buoyancy", "vertical drag"};
 static const amph_rgba kTrail[2] = {{0.95f, 0.35f, 0.10f, 1.0f}, {0.55f, 0.20f, 0.85f, 1.0f}};
+
+amph_rgba amph_arrow_color(int kind) {
+    if (kind < 0 || kind >= AMPH_ARROW_KINDS) return (amph_rgba){0.3f, 0.3f, 0.3f, 1.0f};
+    return kArrow[kind];
+}
+
+const char *amph_arrow_name(int kind) { return kind >= 0 && kind < AMPH_ARROW_KINDS ? kArrowName[kind] : "force"; }
+
+/* ---------------------------------------------------------------- memory */
+
+amph_scene_caps amph_scene_default_caps(void) {
+    return (amph_scene_caps){
+        .polys = 32, .poly_pts = AMPH_FOOT_MAX_PTS, .ground = 4, .ground_pts = AMPH_TERRAIN_MAX_PROFILE + 2,
+        .water = AMPH_TERRAIN_MAX_WATER, .water_pts = AMPH_TERRAIN_MAX_WATER_PTS, .circles = 16, .arrows = 32,
+        .labels = 16, .trails = 4, .trail_pts = 1024, .series = 8, .series_pts = 1024,
+    };
+}
+
+/* Bytes for n items of size sz, rounded up to keep every array aligned. */
+static size_t span_of(size_t n, size_t sz) { return (n * sz + 15u) & ~(size_t)15u; }
+
+static int caps_ok(const amph_scene_caps *c) {
+    const int v[] = {c->polys, c->poly_pts, c->ground, c->ground_pts, c->water, c->water_pts, c->circles,
+                     c->arrows, c->labels, c->trails, c->trail_pts, c->series, c->series_pts};
+    for (size_t i = 0; i < sizeof v / sizeof v[0]; i++)
+        if (v[i] < 0 || v[i] > (1 << 20)) return 0;
+    return 1;
+}
+
+/* Lays the arrays out in block (or, with block NULL, counts the bytes). */
+static size_t layout(amph_scene *s, const amph_scene_caps *c, unsigned char *block) {
+    size_t at = 0;
+#define TAKE(ptr, n, type)                                        \
+    do {                                                          \
+        if (block) (ptr) = (type *)(void *)(block + at);          \
+        at += span_of((size_t)(n), sizeof(type));                 \
+    } while (0)
+    TAKE(s->water_poly, c->water, amph_scene_poly);
+    TAKE(s->ground_poly, c->ground, amph_scene_poly);
+    TAKE(s->poly, c->polys, amph_scene_poly);
+    TAKE(s->circle, c->circles, amph_scene_circle);
+    TAKE(s->arrow, c->arrows, amph_scene_arrow);
+    TAKE(s->trail, c->trails, amph_scene_trail);
+    TAKE(s->label, c->labels, amph_scene_label);
+    TAKE(s->series, c->series, amph_scene_series);
+    const struct {
+        amph_scene_poly *list;
+        int n, pts;
+    } lists[3] = {{s->water_poly, c->water, c->water_pts}, {s->ground_poly, c->ground, c->ground_pts},
+                  {s->poly, c->polys, c->poly_pts}};
+    for (int l = 0; l < 3; l++)
+        for (int i = 0; i < lists[l].n; i++) {
+            amph_vec2 *p = NULL;
+            TAKE(p, lists[l].pts, amph_vec2);
+            if (block) lists[l].list[i].p = p, lists[l].list[i].cap = lists[l].pts;
+        }
+    for (int i = 0; i < c->trails; i++) {
+        amph_vec2 *p = NULL;
+        TAKE(p, c->trail_pts, amph_vec2);
+        if (block) s->trail[i].p = p, s->trail[i].cap = c->trail_pts;
+    }
+    for (int i = 0; i < c->series; i++) {
+        double *t = NULL, *v = NULL;
+        TAKE(t, c->series_pts, double);
+        TAKE(v, c->series_pts, double);
+        if (block) s->series[i].t = t, s->series[i].v = v, s->series[i].cap = c->series_pts;
+    }
+#undef TAKE
+    return at;
+}
+
+amph_scene *amph_scene_create(const amph_scene_caps *caps) {
+    amph_scene_caps c = caps ? *caps : amph_scene_default_caps();
+    if (!caps_ok(&c)) return NULL;
+    amph_scene *s = calloc(1, sizeof *s);
+    if (!s) return NULL;
+    size_t bytes = layout(s, &c, NULL);
+    unsigned char *block = calloc(1, bytes ? bytes : 1);
+    if (!block) {
+        free(s);
+        return NULL;
+    }
+    layout(s, &c, block);
+    s->caps = c;
+    s->mem_ = block;
+    s->water_y = 0.0;
+    return s;
+}
+
+void amph_scene_destroy(amph_scene *s) {
+    if (!s) return;
+    free(s->mem_);
+    free(s);
+}
+
+void amph_scene_clear(amph_scene *s) {
+    s->nwater = s->nground = s->npolys = s->ncircles = s->narrows = s->ntrails = s->nlabels = s->nseries = 0;
+}
+
+static int clampi(int n, int cap) { return n < 0 ? 0 : n > cap ? cap : n; }
+
+static void copy_polys(amph_scene_poly *dst, int *dn, int dcap, const amph_scene_poly *src, int sn) {
+    *dn = clampi(sn, dcap);
+    for (int i = 0; i < *dn; i++) {
+        amph_vec2 *keep = dst[i].p;
+        int cap = dst[i].cap;
+        dst[i] = src[i];
+        dst[i].p = keep;
+        dst[i].cap = cap;
+        dst[i].n = clampi(src[i].n, cap < src[i].cap ? cap : src[i].cap);
+        memcpy(dst[i].p, src[i].p, (size_t)dst[i].n * sizeof *dst[i].p);
+    }
+}
+
+void amph_scene_copy(amph_scene *dst, const amph_scene *src) {
+    if (dst == src) return;
+    dst->time = src->time;
+    dst->omega = src->omega;
+    dst->speed_bl = src->speed_bl;
+    dst->focus = src->focus;
+    dst->water_y = src->water_y;
+    dst->water = src->water, dst->sky = src->sky, dst->ground = src->ground;
+    copy_polys(dst->water_poly, &dst->nwater, dst->caps.water, src->water_poly, src->nwater);
+    copy_polys(dst->ground_poly, &dst->nground, dst->caps.ground, src->ground_poly, src->nground);
+    copy_polys(dst->poly, &dst->npolys, dst->caps.polys, src->poly, src->npolys);
+    dst->ncircles = clampi(src->ncircles, dst->caps.circles);
+    memcpy(dst->circle, src->circle, (size_t)dst->ncircles * sizeof *dst->circle);
+    dst->narrows = clampi(src->narrows, dst->caps.arrows);
+    memcpy(dst->arrow, src->arrow, (size_t)dst->narrows * sizeof *dst->arrow);
+    dst->nlabels = clampi(src->nlabels, dst->caps.labels);
+    memcpy(dst->label, src->label, (size_t)dst->nlabels * sizeof *dst->label);
+    dst->ntrails = clampi(src->ntrails, dst->caps.trails);
+    for (int i = 0; i < dst->ntrails; i++) {
+        amph_scene_trail *d = &dst->trail[i];
+        const amph_scene_trail *t = &src->trail[i];
+        d->n = clampi(t->n, d->cap < t->cap ? d->cap : t->cap);
+        d->color = t->color;
+        memcpy(d->p, t->p, (size_t)d->n * sizeof *d->p);
+    }
+    memcpy(dst->chart_title, src->chart_title, sizeof dst->chart_title);
+    memcpy(dst->chart_unit, src->chart_unit, sizeof dst->chart_unit);
+    dst->chart_span = src->chart_span;
+    dst->nseries = clampi(src->nseries, dst->caps.series);
+    for (int i = 0; i < dst->nseries; i++) {
+        amph_scene_series *d = &dst->series[i];
+        const amph_scene_series *t = &src->series[i];
+        d->n = clampi(t->n, d->cap < t->cap ? d->cap : t->cap);
+        d->color = t->color;
+        memcpy(d->name, t->name, sizeof d->name);
+        memcpy(d->unit, t->unit, sizeof d->unit);
+        memcpy(d->t, t->t, (size_t)d->n * sizeof *d->t);
+        memcpy(d->v, t->v, (size_t)d->n * sizeof *d->v);
+    }
+}
+
+amph_scene_poly *amph_scene_add_poly(amph_scene_poly *list, int *count, int cap) {
+    if (*count >= cap) return NULL;
+    amph_scene_poly *p = &list[(*count)++];
+    p->n = 0;
+    p->convex = 1;
+    p->fill = (amph_rgba){0.0f, 0.0f, 0.0f, 0.0f};
+    p->outline = (amph_rgba){0.0f, 0.0f, 0.0f, 0.0f};
+    return p;
+}
+
+int amph_scene_add_water_rect(amph_scene *s, double x0, double x1, double floor_y, double water_y) {
+    amph_scene_poly *p = amph_scene_add_poly(s->water_poly, &s->nwater, s->caps.water);
+    if (!p || p->cap < 4) return -1;
+    p->n = 4;
+    p->p[0] = (amph_vec2){x0, water_y};
+    p->p[1] = (amph_vec2){x0, floor_y};
+    p->p[2] = (amph_vec2){x1, floor_y};
+    p->p[3] = (amph_vec2){x1, water_y};
+    s->water_y = water_y;
+    return 0;
+}
 
 void amph_scene_history_reset(amph_scene_history *h) { h->n = 0; }
 
@@ -48,17 +226,10 @@ void amph_scene_history_push(amph_scene_history *h, const amph_sim *s) {
 
 /* ---------------------------------------------------------------- shapes */
 
-static amph_scene_poly *poly(amph_scene *sc) {
-    if (sc->npolys >= AMPH_SCENE_MAX_POLYS) return NULL;
-    amph_scene_poly *p = &sc->poly[sc->npolys++];
-    p->n = 0;
-    p->convex = 1;
-    p->outline = kNone;
-    return p;
-}
+static amph_scene_poly *poly(amph_scene *sc) { return amph_scene_add_poly(sc->poly, &sc->npolys, sc->caps.polys); }
 
 static void put(const amph_sim *s, amph_scene_poly *p, int body, double lx, double ly) {
-    if (p->n >= AMPH_SCENE_MAX_POLY_PTS) return;
+    if (p->n >= p->cap) return;
     amph_bw_world_point(s->w, body, lx, ly, &p->p[p->n].x, &p->p[p->n].y);
     p->n++;
 }
@@ -75,12 +246,12 @@ static void box(const amph_sim *s, amph_scene *sc, int body, double x0, double y
 }
 
 static void disc(amph_scene *sc, double x, double y, double r, amph_rgba c) {
-    if (sc->ncircles >= AMPH_SCENE_MAX_CIRCLES) return;
+    if (sc->ncircles >= sc->caps.circles) return;
     sc->circle[sc->ncircles++] = (amph_scene_circle){{x, y}, r, c};
 }
 
 static void arrow(amph_scene *sc, double x, double y, double fx, double fy, int kind) {
-    if (sc->narrows >= AMPH_SCENE_MAX_ARROWS || (fx == 0.0 && fy == 0.0)) return;
+    if (sc->narrows >= sc->caps.arrows || (fx == 0.0 && fy == 0.0)) return;
     sc->arrow[sc->narrows++] = (amph_scene_arrow){{x, y}, {fx, fy}, kind, kArrow[kind]};
 }
 
@@ -96,17 +267,29 @@ static size_t within(const amph_scene_history *h, size_t have, size_t last, doub
     return n;
 }
 
-/* Ring indices of the last n + 1 samples, oldest first, thinned evenly to at
-   most cap (the newest always kept). Returns the count. */
-static int pick(size_t last, size_t n, size_t *idx, int cap) {
-    size_t stride = n / (size_t)cap + 1;
-    int m = 0;
-    for (size_t j = n + 1; j-- > 0;) {
-        if (j % stride && j != 0) continue;
-        if (m >= cap) break;
-        idx[m++] = back(last, j);
+/* The last n + 1 samples, oldest first, thinned evenly to at most cap (the
+   newest always kept): thin_begin, then thin_next until it returns 0. */
+typedef struct thinning {
+    size_t last, stride, j;
+    int left;
+} thinning;
+
+static void thin_begin(thinning *t, size_t last, size_t n, int cap) {
+    t->last = last;
+    t->stride = n / (size_t)(cap > 0 ? cap : 1) + 1;
+    t->j = n + 1;
+    t->left = cap;
+}
+
+static int thin_next(thinning *t, size_t *ring) {
+    while (t->left > 0 && t->j > 0) {
+        t->j--;
+        if (t->j % t->stride && t->j != 0) continue;
+        t->left--;
+        *ring = back(t->last, t->j);
+        return 1;
     }
-    return m;
+    return 0;
 }
 
 /* ---------------------------------------------------------------- fill */
@@ -122,31 +305,35 @@ void amph_scene_fill(const amph_sim *s, const amph_scene_history *h, const amph_
     /* the camera follows along x only, so that heave shows against the
        waterline */
     sc->focus = (amph_vec2){st.com_x, opts ? opts->focus_y : 0.0};
-    sc->npolys = sc->ncircles = sc->narrows = sc->ntrails = sc->nlabels = sc->nseries = 0;
+    amph_scene_clear(sc);
 
-    /* the terrain */
+    /* the terrain: its water and its ground pieces, as polygons */
     const amph_terrain *ter = &m->terrain;
     sc->water_y = ter->water_y;
-    sc->water_x0 = sc->water_x1 = 0.0;
-    sc->floor_y = ter->water_y;
-    if (ter->nwater > 0) {
-        const amph_water_region *w = &ter->water[0];
-        sc->water_x0 = INFINITY, sc->water_x1 = -INFINITY;
-        for (int k = 0; k < w->n; k++) {
-            sc->water_x0 = fmin(sc->water_x0, w->p[k][0]);
-            sc->water_x1 = fmax(sc->water_x1, w->p[k][0]);
-            sc->floor_y = fmin(sc->floor_y, w->p[k][1]);
-        }
-    }
     sc->water = kWater;
     sc->sky = kSky;
     sc->ground = kGround;
-    for (int i = 0; i < ter->npieces; i++) {
-        amph_scene_poly *p = poly(sc);
+    for (int i = 0; i < ter->nwater; i++) {
+        amph_scene_poly *p = amph_scene_add_poly(sc->water_poly, &sc->nwater, sc->caps.water);
         if (!p) break;
-        p->n = ter->piece[i].n;
-        for (int k = 0; k < p->n; k++) p->p[k] = (amph_vec2){ter->piece[i].p[k][0], ter->piece[i].p[k][1]};
-        p->fill = kGround;
+        const amph_water_region *w = &ter->water[i];
+        for (int k = 0; k < w->n && p->n < p->cap; k++) p->p[p->n++] = (amph_vec2){w->p[k][0], w->p[k][1]};
+        p->fill = kWater;
+        p->convex = 0;
+    }
+    /* the ground as one outline (its convex pieces are for collision only:
+       drawn one by one, their shared edges would show as seams) */
+    if (ter->nprofile >= 2) {
+        amph_scene_poly *p = amph_scene_add_poly(sc->ground_poly, &sc->nground, sc->caps.ground);
+        if (p && p->cap >= 2) {
+            const int last = ter->nprofile - 1;
+            p->p[p->n++] = (amph_vec2){ter->profile[0][0], ter->base_y};
+            p->p[p->n++] = (amph_vec2){ter->profile[last][0], ter->base_y};
+            for (int k = last; k >= 0 && p->n < p->cap; k--)
+                p->p[p->n++] = (amph_vec2){ter->profile[k][0], ter->profile[k][1]};
+            p->fill = kGround;
+            p->convex = 0;
+        }
     }
 
     /* beam: spine and legs, 0.8 mm thick as Table 1 (drawn at least 1.5 mm
@@ -218,25 +405,33 @@ void amph_scene_fill(const amph_sim *s, const amph_scene_history *h, const amph_
     }
     if (opts && opts->trail_s > 0.0) {
         size_t nt = within(h, have, last, opts->trail_s);
-        for (int i = 0; i < 2 && sc->ntrails < AMPH_SCENE_MAX_TRAILS; i++) {
+        for (int i = 0; i < 2 && sc->ntrails < sc->caps.trails; i++) {
             amph_scene_trail *tr = &sc->trail[sc->ntrails++];
             tr->color = kTrail[i];
-            size_t idx[AMPH_SCENE_MAX_TRAIL_PTS];
-            tr->n = pick(last, nt, idx, AMPH_SCENE_MAX_TRAIL_PTS);
-            for (int j = 0; j < tr->n; j++) tr->p[j] = (amph_vec2){h->foot_x[i][idx[j]], h->foot_y[i][idx[j]]};
+            tr->n = 0;
+            thinning th;
+            size_t k;
+            thin_begin(&th, last, nt, tr->cap);
+            while (thin_next(&th, &k)) tr->p[tr->n++] = (amph_vec2){h->foot_x[i][k], h->foot_y[i][k]};
         }
     }
     size_t nc = within(h, have, last, sc->chart_span);
     static const char *names[2] = {"front Fx", "hind Fx"};
-    for (int i = 0; i < 2; i++) {
+    snprintf(sc->chart_title, sizeof sc->chart_title, "foot Fx");
+    snprintf(sc->chart_unit, sizeof sc->chart_unit, "N");
+    for (int i = 0; i < 2 && sc->nseries < sc->caps.series; i++) {
         amph_scene_series *se = &sc->series[sc->nseries++];
         se->color = kTrail[i];
         snprintf(se->name, sizeof se->name, "%s", names[i]);
-        size_t idx[AMPH_SCENE_MAX_CHART_PTS];
-        se->n = pick(last, nc, idx, AMPH_SCENE_MAX_CHART_PTS);
-        for (int j = 0; j < se->n; j++) {
-            se->t[j] = h->t[idx[j]];
-            se->v[j] = h->fx[i][idx[j]];
+        snprintf(se->unit, sizeof se->unit, "N");
+        se->n = 0;
+        thinning th;
+        size_t k;
+        thin_begin(&th, last, nc, se->cap);
+        while (thin_next(&th, &k)) {
+            se->t[se->n] = h->t[k];
+            se->v[se->n] = h->fx[i][k];
+            se->n++;
         }
     }
 }
@@ -248,19 +443,19 @@ static double mix(double a, double b, double u) { return a + u * (b - a); }
 static amph_vec2 mix2(amph_vec2 a, amph_vec2 b, double u) { return (amph_vec2){mix(a.x, b.x, u), mix(a.y, b.y, u)}; }
 
 void amph_scene_lerp(const amph_scene *a, const amph_scene *b, double u, amph_scene *out) {
-    if (out != b) *out = *b;
+    amph_scene_copy(out, b);
     out->time = mix(a->time, b->time, u);
     out->omega = mix(a->omega, b->omega, u);
     out->speed_bl = mix(a->speed_bl, b->speed_bl, u);
     out->focus = mix2(a->focus, b->focus, u);
     if (a->npolys == b->npolys)
-        for (int i = 0; i < b->npolys; i++)
+        for (int i = 0; i < out->npolys; i++)
             if (a->poly[i].n == b->poly[i].n)
-                for (int k = 0; k < b->poly[i].n; k++) out->poly[i].p[k] = mix2(a->poly[i].p[k], b->poly[i].p[k], u);
+                for (int k = 0; k < out->poly[i].n; k++) out->poly[i].p[k] = mix2(a->poly[i].p[k], b->poly[i].p[k], u);
     if (a->ncircles == b->ncircles)
-        for (int i = 0; i < b->ncircles; i++) out->circle[i].c = mix2(a->circle[i].c, b->circle[i].c, u);
+        for (int i = 0; i < out->ncircles; i++) out->circle[i].c = mix2(a->circle[i].c, b->circle[i].c, u);
     if (a->narrows == b->narrows)
-        for (int i = 0; i < b->narrows; i++) {
+        for (int i = 0; i < out->narrows; i++) {
             out->arrow[i].at = mix2(a->arrow[i].at, b->arrow[i].at, u);
             out->arrow[i].f = mix2(a->arrow[i].f, b->arrow[i].f, u);
         }

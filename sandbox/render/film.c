@@ -35,9 +35,9 @@ amph_film *amph_film_create(void) {
     amph_film *f = calloc(1, sizeof *f);
     if (!f) return NULL;
     f->hist = calloc(1, sizeof *f->hist);
-    f->prev = malloc(sizeof *f->prev);
-    f->cur = malloc(sizeof *f->cur);
-    f->out = malloc(sizeof *f->out);
+    f->prev = amph_scene_create(NULL);
+    f->cur = amph_scene_create(NULL);
+    f->out = amph_scene_create(NULL);
     if (!f->hist || !f->prev || !f->cur || !f->out) {
         amph_film_destroy(f);
         return NULL;
@@ -51,9 +51,9 @@ void amph_film_destroy(amph_film *f) {
     amph_renderer_close(f->r);
     amph_gl_close(f->gl);
     free(f->hist);
-    free(f->prev);
-    free(f->cur);
-    free(f->out);
+    amph_scene_destroy(f->prev);
+    amph_scene_destroy(f->cur);
+    amph_scene_destroy(f->out);
     free(f);
 }
 
@@ -203,7 +203,7 @@ static void look_ahead(amph_film *f, const amph_sim *s, double t, int cur_is_now
     f->have_prev = 0;
     if (frame_sim_time(f, f->frame) <= next_t + 1e-12) {
         if (cur_is_now)
-            memcpy(f->prev, f->cur, sizeof *f->prev);
+            amph_scene_copy(f->prev, f->cur);
         else
             fill(f, s, f->v, f->prev);
         f->prev_t = t;

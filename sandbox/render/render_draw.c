@@ -65,9 +65,41 @@ struct amph_renderer {
     double cx, cy, s;
     double wy;     ///< px row of the waterline
     double sub[4]; ///< px box (x0, y0, x1, y1) of what is drawn below the waterline
-    p2 scratch[AMPH_SCENE_MAX_TRAIL_PTS > AMPH_SCENE_MAX_CHART_PTS ? AMPH_SCENE_MAX_TRAIL_PTS : AMPH_SCENE_MAX_CHART_PTS];
-    float scratch_a[AMPH_SCENE_MAX_TRAIL_PTS > AMPH_SCENE_MAX_CHART_PTS ? AMPH_SCENE_MAX_TRAIL_PTS : AMPH_SCENE_MAX_CHART_PTS];
+    // Work arrays sized to the largest scene drawn so far (grown, never shrunk):
+    // polylines (trails, chart) and polygon tessellation.
+    p2 *scratch;
+    float *scratch_a;
+    size_t scratch_cap;
+    p2 *wp, *winner, *wouter;
+    int *widx, *wtris;
+    size_t wcap; ///< points a polygon may have here (the arrays hold wcap + 4)
 };
+
+// Grows the work arrays for polylines of `line` points and polygons of
+// `poly` points. 0, or -1 when out of memory.
+static int ensure_work(amph_renderer *r, size_t line, size_t poly) {
+    if (line > r->scratch_cap) {
+        p2 *a = realloc(r->scratch, line * sizeof *a);
+        if (a) r->scratch = a;
+        float *b = realloc(r->scratch_a, line * sizeof *b);
+        if (b) r->scratch_a = b;
+        if (!a || !b) return -1;
+        r->scratch_cap = line;
+    }
+    if (poly > r->wcap) {
+        size_t n = poly + 4;
+        p2 *a = realloc(r->wp, n * sizeof *a), *b = NULL, *c = NULL;
+        if (a) r->wp = a, b = realloc(r->winner, n * sizeof *b);
+        if (b) r->winner = b, c = realloc(r->wouter, n * sizeof *c);
+        if (c) r->wouter = c;
+        int *d = c ? realloc(r->widx, n * sizeof *d) : NULL, *e = NULL;
+        if (d) r->widx = d, e = realloc(r->wtris, 3 * n * sizeof *e);
+        if (e) r->wtris = e;
+        if (!e) return -1;
+        r->wcap = poly;
+    }
+    return 0;
+}
 
 /* ---------------------------------------------------------------- config */
 
@@ -194,8 +226,7 @@ static int inside_tri(p2 p, p2 a, p2 b, p2 c) {
 // Triangulates a positively oriented simple polygon by ear clipping into
 // tris (3 indices each); returns the number of triangles. A polygon that is
 // not simple ends with a fan over what is left.
-static int ear_clip(const p2 *p, int n, int *tris) {
-    int idx[AMPH_SCENE_MAX_POLY_PTS + 4];
+static int ear_clip(const p2 *p, int n, int *idx, int *tris) {
     for (int i = 0; i < n; i++) idx[i] = i;
     int m = n, nt = 0;
     while (m > 3) {
@@ -233,9 +264,13 @@ static int ear_clip(const p2 *p, int n, int *tris) {
 // pixel and a 1-px strip, coverage 1 inside to 0 outside, is laid around it,
 // so the edge's 50 % coverage falls on the true outline.
 static void fill_poly(amph_renderer *r, const p2 *in, int n, c8 c, int convex) {
-    p2 p[AMPH_SCENE_MAX_POLY_PTS + 4];
+    if (ensure_work(r, 0, (size_t)(n > 4 ? n : 4)) != 0) {
+        r->oom = 1;
+        return;
+    }
+    p2 *p = r->wp;
     int m = 0;
-    for (int i = 0; i < n && m < AMPH_SCENE_MAX_POLY_PTS; i++) {
+    for (int i = 0; i < n && (size_t)m < r->wcap; i++) {
         if (!isfinite(in[i].x) || !isfinite(in[i].y)) return;
         if (m > 0 && fabs(in[i].x - p[m - 1].x) < 1e-3 && fabs(in[i].y - p[m - 1].y) < 1e-3) continue;
         p[m++] = in[i];
@@ -256,7 +291,7 @@ static void fill_poly(amph_renderer *r, const p2 *in, int n, c8 c, int convex) {
             p[i] = p[m - 1 - i];
             p[m - 1 - i] = t;
         }
-    p2 inner[AMPH_SCENE_MAX_POLY_PTS + 4], outer[AMPH_SCENE_MAX_POLY_PTS + 4];
+    p2 *inner = r->winner, *outer = r->wouter;
     if (r->edge_aa) {
         for (int i = 0; i < m; i++) {
             p2 a = p[(i + m - 1) % m], b = p[i], d = p[(i + 1) % m];
@@ -280,8 +315,8 @@ static void fill_poly(amph_renderer *r, const p2 *in, int n, c8 c, int convex) {
             tri(r, V(inner[0].x, inner[0].y, c, 1, 0, 0), V(inner[i].x, inner[i].y, c, 1, 0, 0),
                 V(inner[i + 1].x, inner[i + 1].y, c, 1, 0, 0));
     } else {
-        int tris[3 * (AMPH_SCENE_MAX_POLY_PTS + 4)];
-        int nt = ear_clip(p, m, tris);
+        int *tris = r->wtris;
+        int nt = ear_clip(p, m, r->widx, tris);
         for (int t = 0; t < nt; t++) {
             p2 a = inner[tris[3 * t]], b = inner[tris[3 * t + 1]], d = inner[tris[3 * t + 2]];
             tri(r, V(a.x, a.y, c, 1, 0, 0), V(b.x, b.y, c, 1, 0, 0), V(d.x, d.y, c, 1, 0, 0));
@@ -411,14 +446,55 @@ static p2 to_px(const amph_renderer *r, amph_vec2 w) {
 static double px_x(const amph_renderer *r, double x) { return 0.5 * r->w + (x - r->cx) * r->s; }
 static double px_y(const amph_renderer *r, double y) { return 0.5 * r->h - (y - r->cy) * r->s; }
 
-// Pixel rectangle of the water, or 0 if there is none on screen.
-static int water_rect(const amph_renderer *r, const amph_scene *s, double *x0, double *y0, double *x1, double *y1) {
-    if (!(s->water_x1 > s->water_x0) || !(s->water_y > s->floor_y) || isnan(s->water_y)) return 0;
-    *x0 = fmax(px_x(r, s->water_x0), -4.0);
-    *x1 = fmin(px_x(r, s->water_x1), r->w + 4.0);
-    *y0 = fmax(px_y(r, s->water_y), -4.0);
-    *y1 = fmin(px_y(r, s->floor_y), r->h + 4.0);
+// The world box of a polygon's points; 1 when it has 4 points that make an
+// axis-aligned rectangle (a pool drawn on the fast path).
+static int axis_rect(const amph_scene_poly *pg, double *x0, double *y0, double *x1, double *y1) {
+    int n = pg->n < 0 ? 0 : pg->n > pg->cap ? pg->cap : pg->n;
+    *x0 = *y0 = INFINITY, *x1 = *y1 = -INFINITY;
+    for (int k = 0; k < n; k++) {
+        *x0 = fmin(*x0, pg->p[k].x), *x1 = fmax(*x1, pg->p[k].x);
+        *y0 = fmin(*y0, pg->p[k].y), *y1 = fmax(*y1, pg->p[k].y);
+    }
+    if (n != 4) return 0;
+    for (int k = 0; k < 4; k++) {
+        amph_vec2 a = pg->p[k], b = pg->p[(k + 1) % 4];
+        if (a.x != b.x && a.y != b.y) return 0;
+        if ((a.x != *x0 && a.x != *x1) || (a.y != *y0 && a.y != *y1)) return 0;
+    }
     return *x1 > *x0 && *y1 > *y0;
+}
+
+// 1 when the scene's water is one axis-aligned rectangle whose top is the
+// waterline: it is then drawn with opaque, pixel-aligned rectangles.
+static int one_pool(const amph_scene *s, double *wx0, double *wy0, double *wx1, double *wy1) {
+    if (s->nwater != 1 || s->caps.water < 1) return 0;
+    return axis_rect(&s->water_poly[0], wx0, wy0, wx1, wy1) && *wy1 == s->water_y;
+}
+
+// Pixel rectangle of the one pool, or 0 if there is none on screen.
+static int water_rect(const amph_renderer *r, const amph_scene *s, double *x0, double *y0, double *x1, double *y1) {
+    double wx0, wy0, wx1, wy1;
+    if (isnan(s->water_y) || !one_pool(s, &wx0, &wy0, &wx1, &wy1)) return 0;
+    *x0 = fmax(px_x(r, wx0), -4.0);
+    *x1 = fmin(px_x(r, wx1), r->w + 4.0);
+    *y0 = fmax(px_y(r, s->water_y), -4.0);
+    *y1 = fmin(px_y(r, wy0), r->h + 4.0);
+    return *x1 > *x0 && *y1 > *y0;
+}
+
+// Polygon pg in pixels into r->wp; its point count, or 0 when a point is not
+// finite or it does not fit.
+static int poly_px(amph_renderer *r, const amph_scene_poly *pg) {
+    int n = pg->n < 0 ? 0 : pg->n > pg->cap ? pg->cap : pg->n;
+    if (ensure_work(r, (size_t)n, (size_t)n) != 0) {
+        r->oom = 1;
+        return 0;
+    }
+    for (int k = 0; k < n; k++) {
+        r->scratch[k] = to_px(r, pg->p[k]);
+        if (!isfinite(r->scratch[k].x) || !isfinite(r->scratch[k].y)) return 0;
+    }
+    return n;
 }
 
 // An opaque rectangle with edges on whole pixels: the background pass draws
@@ -437,19 +513,38 @@ static c8 over_sky(amph_rgba c, amph_rgba sky) {
     return rgba8(c.r * a + sky.r * (1 - a), c.g * a + sky.g * (1 - a), c.b * a + sky.b * (1 - a), 1);
 }
 
+// Below the waterline, the ground colour; the one pool as an opaque
+// rectangle. Any other water is drawn in the first blended pass
+// (draw_water_back), where its edges can be anti-aliased.
 static void draw_background(amph_renderer *r, const amph_scene *s) {
     if (isnan(s->water_y)) return;
     c8 ground = over_sky(s->ground, s->sky), water = over_sky(s->water, s->sky);
     double wy = px_y(r, s->water_y);
-    double x0, y0, x1, y1;
-    if (water_rect(r, s, &x0, &y0, &x1, &y1)) {
-        // ground left of, right of and below the water; the water itself
-        solid_rect(r, 0, wy, x0, r->h, ground);
-        solid_rect(r, x1, wy, r->w, r->h, ground);
-        solid_rect(r, x0, y1, x1, r->h, ground);
-        solid_rect(r, x0, y0, x1, y1, water);
-    } else {
-        solid_rect(r, 0, wy, r->w, r->h, ground);
+    double x0, y0, x1, y1, b[4];
+    if (one_pool(s, &b[0], &b[1], &b[2], &b[3])) {
+        if (water_rect(r, s, &x0, &y0, &x1, &y1)) {
+            // ground left of, right of and below the water; the water itself
+            solid_rect(r, 0, wy, x0, r->h, ground);
+            solid_rect(r, x1, wy, r->w, r->h, ground);
+            solid_rect(r, x0, y1, x1, r->h, ground);
+            solid_rect(r, x0, y0, x1, y1, water);
+        } else {
+            solid_rect(r, 0, wy, r->w, r->h, ground);
+        }
+        return;
+    }
+    solid_rect(r, 0, wy, r->w, r->h, ground);
+}
+
+// Water that is not the one pool: each body of water, filled, over the ground.
+static void draw_water_back(amph_renderer *r, const amph_scene *s) {
+    double b[4];
+    if (isnan(s->water_y) || one_pool(s, &b[0], &b[1], &b[2], &b[3])) return;
+    c8 water = over_sky(s->water, s->sky);
+    int nw = s->nwater < 0 ? 0 : s->nwater > s->caps.water ? s->caps.water : s->nwater;
+    for (int i = 0; i < nw; i++) {
+        int n = poly_px(r, &s->water_poly[i]);
+        if (n >= 3) fill_poly(r, r->scratch, n, water, 0);
     }
 }
 
@@ -460,8 +555,29 @@ static void submerged(amph_renderer *r, double x0, double y0, double x1, double 
     r->sub[2] = fmax(r->sub[2], x1), r->sub[3] = fmax(r->sub[3], y1);
 }
 
+// The water tint over what is submerged, and the waterline, on any water.
+static void draw_water_front_any(amph_renderer *r, const amph_scene *s) {
+    c8 w = col(s->water);
+    c8 wl = rgba8(0.55f + 0.45f * s->water.r, 0.55f + 0.45f * s->water.g, 0.60f + 0.40f * s->water.b, 1.0f);
+    int nw = s->nwater < 0 ? 0 : s->nwater > s->caps.water ? s->caps.water : s->nwater;
+    for (int i = 0; i < nw; i++) {
+        int n = poly_px(r, &s->water_poly[i]);
+        if (n < 3) continue;
+        if (r->cfg.water_overlay > 0) fill_poly(r, r->scratch, n, with_alpha(w, r->cfg.water_overlay), 0);
+        double x0, y0, x1, y1;
+        axis_rect(&s->water_poly[i], &x0, &y0, &x1, &y1);
+        double py = px_y(r, s->water_y);
+        line(r, px_x(r, x0), py, px_x(r, x1), py, 1.0 * r->ui, wl);
+    }
+}
+
 static void draw_water_front(amph_renderer *r, const amph_scene *s) {
-    double x0, y0, x1, y1;
+    double x0, y0, x1, y1, b[4];
+    if (isnan(s->water_y)) return;
+    if (!one_pool(s, &b[0], &b[1], &b[2], &b[3])) {
+        draw_water_front_any(r, s);
+        return;
+    }
     if (!water_rect(r, s, &x0, &y0, &x1, &y1)) return;
     c8 w = col(s->water);
     if (r->cfg.water_overlay > 0) {
@@ -480,10 +596,14 @@ static void draw_water_front(amph_renderer *r, const amph_scene *s) {
 }
 
 static void draw_trails(amph_renderer *r, const amph_scene *s) {
-    int nt = s->ntrails < 0 ? 0 : s->ntrails > AMPH_SCENE_MAX_TRAILS ? AMPH_SCENE_MAX_TRAILS : s->ntrails;
+    int nt = s->ntrails < 0 ? 0 : s->ntrails > s->caps.trails ? s->caps.trails : s->ntrails;
     for (int t = 0; t < nt; t++) {
         const amph_scene_trail *tr = &s->trail[t];
-        int n = tr->n < 0 ? 0 : tr->n > AMPH_SCENE_MAX_TRAIL_PTS ? AMPH_SCENE_MAX_TRAIL_PTS : tr->n;
+        int n = tr->n < 0 ? 0 : tr->n > tr->cap ? tr->cap : tr->n;
+        if (ensure_work(r, (size_t)n, 0) != 0) {
+            r->oom = 1;
+            return;
+        }
         // Points closer than 3/4 px to the last kept one add nothing but joins.
         int m = 0;
         for (int i = 0; i < n; i++) {
@@ -502,23 +622,24 @@ static void draw_trails(amph_renderer *r, const amph_scene *s) {
     }
 }
 
-static void draw_bodies(amph_renderer *r, const amph_scene *s) {
-    int np = s->npolys < 0 ? 0 : s->npolys > AMPH_SCENE_MAX_POLYS ? AMPH_SCENE_MAX_POLYS : s->npolys;
+// A list of polygons: the ground first, then the robot's parts.
+static void draw_polys(amph_renderer *r, const amph_scene_poly *list, int count, int cap) {
+    int np = count < 0 ? 0 : count > cap ? cap : count;
     for (int i = 0; i < np; i++) {
-        const amph_scene_poly *pg = &s->poly[i];
-        int n = pg->n < 0 ? 0 : pg->n > AMPH_SCENE_MAX_POLY_PTS ? AMPH_SCENE_MAX_POLY_PTS : pg->n;
-        p2 p[AMPH_SCENE_MAX_POLY_PTS];
-        int ok = 1;
-        for (int k = 0; k < n; k++) {
-            p[k] = to_px(r, pg->p[k]);
-            ok &= isfinite(p[k].x) && isfinite(p[k].y);
-        }
-        if (!ok) continue;
+        const amph_scene_poly *pg = &list[i];
+        int n = poly_px(r, pg);
+        if (n == 0 && pg->n > 0) continue;
+        const p2 *p = r->scratch;
         for (int k = 0; k < n; k++) submerged(r, p[k].x - 2, p[k].y - 2, p[k].x + 2, p[k].y + 2);
         fill_poly(r, p, n, col(pg->fill), pg->convex);
         if (pg->outline.a > 0) polyline(r, p, n, 1, 0.6 * r->ui, col(pg->outline), NULL);
     }
-    int nc = s->ncircles < 0 ? 0 : s->ncircles > AMPH_SCENE_MAX_CIRCLES ? AMPH_SCENE_MAX_CIRCLES : s->ncircles;
+}
+
+static void draw_bodies(amph_renderer *r, const amph_scene *s) {
+    draw_polys(r, s->ground_poly, s->nground, s->caps.ground);
+    draw_polys(r, s->poly, s->npolys, s->caps.polys);
+    int nc = s->ncircles < 0 ? 0 : s->ncircles > s->caps.circles ? s->caps.circles : s->ncircles;
     for (int i = 0; i < nc; i++) {
         const amph_scene_circle *c = &s->circle[i];
         p2 q = to_px(r, c->c);
@@ -528,22 +649,12 @@ static void draw_bodies(amph_renderer *r, const amph_scene *s) {
     }
 }
 
-static amph_rgba arrow_default_colour(int kind) {
-    switch (kind) {
-    case AMPH_ARROW_DRAG_X: return (amph_rgba){0.85f, 0.15f, 0.15f, 1.0f};
-    case AMPH_ARROW_LIFT: return (amph_rgba){0.10f, 0.60f, 0.15f, 1.0f};
-    case AMPH_ARROW_BUOY: return (amph_rgba){0.10f, 0.30f, 0.90f, 1.0f};
-    case AMPH_ARROW_DRAG_Y: return (amph_rgba){0.95f, 0.55f, 0.05f, 1.0f};
-    default: return (amph_rgba){0.3f, 0.3f, 0.3f, 1.0f};
-    }
-}
-
 static void draw_arrows(amph_renderer *r, const amph_scene *s) {
-    int na = s->narrows < 0 ? 0 : s->narrows > AMPH_SCENE_MAX_ARROWS ? AMPH_SCENE_MAX_ARROWS : s->narrows;
+    int na = s->narrows < 0 ? 0 : s->narrows > s->caps.arrows ? s->caps.arrows : s->narrows;
     for (int i = 0; i < na; i++) {
         const amph_scene_arrow *a = &s->arrow[i];
         if (!isfinite(a->f.x) || !isfinite(a->f.y) || !isfinite(a->at.x) || !isfinite(a->at.y)) continue;
-        c8 c = col(a->color.a > 0 ? a->color : arrow_default_colour(a->kind));
+        c8 c = col(a->color.a > 0 ? a->color : amph_arrow_color(a->kind));
         p2 t = to_px(r, a->at);
         double k = r->cfg.force_scale * r->s; // px per N
         /* horizontal forces (drag, lift) are a few mN against the buoyancy's
@@ -561,7 +672,7 @@ static void draw_arrows(amph_renderer *r, const amph_scene *s) {
 }
 
 static void draw_labels(amph_renderer *r, const amph_scene *s) {
-    int nl = s->nlabels < 0 ? 0 : s->nlabels > AMPH_SCENE_MAX_LABELS ? AMPH_SCENE_MAX_LABELS : s->nlabels;
+    int nl = s->nlabels < 0 ? 0 : s->nlabels > s->caps.labels ? s->caps.labels : s->nlabels;
     for (int i = 0; i < nl; i++) {
         const amph_scene_label *lb = &s->label[i];
         if (!isfinite(lb->at.x) || !isfinite(lb->at.y)) continue;
@@ -643,29 +754,67 @@ static void draw_hud(amph_renderer *r, const amph_scene *s) {
     }
 }
 
+// A series' legend text: its name, and its unit where it differs from the chart's.
+static void legend_name(const amph_scene *s, int k, char *buf, size_t n) {
+    const amph_scene_series *se = &s->series[k];
+    char name[sizeof se->name + 1], unit[sizeof se->unit + 1], cu[sizeof s->chart_unit + 1];
+    memcpy(name, se->name, sizeof se->name), name[sizeof se->name] = '\0';
+    memcpy(unit, se->unit, sizeof se->unit), unit[sizeof se->unit] = '\0';
+    memcpy(cu, s->chart_unit, sizeof s->chart_unit), cu[sizeof s->chart_unit] = '\0';
+    if (!name[0]) snprintf(name, sizeof name, "series %d", k + 1);
+    if (unit[0] && strcmp(unit, cu) != 0)
+        snprintf(buf, n, "%s (%s)", name, unit);
+    else
+        snprintf(buf, n, "%s", name);
+}
+
 static void draw_chart(amph_renderer *r, const amph_scene *s) {
-    int ns = s->nseries < 0 ? 0 : s->nseries > 2 ? 2 : s->nseries;
+    int ns = s->nseries < 0 ? 0 : s->nseries > s->caps.series ? s->caps.series : s->nseries;
     double ui = r->ui;
     double w = fmin(fmax(0.30 * r->w, 200.0), 520.0), h = fmin(fmax(0.22 * r->h, 90.0), 220.0);
     double x0 = r->w - 12 * ui - w, y0 = 12 * ui;
     double asc, desc, lh;
     amph_text_metrics(r->atlas, FONT_SMALL, &asc, &desc, &lh);
-    fill_rect(r, x0, y0, x0 + w, y0 + h, rgba8(0.02f, 0.03f, 0.06f, 0.62f));
-    double px0 = x0 + 8 * ui, px1 = x0 + w - 48 * ui, py0 = y0 + 10 * ui + lh, py1 = y0 + h - 8 * ui;
-    if (px1 <= px0 + 10 || py1 <= py0 + 10) return; /* px1 is set again once the labels are known */
+    // the title, then the legend entries, wrapped onto more lines as they fill the width
+    char title[128], t_s[sizeof s->chart_title + 1], u_s[sizeof s->chart_unit + 1];
+    memcpy(t_s, s->chart_title, sizeof s->chart_title), t_s[sizeof s->chart_title] = '\0';
+    memcpy(u_s, s->chart_unit, sizeof s->chart_unit), u_s[sizeof s->chart_unit] = '\0';
+    if (t_s[0] && u_s[0])
+        snprintf(title, sizeof title, "%s (%s), ", t_s, u_s);
+    else if (t_s[0] || u_s[0])
+        snprintf(title, sizeof title, "%s, ", t_s[0] ? t_s : u_s);
+    else
+        title[0] = '\0';
     // time window [t1 - span, t1]; with no span, the data's own range
     double t1 = s->time, span = s->chart_span;
     if (!(span > 0)) {
         double lo = 1e300, hi = -1e300;
         for (int k = 0; k < ns; k++)
-            for (int i = 0; i < s->series[k].n && i < AMPH_SCENE_MAX_CHART_PTS; i++)
+            for (int i = 0; i < s->series[k].n && i < s->series[k].cap; i++)
                 lo = fmin(lo, s->series[k].t[i]), hi = fmax(hi, s->series[k].t[i]);
         span = hi > lo ? hi - lo : 1.0;
         t1 = hi > lo ? hi : t1;
     }
+    char buf[192];
+    snprintf(buf, sizeof buf, "%slast %.3g s", title, span);
+    int lines = 1;
+    {
+        char name[64];
+        double x = x0 + 8 * ui + text_width(r, FONT_SMALL, buf) + 10 * ui;
+        for (int k = 0; k < ns; k++) {
+            legend_name(s, k, name, sizeof name);
+            double item = 16 * ui + text_width(r, FONT_SMALL, name) + 10 * ui;
+            if (x + item > x0 + w && x > x0 + 8 * ui) lines++, x = x0 + 8 * ui;
+            x += item;
+        }
+    }
+    h += (lines - 1) * lh;
+    fill_rect(r, x0, y0, x0 + w, y0 + h, rgba8(0.02f, 0.03f, 0.06f, 0.62f));
+    double px0 = x0 + 8 * ui, px1 = x0 + w - 48 * ui, py0 = y0 + 10 * ui + lh * lines, py1 = y0 + h - 8 * ui;
+    if (px1 <= px0 + 10 || py1 <= py0 + 10) return; /* px1 is set again once the labels are known */
     double t0 = t1 - span, vmax = 0;
     for (int k = 0; k < ns; k++)
-        for (int i = 0; i < s->series[k].n && i < AMPH_SCENE_MAX_CHART_PTS; i++)
+        for (int i = 0; i < s->series[k].n && i < s->series[k].cap; i++)
             if (s->series[k].t[i] >= t0 && s->series[k].t[i] <= t1 && isfinite(s->series[k].v[i]))
                 vmax = fmax(vmax, fabs(s->series[k].v[i]));
     vmax = nice_ceil(vmax > 0 ? vmax : 1e-3);
@@ -682,7 +831,11 @@ static void draw_chart(amph_renderer *r, const amph_scene *s) {
     line(r, px0, mid, px1, mid, 0.6 * ui, axis);
     for (int k = 0; k < ns; k++) {
         const amph_scene_series *se = &s->series[k];
-        int n = se->n < 0 ? 0 : se->n > AMPH_SCENE_MAX_CHART_PTS ? AMPH_SCENE_MAX_CHART_PTS : se->n, m = 0;
+        int n = se->n < 0 ? 0 : se->n > se->cap ? se->cap : se->n, m = 0;
+        if (ensure_work(r, (size_t)n, 0) != 0) {
+            r->oom = 1;
+            return;
+        }
         for (int i = 0; i < n; i++) {
             if (!(se->t[i] >= t0 && se->t[i] <= t1) || !isfinite(se->v[i])) continue;
             p2 q = {px0 + (se->t[i] - t0) / span * (px1 - px0), mid - se->v[i] / vmax * half};
@@ -692,19 +845,17 @@ static void draw_chart(amph_renderer *r, const amph_scene *s) {
         }
         polyline(r, r->scratch, m, 0, 0.8 * ui, col(se->color), NULL);
     }
-    char buf[96];
     double tx = px1 + 5 * ui;
     text(r, FONT_SMALL, lab_hi, tx, py0 + asc * 0.45, ink);
     text(r, FONT_SMALL, "0", tx, mid + asc * 0.45, ink);
     text(r, FONT_SMALL, lab_lo, tx, py1 + asc * 0.45, ink);
-    snprintf(buf, sizeof buf, "foot Fx (N), last %.3g s", span);
     double x = x0 + 8 * ui, by = y0 + 6 * ui + asc;
     x += text(r, FONT_SMALL, buf, x, by, ink) + 10 * ui;
     for (int k = 0; k < ns; k++) {
-        char name[sizeof s->series[k].name + 1];
-        memcpy(name, s->series[k].name, sizeof s->series[k].name);
-        name[sizeof s->series[k].name] = '\0';
-        if (!name[0]) snprintf(name, sizeof name, "foot %d", k + 1);
+        char name[64];
+        legend_name(s, k, name, sizeof name);
+        double item = 16 * ui + text_width(r, FONT_SMALL, name) + 10 * ui;
+        if (x + item > x0 + w && x > x0 + 8 * ui) x = x0 + 8 * ui, by += lh;
         line(r, x, by - asc * 0.35, x + 12 * ui, by - asc * 0.35, 1.0 * ui, col(s->series[k].color));
         x += 16 * ui;
         x += text(r, FONT_SMALL, name, x, by, ink) + 10 * ui;
@@ -817,6 +968,13 @@ void amph_renderer_close(amph_renderer *r) {
     amph_text_atlas_close(r->atlas);
     free(r->sv);
     free(r->tv);
+    free(r->scratch);
+    free(r->scratch_a);
+    free(r->wp);
+    free(r->winner);
+    free(r->wouter);
+    free(r->widx);
+    free(r->wtris);
     free(r);
 }
 
@@ -940,6 +1098,7 @@ int amph_renderer_draw(amph_renderer *r, const amph_scene *s, amph_err *err) {
     // text: the scene with its labels, then the HUD.
     draw_background(r, s);
     size_t s_bg = r->sn;
+    draw_water_back(r, s);
     if (r->cfg.show_trail) draw_trails(r, s);
     draw_bodies(r, s);
     draw_water_front(r, s);

@@ -49,7 +49,8 @@ add_library(amph_physics STATIC
 target_include_directories(amph_physics
   PUBLIC physics/include/amphibox
   PRIVATE physics/src physics/bridge)
-target_compile_options(amph_physics PRIVATE ${AMPH_WARNINGS})
+# only what the public headers mark AMPH_API is exported (a shared build)
+target_compile_options(amph_physics PRIVATE ${AMPH_WARNINGS} -fvisibility=hidden)
 target_compile_definitions(amph_physics PRIVATE AMPH_VERSION_STRING="${PROJECT_VERSION}")
 target_link_libraries(amph_physics PRIVATE box2d::box2d PUBLIC Threads::Threads m)
 # what the physics library's own tests and benchmarks may include

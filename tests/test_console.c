@@ -779,3 +779,31 @@ AMPH_TEST(console, interrupted_program_leaves_no_file) {
         ENSURE(n == 0);
     }
 }
+
+AMPH_TEST(console, film_commands_in_this_build) {
+    /* The program registers the film's commands where it has a renderer;
+       a console-only build (AMPHIBOX_RENDER=OFF) keeps `snapshot` and
+       `record` in help, and using one fails with one line saying why,
+       before anything is written. */
+    char out[8192], err[1024];
+    ENSURE(run_c("help", out, sizeof out, err, sizeof err) == 0);
+    ENSURE(strstr(out, "snapshot FILE.png") && strstr(out, "record start FILE.mp4"));
+    char dir[] = "/tmp/amph_nr_XXXXXX";
+    ENSURE(mkdtemp(dir) != NULL);
+    char cmd[128];
+    snprintf(cmd, sizeof cmd, "set render.width 64; set render.height 36; snapshot %s/a.png", dir);
+    int rc = run_c(cmd, out, sizeof out, err, sizeof err);
+    char png[64];
+    snprintf(png, sizeof png, "%s/a.png", dir);
+    struct stat st;
+    int made = stat(png, &st) == 0;
+#if AMPH_HAS_RENDER
+    ENSURE(rc == 0 && made && strstr(out, "snapshot: wrote "));
+#else
+    ENSURE(rc == 1 && !made);
+    ENSURE(!strcmp(err, "-c: snapshot: this amphibox was built without a renderer (AMPHIBOX_RENDER=OFF): "
+                        "rebuild with -DAMPHIBOX_RENDER=ON to make stills and clips\n"));
+#endif
+    remove(png);
+    rmdir(dir);
+}

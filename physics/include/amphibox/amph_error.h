@@ -10,6 +10,8 @@
 
 #include <stddef.h>
 
+#include "amph_export.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -20,7 +22,7 @@ typedef struct amph_err {
 } amph_err;
 
 /// Writes a printf-style message into err (may be NULL) and returns -1.
-int amph_errf(amph_err *err, const char *fmt, ...)
+AMPH_API int amph_errf(amph_err *err, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 2, 3)))
 #endif

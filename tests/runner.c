@@ -4,8 +4,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
+#include "amph_clock.h"
 #include "ensure.h"
 
 typedef struct {
@@ -35,12 +35,10 @@ int main(int argc, char **argv) {
         char full[256];
         snprintf(full, sizeof full, "%s.%s", g_tests[i].suite, g_tests[i].name);
         if (!strstr(full, filter)) continue;
-        struct timespec t0, t1;
-        clock_gettime(CLOCK_MONOTONIC, &t0);
+        double t0 = amph_clock_seconds();
         int f = 0;
         g_tests[i].fn(&f);
-        clock_gettime(CLOCK_MONOTONIC, &t1);
-        double s = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+        double s = amph_clock_seconds() - t0;
         printf("%-4s %s (%.2f s)\n", f ? "FAIL" : "ok", full, s);
         fflush(stdout);
         ran++;

@@ -274,3 +274,49 @@ AMPH_TEST(sim, scene_lerp_copies_deeply) {
     amph_scene_destroy(out);
     amph_sim_destroy(s);
 }
+
+AMPH_TEST(sim, chart_span_follows_the_eccentric_in_torque_mode) {
+    /* Torque mode with motor.omega 0 (unused there): the strip chart spans
+       two turns of the eccentric at its real speed, 4 pi / |theta'|. */
+    amph_model m = defaults();
+    m.motor_mode = AMPH_MOTOR_TORQUE;
+    m.motor_omega = 0.0;
+    m.motor_omega0 = 30.0;
+    m.motor_torque = 7e-5;
+    amph_compiled cm;
+    amph_err e;
+    amph_sim *s = sim_from(&m, &cm, &e);
+    ENSURE(s != NULL);
+    ENSURE(amph_sim_run(s, &cm, 0.2, NULL, &e) == 0);
+    amph_state st;
+    amph_sim_state(s, &st);
+    ENSURE(fabs(st.rotor_speed) > 10.0);
+    amph_scene *sc = amph_scene_create(NULL);
+    ENSURE(sc != NULL);
+    amph_scene_opts o = {0, 0.0, 1.0, 0.0};
+    amph_scene_fill(s, NULL, &o, sc);
+    ENSURE_NEAR(sc->chart_span, 4.0 * M_PI / fabs(st.rotor_speed), 1e-12);
+    amph_scene_destroy(sc);
+    amph_sim_destroy(s);
+}
+
+AMPH_TEST(sim, bridge_checks_its_indices) {
+    /* Creation functions return the index of what they made, counted from
+       0 in their world, and refuse indices the world does not hold. */
+    amph_bw *w = amph_bw_create(0.0, -9.81);
+    ENSURE(w != NULL);
+    ENSURE(amph_bw_add_static_body(w) == 0);
+    ENSURE(amph_bw_add_body(w, 0, 0, 0, 0.01, 0, 0, 1e-7) == 1);
+    const double sq[4][2] = {{-0.01, -0.01}, {0.01, -0.01}, {0.01, 0.01}, {-0.01, 0.01}};
+    ENSURE(amph_bw_add_polygon(w, 1, sq, 4, 0.5, 0) == 0);
+    ENSURE(amph_bw_add_circle(w, 1, 0, 0, 0.01, 0.5, 0) == 1);
+    ENSURE(amph_bw_add_polygon(w, 0, sq, 4, 0.5, 0) == 2);
+    ENSURE(amph_bw_add_polygon(w, 2, sq, 4, 0.5, 0) < 0);  /* no body 2 */
+    ENSURE(amph_bw_add_polygon(w, -1, sq, 4, 0.5, 0) < 0);
+    ENSURE(amph_bw_add_polygon(w, 1, sq, 2, 0.5, 0) < 0);  /* too few points */
+    ENSURE(amph_bw_add_circle(w, 1, 0, 0, 0.0, 0.5, 0) < 0); /* no radius */
+    ENSURE(amph_bw_add_weld(w, 1, 1, 0, 0, 0, 0) < 0);       /* a body to itself */
+    ENSURE(amph_bw_add_weld(w, 0, 1, 0, 0, 0, 0) == 0);
+    ENSURE(amph_bw_add_static_box(w, 0, -1, 0.0, 0.5, 0.5) < 0);
+    amph_bw_destroy(w);
+}

@@ -4,6 +4,9 @@
 #ifndef AMPH_TEST_COMPILED_H
 #define AMPH_TEST_COMPILED_H
 
+#include <stddef.h>
+#include <stdint.h>
+
 #include "amph_compiled.h"
 #include "amph_sim.h"
 
@@ -19,6 +22,13 @@ static inline int experiment(const amph_model *m, double settle, double measure,
     amph_compiled cm;
     if (amph_compile(m, &cm, e) != 0) return -1;
     return amph_experiment_point(&cm, settle, measure, out, e);
+}
+
+/* FNV-1a over n bytes, continuing from h (start with 1469598103934665603). */
+static inline uint64_t fnv(uint64_t h, const void *p, size_t n) {
+    const unsigned char *b = p;
+    for (size_t i = 0; i < n; i++) h = (h ^ b[i]) * 1099511628211ull;
+    return h;
 }
 
 #endif

@@ -15,12 +15,6 @@
 #include "file_sink.h"
 #include "sweep.h"
 
-static uint64_t fnv(uint64_t h, const void *p, size_t n) {
-    const unsigned char *b = p;
-    for (size_t i = 0; i < n; i++) h = (h ^ b[i]) * 1099511628211ull;
-    return h;
-}
-
 /* 10 s at 34 rad/s, default model: every sample of the trace and the final
    state. */
 static uint64_t state_hash(void) {

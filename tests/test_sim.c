@@ -111,12 +111,6 @@ AMPH_TEST(sim, torque_over_the_top) {
     ENSURE(above > 2.0 * M_PI);   /* completes at least one turn */
 }
 
-static uint64_t fnv(uint64_t h, const void *p, size_t n) {
-    const unsigned char *b = p;
-    for (size_t i = 0; i < n; i++) h = (h ^ b[i]) * 1099511628211ull;
-    return h;
-}
-
 static uint64_t run_hash(void) {
     amph_model m = defaults();
     m.motor_omega = 30.0;

@@ -105,17 +105,14 @@ int amph_bw_add_body(amph_bw *w, double x, double y, double a, double mass, doub
 }
 
 
-int amph_bw_add_polygon(amph_bw *w, int body, const double (*pts)[2], int n, double friction, int group) {
-    if (!body_ok(w, body) || n < 3 || n > b2_maxPolygonVertices) return -1;
-    b2Vec2 v[b2_maxPolygonVertices];
-    for (int i = 0; i < n; i++) v[i] = b2Vec2((float)(pts[i][0] * L), (float)(pts[i][1] * L));
-    b2PolygonShape poly;
-    poly.Set(v, n);
+// Attaches a collision-only shape (no density: the body keeps the mass it
+// was given) and returns its shape index.
+static int attach_shape(amph_bw *w, int body, const b2Shape *shape, double friction, int group) {
     b2Body *b = w->body[body];
     b2MassData keep;
     b->GetMassData(&keep);
     b2FixtureDef fd;
-    fd.shape = &poly;
+    fd.shape = shape;
     fd.density = 0.0f;
     fd.friction = (float)friction;
     fd.filter.groupIndex = (int16)group;
@@ -124,22 +121,21 @@ int amph_bw_add_polygon(amph_bw *w, int body, const double (*pts)[2], int n, dou
     return f ? w->nshape++ : -1;
 }
 
+int amph_bw_add_polygon(amph_bw *w, int body, const double (*pts)[2], int n, double friction, int group) {
+    if (!body_ok(w, body) || n < 3 || n > b2_maxPolygonVertices) return -1;
+    b2Vec2 v[b2_maxPolygonVertices];
+    for (int i = 0; i < n; i++) v[i] = b2Vec2((float)(pts[i][0] * L), (float)(pts[i][1] * L));
+    b2PolygonShape poly;
+    poly.Set(v, n);
+    return attach_shape(w, body, &poly, friction, group);
+}
+
 int amph_bw_add_circle(amph_bw *w, int body, double cx, double cy, double r, double friction, int group) {
     if (!body_ok(w, body) || !(r > 0.0)) return -1;
     b2CircleShape c;
     c.m_p = b2Vec2((float)(cx * L), (float)(cy * L));
     c.m_radius = (float)(r * L);
-    b2Body *b = w->body[body];
-    b2MassData keep;
-    b->GetMassData(&keep);
-    b2FixtureDef fd;
-    fd.shape = &c;
-    fd.density = 0.0f;
-    fd.friction = (float)friction;
-    fd.filter.groupIndex = (int16)group;
-    b2Fixture *f = b->CreateFixture(&fd);
-    if (b->GetType() == b2_dynamicBody) b->SetMassData(&keep);
-    return f ? w->nshape++ : -1;
+    return attach_shape(w, body, &c, friction, group);
 }
 
 static int add_joint(amph_bw *w, b2Joint *j) {

@@ -10,8 +10,13 @@ add_executable(amph_tests
   test_sim.c
   test_terrain.c
   test_determinism.c
+  test_metrics.c
+  test_oscillation.c
+  test_reference.c
+  ref_integrator.c
   test_paper.c
   test_console.c
+  test_readme.c
 )
 target_compile_options(amph_tests PRIVATE ${AMPH_WARNINGS})
 target_link_libraries(amph_tests PRIVATE amph_app amph_physics_private)
@@ -20,14 +25,14 @@ target_compile_definitions(amph_tests PRIVATE
   AMPH_HAS_RENDER=$<BOOL:${AMPHIBOX_RENDER}>)
 add_dependencies(amph_tests amphibox)
 
-foreach(suite hydro model modes sim terrain determinism paper console)
+foreach(suite hydro model modes sim terrain determinism metrics oscillation reference paper console readme)
   add_test(NAME ${suite} COMMAND amph_tests ${suite}.)
 endforeach()
 # The console's tests run the program, which may open EGL: one-time leaks
 # inside Mesa/LLVM are suppressed, the project's own are not.
-set_tests_properties(console PROPERTIES
+set_tests_properties(console readme PROPERTIES
   ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
-set_tests_properties(paper PROPERTIES TIMEOUT 1800)
+set_tests_properties(paper reference readme PROPERTIES TIMEOUT 1800)
 
 # ---- benchmark (run by hand)
 add_executable(amph_bench bench.c)

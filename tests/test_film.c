@@ -186,3 +186,71 @@ AMPH_TEST(film, unwritable_paths_leave_nothing) {
     remove(file);
     rmdir(dir);
 }
+
+/* What a tap saw of frames 0..7: the time and the eccentric's disc. */
+typedef struct tap_log {
+    int n;
+    double t[8];
+    amph_vec2 ecc[8];
+} tap_log;
+
+static void tap(void *ctx, long frame, const amph_scene *shown) {
+    tap_log *l = ctx;
+    if (frame < 0 || frame >= 8 || shown->ncircles < 2) return;
+    l->t[frame] = shown->time;
+    l->ecc[frame] = shown->circle[1].c; /* motor disc, eccentric disc, axis dot */
+    if (frame + 1 > l->n) l->n = (int)frame + 1;
+}
+
+AMPH_TEST(film, frames_between_steps_are_interpolated) {
+    /* At 60 fps and sim.dt 1 ms, frame 1 shows t = 1/60 s, two thirds of the
+       way from step 16 to step 17: the eccentric drawn there must be the
+       straight-line mix of its positions at those steps (found in a second,
+       identical world), not either step's (they lie 0.85 mm apart at
+       34 rad/s). */
+    amph_model m;
+    amph_model_default(&m);
+    m.motor_omega = 34.0;
+    amph_compiled cm;
+    amph_err e;
+    amph_sim *twin = sim_from(&m, &cm, &e);
+    ENSURE(twin != NULL);
+    double ex[20], ey[20];
+    for (int k = 0; k < 20; k++) {
+        amph_sim_eccentric(twin, &ex[k], &ey[k]); /* the state after k steps */
+        ENSURE(amph_sim_step(twin, &cm, &e) == 0);
+    }
+    amph_sim_destroy(twin);
+
+    char dir[] = "/tmp/amph_film_XXXXXX", path[64];
+    ENSURE(mkdtemp(dir) != NULL);
+    snprintf(path, sizeof path, "%s/clip.mp4", dir);
+    amph_sim *s = sim_from(&m, &cm, &e);
+    amph_film *f = amph_film_create();
+    ENSURE(s != NULL && f != NULL);
+    amph_view v;
+    amph_view_default(&v);
+    v.render_width = 64, v.render_height = 36;
+    tap_log log = {0};
+    amph_film_set_tap(f, tap, &log);
+    int rc = amph_film_start(f, &v, path, &e);
+    if (rc != 0) fprintf(stderr, "  %s\n", e.msg);
+    ENSURE(rc == 0);
+    ENSURE(amph_film_begin_run(f, s, &v, &e) == 0);
+    ENSURE(amph_sim_run_observed(s, &cm, 0.1, NULL, amph_film_observe, f, &e) == 0);
+    amph_film_end_run(f, s);
+    ENSURE(amph_film_stop(f, &e) == 0);
+    amph_film_destroy(f);
+    amph_sim_destroy(s);
+    remove(path);
+    rmdir(dir);
+
+    ENSURE(log.n >= 3);
+    ENSURE_NEAR(log.t[1], 1.0 / 60.0, 1e-12);
+    ENSURE_NEAR(log.t[2], 2.0 / 60.0, 1e-12);
+    const double u = (1.0 / 60.0 - 0.016) / 0.001;
+    ENSURE_NEAR(log.ecc[1].x, ex[16] + u * (ex[17] - ex[16]), 1e-9);
+    ENSURE_NEAR(log.ecc[1].y, ey[16] + u * (ey[17] - ey[16]), 1e-9);
+    ENSURE(hypot(log.ecc[1].x - ex[17], log.ecc[1].y - ey[17]) > 1e-4);
+    ENSURE(hypot(log.ecc[1].x - ex[16], log.ecc[1].y - ey[16]) > 1e-4);
+}

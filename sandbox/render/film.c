@@ -29,6 +29,8 @@ struct amph_film {
     double vt_end;           /* s, video time reached by the clip */
     long frame;              /* next frame index */
     char path[4096];         /* the open clip's */
+    amph_film_tap_fn tap;    /* sees each frame, may be NULL */
+    void *tap_ctx;
 };
 
 amph_film *amph_film_create(void) {
@@ -188,7 +190,13 @@ static double frame_sim_time(const amph_film *f, long k) {
     return f->t_run0 + (frame_time(f, k) - f->vt0) * f->speed;
 }
 
+void amph_film_set_tap(amph_film *f, amph_film_tap_fn fn, void *ctx) {
+    f->tap = fn;
+    f->tap_ctx = ctx;
+}
+
 static int emit(amph_film *f, const amph_scene *s, amph_err *err) {
+    if (f->tap) f->tap(f->tap_ctx, f->frame, s);
     if (amph_recorder_frame(f->rec, s, err) < 0) {
         amph_film_abort(f);
         return -1;

@@ -64,6 +64,13 @@ int amph_film_observe(void *film, const amph_sim *s, amph_err *err);
 /// After a run (failed or not).
 void amph_film_end_run(amph_film *f, const amph_sim *s);
 
+/// Called with each frame of a clip as it goes to the encoder: its index and
+/// the scene it shows (valid during the call only).
+typedef void (*amph_film_tap_fn)(void *ctx, long frame, const amph_scene *shown);
+/// Sets (or, with fn NULL, clears) the tap: a test reads what each frame
+/// shows, a live view could show it.
+void amph_film_set_tap(amph_film *f, amph_film_tap_fn fn, void *ctx);
+
 /* ---------------------------------------------------------------- console */
 
 struct amph_console;

@@ -1,0 +1,3 @@
+// SPDX-License-Identifier: MIT
+// (filled in below)
+typedef int amph_placeholder_test_oscillation;

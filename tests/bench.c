@@ -6,7 +6,6 @@
 //  3. the wall time of the demo sweep (81 points x 30 s) on all cores and on one.
 // Targets: per-step cost <= 1.3x the bare world; the demo sweep under 5 s on 2 cores.
 #include <stdio.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "amph_bridge.h"

@@ -8,6 +8,7 @@
 #include "amph_sim.h"
 #include "compiled.h"
 #include "ensure.h"
+#include "ref_integrator.h"
 
 static int point(double omega, double dt, amph_metrics *r) {
     amph_model m;
@@ -37,6 +38,16 @@ AMPH_TEST(paper, figure9_peak) {
     }
     printf("figure 9 peak: %.1f rad/s, %.4f m/s (%.3f BL/s)\n", at, best, best / 0.085);
     ENSURE_RANGE(at, 32.0, 36.0);
+    /* and how high: the independent reference integrator's speed there
+       (measured: 0.0332 m/s against 0.0334, 0.7 % apart) */
+    amph_model m;
+    amph_model_default(&m);
+    m.motor_omega = at;
+    amph_compiled cm;
+    amph_err e;
+    ref_result ref;
+    ENSURE(amph_compile(&m, &cm, &e) == 0 && ref_run(&cm, 15.0, 15.0, 2.5e-4, &ref) == 0);
+    ENSURE_NEAR(best, ref.speed, 0.02 * ref.speed);
 }
 
 AMPH_TEST(paper, pitch_at_24) {
@@ -45,7 +56,8 @@ AMPH_TEST(paper, pitch_at_24) {
     ENSURE(point(24.0, 1e-3, &r) == 0);
     printf("24 rad/s: pitch %.2f .. %.2f deg, amplitude %.2f deg, phase_fy %.1f deg\n", r.pitch_min, r.pitch_max,
            r.pitch_amp, r.phase_fy);
-    ENSURE_RANGE(r.pitch_amp, 1.5, 4.5);
+    /* measured 3.72 deg; the reference integrator gives 3.77 (README) */
+    ENSURE_RANGE(r.pitch_amp, 3.55, 3.90);
 }
 
 AMPH_TEST(paper, time_step_converged) {
@@ -56,5 +68,6 @@ AMPH_TEST(paper, time_step_converged) {
     ENSURE(point(34.0, 0.5e-3, &b) == 0);
     printf("34 rad/s: %.5f m/s at 1 ms, %.5f m/s at 0.5 ms\n", a.speed, b.speed);
     ENSURE(a.speed > 0.0);
-    ENSURE_SMALL((a.speed - b.speed) / b.speed, 0.02);
+    /* measured: 0.4 % */
+    ENSURE_SMALL((a.speed - b.speed) / b.speed, 0.01);
 }

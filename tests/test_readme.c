@@ -1,3 +1,997 @@
 // SPDX-License-Identifier: MIT
-// (filled in below)
-typedef int amph_placeholder_test_readme;
+// amphibox — README.md's examples as tests. Every console example whose
+// output the README shows (a fenced block of `$ ./build/amphibox ...` lines,
+// the interactive one included) is run through the real program
+// (AMPH_BINARY) in a fresh folder under /tmp, where `assets` links to the
+// source tree's, and its standard output and error, together and in order,
+// are compared line by line with the README's; a README line that is just
+// `...` ends a prefix. The Quick start's lines are the demo's real output;
+// the Figure 9 table and its paragraph, the sweep CSV excerpt and the "Why it
+// moves" table and its paragraph are compared with the runs they come from,
+// to the digits they print (rounded half away from zero). Text is compared
+// exactly: the program's output is deterministic. Only wall-clock figures
+// are not compared: a number followed by " s wall" matches any number, and
+// the benchmarks are not run.
+#include <ctype.h>
+#include <dirent.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "ensure.h"
+
+#ifndef AMPH_BINARY
+#error "AMPH_BINARY must name the amphibox program"
+#endif
+#ifndef AMPH_SOURCE_DIR
+#error "AMPH_SOURCE_DIR must name the source tree"
+#endif
+#ifndef AMPH_HAS_RENDER
+#define AMPH_HAS_RENDER 1
+#endif
+
+extern char **environ;
+
+#define PROMPT "amphibox> "
+#define MINUS "\xe2\x88\x92"  /* U+2212, the README's minus sign */
+#define EN_DASH "\xe2\x80\x93" /* U+2013 */
+#define DEGREE "\xc2\xb0"      /* U+00B0 */
+
+/* ---------------------------------------------------------------- text */
+
+typedef struct lines {
+    char **v;
+    int n, cap;
+} lines;
+
+static void lines_push(lines *l, const char *s, size_t len) {
+    if (l->n == l->cap) {
+        l->cap = l->cap ? 2 * l->cap : 64;
+        l->v = realloc(l->v, (size_t)l->cap * sizeof *l->v);
+        if (!l->v) abort();
+    }
+    char *c = malloc(len + 1);
+    if (!c) abort();
+    memcpy(c, s, len);
+    c[len] = '\0';
+    l->v[l->n++] = c;
+}
+
+static void lines_free(lines *l) {
+    for (int i = 0; i < l->n; i++) free(l->v[i]);
+    free(l->v);
+    *l = (lines){0};
+}
+
+/// The lines of text, without their '\n'; a last line without one counts.
+static lines split_lines(const char *text) {
+    lines l = {0};
+    while (text && *text) {
+        const char *nl = strchr(text, '\n');
+        size_t len = nl ? (size_t)(nl - text) : strlen(text);
+        lines_push(&l, text, len);
+        text += len + (nl != NULL);
+    }
+    return l;
+}
+
+/// The whole file, NUL-terminated (NULL when it cannot be read).
+static char *slurp(const char *path) {
+    FILE *f = fopen(path, "rb");
+    if (!f) return NULL;
+    char *buf = NULL;
+    size_t n = 0, cap = 0;
+    for (;;) {
+        if (cap - n < 4096) {
+            cap = cap ? 2 * cap : 65536;
+            buf = realloc(buf, cap);
+            if (!buf) abort();
+        }
+        size_t got = fread(buf + n, 1, cap - n - 1, f);
+        n += got;
+        if (got == 0) break;
+    }
+    fclose(f);
+    buf[n] = '\0';
+    return buf;
+}
+
+static int starts_with(const char *s, const char *prefix) { return strncmp(s, prefix, strlen(prefix)) == 0; }
+
+/// The text with every run of white space (line breaks included) made one
+/// space, so that a sentence can be found whatever its line breaks.
+static char *squeeze(const char *text) {
+    char *out = malloc(strlen(text) + 1), *o = out;
+    if (!out) abort();
+    for (const char *s = text; *s;) {
+        if (isspace((unsigned char)*s)) {
+            while (isspace((unsigned char)*s)) s++;
+            *o++ = ' ';
+        } else {
+            *o++ = *s++;
+        }
+    }
+    *o = '\0';
+    return out;
+}
+
+/* ---------------------------------------------------------------- README */
+
+static char *g_readme_text;
+static lines g_readme;
+
+static const lines *readme(void) {
+    if (!g_readme_text) {
+        g_readme_text = slurp(AMPH_SOURCE_DIR "/README.md");
+        g_readme = split_lines(g_readme_text);
+    }
+    return &g_readme;
+}
+
+/// A fenced code block: its info string, the README line (0-based) of its
+/// opening fence, and its lines, less the fence's indentation.
+typedef struct fence {
+    char info[32];
+    int line;
+    lines body;
+} fence;
+
+typedef struct fences {
+    fence v[128];
+    int n;
+} fences;
+
+static fences g_fences;
+static int g_fences_done;
+
+static const fences *readme_fences(void) {
+    if (g_fences_done) return &g_fences;
+    g_fences_done = 1;
+    const lines *md = readme();
+    for (int i = 0; i < md->n; i++) {
+        const char *s = md->v[i];
+        size_t indent = strspn(s, " ");
+        if (!starts_with(s + indent, "```")) continue;
+        fence f = {{0}, i, {0}};
+        const char *info = s + indent + 3;
+        info += strspn(info, " ");
+        snprintf(f.info, sizeof f.info, "%s", info);
+        for (i++; i < md->n; i++) {
+            const char *b = md->v[i];
+            size_t in = strspn(b, " ");
+            if (starts_with(b + in, "```")) break;
+            size_t drop = in < indent ? in : indent;
+            lines_push(&f.body, b + drop, strlen(b + drop));
+        }
+        if (g_fences.n < (int)(sizeof g_fences.v / sizeof g_fences.v[0])) g_fences.v[g_fences.n++] = f;
+        else lines_free(&f.body);
+    }
+    return &g_fences;
+}
+
+/// The first README line at or after `from` that starts with prefix, or -1.
+static int readme_find(const char *prefix, int from) {
+    const lines *md = readme();
+    for (int i = from < 0 ? 0 : from; i < md->n; i++)
+        if (starts_with(md->v[i], prefix)) return i;
+    return -1;
+}
+
+/* ---------------------------------------------------------------- words */
+
+/// Splits a command line into words as sh does for plain words, double and
+/// single quotes and backslashes. Anything sh would expand or treat as an
+/// operator outside quotes ($ ` | & ; < > ( ) * ? [ ~ #) is refused, as is
+/// $ or ` inside double quotes: an example must be one plain command.
+/// Returns the number of words (each malloc'd), or -1.
+static int split_words(const char *s, char **argv, int max) {
+    int argc = 0;
+    for (;;) {
+        while (*s == ' ' || *s == '\t') s++;
+        if (!*s) return argc;
+        if (argc == max) return -1;
+        char *w = malloc(strlen(s) + 1), *o = w;
+        if (!w) abort();
+        while (*s && *s != ' ' && *s != '\t') {
+            if (*s == '"') {
+                for (s++; *s != '"'; s++) {
+                    if (!*s || *s == '$' || *s == '`') goto bad;
+                    if (*s == '\\' && strchr("\"\\$`", s[1])) s++;
+                    *o++ = *s;
+                }
+                s++;
+            } else if (*s == '\'') {
+                for (s++; *s != '\''; s++) {
+                    if (!*s) goto bad;
+                    *o++ = *s;
+                }
+                s++;
+            } else if (*s == '\\') {
+                if (!s[1]) goto bad;
+                *o++ = s[1];
+                s += 2;
+            } else if (strchr("$`|&;<>()*?[", *s) || ((*s == '~' || *s == '#') && o == w)) {
+                goto bad;
+            } else {
+                *o++ = *s++;
+            }
+        }
+        *o = '\0';
+        argv[argc++] = w;
+        continue;
+    bad:
+        free(w);
+        for (int i = 0; i < argc; i++) free(argv[i]);
+        return -1;
+    }
+}
+
+/* ---------------------------------------------------------------- the program */
+
+/// A fresh folder under /tmp in which `assets` links to the source tree's
+/// assets, so that the README's relative paths (assets/scripts/demo.amph)
+/// work as written and what the program writes (out/...) stays there.
+static int make_workdir(char *dir, size_t n) {
+    snprintf(dir, n, "/tmp/amph_readme_XXXXXX");
+    if (!mkdtemp(dir)) return -1;
+    char link[256];
+    snprintf(link, sizeof link, "%s/assets", dir);
+    return symlink(AMPH_SOURCE_DIR "/assets", link);
+}
+
+/// Removes path and, for a folder, what is in it; a link is removed, never
+/// followed.
+static void remove_tree(const char *path) {
+    struct stat st;
+    if (lstat(path, &st) != 0) return;
+    if (!S_ISDIR(st.st_mode)) {
+        unlink(path);
+        return;
+    }
+    DIR *d = opendir(path);
+    if (d) {
+        struct dirent *e;
+        while ((e = readdir(d)) != NULL) {
+            if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
+            char sub[1024];
+            snprintf(sub, sizeof sub, "%s/%s", path, e->d_name);
+            remove_tree(sub);
+        }
+        closedir(d);
+    }
+    rmdir(path);
+}
+
+/// Removes a folder made by make_workdir and what is in it (the assets link
+/// itself, not what it points to).
+static void remove_workdir(const char *dir) {
+    if (starts_with(dir, "/tmp/amph_readme_") && !strchr(dir + 17, '/')) remove_tree(dir);
+}
+
+/// Runs the program with the given arguments (not counting the program) in
+/// the folder dir, with stdin from `in` (NULL: empty) and HOME = dir (the
+/// interactive console writes its history there). Standard output and error
+/// go to one file, in the order they were written. Returns the exit status
+/// (-1: it did not exit normally); *out receives what it printed.
+static int run_in(const char *dir, char *const *args, int nargs, const char *in, char **out) {
+    *out = NULL;
+    FILE *fi = tmpfile(), *fo = tmpfile();
+    if (!fi || !fo) {
+        if (fi) fclose(fi);
+        if (fo) fclose(fo);
+        return -1;
+    }
+    if (in) fputs(in, fi);
+    fflush(fi);
+    rewind(fi);
+    char home[300];
+    snprintf(home, sizeof home, "HOME=%s", dir);
+    size_t ne = 0;
+    while (environ[ne]) ne++;
+    char **envp = malloc((ne + 2) * sizeof *envp);
+    char **argv = malloc(((size_t)nargs + 2) * sizeof *argv);
+    if (!envp || !argv) abort();
+    size_t k = 0;
+    for (size_t i = 0; i < ne; i++)
+        if (!starts_with(environ[i], "HOME=")) envp[k++] = environ[i];
+    envp[k++] = home;
+    envp[k] = NULL;
+    argv[0] = (char *)AMPH_BINARY;
+    for (int i = 0; i < nargs; i++) argv[i + 1] = args[i];
+    argv[nargs + 1] = NULL;
+    fflush(stdout);
+    fflush(stderr);
+    int status = -1;
+    pid_t pid = fork();
+    if (pid == 0) {
+        dup2(fileno(fi), 0);
+        dup2(fileno(fo), 1);
+        dup2(fileno(fo), 2);
+        if (chdir(dir) != 0) _exit(126);
+        execve(AMPH_BINARY, argv, envp);
+        _exit(127);
+    }
+    int st;
+    if (pid > 0 && waitpid(pid, &st, 0) == pid && WIFEXITED(st)) status = WEXITSTATUS(st);
+    fseek(fo, 0, SEEK_END);
+    long n = ftell(fo);
+    rewind(fo);
+    *out = malloc(n > 0 ? (size_t)n + 1 : 1);
+    if (!*out) abort();
+    size_t got = n > 0 ? fread(*out, 1, (size_t)n, fo) : 0;
+    (*out)[got] = '\0';
+    fclose(fi);
+    fclose(fo);
+    free(envp);
+    free(argv);
+    return status;
+}
+
+/// Runs `amphibox -c CMD` in a fresh folder.
+static int run_c(const char *cmd, char **out) {
+    char dir[64];
+    if (make_workdir(dir, sizeof dir) != 0) {
+        *out = NULL;
+        return -1;
+    }
+    char *args[2] = {"-c", (char *)cmd};
+    int st = run_in(dir, args, 2, NULL, out);
+    remove_workdir(dir);
+    return st;
+}
+
+/* ---------------------------------------------------------------- comparing */
+
+/// 1 when the program's line a is the README's line e: the same text, except
+/// that a number followed by " s wall" (a wall-clock time) matches any number.
+static int line_matches(const char *e, const char *a) {
+    for (;;) {
+        const char *w = strstr(e, " s wall");
+        if (!w) return strcmp(e, a) == 0;
+        const char *num = w;
+        while (num > e && (isdigit((unsigned char)num[-1]) || num[-1] == '.')) num--;
+        size_t k = (size_t)((num == w ? w + 7 : num) - e);
+        if (strncmp(e, a, k) != 0) return 0;
+        e += k;
+        a += k;
+        if (num != w) { /* the number: any number */
+            const char *an = a;
+            while (isdigit((unsigned char)*a) || *a == '.') a++;
+            if (a == an) return 0;
+            e = w;
+        }
+    }
+}
+
+static void print_lines(const char *title, char *const *v, int n) {
+    fprintf(stderr, "  %s\n", title);
+    for (int i = 0; i < n; i++) fprintf(stderr, "    |%s\n", v[i]);
+}
+
+/// Compares the program's lines with the README's: the same lines, or, when
+/// the README's last line is "...", the README's lines before it followed by
+/// at least one more. Prints both on a mismatch.
+static int same_lines(const char *what, int line, char *const *exp, int ne, char *const *act, int na) {
+    int more = ne > 0 && !strcmp(exp[ne - 1], "...");
+    int shown = ne - more;
+    int ok = more ? na > shown : na == shown;
+    for (int i = 0; i < shown && i < na; i++) ok = ok && line_matches(exp[i], act[i]);
+    if (!ok) {
+        fprintf(stderr, "README.md:%d: %s: the output differs from the README%s\n", line, what,
+                more ? " (a prefix, then more)" : "");
+        print_lines("README.md:", exp, ne);
+        print_lines("the program:", act, na);
+    }
+    return ok;
+}
+
+/// Rounds a decimal number written in text (as %g prints it, exponent
+/// included) to `decimals` places, halves away from zero, working on its
+/// digits (so 0.1845 gives 0.185 whatever its binary value). -1: not a number.
+static int round_text(const char *s, int decimals, char *out, size_t n) {
+    int neg = 0;
+    if (*s == '-' || *s == '+') neg = *s++ == '-';
+    char dig[64];
+    int nd = 0, point = -1;
+    for (; isdigit((unsigned char)*s) || *s == '.'; s++) {
+        if (*s == '.') {
+            if (point >= 0) return -1;
+            point = nd;
+        } else if (nd < (int)sizeof dig) {
+            dig[nd++] = *s;
+        } else {
+            return -1;
+        }
+    }
+    if (nd == 0) return -1;
+    if (point < 0) point = nd;
+    if (*s == 'e' || *s == 'E') {
+        char *end;
+        long ex = strtol(s + 1, &end, 10);
+        if (end == s + 1 || ex < -100 || ex > 100) return -1;
+        point += (int)ex;
+        s = end;
+    }
+    if (*s || decimals < 0 || decimals > 20) return -1;
+    /* the value is 0.dig[0]dig[1]... times 10^point: keep its first
+       point + decimals digits, round on the next */
+    int keep = point + decimals;
+    char r[256];
+    int nr = 0;
+    for (int i = 0; i < keep; i++) r[nr++] = i < nd ? dig[i] : '0';
+    int up = keep >= 0 && keep < nd && dig[keep] >= '5';
+    if (nr == 0) r[nr++] = '0';
+    for (int i = nr - 1; up && i >= 0; i--) {
+        if (r[i] == '9') {
+            r[i] = '0';
+        } else {
+            r[i]++;
+            up = 0;
+        }
+    }
+    if (up) {
+        memmove(r + 1, r, (size_t)nr++);
+        r[0] = '1';
+    }
+    while (nr < decimals + 1) {
+        memmove(r + 1, r, (size_t)nr++);
+        r[0] = '0';
+    }
+    int lead = 0;
+    while (nr - lead > decimals + 1 && r[lead] == '0') lead++;
+    int zero = 1;
+    for (int i = lead; i < nr; i++) zero &= r[i] == '0';
+    snprintf(out, n, "%s%.*s%s%.*s", neg && !zero ? "-" : "", nr - lead - decimals, r + lead, decimals ? "." : "",
+             decimals, r + nr - decimals);
+    return 0;
+}
+
+/// A number as the README prints it, "**" (bold), spaces and the unicode
+/// minus (U+2212) made plain: "**−0.35**" gives "-0.35".
+static void plain_number(const char *cell, char *out, size_t n) {
+    size_t k = 0;
+    for (const char *s = cell; *s && k + 1 < n;) {
+        if (starts_with(s, MINUS)) {
+            out[k++] = '-';
+            s += strlen(MINUS);
+        } else if (*s == '*' || *s == ' ') {
+            s++;
+        } else {
+            out[k++] = *s++;
+        }
+    }
+    out[k] = '\0';
+}
+
+static int g_quiet; /* same_number prints nothing (the helpers' own test) */
+
+/// 1 when the README's number (as printed: "0.390", "+0.0332", "−0.159")
+/// is value (text, as the program wrote it) rounded to the README's digits;
+/// a leading '+' in the README asks for a positive value. Prints both when not.
+static int same_number(const char *what, const char *printed, const char *value) {
+    char p[64], r[96];
+    plain_number(printed, p, sizeof p);
+    const char *dot = strchr(p, '.');
+    int decimals = dot ? (int)strlen(dot + 1) : 0;
+    int plus = p[0] == '+';
+    int ok = round_text(value, decimals, r, sizeof r) == 0;
+    if (ok && plus) ok = strtod(value, NULL) > 0 && !strcmp(p + 1, r);
+    else if (ok) ok = !strcmp(p, r);
+    if (!ok && !g_quiet) fprintf(stderr, "README.md: %s: the README prints %s, the run gives %s\n", what, printed, value);
+    return ok;
+}
+
+/// Scales a number written in text (mm/s from m/s) and writes it back with
+/// enough digits to round.
+static void scaled(const char *value, double factor, char *out, size_t n) {
+    snprintf(out, n, "%.12g", strtod(value, NULL) * factor);
+}
+
+/// The cells of a Markdown table row, trimmed ("| a | b |" gives a, b).
+static int table_cells(const char *row, char cells[][128], int max) {
+    int n = 0;
+    if (*row != '|') return 0;
+    const char *s = row + 1;
+    while (*s && n < max) {
+        const char *bar = strchr(s, '|');
+        if (!bar) break;
+        const char *b = s, *e = bar;
+        while (b < e && *b == ' ') b++;
+        while (e > b && e[-1] == ' ') e--;
+        snprintf(cells[n++], 128, "%.*s", (int)(e - b), b);
+        s = bar + 1;
+    }
+    return n;
+}
+
+/// Reads a number (optional sign, unicode minus included, digits and one
+/// point) at p into tok, plain; returns what follows it, or NULL.
+static const char *take_number(const char *p, char *tok, size_t n) {
+    if (!p) return NULL;
+    size_t k = 0;
+    if (starts_with(p, MINUS)) {
+        tok[k++] = '-';
+        p += strlen(MINUS);
+    } else if (*p == '-' || *p == '+') {
+        tok[k++] = *p++;
+    }
+    const char *d = p;
+    while ((isdigit((unsigned char)*p) || *p == '.') && k + 1 < n) tok[k++] = *p++;
+    tok[k] = '\0';
+    return p == d ? NULL : p;
+}
+
+/// What follows lit at p, or NULL when p does not start with it.
+static const char *take_text(const char *p, const char *lit) {
+    return p && starts_with(p, lit) ? p + strlen(lit) : NULL;
+}
+
+/* ---------------------------------------------------------------- the demo */
+
+/// The Quick start's demo, run once from a fresh folder: its output and exit
+/// status, and the CSV it wrote (out/fig9.csv).
+typedef struct demo_run {
+    int done, status;
+    char *out, *csv;
+    lines csv_lines;
+    double wall_s;
+} demo_run;
+
+static demo_run g_demo;
+
+static const demo_run *demo(void) {
+    if (g_demo.done) return &g_demo;
+    g_demo.done = 1;
+    g_demo.status = -1;
+    char dir[64];
+    if (make_workdir(dir, sizeof dir) != 0) return &g_demo;
+    char *args[1] = {"assets/scripts/demo.amph"};
+    g_demo.status = run_in(dir, args, 1, NULL, &g_demo.out);
+    char path[128];
+    snprintf(path, sizeof path, "%s/out/fig9.csv", dir);
+    g_demo.csv = slurp(path);
+    g_demo.csv_lines = split_lines(g_demo.csv);
+    remove_workdir(dir);
+    return &g_demo;
+}
+
+/// The field of column `col` (by its header) in the CSV row whose first
+/// field is omega; NULL when there is none.
+static const char *csv_field(const lines *csv, double omega, const char *col, char *buf, size_t n) {
+    if (csv->n < 2) return NULL;
+    int c = -1, i = 0;
+    for (const char *h = csv->v[0]; h; h = strchr(h, ','), h = h ? h + 1 : NULL, i++) {
+        size_t len = strcspn(h, ",");
+        if (len == strlen(col) && !strncmp(h, col, len)) {
+            c = i;
+            break;
+        }
+    }
+    if (c < 0) return NULL;
+    for (int r = 1; r < csv->n; r++) {
+        if (fabs(strtod(csv->v[r], NULL) - omega) > 1e-9) continue;
+        const char *f = csv->v[r];
+        for (int k = 0; k < c && f; k++) {
+            f = strchr(f, ',');
+            if (f) f++;
+        }
+        if (!f) return NULL;
+        snprintf(buf, n, "%.*s", (int)strcspn(f, ","), f);
+        return buf;
+    }
+    return NULL;
+}
+
+/* ---------------------------------------------------------------- examples */
+
+/// Runs one example: the `$` line at body index i of fence f, the output
+/// lines following it up to j. Returns 1 when its output is the README's.
+static int run_example(const fence *f, int i, int j) {
+    const lines *b = &f->body;
+    int line = f->line + 2 + i; /* 1-based README line of the `$` line */
+    char *words[64];
+    int nw = split_words(b->v[i] + 2, words, 64);
+    if (nw < 1 || strcmp(words[0], "./build/amphibox") != 0) {
+        fprintf(stderr, "README.md:%d: not one plain ./build/amphibox command: %s\n", line, b->v[i]);
+        for (int k = 0; k < nw; k++) free(words[k]);
+        return 0;
+    }
+    int interactive = 0;
+    for (int k = 1; k < nw; k++) interactive |= !strcmp(words[k], "-i");
+    /* the interactive example's commands are its prompt lines, typed in */
+    size_t inlen = 1;
+    for (int k = i + 1; k < j; k++) inlen += strlen(b->v[k]) + 1;
+    char *in = calloc(inlen, 1);
+    if (!in) abort();
+    int nprompts = 0;
+    for (int k = i + 1; interactive && k < j; k++) {
+        if (!starts_with(b->v[k], PROMPT)) continue;
+        strcat(in, b->v[k] + strlen(PROMPT));
+        strcat(in, "\n");
+        nprompts++;
+    }
+    char dir[64];
+    int ok = make_workdir(dir, sizeof dir) == 0;
+    char *out = NULL;
+    int status = ok ? run_in(dir, words + 1, nw - 1, interactive ? in : NULL, &out) : -1;
+    if (ok) remove_workdir(dir);
+    lines act = split_lines(out);
+    char *const *exp = b->v + i + 1;
+    int ne = j - i - 1;
+    if (interactive) {
+        int echoed = 0;
+        for (int k = 0; k < act.n; k++) echoed |= starts_with(act.v[k], PROMPT);
+        if (echoed) {
+            /* readline, reading from a file, still shows each prompt with the
+               line it read, as the README does; the last prompt meets the end
+               of the input */
+            if (act.n > 0 && !strncmp(act.v[act.n - 1], PROMPT, strlen(PROMPT) - 1) &&
+                strlen(act.v[act.n - 1]) <= strlen(PROMPT))
+                free(act.v[--act.n]);
+            ok = ok && same_lines(b->v[i], line, exp, ne, act.v, act.n);
+        } else {
+            /* no prompts printed: compare the output lines only */
+            lines outs = {0};
+            for (int k = 0; k < ne; k++)
+                if (!starts_with(exp[k], PROMPT)) lines_push(&outs, exp[k], strlen(exp[k]));
+            ok = ok && same_lines(b->v[i], line, outs.v, outs.n, act.v, act.n);
+            lines_free(&outs);
+        }
+        ok = ok && nprompts > 0;
+    } else {
+        ok = ok && same_lines(b->v[i], line, exp, ne, act.v, act.n);
+    }
+    /* an error ends a command string with exit status 1; the interactive
+       console reports it and carries on */
+    int shown = ne - (ne > 0 && !strcmp(exp[ne - 1], "..."));
+    int want = !interactive && shown > 0 && starts_with(exp[shown - 1], "-c: ");
+    if (status != want) {
+        fprintf(stderr, "README.md:%d: %s: exit status %d, expected %d\n", line, b->v[i], status, want);
+        ok = 0;
+    }
+    lines_free(&act);
+    free(out);
+    free(in);
+    for (int k = 0; k < nw; k++) free(words[k]);
+    return ok;
+}
+
+AMPH_TEST(readme, console_examples) {
+    /* every block of `$ ./build/amphibox ...` lines: each command, run, prints
+       the lines shown after it */
+    const fences *fs = readme_fences();
+    ENSURE(readme()->n > 100 && fs->n > 0);
+    int examples = 0, interactive = 0, failed = 0;
+    for (int k = 0; k < fs->n; k++) {
+        const fence *f = &fs->v[k];
+        if (f->body.n == 0 || !starts_with(f->body.v[0], "$ ./build/amphibox")) continue;
+        for (int i = 0; i < f->body.n;) {
+            int j = i + 1;
+            while (j < f->body.n && !starts_with(f->body.v[j], "$ ")) j++;
+            failed += !run_example(f, i, j);
+            examples++;
+            interactive += strstr(f->body.v[i], " -i") != NULL;
+            i = j;
+        }
+    }
+    ENSURE(failed == 0);
+    ENSURE(examples > interactive && interactive >= 1);
+}
+
+AMPH_TEST(readme, quick_start_is_the_demo_output) {
+    /* the Quick start runs the demo and shows what it prints: all of it, a
+       wall-clock time apart */
+    int qs = readme_find("## Quick start", 0);
+    ENSURE(qs >= 0);
+    const fences *fs = readme_fences();
+    int k = 0;
+    while (k < fs->n && fs->v[k].line < qs) k++;
+    int sh = -1;
+    for (; k < fs->n && sh < 0; k++)
+        for (int i = 0; i < fs->v[k].body.n; i++)
+            if (!strcmp(fs->v[k].info, "sh") && strstr(fs->v[k].body.v[i], "./build/amphibox assets/scripts/demo.amph"))
+                sh = k;
+    ENSURE(sh >= 0 && sh + 1 < fs->n && fs->v[sh + 1].info[0] == '\0');
+    const fence *f = &fs->v[sh + 1];
+    ENSURE(readme_find("## ", qs + 1) > f->line); /* still the Quick start */
+    const demo_run *d = demo();
+    ENSURE(d->out != NULL);
+    lines act = split_lines(d->out);
+    int ok;
+#if AMPH_HAS_RENDER
+    ok = d->status == 0 && same_lines("the demo", f->line + 2, f->body.v, f->body.n, act.v, act.n);
+#else
+    /* no renderer: the demo stops at its snapshot, with one line saying why */
+    int shown = 0;
+    while (shown < f->body.n && !starts_with(f->body.v[shown], "snapshot: ")) shown++;
+    ok = d->status == 1 && shown > 0 && shown < f->body.n && act.n == shown + 1 &&
+         strstr(act.v[shown], "without a renderer") &&
+         same_lines("the demo", f->line + 2, f->body.v, shown, act.v, shown);
+#endif
+    if (!ok) fprintf(stderr, "the demo: exit status %d\n", d->status);
+    lines_free(&act);
+    ENSURE(ok);
+}
+
+AMPH_TEST(readme, sweep_csv_excerpt_is_the_demo_csv) {
+    /* the CSV excerpt (header and first row) is the start of out/fig9.csv */
+    const fences *fs = readme_fences();
+    const fence *f = NULL;
+    for (int k = 0; k < fs->n && !f; k++)
+        if (fs->v[k].body.n > 0 && starts_with(fs->v[k].body.v[0], "motor.omega[rad/s],")) f = &fs->v[k];
+    ENSURE(f != NULL && f->body.n >= 2);
+    const demo_run *d = demo();
+    ENSURE(d->csv_lines.n >= f->body.n);
+    ENSURE(same_lines("out/fig9.csv", f->line + 2, f->body.v, f->body.n, d->csv_lines.v, f->body.n));
+}
+
+AMPH_TEST(readme, figure9_table_is_the_demo_csv) {
+    /* every value of the Figure 9 table is the demo's CSV at that omega,
+       rounded to the digits printed */
+    const lines *md = readme();
+    int h = readme_find("| \xcf\x89 (rad/s) |", 0); /* ω */
+    ENSURE(h >= 0 && h + 3 < md->n);
+    static char omega[32][128], speed[32][128], pitch[32][128];
+    int nw = table_cells(md->v[h], omega, 32);
+    int sr = readme_find("| speed (BL/s) |", h), pr = readme_find("| pitch min..max (deg) |", h);
+    ENSURE(sr == h + 2 && pr == h + 3);
+    ENSURE(nw > 2 && table_cells(md->v[sr], speed, 32) == nw && table_cells(md->v[pr], pitch, 32) == nw);
+    const demo_run *d = demo();
+    ENSURE(d->csv_lines.n > 2);
+    int bad = 0;
+    for (int k = 1; k < nw; k++) {
+        double w = strtod(omega[k], NULL);
+        char v[3][64], what[96], lo[64], hi[64];
+        const char *pv = csv_field(&d->csv_lines, w, "speed[BL/s]", v[0], sizeof v[0]);
+        const char *pmin = csv_field(&d->csv_lines, w, "pitch_min[deg]", v[1], sizeof v[1]);
+        const char *pmax = csv_field(&d->csv_lines, w, "pitch_max[deg]", v[2], sizeof v[2]);
+        const char *dots = strstr(pitch[k], "..");
+        if (!pv || !pmin || !pmax || !dots) {
+            fprintf(stderr, "README.md:%d: omega %s: no such point in the CSV, or no min..max\n", h + 1, omega[k]);
+            bad++;
+            continue;
+        }
+        snprintf(lo, sizeof lo, "%.*s", (int)(dots - pitch[k]), pitch[k]);
+        snprintf(hi, sizeof hi, "%s", dots + 2);
+        snprintf(what, sizeof what, "Figure 9, speed at %s rad/s", omega[k]);
+        bad += !same_number(what, speed[k], pv);
+        snprintf(what, sizeof what, "Figure 9, pitch_min at %s rad/s", omega[k]);
+        bad += !same_number(what, lo, pmin);
+        snprintf(what, sizeof what, "Figure 9, pitch_max at %s rad/s", omega[k]);
+        bad += !same_number(what, hi, pmax);
+    }
+    ENSURE(bad == 0);
+}
+
+AMPH_TEST(readme, figure9_paragraph_is_the_demo_csv) {
+    /* the numbers of the paragraph under the table: the peak, its speed and
+       the frequencies it lies between, the shoulder and its phase, the pitch
+       at 24 rad/s */
+    ENSURE(readme()->n > 0);
+    char *text = squeeze(g_readme_text);
+    const demo_run *d = demo();
+    const lines *csv = &d->csv_lines;
+    int bad = 0;
+    char w[32], bl[32], mm[32], pp[32], ph[32], v[64] = "", s[64] = "";
+
+    /* "The speed peaks at 34 rad/s (0.390 BL/s, 33.2 mm/s), between the
+       simulated model's pitch (32.2 rad/s) and heave (36.0 rad/s) frequencies" */
+    const char *p = take_text(strstr(text, "The speed peaks at "), "The speed peaks at ");
+    p = take_text(take_number(p, w, sizeof w), " rad/s (");
+    p = take_text(take_number(p, bl, sizeof bl), " BL/s, ");
+    p = take_text(take_number(p, mm, sizeof mm), " mm/s), between the simulated model's pitch (");
+    p = take_text(take_number(p, pp, sizeof pp), " rad/s) and heave (");
+    p = take_text(take_number(p, ph, sizeof ph), " rad/s) frequencies");
+    if (!p) free(text);
+    ENSURE(p != NULL && csv->n > 2);
+    double best = -1e300, best_w = 0;
+    for (int r = 1; r < csv->n; r++) {
+        double ww = strtod(csv->v[r], NULL);
+        if (csv_field(csv, ww, "speed[BL/s]", v, sizeof v) && strtod(v, NULL) > best) best = strtod(v, NULL), best_w = ww;
+    }
+    if (fabs(best_w - strtod(w, NULL)) > 1e-9) {
+        fprintf(stderr, "README.md: the speed peaks at %g rad/s, not %s\n", best_w, w);
+        bad++;
+    }
+    bad += !csv_field(csv, best_w, "speed[BL/s]", v, sizeof v) || !same_number("peak speed (BL/s)", bl, v);
+    if (csv_field(csv, best_w, "speed[m/s]", v, sizeof v)) scaled(v, 1000.0, s, sizeof s);
+    bad += !same_number("peak speed (mm/s)", mm, s);
+    char want[2][72];
+    snprintf(want[0], sizeof want[0], "sim.pitch %s rad/s", pp);
+    snprintf(want[1], sizeof want[1], "sim.heave %s rad/s", ph);
+    for (int k = 0; k < 2; k++) {
+        char needle[160];
+        snprintf(needle, sizeof needle, "\n%s\n", want[k]);
+        if (!d->out || !strstr(d->out, needle)) {
+            fprintf(stderr, "README.md: the demo does not print '%s'\n", want[k]);
+            bad++;
+        }
+    }
+
+    /* "appears here only as a shoulder (0.19–0.20 BL/s from 25 to 28 rad/s),
+       where the phase of the feet's vertical forces swings through 90°" */
+    char lo[32], hi[32], w0[32], w1[32], deg[32];
+    p = take_text(strstr(text, "only as a shoulder ("), "only as a shoulder (");
+    p = take_text(take_number(p, lo, sizeof lo), EN_DASH);
+    p = take_text(take_number(p, hi, sizeof hi), " BL/s from ");
+    p = take_text(take_number(p, w0, sizeof w0), " to ");
+    p = take_text(take_number(p, w1, sizeof w1), " rad/s), where the phase of the feet's vertical forces swings through ");
+    p = take_text(take_number(p, deg, sizeof deg), DEGREE);
+    if (!p) free(text);
+    ENSURE(p != NULL);
+    double vmin = 1e300, vmax = -1e300, a = strtod(w0, NULL), b = strtod(w1, NULL), f0 = 0, f1 = 0;
+    char smin[64] = "", smax[64] = "";
+    int npts = 0;
+    for (int r = 1; r < csv->n; r++) {
+        double ww = strtod(csv->v[r], NULL);
+        if (ww < a - 1e-9 || ww > b + 1e-9 || !csv_field(csv, ww, "speed[BL/s]", v, sizeof v)) continue;
+        npts++;
+        if (strtod(v, NULL) < vmin) vmin = strtod(v, NULL), snprintf(smin, sizeof smin, "%s", v);
+        if (strtod(v, NULL) > vmax) vmax = strtod(v, NULL), snprintf(smax, sizeof smax, "%s", v);
+    }
+    bad += npts < 2 || !same_number("shoulder, lowest speed", lo, smin) || !same_number("shoulder, highest speed", hi, smax);
+    if (csv_field(csv, a, "phase_fy[deg]", v, sizeof v)) f0 = strtod(v, NULL);
+    if (csv_field(csv, b, "phase_fy[deg]", v, sizeof v)) f1 = strtod(v, NULL);
+    double through = strtod(deg, NULL);
+    if (!((f0 - through) * (f1 - through) < 0)) {
+        fprintf(stderr, "README.md: phase_fy goes from %g to %g deg: not through %s\n", f0, f1, deg);
+        bad++;
+    }
+
+    /* "At 24 rad/s the robot pitches between −2.8° and +4.6° (amplitude 3.7°" */
+    char pw[32], pmin[32], pmax[32], amp[32], vmn[64], vmx[64];
+    const char *q = strstr(text, " rad/s the robot pitches between ");
+    p = NULL;
+    if (q) {
+        p = q;
+        while (p > text && (isdigit((unsigned char)p[-1]) || p[-1] == '.')) p--;
+    }
+    p = take_text(take_number(p, pw, sizeof pw), " rad/s the robot pitches between ");
+    p = take_text(take_number(p, pmin, sizeof pmin), DEGREE " and ");
+    p = take_text(take_number(p, pmax, sizeof pmax), DEGREE " (amplitude ");
+    p = take_text(take_number(p, amp, sizeof amp), DEGREE);
+    free(text);
+    ENSURE(p != NULL);
+    double pwv = strtod(pw, NULL);
+    ENSURE(csv_field(csv, pwv, "pitch_min[deg]", vmn, sizeof vmn) && csv_field(csv, pwv, "pitch_max[deg]", vmx, sizeof vmx));
+    bad += !same_number("pitch_min at 24 rad/s", pmin, vmn) + !same_number("pitch_max at 24 rad/s", pmax, vmx);
+    snprintf(s, sizeof s, "%.12g", (strtod(vmx, NULL) - strtod(vmn, NULL)) / 2.0);
+    bad += !same_number("pitch amplitude at 24 rad/s", amp, s);
+    ENSURE(bad == 0);
+}
+
+/* ---------------------------------------------------------------- why it moves */
+
+/// The number of `NAME X UNIT` in a metrics listing, or NULL.
+static const char *metric(const char *out, const char *name, const char *unit, char *buf, size_t n) {
+    lines l = split_lines(out);
+    const char *found = NULL;
+    size_t nl = strlen(name), ul = strlen(unit);
+    for (int i = 0; i < l.n && !found; i++) {
+        const char *s = l.v[i];
+        size_t len = strlen(s);
+        if (len > nl + ul + 2 && !strncmp(s, name, nl) && s[nl] == ' ' && s[len - ul - 1] == ' ' &&
+            !strcmp(s + len - ul, unit)) {
+            snprintf(buf, n, "%.*s", (int)(len - ul - 1 - nl - 1), s + nl + 1);
+            found = buf;
+        }
+    }
+    lines_free(&l);
+    return found;
+}
+
+AMPH_TEST(readme, drive_table_is_the_runs) {
+    /* each row of the "Why it moves" table, run as the README's command does
+       it (set metrics.settle 15; run 30; metrics): speed in m/s and BL/s to
+       the digits printed; then the drag asymmetry's bias of the paragraph */
+    const lines *md = readme();
+    int h = readme_find("| rotation | drag c_x,f / c_x,b | speed (m/s) | speed (BL/s) |", 0);
+    ENSURE(h >= 0 && h + 2 < md->n && starts_with(md->v[h + 1], "|---"));
+    const fences *fs = readme_fences();
+    const fence *sh = NULL;
+    for (int k = 0; k < fs->n && !sh; k++)
+        if (fs->v[k].line > h && !strcmp(fs->v[k].info, "sh")) sh = &fs->v[k];
+    ENSURE(sh != NULL);
+    struct {
+        double omega, fwd, back;
+        char ms[64];
+    } rows[8];
+    int nrows = 0, bad = 0, command_shown = 0;
+    for (int r = h + 2; r < md->n && md->v[r][0] == '|' && nrows < 8; r++, nrows++) {
+        char cells[8][128], om[32], fwd[32], back[32], cmd[256], ms[64], bls[64];
+        ENSURE(table_cells(md->v[r], cells, 8) == 4);
+        const char *paren = strchr(cells[0], '(');
+        ENSURE(paren && take_text(take_number(paren + 1, om, sizeof om), ")"));
+        const char *q = take_text(take_number(cells[1], fwd, sizeof fwd), " / ");
+        ENSURE(q && take_number(q, back, sizeof back));
+        snprintf(cmd, sizeof cmd,
+                 "set motor.omega %s; set foot.cx_fwd %s; set foot.cx_back %s; set metrics.settle 15; run 30; metrics",
+                 om + (om[0] == '+'), fwd, back);
+        char line[300];
+        snprintf(line, sizeof line, "./build/amphibox -c \"%s\"", cmd);
+        for (int i = 0; i < sh->body.n; i++) command_shown |= !strcmp(sh->body.v[i], line);
+        char *out = NULL;
+        int st = run_c(cmd, &out);
+        int got = st == 0 && out && metric(out, "speed", "m/s", ms, sizeof ms) && metric(out, "speed", "BL/s", bls, sizeof bls);
+        if (!got) fprintf(stderr, "README.md:%d: %s: exit status %d, output:\n%s", r + 1, cmd, st, out ? out : "");
+        char what[160];
+        snprintf(what, sizeof what, "line %d, omega %s, drag %s / %s, speed (m/s)", r + 1, om, fwd, back);
+        bad += !got || !same_number(what, cells[2], ms);
+        snprintf(what, sizeof what, "line %d, omega %s, drag %s / %s, speed (BL/s)", r + 1, om, fwd, back);
+        bad += !got || !same_number(what, cells[3], bls);
+        free(out);
+        rows[nrows].omega = strtod(om, NULL);
+        rows[nrows].fwd = strtod(fwd, NULL);
+        rows[nrows].back = strtod(back, NULL);
+        snprintf(rows[nrows].ms, sizeof rows[nrows].ms, "%s", got ? ms : "nan");
+    }
+    ENSURE(nrows >= 2);
+    if (!command_shown) fprintf(stderr, "README.md:%d: the command shown is none of the table's runs\n", sh->line + 2);
+    ENSURE(command_shown);
+
+    /* "The drag asymmetry adds a forward bias of +0.008 to +0.011 m/s
+       whichever way the eccentric turns": asymmetric minus symmetric drag at
+       the same rotation */
+    char *text = squeeze(g_readme_text);
+    char lo[32], hi[32];
+    const char *p = take_text(strstr(text, "adds a forward bias of "), "adds a forward bias of ");
+    p = take_text(take_number(p, lo, sizeof lo), " to ");
+    p = take_text(take_number(p, hi, sizeof hi), " m/s whichever way the eccentric turns");
+    free(text);
+    ENSURE(p != NULL);
+    double bmin = 1e300, bmax = -1e300;
+    int pairs = 0;
+    for (int i = 0; i < nrows; i++)
+        for (int j = 0; j < nrows; j++)
+            if (rows[i].omega == rows[j].omega && rows[i].fwd != rows[i].back && rows[j].fwd == rows[j].back) {
+                double bias = strtod(rows[i].ms, NULL) - strtod(rows[j].ms, NULL);
+                bmin = fmin(bmin, bias);
+                bmax = fmax(bmax, bias);
+                pairs++;
+            }
+    char smin[64], smax[64];
+    snprintf(smin, sizeof smin, "%.12g", bmin);
+    snprintf(smax, sizeof smax, "%.12g", bmax);
+    bad += pairs < 2 || !same_number("smallest drag bias (m/s)", lo, smin) || !same_number("largest drag bias (m/s)", hi, smax);
+    ENSURE(bad == 0);
+}
+
+AMPH_TEST(readme, rounding_and_matching_helpers) {
+    /* the test's own tools: halves away from zero on the printed digits, and
+       the wall-clock pattern */
+    char r[64];
+    ENSURE(round_text("0.1845", 3, r, sizeof r) == 0 && !strcmp(r, "0.185"));
+    ENSURE(round_text("0.184564059", 3, r, sizeof r) == 0 && !strcmp(r, "0.185"));
+    ENSURE(round_text("-0.3500949", 2, r, sizeof r) == 0 && !strcmp(r, "-0.35"));
+    ENSURE(round_text("-0.125", 2, r, sizeof r) == 0 && !strcmp(r, "-0.13"));
+    ENSURE(round_text("0.0497393579", 3, r, sizeof r) == 0 && !strcmp(r, "0.050"));
+    ENSURE(round_text("9.996", 2, r, sizeof r) == 0 && !strcmp(r, "10.00"));
+    ENSURE(round_text("1.64146823e-05", 7, r, sizeof r) == 0 && !strcmp(r, "0.0000164"));
+    ENSURE(round_text("-0.0004", 3, r, sizeof r) == 0 && !strcmp(r, "0.000"));
+    ENSURE(round_text("33.1638277", 1, r, sizeof r) == 0 && !strcmp(r, "33.2"));
+    ENSURE(round_text("2.5", 0, r, sizeof r) == 0 && !strcmp(r, "3"));
+    ENSURE(round_text("abc", 2, r, sizeof r) < 0 && round_text("1.2.3", 2, r, sizeof r) < 0);
+    ENSURE(same_number("t", "**0.390**", "0.390162679") && same_number("t", MINUS "0.0135", "-0.0135481"));
+    g_quiet = 1;
+    int differ = !same_number("t", "+0.0135", "-0.0135481") && !same_number("t", "0.184", "0.184564059") &&
+                 !same_number("t", "-0.0135", "0.0135481");
+    g_quiet = 0;
+    ENSURE(same_number("t", "+0.0332", "0.0331638") && differ);
+    ENSURE(line_matches("sweep: wrote x (81 points, 1.7 s wall)", "sweep: wrote x (81 points, 12.25 s wall)"));
+    ENSURE(!line_matches("sweep: wrote x (81 points, 1.7 s wall)", "sweep: wrote x (80 points, 1.7 s wall)"));
+    ENSURE(!line_matches("a 1.7 s wall", "a s wall"));
+    ENSURE(line_matches("t = 10.000 s", "t = 10.000 s") && !line_matches("t = 10.000 s", "t = 10.001 s"));
+    char *w[8];
+    int n = split_words("./build/amphibox -c \"set a \\\"b\\\"; c\" 'x y' z\\ q", w, 8);
+    ENSURE(n == 5);
+    int ok = !strcmp(w[0], "./build/amphibox") && !strcmp(w[2], "set a \"b\"; c") && !strcmp(w[3], "x y") &&
+             !strcmp(w[4], "z q");
+    for (int i = 0; i < n; i++) free(w[i]);
+    ENSURE(ok);
+    ENSURE(split_words("./build/amphibox -c modes | head", w, 8) < 0);
+    ENSURE(split_words("./build/amphibox -c \"$HOME\"", w, 8) < 0);
+}

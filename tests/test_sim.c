@@ -3,6 +3,8 @@
 // centre of mass without external forces, the torque needed to lift the
 // eccentric over the top, determinism, and a clear error when it blows up.
 #include <math.h>
+#include <stdlib.h>
+#include <stdio.h>
 #include <stdint.h>
 #include <string.h>
 
@@ -51,18 +53,20 @@ AMPH_TEST(sim, centre_of_mass_kept_without_forces) {
     amph_state st;
     amph_sim_state(s, &st);
     const double x0 = st.com_x, y0 = st.com_y;
-    double worst = 0.0, axis_min = INFINITY, axis_max = -INFINITY;
+    double worst = 0.0, worst_y = 0.0, axis_min = INFINITY, axis_max = -INFINITY;
     for (int k = 0; k < 5000; k++) {
         ENSURE(amph_sim_step(s, &s_cm, &e) == 0);
         amph_sim_state(s, &st);
-        double d = fabs(st.com_x - x0);
-        if (d > worst) worst = d;
+        worst = fmax(worst, fabs(st.com_x - x0));
+        worst_y = fmax(worst_y, fabs(st.com_y - y0));
         if (st.body_x < axis_min) axis_min = st.body_x;
         if (st.body_x > axis_max) axis_max = st.body_x;
-        ENSURE_SMALL(st.com_y - y0, 1e-5);
     }
     amph_sim_destroy(s);
-    ENSURE_SMALL(worst, 1e-5);
+    fprintf(stderr, "  centre of mass moved %.3g m in x, %.3g m in y over 5 s\n", worst, worst_y);
+    /* measured: 1.7e-7 m and 1.4e-7 m (float positions in Box2D) */
+    ENSURE_SMALL(worst, 1e-6);
+    ENSURE_SMALL(worst_y, 1e-6);
     ENSURE(axis_max - axis_min > 2.0 * 2.0e-3); /* the frame did swing */
 }
 
@@ -159,7 +163,9 @@ AMPH_TEST(sim, metrics_whole_periods) {
     ENSURE_NEAR(r.t1 - r.t0, 31 * 2.0 * M_PI / 20.0, 0.01);
     ENSURE_NEAR(r.omega_mean, 20.0, 0.01 * 20.0);
     ENSURE(r.speed > 0.0);
-    ENSURE_NEAR(r.cot, r.power / (7.5e-3 * 9.81 * r.speed), 1e-9 * r.cot);
+    /* the definition, with Table 1's 7.5 g (metrics.figures_of_a_known_trace
+       checks it on a trace worked out by hand) */
+    ENSURE_NEAR(r.cot, r.power / (7.5e-3 * 9.81 * r.speed), 1e-9 * fabs(r.cot));
 }
 
 #include "amph_bridge.h"
@@ -205,7 +211,8 @@ AMPH_TEST(sim, motor_work_becomes_kinetic_energy) {
     amph_sim_destroy(s);
     /* after 1 s the eccentric turns at about 130 rad/s: tau t / I_A roughly */
     ENSURE(st.rotor_speed > 100.0);
-    ENSURE_NEAR(ke, work, 0.02 * work);
+    fprintf(stderr, "  kinetic energy %.6g J for %.6g J of motor work (%+.2f %%)\n", ke, work, 100.0 * (ke / work - 1));
+    ENSURE_NEAR(ke, work, 0.01 * work);
 }
 
 AMPH_TEST(sim, step_refuses_a_model_of_another_build) {
@@ -313,4 +320,53 @@ AMPH_TEST(sim, bridge_checks_its_indices) {
     ENSURE(amph_bw_add_weld(w, 0, 1, 0, 0, 0, 0) == 0);
     ENSURE(amph_bw_add_static_box(w, 0, -1, 0.0, 0.5, 0.5) < 0);
     amph_bw_destroy(w);
+}
+
+/* Angular momentum of frame and eccentric about the system's centre of mass
+   (white box, as kinetic_energy), kg*m^2/s. */
+static double angular_momentum(const amph_sim *s) {
+    amph_body_state b;
+    amph_bw_body(s->w, s->top, &b);
+    double ax, ay, ex, ey;
+    amph_bw_point_velocity(s->w, s->top, b.x, b.y, &ax, &ay);
+    amph_sim_eccentric(s, &ex, &ey);
+    amph_state st;
+    amph_sim_state(s, &st);
+    const double mp = s->cm.geom.m_rotor;
+    /* Box2D's body holds the frame plus m_p at the axis: take the point mass
+       at the axis out, put it back at the eccentric with its real velocity */
+    double L = s->top_inertia * b.w + s->top_mass * ((b.cx - st.com_x) * b.vy - (b.cy - st.com_y) * b.vx);
+    L -= mp * ((b.x - st.com_x) * ay - (b.y - st.com_y) * ax);
+    const double evx = ax + s->u[0], evy = ay + s->u[1];
+    L += mp * ((ex - st.com_x) * evy - (ey - st.com_y) * evx) + s->rotor_inertia * (b.w + s->theta_dot);
+    return L;
+}
+
+AMPH_TEST(sim, motor_reaction_keeps_angular_momentum) {
+    /* In vacuum the motor's torque on the eccentric comes back on the frame:
+       the robot's angular momentum about its centre of mass stays at zero
+       while the eccentric spins up and runs. Without the reaction it would
+       grow by the eccentric's own, m_p r_p^2 omega = 1.49e-5 kg*m^2/s at
+       34 rad/s, within the first step. The start itself (step 0, the
+       eccentric jumping from rest to 34 rad/s) settles its books in the
+       step after: measured from step 1 on, at most 0.12 % of the
+       eccentric's own over 2 s. */
+    amph_model m = defaults();
+    m.g = 0.0;
+    m.water_model = AMPH_WATER_NONE;
+    m.ground = 0;
+    m.motor_omega = 34.0;
+    amph_err e;
+    amph_compiled cm;
+    amph_sim *s = sim_from(&m, &cm, &e);
+    ENSURE(s != NULL);
+    const double own = m.rotor_m * m.rotor_r * m.rotor_r * 34.0;
+    double worst = 0.0;
+    for (int k = 0; k < 2000; k++) {
+        ENSURE(amph_sim_step(s, &cm, &e) == 0);
+        if (k >= 1) worst = fmax(worst, fabs(angular_momentum(s)));
+    }
+    amph_sim_destroy(s);
+    fprintf(stderr, "  angular momentum at most %.3g kg*m^2/s, %.3g of the eccentric's own\n", worst, worst / own);
+    ENSURE(worst < 0.005 * own);
 }

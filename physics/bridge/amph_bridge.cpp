@@ -75,6 +75,7 @@ int amph_bw_add_static_box(amph_bw *w, double cx, double cy, double hw, double h
     b2BodyDef bd;
     bd.type = b2_staticBody;
     bd.position = to_b2(w, cx, cy);
+    if (!(hw * L > b2_linearSlop) || !(hh * L > b2_linearSlop)) return -1;
     int id = add(w, w->world.CreateBody(&bd));
     if (id < 0) return id;
     b2PolygonShape box;
@@ -82,7 +83,11 @@ int amph_bw_add_static_box(amph_bw *w, double cx, double cy, double hw, double h
     b2FixtureDef fd;
     fd.shape = &box;
     fd.friction = (float)friction;
-    if (!w->body[id]->CreateFixture(&fd)) return -1;
+    if (!w->body[id]->CreateFixture(&fd)) {
+        w->world.DestroyBody(w->body[id]);
+        w->nbody--;
+        return -1;
+    }
     w->nshape++;
     return id;
 }
@@ -121,10 +126,29 @@ static int attach_shape(amph_bw *w, int body, const b2Shape *shape, double frict
     return f ? w->nshape++ : -1;
 }
 
+// 1 when Box2D can make a polygon of v[0..n): at least three points that
+// its welding (points closer than half a linear slop are one) leaves apart,
+// and not all on one line. Box2D asserts (aborts) on anything less.
+static bool polygon_ok(const b2Vec2 *v, int n) {
+    b2Vec2 u[b2_maxPolygonVertices];
+    int m = 0;
+    const float weld = 0.5f * b2_linearSlop;
+    for (int i = 0; i < n; i++) {
+        bool unique = std::isfinite(v[i].x) && std::isfinite(v[i].y);
+        for (int j = 0; j < m && unique; j++) unique = b2DistanceSquared(v[i], u[j]) >= weld * weld;
+        if (unique) u[m++] = v[i];
+    }
+    if (m < 3) return false;
+    float area2 = 0.0f;
+    for (int i = 0; i < m; i++) area2 += b2Cross(u[i], u[(i + 1) % m]);
+    return std::fabs(area2) > 4.0f * weld * weld;
+}
+
 int amph_bw_add_polygon(amph_bw *w, int body, const double (*pts)[2], int n, double friction, int group) {
     if (!body_ok(w, body) || n < 3 || n > b2_maxPolygonVertices) return -1;
     b2Vec2 v[b2_maxPolygonVertices];
     for (int i = 0; i < n; i++) v[i] = b2Vec2((float)(pts[i][0] * L), (float)(pts[i][1] * L));
+    if (!polygon_ok(v, n)) return -1;
     b2PolygonShape poly;
     poly.Set(v, n);
     return attach_shape(w, body, &poly, friction, group);

@@ -50,6 +50,8 @@ int amph_bw_add_static_box(amph_bw *w, double cx, double cy, double hw, double h
 int amph_bw_add_body(amph_bw *w, double x, double y, double a, double mass, double cx, double cy, double I);
 /// Adds a convex polygon (3 <= n <= 8 points, body frame, m,
 /// counterclockwise) for collision only (mass comes from amph_bw_add_body).
+/// Refused (negative) when Box2D could not make it: fewer than three points
+/// more than half its linear slop (0.025 mm) apart, or all on one line.
 /// group < 0: never collides with shapes of the same group. Returns its shape
 /// index.
 int amph_bw_add_polygon(amph_bw *w, int body, const double (*pts)[2], int n, double friction, int group);

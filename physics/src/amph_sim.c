@@ -86,7 +86,8 @@ static void foot_forces(amph_sim *s, const amph_compiled *cm, int i, const posed
     const amph_body_state b = p->b;
     const double c = p->c, sn = p->sn;
     const double fx = s->foot_dx[i], fy = s->foot_dy + fg->mid_y;
-    const double low = d_lowest(b.y, c, sn, fx, fy, fg->r1, fg->r2);
+    /* height of the lowest point above the waterline */
+    const double low = d_lowest(b.y, c, sn, fx, fy, fg->r1, fg->r2) - s->cm.terrain.water_y;
     if (cm->water.model == AMPH_WATER_NONE) {
         memset(f, 0, sizeof *f);
         f->y_low = low;
@@ -257,7 +258,7 @@ static void pose_residual(const amph_compiled *cm, double y0, double phi, double
         double low = INFINITY;
         for (int k = 0; k < f->n_outline; k++) {
             double lx = f->x + f->outline[k][0], ly = f->outline[k][1];
-            double y = y0 + sn * lx + cs * ly;
+            double y = y0 + sn * lx + cs * ly - cm->terrain.water_y;
             if (y < low) low = y;
         }
         amph_hydro_out o;
@@ -273,7 +274,7 @@ static void pose_residual(const amph_compiled *cm, double y0, double phi, double
 /* Static equilibrium in the water: Newton on (heave, pitch), rigid frame. */
 static void static_pose(const amph_compiled *cm, double *y0, double *phi) {
     *phi = 0.0;
-    *y0 = -cm->geom.foot[0].bottom_y - cm->draft;
+    *y0 = cm->terrain.water_y - cm->geom.foot[0].bottom_y - cm->draft;
     if (cm->water.model == AMPH_WATER_NONE || cm->opt.g <= 0.0) return;
     for (int it = 0; it < 30; it++) {
         double f, t, fa, ta, fb, tb;
@@ -412,7 +413,8 @@ amph_sim *amph_sim_create(const amph_compiled *cm, amph_err *err) {
     s->rigid = cm->frame.rigid;
     s->w = amph_bw_create(0.0, -cm->opt.g);
     if (!s->w || build_terrain(s) < 0 || build_robot(s) < 0) {
-        amph_errf(err, "sim: Box2D refused to build the world");
+        amph_errf(err, "sim: Box2D refused to build the world (a part thinner than 0.025 mm, such as robot.beam_a "
+                       "or a foot, is below its resolution)");
         amph_sim_destroy(s);
         return NULL;
     }

@@ -9,7 +9,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <time.h>
 #include <unistd.h>
 
 /// Most points one sweep may have.
@@ -196,8 +195,9 @@ static size_t csv_columns(const amph_metric_def **cols, size_t cap) {
 int amph_sweep_write_csv(const amph_sweep_result *r, const amph_param *p, const amph_sink *out) {
     char line[1024];
     const amph_metric_def *cols[64];
+    if (amph_metric_count() > 64) return -1; /* more metrics than this writer was made for */
     const size_t nc = csv_columns(cols, 64);
-    int w = snprintf(line, sizeof line, "%s[%s]", p->name, p->unit);
+    int w = snprintf(line, sizeof line, "%s[%s]%s", p->name, p->unit, nc ? "" : "\n");
     if (w < 0 || (size_t)w >= sizeof line) return -1;
     size_t len = (size_t)w;
     for (size_t k = 0; k < nc; k++) {

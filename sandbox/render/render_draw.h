@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// amphibox — the renderer: draws one amph_scene (physics/amph_scene.h) into an
+// amphibox — the renderer: draws one amph_scene (amph_scene.h, in the physics library) into an
 // offscreen framebuffer with OpenGL ES 3.0 shaders (assets/shaders/, embedded
 // in the program at build time) and reads it back as RGBA8 rows, top first.
 //

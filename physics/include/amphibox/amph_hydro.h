@@ -25,7 +25,7 @@ typedef struct amph_hydro_out {
     double depth;   ///< m, submerged height min(-y, 2 r1), 0 out of the water
     double fx_drag; ///< horizontal drag, eqs 38-39 without lift
     double fx_lift; ///< lift, eq 40
-    double fy_buoy; ///< buoyancy, eqs 42-43 (with r2,eq: see amph_hydro.c)
+    double fy_buoy; ///< buoyancy, eqs 42-43 (with r2,eq: see water/amph_hydro_paper.c)
     double fy_drag; ///< vertical drag, eqs 44-45
 } amph_hydro_out;
 

@@ -67,7 +67,10 @@ AMPH_API void amph_sim_global_init(void);
 
 /// Advances one step of cm->opt.dt under cm, which must come from a spec with
 /// the same build key as the world's (options, motor and water coefficients
-/// may differ: they act from this step on). Never allocates. Fails (negative)
+/// may differ: they act in this step). What amph_sim_model() reports, and the
+/// scene draws, is the world's own copy: hand a changed model to
+/// amph_sim_update as well, or step with amph_sim_model(s) itself (as the
+/// console does), so that the two agree. Never allocates. Fails (negative)
 /// on a model of another build, and when the state stops being finite or
 /// leaves the scene.
 AMPH_API int amph_sim_step(amph_sim *s, const amph_compiled *cm, amph_err *err);

@@ -381,8 +381,10 @@ static int same_lines(const char *what, int line, char *const *exp, int ne, char
     int ok = more ? na > shown : na == shown;
     for (int i = 0; i < shown && i < na; i++) ok = ok && line_matches(exp[i], act[i]);
     if (!ok) {
-        fprintf(stderr, "README.md:%d: %s: the output differs from the README%s\n", line, what,
-                more ? " (a prefix, then more)" : "");
+        int first = 0;
+        while (first < shown && first < na && line_matches(exp[first], act[first])) first++;
+        fprintf(stderr, "README.md:%d: %s: the output differs from the README%s, from its line %d\n", line, what,
+                more ? " (a prefix, then more)" : "", first + 1);
         print_lines("README.md:", exp, ne);
         print_lines("the program:", act, na);
     }
@@ -994,4 +996,91 @@ AMPH_TEST(readme, rounding_and_matching_helpers) {
     ENSURE(ok);
     ENSURE(split_words("./build/amphibox -c modes | head", w, 8) < 0);
     ENSURE(split_words("./build/amphibox -c \"$HOME\"", w, 8) < 0);
+}
+
+/* ---------------------------------------------------------------- constant torque */
+
+#include "sweep.h"
+
+/* A torque as the README writes it: 1.25e-4, 7e-5. */
+static void torque_text(double v, char *out, size_t n) {
+    int e = (int)floor(log10(v) + 1e-9);
+    double m = v / pow(10.0, e);
+    char mant[32];
+    snprintf(mant, sizeof mant, "%.3f", m);
+    char *end = mant + strlen(mant) - 1;
+    while (*end == '0') *end-- = '\0';
+    if (*end == '.') *end = '\0';
+    snprintf(out, n, "%se%d", mant, e);
+}
+
+/* Runs torque.amph's sweep from motor.omega0 = w0 (5e-6 N*m steps, 0.25 ms). */
+static int torque_sweep(double w0, amph_sweep_result *res) {
+    amph_model m;
+    amph_model_default(&m);
+    m.motor_mode = AMPH_MOTOR_TORQUE;
+    m.dt = 2.5e-4;
+    m.motor_omega0 = w0;
+    amph_sweep_def def = amph_sweep_default_def();
+    def.param = amph_param_find("motor.torque");
+    def.from = 4e-5, def.to = 2e-4, def.step = 5e-6;
+    amph_err e;
+    int rc = amph_sweep_run(&m, &def, res, &e);
+    if (rc != 0) fprintf(stderr, "  torque sweep: %s\n", e.msg);
+    return rc;
+}
+
+static int says(const char *text, const char *phrase) {
+    if (strstr(text, phrase)) return 1;
+    fprintf(stderr, "  the README does not say \"%s\"\n", phrase);
+    return 0;
+}
+
+AMPH_TEST(readme, torque_paragraph_is_torque_amph) {
+    /* The "Constant torque" paragraph, from the two sweeps of
+       assets/scripts/torque.amph: the last torque that stalls, the first
+       that runs away, and the ranges they reach. */
+    ENSURE(readme()->n > 0);
+    char *text = squeeze(g_readme_text);
+    amph_sweep_result rest, spun;
+    ENSURE(torque_sweep(0.0, &rest) == 0 && torque_sweep(30.0, &spun) == 0);
+    ENSURE(says(text, "sweeps 4e-5 to 2e-4 N·m in steps of 5e-6 N·m at a step of 0.25 ms"));
+    /* from rest: no turn up to some torque, a runaway from the next */
+    size_t k = 0;
+    while (k < rest.n && fabs(rest.m[k].omega_mean) < 1.0) k++;
+    ENSURE(k > 0 && k < rest.n);
+    double lo = INFINITY, hi = -INFINITY;
+    for (size_t i = k; i < rest.n; i++) lo = fmin(lo, rest.m[i].omega_mean), hi = fmax(hi, rest.m[i].omega_mean);
+    char a[32], b[32], phrase[256];
+    torque_text(rest.x[k - 1], a, sizeof a);
+    torque_text(rest.x[k], b, sizeof b);
+    snprintf(phrase, sizeof phrase, "up to %s N·m the eccentric never completes a turn", a);
+    ENSURE(says(text, phrase));
+    snprintf(phrase, sizeof phrase, "from %s N·m it does and runs away to %.0f–%.0f rad/s", b, lo, hi);
+    ENSURE(says(text, phrase));
+    /* spun up: stalls, one torque caught at the resonance, then a runaway */
+    k = 0;
+    while (k < spun.n && fabs(spun.m[k].omega_mean) < 1.0) k++;
+    ENSURE(k > 0 && k + 1 < spun.n);
+    torque_text(spun.x[k - 1], a, sizeof a);
+    snprintf(phrase, sizeof phrase, "up to %s N·m it stalls", a);
+    ENSURE(says(text, phrase));
+    torque_text(spun.x[k], a, sizeof a);
+    snprintf(phrase, sizeof phrase, "at %s N·m it is caught at the resonance, %.1f rad/s, where the robot swims at %.2f BL/s",
+             a, spun.m[k].omega_mean, spun.m[k].speed_bl);
+    ENSURE(says(text, phrase));
+    ENSURE_RANGE(spun.m[k].omega_mean, 33.0, 36.0);
+    double wlo = INFINITY, whi = -INFINITY, vlo = INFINITY, vhi = -INFINITY;
+    for (size_t i = k + 1; i < spun.n; i++) {
+        wlo = fmin(wlo, spun.m[i].omega_mean), whi = fmax(whi, spun.m[i].omega_mean);
+        vlo = fmin(vlo, spun.m[i].speed_bl), vhi = fmax(vhi, spun.m[i].speed_bl);
+    }
+    torque_text(spun.x[k + 1], a, sizeof a);
+    snprintf(phrase, sizeof phrase,
+             "from %s N·m it breaks free and runs away to %.0f–%.0f rad/s, and the robot slows to %.2f–%.2f BL/s", a,
+             wlo, whi, vlo, vhi);
+    ENSURE(says(text, phrase));
+    amph_sweep_result_free(&rest);
+    amph_sweep_result_free(&spun);
+    free(text);
 }

@@ -37,76 +37,54 @@ AMPH_TEST(reference, converges) {
 
 /* ---------------------------------------------------------------- Figure 9 */
 
-typedef struct ref_job {
-    const amph_compiled *cm; /* one per point */
-    ref_result *out;
-    int *rc;
-    int n, next;
-    double settle, measure, dt;
+/* Runs fn(ctx, i) for i in [0, n) on two threads; 0 when every call gave 0. */
+typedef struct pfor {
+    int (*fn)(void *ctx, int i);
+    void *ctx;
+    int n, next, bad;
     pthread_mutex_t lock;
-} ref_job;
+} pfor;
 
-static void *ref_worker(void *arg) {
-    ref_job *j = arg;
+static void *pfor_worker(void *arg) {
+    pfor *p = arg;
     for (;;) {
-        pthread_mutex_lock(&j->lock);
-        int i = j->next++;
-        pthread_mutex_unlock(&j->lock);
-        if (i >= j->n) return NULL;
-        j->rc[i] = ref_run(&j->cm[i], j->settle, j->measure, j->dt, &j->out[i]);
+        pthread_mutex_lock(&p->lock);
+        int i = p->next++;
+        pthread_mutex_unlock(&p->lock);
+        if (i >= p->n) return NULL;
+        if (p->fn(p->ctx, i) != 0) {
+            pthread_mutex_lock(&p->lock);
+            p->bad = 1;
+            pthread_mutex_unlock(&p->lock);
+        }
     }
 }
 
-/* The reference over n compiled models, on two threads. */
-static int ref_many(const amph_compiled *cm, int n, double settle, double measure, ref_result *out) {
-    int *rc = calloc((size_t)n, sizeof *rc);
-    if (!rc) return -1;
-    ref_job j = {cm, out, rc, n, 0, settle, measure, REF_DT, PTHREAD_MUTEX_INITIALIZER};
+static int parallel_for(int n, int (*fn)(void *ctx, int i), void *ctx) {
+    pfor p = {fn, ctx, n, 0, 0, PTHREAD_MUTEX_INITIALIZER};
     pthread_t t;
-    int started = pthread_create(&t, NULL, ref_worker, &j) == 0;
-    ref_worker(&j);
+    int started = pthread_create(&t, NULL, pfor_worker, &p) == 0;
+    pfor_worker(&p);
     if (started) pthread_join(t, NULL);
-    int bad = 0;
-    for (int i = 0; i < n; i++) bad |= rc[i] != 0;
-    free(rc);
-    return bad ? -1 : 0;
+    return p.bad ? -1 : 0;
 }
 
-/* The sim over the same models, on two threads (amph_experiment_point is
-   what a sweep runs for each point). */
-typedef struct sim_job {
+/* One Figure 9 point in the reference, and in the sim (what a sweep runs). */
+typedef struct fig9 {
     const amph_compiled *cm;
-    amph_metrics *out;
-    int *rc;
-    int n, next;
-    double settle, measure;
-    pthread_mutex_t lock;
-} sim_job;
+    ref_result *ref;
+    amph_metrics *sim;
+} fig9;
 
-static void *sim_worker(void *arg) {
-    sim_job *j = arg;
-    for (;;) {
-        pthread_mutex_lock(&j->lock);
-        int i = j->next++;
-        pthread_mutex_unlock(&j->lock);
-        if (i >= j->n) return NULL;
-        amph_err e;
-        j->rc[i] = amph_experiment_point(&j->cm[i], j->settle, j->measure, &j->out[i], &e);
-    }
+static int ref_point(void *ctx, int i) {
+    fig9 *f = ctx;
+    return ref_run(&f->cm[i], 15.0, 15.0, REF_DT, &f->ref[i]);
 }
 
-static int sim_many(const amph_compiled *cm, int n, double settle, double measure, amph_metrics *out) {
-    int *rc = calloc((size_t)n, sizeof *rc);
-    if (!rc) return -1;
-    sim_job j = {cm, out, rc, n, 0, settle, measure, PTHREAD_MUTEX_INITIALIZER};
-    pthread_t t;
-    int started = pthread_create(&t, NULL, sim_worker, &j) == 0;
-    sim_worker(&j);
-    if (started) pthread_join(t, NULL);
-    int bad = 0;
-    for (int i = 0; i < n; i++) bad |= rc[i] != 0;
-    free(rc);
-    return bad ? -1 : 0;
+static int sim_point(void *ctx, int i) {
+    fig9 *f = ctx;
+    amph_err e;
+    return amph_experiment_point(&f->cm[i], 15.0, 15.0, &f->sim[i], &e);
 }
 
 /* Within 6 % of the reference or 0.01 BL/s, whichever is larger. */
@@ -125,8 +103,9 @@ AMPH_TEST(reference, figure9_sweep) {
         m.motor_omega = 10.0 + 0.5 * i;
         ENSURE(compile(&m, &cm[i]) == 0);
     }
-    ENSURE(ref_many(cm, N, 15.0, 15.0, ref) == 0);
-    ENSURE(sim_many(cm, N, 15.0, 15.0, sim) == 0);
+    fig9 f = {cm, ref, sim};
+    ENSURE(parallel_for(N, ref_point, &f) == 0);
+    ENSURE(parallel_for(N, sim_point, &f) == 0);
     double ms = 0.0, mr = 0.0, worst = 0.0;
     int worst_i = 0, bad = 0;
     for (int i = 0; i < N; i++) {

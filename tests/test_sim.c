@@ -18,6 +18,15 @@ static amph_model defaults(void) {
     return m;
 }
 
+/* The robot in vacuum: no gravity, no water, no ground. */
+static amph_model vacuum(void) {
+    amph_model m = defaults();
+    m.g = 0.0;
+    m.water_model = AMPH_WATER_NONE;
+    m.ground = 0;
+    return m;
+}
+
 AMPH_TEST(sim, static_draft) {
     /* Motor still: the mean draft of the two feet is m_tot / (2 rho L_p r2,eq)
        = 0.0075 / (2*1000*0.09*5.49779e-3) = 7.5788 mm (eqs 19, 42-43). */
@@ -41,10 +50,7 @@ AMPH_TEST(sim, centre_of_mass_kept_without_forces) {
        system's centre of mass stays put while the eccentric spins. The motor
        axis itself swings: the eccentric alone would move it by
        m_p r_p / m_tot = 0.7*25/7.5 = 2.33 mm, more as the frame turns. */
-    amph_model m = defaults();
-    m.g = 0.0;
-    m.water_model = AMPH_WATER_NONE;
-    m.ground = 0;
+    amph_model m = vacuum();
     m.motor_omega = 34.0;
     amph_err e;
     amph_compiled s_cm;
@@ -190,10 +196,7 @@ AMPH_TEST(sim, motor_work_becomes_kinetic_energy) {
        every joule the motor puts in must show as kinetic energy of frame and
        eccentric. Box2D's own joint would lose (omega dt)^2 of the eccentric's
        energy every step (88 % of the work here); the tolerance is 2 %. */
-    amph_model m = defaults();
-    m.g = 0.0;
-    m.water_model = AMPH_WATER_NONE;
-    m.ground = 0;
+    amph_model m = vacuum();
     m.motor_mode = AMPH_MOTOR_TORQUE;
     m.motor_torque = 5e-5;
     amph_err e;
@@ -351,10 +354,7 @@ AMPH_TEST(sim, motor_reaction_keeps_angular_momentum) {
        eccentric jumping from rest to 34 rad/s) settles its books in the
        step after: measured from step 1 on, at most 0.12 % of the
        eccentric's own over 2 s. */
-    amph_model m = defaults();
-    m.g = 0.0;
-    m.water_model = AMPH_WATER_NONE;
-    m.ground = 0;
+    amph_model m = vacuum();
     m.motor_omega = 34.0;
     amph_err e;
     amph_compiled cm;

@@ -34,6 +34,17 @@ limit=${MUTANTS_TIMEOUT:-300}
 now() { date +%s; }
 t_start=$(now)
 
+# the patches to run, in order
+count=0
+for p in "$here"/*.patch; do
+    [ -f "$p" ] || continue
+    case $(basename "$p" .patch) in *"$pattern"*) count=$((count + 1)) ;; esac
+done
+if [ "$count" = 0 ]; then
+    echo "mutants: no patch in $here matches '$pattern'" >&2
+    exit 1
+fi
+
 scratch=$(mktemp -d "${TMPDIR:-/tmp}/amph-mutants.XXXXXX")
 cleanup() {
     if [ "${MUTANTS_KEEP:-0}" = 1 ]; then
@@ -54,14 +65,14 @@ mkdir "$src"
 cd "$src"
 
 run_ctest() { # $1: log file, then extra ctest arguments
-    log=$1
+    clog=$1
     shift
     set -- --test-dir build -j2 "$@"
     [ -n "$exclude" ] && set -- "$@" -E "$exclude"
     if command -v timeout >/dev/null 2>&1; then
-        timeout "$limit" ctest "$@" >"$log" 2>&1
+        timeout "$limit" ctest "$@" >"$clog" 2>&1
     else
-        ctest "$@" >"$log" 2>&1
+        ctest "$@" >"$clog" 2>&1
     fi
 }
 
@@ -88,6 +99,19 @@ if ! run_ctest "$logs/baseline.log"; then
 fi
 echo "mutants: unmutated suite passes ($(($(now) - t0)) s; build and copy $((t0 - t_start)) s)"
 
+# ctest starts the costliest suites first (by the times it keeps in
+# CTestCostData.txt) and the ones that failed last time before those. For a
+# mutant the fastest suites should go first, so that --stop-on-failure stops
+# early: the baseline's times, ranked so that the fastest suite has the
+# highest cost, are put back before every run. Only the order depends on it.
+costs=build/Testing/Temporary/CTestCostData.txt
+ranked="$scratch/costs"
+if [ -f "$costs" ]; then
+    sed '/^---/,$d' "$costs" | sort -k3,3g | awk '{ a[NR] = $1 } END { for (i = 1; i <= NR; i++) print a[i], 1, NR - i + 1; print "---" }' >"$ranked"
+else
+    : >"$ranked"
+fi
+
 # ---- the mutants
 table="$scratch/table"
 : >"$table"
@@ -104,6 +128,7 @@ for p in "$here"/*.patch; do
     if ! patch -p1 -s -f -N --dry-run <"$p" >"$log" 2>&1; then
         result="no-apply"
         bad=$((bad + 1))
+        sed 's/^/    /' "$log"
     else
         patch -p1 -s -f -N --no-backup-if-mismatch <"$p" >>"$log" 2>&1
         if ! cmake --build build -j2 >>"$log" 2>&1; then
@@ -111,6 +136,7 @@ for p in "$here"/*.patch; do
             by="build"
         else
             rc=0
+            [ -s "$ranked" ] && cp "$ranked" "$costs"
             run_ctest "$log.ctest" --stop-on-failure || rc=$?
             if [ "$rc" = 0 ]; then
                 result="survived"
@@ -138,8 +164,4 @@ echo
 printf '%-36s %-9s %-24s %4s\n' patch result "killed by" s
 cat "$table"
 echo "mutants: $n run, $bad survived or did not apply; total $(($(now) - t_start)) s"
-[ "$n" -gt 0 ] || {
-    echo "mutants: no patch matches '$pattern'" >&2
-    exit 1
-}
 [ "$bad" = 0 ]

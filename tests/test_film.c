@@ -254,3 +254,47 @@ AMPH_TEST(film, frames_between_steps_are_interpolated) {
     ENSURE(hypot(log.ecc[1].x - ex[17], log.ecc[1].y - ey[17]) > 1e-4);
     ENSURE(hypot(log.ecc[1].x - ex[16], log.ecc[1].y - ey[16]) > 1e-4);
 }
+
+/* Every frame's time, from a tap. */
+typedef struct time_log {
+    int n;
+    double t[256];
+} time_log;
+
+static void tap_time(void *ctx, long frame, const amph_scene *shown) {
+    time_log *l = ctx;
+    if (frame >= 0 && frame < 256) l->t[frame] = shown->time, l->n = (int)frame + 1;
+}
+
+AMPH_TEST(film, record_speed_per_run) {
+    /* A quarter-speed run of 0.25 s then a real-time run of 0.5 s: 60 frames
+       at 0.25 k / 60 s, then 30 at 0.25 + (k - 60) / 60 s; 90 in all. */
+    FILE *out = tmpfile(), *err = tmpfile();
+    amph_console *c = amph_console_create(out, err);
+    ENSURE(c != NULL && amph_film_register(c, NULL) == 0);
+    time_log log = {0};
+    amph_film_set_tap(amph_console_module_ctx(c, "film"), tap_time, &log);
+    char dir[] = "/tmp/amph_film_XXXXXX", cmd[256];
+    ENSURE(mkdtemp(dir) != NULL);
+    snprintf(cmd, sizeof cmd,
+             "set render.width 64; set render.height 36; record start %s/c.mp4; set record.speed 0.25; run 0.25; "
+             "set record.speed 1; run 0.5; record stop",
+             dir);
+    int rc = amph_console_exec(c, cmd, "-c");
+    if (rc != 0) fprintf(stderr, "%s", slurp(err));
+    ENSURE(rc == 0);
+    ENSURE(strstr(slurp(out), "(90 frames, 1.50 s at 60 fps)") != NULL);
+    ENSURE(log.n == 90);
+    int bad = 0;
+    for (int k = 0; k < log.n; k++) {
+        double want = k <= 60 ? 0.25 * k / 60.0 : 0.25 + (k - 60) / 60.0;
+        if (fabs(log.t[k] - want) > 1e-9) bad++;
+    }
+    ENSURE(bad == 0);
+    amph_console_destroy(c);
+    fclose(out);
+    fclose(err);
+    snprintf(cmd, sizeof cmd, "%s/c.mp4", dir);
+    remove(cmd);
+    rmdir(dir);
+}

@@ -77,6 +77,14 @@ AMPH_TEST(metrics, figures_of_a_known_trace) {
     tr = synthetic(-1.0, 0.02);
     ENSURE(amph_metrics_compute(&tr, 2.0, &cm, &r, &e) == 0);
     ENSURE_NEAR(r.phase_fy, -1.0 * 180.0 / M_PI, 0.01); /* a foot that lags */
+    /* the window's first sample is k = 2461 (t0 = 2.460177 s): a spike in
+       the sample before it is outside, one in that sample inside */
+    tr.s[2460].pitch = 0.2;
+    ENSURE(amph_metrics_compute(&tr, 2.0, &cm, &r, &e) == 0);
+    ENSURE_NEAR(r.pitch_max, 0.05 * 180.0 / M_PI, 1e-4);
+    tr.s[2461].pitch = 0.2;
+    ENSURE(amph_metrics_compute(&tr, 2.0, &cm, &r, &e) == 0);
+    ENSURE_NEAR(r.pitch_max, 0.2 * 180.0 / M_PI, 1e-9);
     amph_trace_free(&tr);
 }
 

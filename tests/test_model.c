@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The parameter table: Table 1 defaults, ranges and messages.
+#include <math.h>
 #include <string.h>
 
 #include "amph_model.h"
@@ -72,4 +73,28 @@ AMPH_TEST(model, sinking_robot_refused) {
     amph_err e;
     ENSURE(amph_model_check(&m, &e) < 0);
     ENSURE(strstr(e.msg, "sinks") != NULL);
+}
+
+AMPH_TEST(model, lumped_geometry_by_hand) {
+    /* Table 1 worked out by hand. Each foot is a half ellipse whose centroid
+       lies 4 r2 / (3 pi) = 2.97089 mm forward of its flat face; a leg (1 g)
+       and its foot (0.4 g) then have their centre 0.4 * 2.97089 / 1.4 =
+       0.848826 mm forward of the leg's line. The frame (motor 3 g and spine
+       1 g at the origin, two leg+foot parts of 1.4 g at +-42.5 mm) has its
+       centre at 2 * 1.4 * 0.848826 / 6.8 = 0.349517 mm; the leg+foot's
+       height: (1 g * -37.5 mm + 0.4 g * -75 mm) / 1.4 g = -48.2143 mm (the
+       foot's centre at the middle of its face, 75 mm down). */
+    amph_model m;
+    amph_model_default(&m);
+    amph_robot_geom g;
+    amph_robot_geometry(&m, &g);
+    ENSURE_NEAR(g.leg_com_dx, 0.848826e-3, 1e-9);
+    ENSURE_NEAR(g.leg_com_y, -48.2143e-3, 1e-8);
+    ENSURE_NEAR(g.com_x, 0.349517e-3, 1e-9);
+    ENSURE_NEAR(g.m_body, 6.8e-3, 1e-15);
+    ENSURE_NEAR(g.foot[0].x, 42.5e-3, 1e-15);
+    ENSURE_NEAR(g.foot[1].x, -42.5e-3, 1e-15);
+    ENSURE_NEAR(g.foot[0].bottom_y, -85e-3, 1e-15);
+    ENSURE_NEAR(g.foot[0].mid_y, -75e-3, 1e-15);
+    ENSURE_NEAR(g.foot[0].r2eq, M_PI * 7e-3 / 4.0, 1e-15);
 }

@@ -370,3 +370,82 @@ AMPH_TEST(sim, motor_reaction_keeps_angular_momentum) {
     fprintf(stderr, "  angular momentum at most %.3g kg*m^2/s, %.3g of the eccentric's own\n", worst, worst / own);
     ENSURE(worst < 0.005 * own);
 }
+
+/* The frame's pose before a step (the water forces of that step are worked
+   out from it). */
+static amph_body_state top_pose(const amph_sim *s) {
+    amph_body_state b;
+    amph_bw_body(s->w, s->top, &b);
+    return b;
+}
+
+AMPH_TEST(sim, lowest_point_of_the_d_is_exact) {
+    /* The frame spun in vacuum through every angle: each foot's lowest point
+       must be the lowest of the D's exact outline (the arc x = r2 cos t,
+       y = mid + r1 sin t, |t| <= pi/2, and the flat face between its ends),
+       here sampled at 20001 points (error below 1e-10 m). */
+    amph_model m = vacuum();
+    m.motor_omega = 0.0;
+    amph_compiled cm;
+    amph_err e;
+    amph_sim *s = sim_from(&m, &cm, &e);
+    ENSURE(s != NULL);
+    amph_bw_set_velocity(s->w, s->top, 0.0, 0.0, 0.5);
+    double worst = 0.0;
+    for (int k = 0; k < 4000; k++) {
+        amph_body_state b = top_pose(s);
+        ENSURE(amph_sim_step(s, &cm, &e) == 0);
+        amph_state st;
+        amph_sim_state(s, &st);
+        const double c = cos(b.angle), sn = sin(b.angle);
+        for (int i = 0; i < 2; i++) {
+            const amph_foot_geom *f = &cm.geom.foot[i];
+            double low = INFINITY;
+            for (int j = 0; j <= 20000; j++) {
+                double t = -M_PI / 2 + M_PI * j / 20000.0;
+                double lx = f->x + f->r2 * cos(t), ly = f->mid_y + f->r1 * sin(t);
+                low = fmin(low, b.y + sn * lx + c * ly);
+            }
+            const double got = i == 0 ? st.front.y_low : st.hind.y_low;
+            worst = fmax(worst, fabs(got - low));
+        }
+    }
+    amph_sim_destroy(s);
+    fprintf(stderr, "  lowest point within %.3g m of the exact outline's\n", worst);
+    ENSURE(worst < 1e-9); /* measured 1.7e-17 m */
+}
+
+AMPH_TEST(sim, forces_act_within_the_submerged_part) {
+    /* Pushed down at 1.5 m/s the feet go fully under (more than 2 r1 =
+       20 mm): the forces must act on the cuboid's mid-line, r2,eq / 2 ahead
+       of the flat face, at half the submerged height, never above the top
+       of the foot. */
+    amph_model m = defaults();
+    m.motor_omega = 0.0;
+    amph_compiled cm;
+    amph_err e;
+    amph_sim *s = sim_from(&m, &cm, &e);
+    ENSURE(s != NULL);
+    amph_bw_set_velocity(s->w, s->top, 0.0, -1.5, 0.0);
+    const amph_foot_geom *f = &cm.geom.foot[0];
+    double deepest = 0.0, worst = 0.0;
+    for (int k = 0; k < 300; k++) {
+        amph_body_state b = top_pose(s);
+        ENSURE(amph_sim_step(s, &cm, &e) == 0);
+        amph_state st;
+        amph_sim_state(s, &st);
+        const double c = cos(b.angle), sn = sin(b.angle);
+        const double dx = st.front.px - b.x, dy = st.front.py - b.y;
+        const double lx = c * dx + sn * dy, ly = -sn * dx + c * dy;
+        const double depth = fmin(fmax(-st.front.y_low, 0.0), 2.0 * f->r1);
+        deepest = fmax(deepest, -st.front.y_low);
+        if (st.front.fy_buoy > 0.0) {
+            worst = fmax(worst, fabs(lx - (f->x + 0.5 * f->r2eq)));
+            worst = fmax(worst, fabs(ly - (f->bottom_y + 0.5 * depth)));
+        }
+    }
+    amph_sim_destroy(s);
+    fprintf(stderr, "  deepest %.4g m; point of application within %.3g m of where it belongs\n", deepest, worst);
+    ENSURE(deepest > 2.0 * f->r1); /* the cap was reached (measured 24.9 mm) */
+    ENSURE(worst < 1e-12);
+}

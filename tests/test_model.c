@@ -89,7 +89,7 @@ AMPH_TEST(model, lumped_geometry_by_hand) {
     amph_robot_geom g;
     amph_robot_geometry(&m, &g);
     ENSURE_NEAR(g.leg_com_dx, 0.848826e-3, 1e-9);
-    ENSURE_NEAR(g.leg_com_y, -48.2143e-3, 1e-8);
+    ENSURE_NEAR(g.leg_com_y, -67.5e-3 / 1.4, 1e-12);
     ENSURE_NEAR(g.com_x, 0.349517e-3, 1e-9);
     ENSURE_NEAR(g.m_body, 6.8e-3, 1e-15);
     ENSURE_NEAR(g.foot[0].x, 42.5e-3, 1e-15);

@@ -18,8 +18,10 @@
 #
 # Environment (optional):
 #   MUTANTS_EXCLUDE  ctest -E regex: suites left out of every run (baseline
-#                    included), e.g. 'determinism' to see which mutants only
-#                    the pinned hashes catch
+#                    included). Default 'determinism': its pinned hashes
+#                    catch any change at all, so a mutant must be caught by
+#                    a check of the physics itself; set it to '' to count
+#                    the hashes too
 #   MUTANTS_TIMEOUT  seconds one mutant's ctest may take (default 300); a run
 #                    cut off by it counts as killed ("timeout")
 #   MUTANTS_KEEP=1   keep the scratch folder (its path is printed)
@@ -28,7 +30,7 @@ set -eu
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 pattern=${1:-}
-exclude=${MUTANTS_EXCLUDE:-}
+exclude=${MUTANTS_EXCLUDE-determinism}
 limit=${MUTANTS_TIMEOUT:-300}
 
 now() { date +%s; }

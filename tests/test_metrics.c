@@ -97,11 +97,42 @@ AMPH_TEST(metrics, undefined_and_refused) {
     ENSURE(amph_metrics_compute(&tr, 2.0, &cm, &r, &e) == 0);
     ENSURE_NEAR(r.speed, -0.01, 1e-12);
     ENSURE(isnan(r.cot));
-    /* no whole turn after t = 9.5 s (5 rad): the whole span, no phase */
-    ENSURE(amph_metrics_compute(&tr, 9.5, &cm, &r, &e) == 0);
+    /* no whole turn after t = 9.5 s (5 rad): in torque mode (a stalling or
+       rocking eccentric) the whole span, no phase; in speed mode a run too
+       short to measure */
+    amph_compiled torque = cm;
+    torque.motor.mode = AMPH_MOTOR_TORQUE;
+    ENSURE(amph_metrics_compute(&tr, 9.5, &torque, &r, &e) == 0);
     ENSURE(r.periods == 0 && isnan(r.phase_fy));
     ENSURE_NEAR(r.t0, 9.5, 1e-12);
+    ENSURE(amph_metrics_compute(&tr, 9.5, &cm, &r, &e) < 0 && strstr(e.msg, "no whole turn"));
     /* nothing after the start asked for */
     ENSURE(amph_metrics_compute(&tr, 11.0, &cm, &r, &e) < 0 && strstr(e.msg, "no samples after"));
     amph_trace_free(&tr);
+}
+
+AMPH_TEST(metrics, speed_mode_needs_a_whole_turn) {
+    /* At 34 rad/s a turn takes 0.185 s: 0.1 s of run cannot be measured, a
+       motor at rest can (no turn is expected). */
+    amph_model m;
+    amph_model_default(&m);
+    m.motor_omega = 34.0;
+    amph_compiled cm;
+    amph_err e;
+    amph_sim *s = sim_from(&m, &cm, &e);
+    ENSURE(s != NULL);
+    amph_trace tr = {0};
+    ENSURE(amph_sim_run(s, &cm, 0.1, &tr, &e) == 0);
+    amph_metrics r;
+    ENSURE(amph_metrics_compute(&tr, 0.0, &cm, &r, &e) < 0 && strstr(e.msg, "no whole turn") &&
+           strstr(e.msg, "0.185 s"));
+    amph_trace_free(&tr);
+    amph_sim_destroy(s);
+    m.motor_omega = 0.0;
+    s = sim_from(&m, &cm, &e);
+    ENSURE(s != NULL);
+    ENSURE(amph_sim_run(s, &cm, 0.1, &tr, &e) == 0);
+    ENSURE(amph_metrics_compute(&tr, 0.0, &cm, &r, &e) == 0 && r.periods == 0);
+    amph_trace_free(&tr);
+    amph_sim_destroy(s);
 }

@@ -449,3 +449,46 @@ AMPH_TEST(sim, forces_act_within_the_submerged_part) {
     ENSURE(deepest > 2.0 * f->r1); /* the cap was reached (measured 24.9 mm) */
     ENSURE(worst < 1e-12);
 }
+
+AMPH_TEST(sim, free_fall_is_not_a_blow_up) {
+    /* Nothing under the robot (no water, no ground): it falls as
+       y = y0 - g t^2 / 2, is not called a blow-up when it passes 2 m/s, and
+       stops with a message saying why once it falls faster than Box2D can
+       move a body (half of 2 cm a step: 10 m/s at 1 ms, after 1.02 s). */
+    amph_model m = defaults();
+    m.water_model = AMPH_WATER_NONE;
+    m.ground = 0;
+    m.motor_omega = 0.0;
+    amph_compiled cm;
+    amph_err e;
+    amph_sim *s = sim_from(&m, &cm, &e);
+    ENSURE(s != NULL);
+    amph_state st;
+    amph_sim_state(s, &st);
+    const double y0 = st.com_y;
+    ENSURE(amph_sim_run(s, &cm, 0.9, NULL, &e) == 0); /* 8.8 m/s */
+    amph_sim_state(s, &st);
+    /* Box2D's semi-implicit Euler falls g dt t / 2 further than the exact
+       parabola: 4.4 mm of 3.97 m at 0.9 s */
+    ENSURE_NEAR(y0 - st.com_y, 0.5 * 9.81 * 0.81, 2e-3 * 0.5 * 9.81 * 0.81);
+    int rc = amph_sim_run(s, &cm, 1.0, NULL, &e);
+    amph_sim_destroy(s);
+    ENSURE(rc < 0 && strstr(e.msg, "falls at") && strstr(e.msg, "nothing holds it") && !strstr(e.msg, "blew up"));
+}
+
+AMPH_TEST(sim, run_stops_at_the_end_of_the_pool) {
+    /* A pool 0.5 m long ahead of the start: at 0.033 m/s the front foot
+       (49.5 mm ahead of the axis) reaches it after about 13.6 s. */
+    amph_model m = defaults();
+    m.motor_omega = 34.0;
+    m.pool_length = 0.5;
+    amph_compiled cm;
+    amph_err e;
+    amph_sim *s = sim_from(&m, &cm, &e);
+    ENSURE(s != NULL);
+    int rc = amph_sim_run(s, &cm, 30.0, NULL, &e);
+    double t = amph_sim_time(s);
+    amph_sim_destroy(s);
+    ENSURE(rc < 0 && strstr(e.msg, "reached the end of the pool") && strstr(e.msg, "world.pool_length longer"));
+    ENSURE_RANGE(t, 11.0, 16.0);
+}

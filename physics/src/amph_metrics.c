@@ -72,6 +72,13 @@ int amph_metrics_compute(const amph_trace *tr, double t_begin, const amph_compil
     }
     const double span = t1 - t0;
     if (!(span > 0.0)) return amph_errf(err, "metrics: empty window");
+    /* In speed mode the eccentric turns at exactly motor.omega: a window
+       with no whole turn is a run too short to measure, not a stall. */
+    if (periods == 0 && cm->motor.mode == AMPH_MOTOR_SPEED && cm->motor.omega != 0.0)
+        return amph_errf(err,
+                         "metrics: the %.3g s measured hold no whole turn of the eccentric (one turn takes %.3g s "
+                         "at motor.omega %g rad/s): run longer than metrics.settle plus a turn",
+                         span, 2.0 * M_PI / fabs(cm->motor.omega), cm->motor.omega);
 
     double pmin = INFINITY, pmax = -INFINITY, psum = 0.0;
     double complex hf = 0.0, hh = 0.0;

@@ -422,6 +422,23 @@ amph_sim *amph_sim_create(const amph_compiled *cm, amph_err *err) {
         posed p = pose_of(s, s->foot_body[i]);
         foot_forces(s, &s->cm, i, &p, 0);
     }
+    amph_state st;
+    amph_sim_state(s, &st);
+    s->com_y0 = st.com_y;
+    /* the pool it starts in: a run stops at its ends instead of pushing
+       against a bank for ever */
+    const amph_terrain *t = &cm->terrain;
+    for (int i = 0; i < t->nwater && cm->water.model != AMPH_WATER_NONE; i++) {
+        double x0 = INFINITY, x1 = -INFINITY;
+        for (int k = 0; k < t->water[i].n; k++) x0 = fmin(x0, t->water[i].p[k][0]), x1 = fmax(x1, t->water[i].p[k][0]);
+        if (st.body_x > x0 && st.body_x < x1) {
+            s->pool_check = 1;
+            s->pool_x0 = x0;
+            s->pool_x1 = x1;
+        }
+    }
+    s->reach_front = cm->geom.foot[0].x + cm->geom.foot[0].r2;
+    s->reach_hind = cm->geom.foot[1].x;
     return s;
 }
 
@@ -432,6 +449,8 @@ void amph_sim_destroy(amph_sim *s) {
 }
 
 /* ---------------------------------------------------------------- step */
+
+static int check_state(amph_sim *s, const amph_compiled *cm, amph_err *err);
 
 int amph_sim_step(amph_sim *s, const amph_compiled *cm, amph_err *err) {
     if (cm->build_key != s->cm.build_key)
@@ -456,18 +475,58 @@ int amph_sim_step(amph_sim *s, const amph_compiled *cm, amph_err *err) {
     amph_bw_follow(s->w, s->top, 0.2);
     eccentric_step(s, cm);
 
-    /* Box2D clamps each body to b2_maxTranslation (2 cm) and b2_maxRotation
-       (pi/2) a step, so a runaway stays finite: frames faster than
-       kRunawaySpeed or spinning faster than kRunawaySpin (this robot moves
-       below 0.2 m/s and pitches at a few rad/s), or an eccentric turning more
-       than kMaxTurnPerStep a step, are a simulation that has blown up. */
+    s->work += s->motor_power * o->dt;
+    return check_state(s, cm, err);
+}
+
+/* Whether the state after a step can go on. Box2D clamps each body to
+   b2_maxTranslation (2 cm) and b2_maxRotation (pi/2) a step, so a runaway
+   stays finite: a frame spinning faster than kRunawaySpin (this robot
+   pitches at a few rad/s), an eccentric turning more than kMaxTurnPerStep a
+   step, or a robot with more kinetic energy than the motor's work and its
+   fall could have given it, is a simulation that has blown up. A robot that
+   is fast but within that budget is falling (nothing under it): it goes on
+   until it moves faster than Box2D can follow, or leaves the scene. */
+static int check_state(amph_sim *s, const amph_compiled *cm, amph_err *err) {
+    const amph_option *o = &cm->opt;
     for (int k = 0; k < s->nbodies; k++) {
         amph_body_state b;
         amph_bw_body(s->w, k == 0 ? s->top : s->foot_body[k - 1], &b);
-        if (!isfinite(b.x) || !isfinite(b.y) || !isfinite(b.angle) || b.vx * b.vx + b.vy * b.vy > kRunawaySpeed * kRunawaySpeed ||
-            fabs(b.w) > kRunawaySpin || fabs(b.y) > 100.0)
-            return amph_errf(err, "sim: the simulation blew up at t = %.4f s (non-finite or runaway state); "
-                                  "try a smaller sim.dt", s->t);
+        if (!isfinite(b.x) || !isfinite(b.y) || !isfinite(b.angle) || !isfinite(b.vx) || !isfinite(b.vy) ||
+            fabs(b.w) > kRunawaySpin)
+            return amph_errf(err, "sim: the simulation blew up at t = %.4f s (non-finite state, or the frame "
+                                  "spinning faster than %g rad/s); try a smaller sim.dt", s->t, kRunawaySpin);
+        const double v2 = b.vx * b.vx + b.vy * b.vy;
+        if (v2 > kRunawaySpeed * kRunawaySpeed) {
+            amph_state st;
+            amph_sim_state(s, &st);
+            const double m = s->cm.geom.m_tot;
+            const double ke = 0.5 * m * (st.com_vx * st.com_vx + st.com_vy * st.com_vy);
+            const double budget = s->work + m * o->g * (s->com_y0 - st.com_y);
+            if (ke > 2.0 * budget + 1e-3)
+                return amph_errf(err, "sim: the simulation blew up at t = %.4f s: the robot moves at %.3g m/s, with "
+                                      "%.3g J of kinetic energy where the motor's work and its fall give %.3g J; "
+                                      "try a smaller sim.dt", s->t, sqrt(v2), ke, budget);
+            const double follow = 0.5 * 2.0 / AMPH_B2_LENGTH / o->dt; /* half of b2_maxTranslation a step */
+            if (sqrt(v2) > follow)
+                return amph_errf(err, "sim: at t = %.4f s the robot falls at %.3g m/s, faster than the simulation "
+                                      "follows at sim.dt %g s (%.3g m/s): nothing holds it (water.model %s, "
+                                      "world.ground %d)", s->t, sqrt(v2), o->dt, follow,
+                                 cm->water.model == AMPH_WATER_NONE ? "none" : "paper", cm->terrain.ground);
+        }
+        if (fabs(b.y) > 100.0)
+            return amph_errf(err, "sim: at t = %.4f s the robot left the scene (%.4g m %s the waterline)", s->t,
+                             fabs(b.y), b.y < 0.0 ? "below" : "above");
+        if (k == 0 && s->pool_check) {
+            const double c = cos(b.angle);
+            const double front = b.x + c * s->reach_front, hind = b.x + c * s->reach_hind;
+            if (front >= s->pool_x1 - 1e-3)
+                return amph_errf(err, "sim: at t = %.1f s the robot reached the end of the pool (x = %.4g m); make "
+                                      "world.pool_length longer (now %g m)", s->t, front, s->pool_x1);
+            if (hind <= s->pool_x0 + 1e-3)
+                return amph_errf(err, "sim: at t = %.1f s the robot reached the start of the pool behind it "
+                                      "(x = %.4g m)", s->t, hind);
+        }
     }
     if (!isfinite(s->theta_dot) || fabs(s->theta_dot) * o->dt > kMaxTurnPerStep)
         return amph_errf(err, "sim: at t = %.4f s the eccentric turns %.3g rad a step (%.4g rad/s), more than %.2g: "

@@ -52,8 +52,10 @@ struct amph_trace;
 
 /// Computes the metrics from the samples with t >= t_begin. The window is cut
 /// to a whole number of eccentric turns ending at the last sample; when it
-/// holds no whole turn (a stalled or rocking eccentric) the whole span is used
-/// and `periods` is 0. Fails when fewer than two samples lie after t_begin.
+/// holds no whole turn (a stalled or rocking eccentric in torque mode, or a
+/// motor at rest) the whole span is used and `periods` is 0. Fails when fewer
+/// than two samples lie after t_begin, and in speed mode with the eccentric
+/// turning when the window holds no whole turn (the run was too short).
 AMPH_API int amph_metrics_compute(const struct amph_trace *tr, double t_begin, const amph_compiled *cm,
                                   amph_metrics *out, amph_err *err);
 

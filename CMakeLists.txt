@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: MIT
 cmake_minimum_required(VERSION 3.25)
 project(amphibox VERSION 0.1.0 LANGUAGES C CXX)
+include(GNUInstallDirs)
 
 set(CMAKE_C_STANDARD 17)
 set(CMAKE_C_STANDARD_REQUIRED ON)
@@ -47,7 +48,8 @@ add_library(amph_physics STATIC
   physics/bridge/amph_bridge.cpp
 )
 target_include_directories(amph_physics
-  PUBLIC physics/include/amphibox
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/physics/include/amphibox>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/amphibox>
   PRIVATE physics/src physics/bridge)
 # only what the public headers mark AMPH_API is exported (a shared build)
 target_compile_options(amph_physics PRIVATE ${AMPH_WARNINGS} -fvisibility=hidden)
@@ -128,9 +130,77 @@ endif()
 target_include_directories(amph_app PUBLIC sandbox/app)
 target_compile_options(amph_app PRIVATE ${AMPH_WARNINGS})
 
-add_executable(amphibox sandbox/app/main.c sandbox/app/repl.c)
+add_executable(amphibox sandbox/app/main.c sandbox/app/repl.c sandbox/app/manpage.c)
 target_compile_options(amphibox PRIVATE ${AMPH_WARNINGS})
+# the man page names where the scripts are installed
+target_compile_definitions(amphibox PRIVATE
+  AMPH_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}/amphibox")
 target_link_libraries(amphibox PRIVATE amph_app PkgConfig::READLINE)
+
+# ---------------------------------------------------------------- man page
+# amphibox(1), written by the program itself (`amphibox --man`) from its
+# command and parameter tables, so that it lists what this build has.
+set(AMPH_MAN ${PROJECT_BINARY_DIR}/amphibox.1)
+set(AMPH_MAN_SCRIPT ${PROJECT_BINARY_DIR}/generated/write_man.cmake)
+file(WRITE ${AMPH_MAN_SCRIPT} [=[
+execute_process(COMMAND "${EXE}" --man OUTPUT_FILE "${OUT}.tmp" RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  file(REMOVE "${OUT}.tmp")
+  message(FATAL_ERROR "${EXE} --man failed (${rc})")
+endif()
+file(RENAME "${OUT}.tmp" "${OUT}")
+]=])
+add_custom_command(OUTPUT ${AMPH_MAN}
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:amphibox> -DOUT=${AMPH_MAN} -P ${AMPH_MAN_SCRIPT}
+  DEPENDS amphibox ${AMPH_MAN_SCRIPT}
+  COMMENT "Writing the man page amphibox.1 (amphibox --man)"
+  VERBATIM)
+add_custom_target(amphibox_man ALL DEPENDS ${AMPH_MAN})
+
+# ---------------------------------------------------------------- install
+# The program, its scripts and man page; the physics library (static) with
+# its public headers, a pkg-config file and a CMake package (amphibox::physics).
+include(CMakePackageConfigHelpers)
+install(TARGETS amphibox RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY assets/scripts DESTINATION ${CMAKE_INSTALL_DATADIR}/amphibox)
+if(EXISTS ${PROJECT_SOURCE_DIR}/assets/feet)
+  install(DIRECTORY assets/feet DESTINATION ${CMAKE_INSTALL_DATADIR}/amphibox)
+endif()
+install(FILES ${AMPH_MAN} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+
+set_target_properties(amph_physics PROPERTIES EXPORT_NAME physics)
+install(TARGETS amph_physics EXPORT amphiboxTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY physics/include/amphibox DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+  FILES_MATCHING PATTERN "*.h")
+
+set(AMPH_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/amphibox)
+install(EXPORT amphiboxTargets NAMESPACE amphibox:: DESTINATION ${AMPH_CMAKE_DIR})
+configure_package_config_file(physics/amphiboxConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/amphiboxConfig.cmake INSTALL_DESTINATION ${AMPH_CMAKE_DIR})
+# 0.x: a minor version may break the API
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/amphiboxConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/amphiboxConfig.cmake ${PROJECT_BINARY_DIR}/amphiboxConfigVersion.cmake
+  DESTINATION ${AMPH_CMAKE_DIR})
+
+# pkg-config: relocatable (the prefix found from the file's own folder)
+set(AMPH_PC_DIR ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+if(IS_ABSOLUTE "${AMPH_PC_DIR}")
+  set(AMPH_PC_PREFIX "${CMAKE_INSTALL_PREFIX}")
+else()
+  file(RELATIVE_PATH AMPH_PC_TO_PREFIX /p/${AMPH_PC_DIR} /p)
+  string(REGEX REPLACE "/$" "" AMPH_PC_TO_PREFIX "${AMPH_PC_TO_PREFIX}")
+  set(AMPH_PC_PREFIX "\${pcfiledir}/${AMPH_PC_TO_PREFIX}")
+endif()
+foreach(dir LIBDIR INCLUDEDIR)
+  if(IS_ABSOLUTE "${CMAKE_INSTALL_${dir}}")
+    set(AMPH_PC_${dir} "${CMAKE_INSTALL_${dir}}")
+  else()
+    set(AMPH_PC_${dir} "\${prefix}/${CMAKE_INSTALL_${dir}}")
+  endif()
+endforeach()
+configure_file(physics/amphibox.pc.in ${PROJECT_BINARY_DIR}/amphibox.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/amphibox.pc DESTINATION ${AMPH_PC_DIR})
 
 # ---------------------------------------------------------------- tests
 enable_testing()

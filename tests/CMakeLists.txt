@@ -17,6 +17,7 @@ add_executable(amph_tests
   test_paper.c
   test_console.c
   test_readme.c
+  test_interrupt.c
 )
 target_compile_options(amph_tests PRIVATE ${AMPH_WARNINGS})
 target_link_libraries(amph_tests PRIVATE amph_app amph_physics_private)
@@ -25,7 +26,7 @@ target_compile_definitions(amph_tests PRIVATE
   AMPH_HAS_RENDER=$<BOOL:${AMPHIBOX_RENDER}>)
 add_dependencies(amph_tests amphibox)
 
-foreach(suite hydro model modes sim terrain determinism metrics oscillation reference paper console readme)
+foreach(suite hydro model modes sim terrain determinism metrics oscillation reference paper console readme interrupt)
   add_test(NAME ${suite} COMMAND amph_tests ${suite}.)
 endforeach()
 # The console's tests run the program, which may open EGL: one-time leaks
@@ -33,6 +34,13 @@ endforeach()
 set_tests_properties(console readme PROPERTIES
   ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
 set_tests_properties(paper reference readme PROPERTIES TIMEOUT 1800)
+
+# ---- install: this build into a temporary prefix, then a C program built
+# against it with pkg-config and with find_package(amphibox) (install_test.sh)
+add_test(NAME install COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh
+  ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_C_COMPILER}
+  "$<$<BOOL:${AMPH_SANITIZE}>:-fsanitize=address,undefined>")
+set_tests_properties(install PROPERTIES LABELS install TIMEOUT 600)
 
 # ---- benchmark (run by hand)
 add_executable(amph_bench bench.c)

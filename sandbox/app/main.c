@@ -5,6 +5,7 @@
 //   amphibox [SCRIPT.amph ...] [-c "COMMANDS"] [-i]
 //
 // Exit status: 0 on success, 1 when a command fails, 2 on a usage error.
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -90,6 +91,15 @@ static void print_params_markdown(const amph_console *c, FILE *f) {
     }
 }
 
+/* 1, with one line on stderr, when what was printed did not all reach
+   standard output (a full disk, /dev/full, a closed pipe). */
+static int stdout_failed(void) {
+    errno = 0;
+    if (fflush(stdout) == 0 && !ferror(stdout)) return 0;
+    fprintf(stderr, "amphibox: cannot write standard output: %s\n", strerror(errno ? errno : EIO));
+    return 1;
+}
+
 int main(int argc, char **argv) {
     amph_file_sink_clean_on_signals();
     action *acts = calloc((size_t)argc + 1, sizeof *acts);
@@ -121,7 +131,11 @@ int main(int argc, char **argv) {
                 print_params_markdown(pc, stdout);
                 amph_console_destroy(pc);
                 free(acts);
-                return 0;
+                return stdout_failed();
+            } else if (!strcmp(a, "--man")) {
+                int amph_manpage_write(FILE *f); /* manpage.c: amphibox(1) in roff */
+                free(acts);
+                return amph_manpage_write(stdout) != 0;
             } else if (!strcmp(a, "-i")) {
                 interactive = 1;
             } else if (!strcmp(a, "-c")) {
@@ -173,17 +187,15 @@ int main(int argc, char **argv) {
                    amph_version());
         status = amph_repl(c, "amphibox> ") != 0;
     }
-    if (!status) {
+    {
+        /* also after a failure: a clip left recording is finished and kept */
         amph_err err = {{0}};
         if (amph_console_finish(c, &err) != 0) {
             fprintf(stderr, "amphibox: %s\n", err.msg);
             status = 1;
         }
     }
-    if (fflush(stdout) != 0 && !status) {
-        fprintf(stderr, "amphibox: cannot write standard output\n");
-        status = 1;
-    }
+    if (!status) status = stdout_failed();
     amph_console_destroy(c);
     free(acts);
     return status;

@@ -4,9 +4,12 @@
 // user pointer.
 #include "repl.h"
 
+#include <errno.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/select.h>
 
 #include <readline/history.h>
 #include <readline/readline.h>
@@ -162,6 +165,42 @@ static char *history_path(void) {
     return p;
 }
 
+/* Ctrl-C: set by the signal handler, read by the console between steps and
+   by the loop below at the prompt. */
+static volatile sig_atomic_t g_interrupt;
+
+static void on_sigint(int sig) {
+    (void)sig;
+    g_interrupt = 1;
+}
+
+/* The line readline has finished (NULL at end of input). */
+static char *g_line;
+static int g_line_ready, g_eof;
+
+static void on_line(char *line) {
+    /* taken off at once, so that readline does not show the prompt again
+       before the command has run (it is put back after) */
+    rl_callback_handler_remove();
+    if (!line) {
+        g_eof = 1;
+        return;
+    }
+    g_line = line;
+    g_line_ready = 1;
+}
+
+/* Runs one line the user typed. */
+static void run_line(amph_console *c, char *line) {
+    const char *s = line;
+    while (*s == ' ' || *s == '\t') s++;
+    if (*s) {
+        HIST_ENTRY *last = history_length > 0 ? history_get(history_base + history_length - 1) : NULL;
+        if (!last || strcmp(last->line, line) != 0) add_history(line);
+        amph_console_exec(c, line, "repl");
+    }
+}
+
 int amph_repl(amph_console *c, const char *prompt) {
     g_console = c;
     rl_readline_name = "amphibox";
@@ -173,22 +212,57 @@ int amph_repl(amph_console *c, const char *prompt) {
     stifle_history(HISTORY_LINES);
     if (hist) read_history(hist); /* best effort: a first run has none */
 
+    /* Ctrl-C stops the command in progress at its next step and comes back
+       here, the world and settings kept; at the prompt it drops the line.
+       readline's own handlers stay out of it, and select() is woken by the
+       signal (no SA_RESTART). */
+    struct sigaction sa, old;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_sigint;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old);
+    rl_catch_signals = 0;
+    g_interrupt = 0;
+    amph_console_set_interrupt(c, &g_interrupt);
+    g_eof = g_line_ready = 0;
+    rl_callback_handler_install(prompt, on_line);
     for (;;) {
-        char *line = readline(prompt);
-        if (!line) {
+        int fd = fileno(rl_instream ? rl_instream : stdin);
+        fd_set in;
+        FD_ZERO(&in);
+        FD_SET(fd, &in);
+        int r = select(fd + 1, &in, NULL, NULL, NULL);
+        if (r < 0 && errno == EINTR) {
+            if (g_interrupt) { /* at the prompt: a fresh, empty line */
+                g_interrupt = 0;
+                rl_free_line_state();
+                rl_callback_sigcleanup();
+                rl_replace_line("", 0);
+                rl_crlf();
+                rl_on_new_line();
+                rl_redisplay();
+            }
+            continue;
+        }
+        if (r < 0) break;
+        rl_callback_read_char();
+        if (g_eof) {
             fputc('\n', amph_console_out(c));
             break;
         }
-        const char *s = line;
-        while (*s == ' ' || *s == '\t') s++;
-        if (*s) {
-            HIST_ENTRY *last = history_length > 0 ? history_get(history_base + history_length - 1) : NULL;
-            if (!last || strcmp(last->line, line) != 0) add_history(line);
-            amph_console_exec(c, line, "repl");
-        }
+        if (!g_line_ready) continue;
+        g_line_ready = 0;
+        char *line = g_line;
+        g_line = NULL;
+        run_line(c, line);
         free(line);
+        g_interrupt = 0; /* an interrupt has stopped what it was meant for */
         if (amph_console_quit_requested(c)) break;
+        rl_callback_handler_install(prompt, on_line);
     }
+    rl_callback_handler_remove();
+    amph_console_set_interrupt(c, NULL);
+    sigaction(SIGINT, &old, NULL);
     if (hist) write_history(hist); /* best effort */
     free(hist);
     cands_clear();

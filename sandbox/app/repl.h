@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: MIT
 // amphibox — the interactive console: readline with history
 // (~/.amphibox_history, best effort) and tab completion of command names,
-// parameter names and prefixes, enum choices and sweep options.
+// parameter names and prefixes, enum choices and sweep options. Ctrl-C stops
+// the command in progress at its next step (a run keeps its world, its
+// samples and every setting; a sweep writes nothing) and returns to the
+// prompt; at the prompt it drops the line being typed.
 //
 // Error contract: amph_repl returns 0 at `quit` or end of input; an error in a
 // command is printed and the REPL carries on.

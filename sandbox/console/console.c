@@ -38,6 +38,7 @@ struct amph_console {
     double max_sim_seconds;
     int writes_allowed;   ///< 1: commands may write files
     int quit;
+    volatile sig_atomic_t *interrupt; ///< set by a signal handler: stop at the next step
     int depth;
     frame frames[AMPH_CONSOLE_MAX_DEPTH];
     const amph_command *cmds[AMPH_CONSOLE_MAX_COMMANDS];
@@ -85,6 +86,12 @@ void amph_console_allow_writes(amph_console *c, int allowed) { c->writes_allowed
 int amph_console_writes_allowed(const amph_console *c) { return c->writes_allowed; }
 
 int amph_console_quit_requested(const amph_console *c) { return c->quit; }
+
+void amph_console_set_interrupt(amph_console *c, volatile sig_atomic_t *flag) { c->interrupt = flag; }
+
+int amph_console_interrupted(const amph_console *c) { return c->interrupt && *c->interrupt; }
+
+volatile sig_atomic_t *amph_console_interrupt_flag(const amph_console *c) { return c->interrupt; }
 void amph_console_request_quit(amph_console *c) { c->quit = 1; }
 
 /* ---------------------------------------------------------------- registries */
@@ -248,6 +255,8 @@ amph_sim *amph_console_world(amph_console *c, amph_err *err) {
 /* After every step: each module's observer, in the order registered. */
 static int observe_all(void *ctx, const amph_sim *s, amph_err *err) {
     amph_console *c = ctx;
+    if (c->interrupt && *c->interrupt)
+        return amph_errf(err, "interrupted at t = %.3f s (the world and every setting are kept)", amph_sim_time(s));
     for (size_t i = 0; i < c->nmods; i++)
         if (c->mods[i].step && c->mods[i].step(c->mods[i].ctx, s, err) < 0) return -1;
     return 0;
@@ -259,6 +268,10 @@ int amph_console_run(amph_console *c, double seconds, amph_err *err) {
     if (seconds > c->max_sim_seconds)
         return amph_errf(err, "%g s is more than this console's limit of %g s", seconds, c->max_sim_seconds);
     double steps = seconds / c->model.dt;
+    /* the world steps round(seconds / dt) times: refuse a run of none */
+    if (floor(steps + 0.5) < 1.0)
+        return amph_errf(err, "%g s is shorter than one step (sim.dt %g s): it would not move the world", seconds,
+                         c->model.dt);
     if (steps > AMPH_CONSOLE_MAX_RUN_STEPS)
         return amph_errf(err, "%g s at sim.dt %g s is %.3g steps, more than one run may record (%.3g); split it",
                          seconds, c->model.dt, steps, AMPH_CONSOLE_MAX_RUN_STEPS);
@@ -271,12 +284,17 @@ int amph_console_run(amph_console *c, double seconds, amph_err *err) {
     int rc = 0;
     for (; begun < c->nmods && rc == 0; begun++)
         if (c->mods[begun].run_begin) rc = c->mods[begun].run_begin(c->mods[begun].ctx, c, s, err);
-    int any_step = 0;
+    int any_step = c->interrupt != NULL;
     for (size_t i = 0; i < c->nmods; i++) any_step |= c->mods[i].step != NULL;
     if (rc == 0)
         rc = amph_sim_run_observed(s, amph_sim_model(s), seconds, &c->trace, any_step ? observe_all : NULL, c, err);
     for (size_t i = 0; i < begun; i++)
         if (c->mods[i].run_end) c->mods[i].run_end(c->mods[i].ctx, c, s);
+    if (rc != 0 && amph_console_interrupted(c)) {
+        /* stopped between two steps: the world is whole, and the samples
+           so far are the last run's */
+        return -1;
+    }
     if (rc != 0) {
         mark_rebuild(c, "the last run failed");
         c->have_run = 0; /* `metrics` must not report on a run that failed */
@@ -372,6 +390,20 @@ static void report(amph_console *c, const frame *f, int line, const char *fmt, .
     fflush(c->errout);
 }
 
+/// After a command that succeeded: what it printed must have reached the
+/// output (a full disk, /dev/full, a closed pipe). One line, and the command
+/// fails; the error flag is cleared so that the next command is checked anew.
+static int check_output(amph_console *c, const frame *f, int line, int saved_errno) {
+    errno = 0;
+    int flushed = fflush(c->out) == 0;
+    if (flushed && !ferror(c->out)) return 0;
+    int e = !flushed && errno ? errno : saved_errno ? saved_errno : EIO;
+    clearerr(c->out);
+    report(c, f, line, "cannot write standard output: %s", strerror(e));
+    clearerr(c->out); /* report flushes it again */
+    return -1;
+}
+
 /// Runs one command (a command row, or a parameter read or set).
 static int dispatch(amph_console *c, const frame *f, const amph_words *w) {
     amph_err err = {{0}};
@@ -420,7 +452,10 @@ static int dispatch(amph_console *c, const frame *f, const amph_words *w) {
                cmd->usage[0] ? " " : "", cmd->usage);
         return -1;
     }
+    errno = 0;
     int rc = cmd->fn(c, argc, argv, &err);
+    if (rc == 0) return check_output(c, f, w->line, errno);
+    clearerr(c->out); /* the command's own error is the one reported */
     if (rc == AMPH_CONSOLE_REPORTED) return rc;
     if (rc < 0) {
         /* a message from below may already name the command ("metrics: ...") */
@@ -443,6 +478,11 @@ static int exec_frame(amph_console *c, const frame *f, const char *text) {
     amph_lexer_init(&lx, text);
     int rc = 0;
     while (!c->quit) {
+        if (amph_console_interrupted(c)) {
+            report(c, f, w.line, "interrupted: the rest is not run");
+            rc = -1;
+            break;
+        }
         amph_err err = {{0}};
         int got = amph_lexer_next(&lx, &w, &err);
         if (got < 0) {

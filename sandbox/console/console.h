@@ -23,6 +23,7 @@
 #ifndef AMPH_CONSOLE_H
 #define AMPH_CONSOLE_H
 
+#include <signal.h>
 #include <stddef.h>
 #include <stdio.h>
 
@@ -79,6 +80,17 @@ int amph_console_source(amph_console *c, const char *path, amph_err *err);
 
 /// 1 after a `quit` command.
 int amph_console_quit_requested(const amph_console *c);
+
+/// Lets a signal handler stop what runs: when *flag becomes non-zero, a run
+/// stops at the next step boundary keeping its world, its samples and every
+/// setting (its command fails with "interrupted at t = ..."), a sweep stops
+/// claiming points, and the text being run stops before its next command.
+/// The owner of the flag clears it. NULL (the default): nothing interrupts.
+void amph_console_set_interrupt(amph_console *c, volatile sig_atomic_t *flag);
+/// 1 while the interrupt flag is set.
+int amph_console_interrupted(const amph_console *c);
+/// The flag given to amph_console_set_interrupt (NULL if none).
+volatile sig_atomic_t *amph_console_interrupt_flag(const amph_console *c);
 /// Asks the console to stop running text (what `quit` does).
 void amph_console_request_quit(amph_console *c);
 

@@ -67,7 +67,7 @@ static void *worker(void *arg) {
     for (;;) {
         pthread_mutex_lock(&pl->lock);
         size_t i = pl->next;
-        int stop = pl->failed || i >= pl->res->n;
+        int stop = pl->failed || i >= pl->res->n || (def->cancel && *def->cancel);
         if (!stop) pl->next++;
         pthread_mutex_unlock(&pl->lock);
         if (stop) break;
@@ -155,6 +155,11 @@ int amph_sweep_run(const amph_model *base, const amph_sweep_def *def, amph_sweep
 
     out->threads = started + 1;
     out->wall_s = amph_clock_seconds() - t0;
+    if (!pl.failed && def->cancel && *def->cancel && pl.done < n) {
+        amph_errf(err, "interrupted after %zu of %zu points (nothing written)", pl.done, n);
+        amph_sweep_result_free(out);
+        return -1;
+    }
     if (pl.failed) {
         describe_point(def->param, out->x[pl.fail_index], what, sizeof what);
         amph_errf(err, "%s: %s", what, pl.fail_err.msg);

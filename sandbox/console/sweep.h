@@ -9,6 +9,7 @@
 #ifndef AMPH_SWEEP_H
 #define AMPH_SWEEP_H
 
+#include <signal.h>
 #include <stddef.h>
 #include <stdio.h>
 
@@ -36,6 +37,9 @@ typedef struct amph_sweep_def {
     int threads;             ///< worker threads; 0: one per online core (default)
     amph_sweep_progress_fn progress; ///< may be NULL
     void *progress_ctx;
+    /// When non-NULL and set (by a signal handler), no more points start and
+    /// the sweep fails with "interrupted after N of M points".
+    volatile sig_atomic_t *cancel;
 } amph_sweep_def;
 
 /// The defaults: no parameter, settle 15 s, measure 15 s, all cores.

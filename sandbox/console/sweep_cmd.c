@@ -78,6 +78,7 @@ static int cmd_sweep(amph_console *c, int argc, char **argv, amph_err *err) {
         return amph_errf(err, "%zu points of %g s are %g s of simulation, more than this console's limit of %g s",
                          n, def.settle + def.measure, sim_s, limit);
 
+    if (out_path && !strcmp(out_path, "-")) out_path = NULL; /* out -: standard output, as without out */
     if (out_path && !amph_console_writes_allowed(c))
         return amph_errf(err, "cannot write %s: writing files is off in this console", out_path);
     /* Open the output first, so that a bad path fails before the work. */
@@ -89,6 +90,7 @@ static int cmd_sweep(amph_console *c, int argc, char **argv, amph_err *err) {
         def.progress = show_progress;
         def.progress_ctx = &pc;
     }
+    def.cancel = amph_console_interrupt_flag(c);
     amph_sweep_result res;
     if (amph_sweep_run(amph_console_model(c), &def, &res, err) != 0) {
         if (out_path) sink.finish(sink.ctx, 0, NULL);
@@ -107,9 +109,13 @@ static int cmd_sweep(amph_console *c, int argc, char **argv, amph_err *err) {
                     res.n == 1 ? "" : "s", res.wall_s);
         }
     } else {
+        /* every byte checked: a failed write or flush is an error, not a short CSV */
         amph_sink out = amph_stdio_sink(amph_console_out(c));
+        errno = 0;
         if (amph_sweep_write_csv(&res, p, &out) != 0)
-            rc = amph_errf(err, "cannot write the CSV: %s", strerror(errno ? errno : EIO));
+            rc = amph_errf(err, "cannot write standard output: %s", strerror(errno ? errno : EIO));
+        else if (out.finish(out.ctx, 1, err) != 0)
+            rc = -1;
     }
     amph_sweep_result_free(&res);
     return rc;

@@ -1,23 +1,36 @@
 // SPDX-License-Identifier: MIT
-// amphibox — atomic file output: temp file in the same folder, rename() on success.
+// amphibox — atomic file output: temp file in the same folder, rename() on success;
+// devices, FIFOs and '-' written in place; symlinks written through.
 #include "file_sink.h"
 
 #include <errno.h>
 #include <fcntl.h>
+#include <limits.h>
 #include <signal.h>
 #include <stdatomic.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#ifdef __linux__
+#include <sys/vfs.h>
+#endif
+
+#ifndef NAME_MAX
+#define NAME_MAX 255
+#endif
 
 typedef struct file_sink {
     FILE *f;
     char *path, *temp;
+    char *target; ///< where the bytes go: path, or the file its symlinks lead to
     int err_no; ///< errno of the first failure, 0 if none
     int slot;   ///< its entry in g_temps, or -1
     char *made; ///< the folder it created, removed again on failure (or NULL)
+    int stream; ///< 1: written in place (device, FIFO, '-'): no temporary, no rename
+    int own_f;  ///< 1: f is ours to close (0 for standard output)
 } file_sink;
 
 static atomic_uint g_counter;
@@ -33,6 +46,8 @@ static char g_made[MAX_TEMPS][4096]; /* the folder made for it, or "" */
 static atomic_int g_temp_used[MAX_TEMPS];
 
 static int temp_register(const char *path, const char *made) {
+    /* a name that does not fit is not cleaned on a signal rather than cut short */
+    if (strlen(path) >= sizeof g_temps[0] || (made && strlen(made) >= sizeof g_made[0])) return -1;
     for (int i = 0; i < MAX_TEMPS; i++) {
         int expect = 0;
         if (atomic_compare_exchange_strong(&g_temp_used[i], &expect, -1)) {
@@ -60,7 +75,10 @@ static void on_signal(int sig) {
 }
 
 void amph_file_sink_clean_on_signals(void) {
-    const int sigs[] = {SIGINT, SIGTERM, SIGHUP};
+    /* Past RLIMIT_FSIZE a write fails with EFBIG, reported like a full disk,
+       instead of the default SIGXFSZ ending the program with its temporary. */
+    signal(SIGXFSZ, SIG_IGN);
+    const int sigs[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT};
     for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++) {
         struct sigaction sa;
         memset(&sa, 0, sizeof sa);
@@ -107,12 +125,44 @@ static void fs_free(file_sink *s) {
     free(s->made);
     free(s->path);
     free(s->temp);
+    free(s->target);
     free(s);
+}
+
+/* A device, FIFO or standard output: flush (and close what was opened). */
+static int stream_finish(file_sink *s, int ok, amph_err *err) {
+    int r = 0;
+    int is_stdout = !s->own_f;
+    if (ok && s->err_no) {
+        r = is_stdout ? amph_errf(err, "cannot write standard output: %s", strerror(s->err_no))
+                      : amph_errf(err, "writing '%s': %s", s->path, strerror(s->err_no));
+        ok = 0;
+    }
+    if (fflush(s->f) != 0 && ok) {
+        r = is_stdout ? amph_errf(err, "cannot write standard output: %s", strerror(errno))
+                      : amph_errf(err, "writing '%s': %s", s->path, strerror(errno));
+        ok = 0;
+    }
+    if (s->own_f && fclose(s->f) != 0 && ok) r = amph_errf(err, "closing '%s': %s", s->path, strerror(errno));
+    fs_free(s);
+    return r;
+}
+
+/* Gives the temporary the replaced file's mode (and owner, where allowed). */
+static void keep_mode(file_sink *s) {
+    struct stat old, mine;
+    if (stat(s->target, &old) != 0 || !S_ISREG(old.st_mode)) return; /* a new file: the umask's mode */
+    int fd = fileno(s->f);
+    if (fstat(fd, &mine) == 0 && (mine.st_uid != old.st_uid || mine.st_gid != old.st_gid))
+        if (fchown(fd, old.st_uid, old.st_gid) != 0) { /* not root: the file becomes ours */ }
+    if (fchmod(fd, old.st_mode & 07777) != 0 && !s->err_no) s->err_no = errno;
 }
 
 static int fs_finish(void *ctx, int ok, amph_err *err) {
     file_sink *s = ctx;
+    if (s->stream) return stream_finish(s, ok, err);
     int r = 0;
+    if (ok) keep_mode(s);
     if (ok && s->err_no) {
         r = amph_errf(err, "writing '%s': %s", s->path, strerror(s->err_no));
         ok = 0;
@@ -126,7 +176,7 @@ static int fs_finish(void *ctx, int ok, amph_err *err) {
         r = amph_errf(err, "closing '%s': %s", s->path, strerror(errno));
         ok = 0;
     }
-    if (ok && rename(s->temp, s->path) != 0) {
+    if (ok && rename(s->temp, s->target) != 0) {
         r = amph_errf(err, "cannot replace '%s': %s", s->path, strerror(errno));
         ok = 0;
     }
@@ -138,18 +188,128 @@ static int fs_finish(void *ctx, int ok, amph_err *err) {
     return r;
 }
 
+/* 64-bit FNV-1a of a name, to shorten a temporary name that would be too long. */
+static uint64_t fnv1a(const char *s) {
+    uint64_t h = 0xcbf29ce484222325u;
+    for (; *s; s++) h = (h ^ (unsigned char)*s) * 0x100000001b3u;
+    return h;
+}
+
+/* The temporary beside target (dirlen bytes of folder, then base): ".BASE.tmp-PID-N",
+   or, where that passes NAME_MAX, ".PREFIX~HASH.tmp-PID-N" with a hash of the whole base. */
+static void temp_name(char *out, size_t cap, const char *target, size_t dirlen, const char *base) {
+    char suffix[64];
+    snprintf(suffix, sizeof suffix, ".tmp-%ld-%u", (long)getpid(), atomic_fetch_add(&g_counter, 1u));
+    size_t blen = strlen(base), slen = strlen(suffix);
+    if (1 + blen + slen <= NAME_MAX)
+        snprintf(out, cap, "%.*s.%s%s", (int)dirlen, target, base, suffix);
+    else
+        snprintf(out, cap, "%.*s.%.*s~%016llx%s", (int)dirlen, target, (int)(NAME_MAX - 1 - 17 - slen), base,
+                 (unsigned long long)fnv1a(base), suffix);
+}
+
+/* Follows the symlinks that path names to the file they lead to (which may not
+   exist yet): a new string, or NULL with errno. *magic is set when a link lives
+   in /proc (/dev/stdout, /dev/fd/N lead there): that is an open file to write
+   in place, not a file to replace. */
+static char *follow_links(const char *path, int *magic) {
+    char *cur = strdup(path);
+    for (int hops = 0; cur; hops++) {
+        struct stat ls;
+        if (lstat(cur, &ls) != 0 || !S_ISLNK(ls.st_mode)) return cur;
+        if (hops == 40) {
+            free(cur);
+            errno = ELOOP;
+            return NULL;
+        }
+        const char *slash = strrchr(cur, '/');
+        size_t dl = slash ? (size_t)(slash - cur) + 1 : 0; // keeps the '/'
+#ifdef __linux__
+        char dir[PATH_MAX];
+        snprintf(dir, sizeof dir, "%.*s", dl ? (int)dl : 1, dl ? cur : ".");
+        struct statfs fs;
+        if (statfs(dir, &fs) == 0 && fs.f_type == 0x9fa0 /* PROC_SUPER_MAGIC */) {
+            *magic = 1;
+            return cur;
+        }
+#endif
+        char buf[PATH_MAX];
+        ssize_t n = readlink(cur, buf, sizeof buf - 1);
+        if (n < 0) {
+            free(cur);
+            return NULL;
+        }
+        buf[n] = '\0';
+        char *next;
+        if (buf[0] == '/') {
+            next = strdup(buf);
+        } else {
+            size_t need = dl + (size_t)n + 1;
+            next = malloc(need);
+            if (next) snprintf(next, need, "%.*s%s", (int)dl, cur, buf);
+        }
+        free(cur);
+        cur = next;
+    }
+    return NULL;
+}
+
+/* A sink written in place: f is standard output (own = 0) or a device or FIFO
+   opened here (own = 1). Seekable only where the file is (/dev/null is). */
+static int open_stream(amph_sink *out, const char *path, FILE *f, int own, amph_err *err) {
+    file_sink *s = calloc(1, sizeof *s);
+    if (s) s->path = strdup(path);
+    if (!s || !s->path) {
+        free(s);
+        if (own) fclose(f);
+        return amph_errf(err, "out of memory opening '%s'", path);
+    }
+    s->f = f;
+    s->slot = -1;
+    s->stream = 1;
+    s->own_f = own;
+    out->write = fs_write;
+    out->seek = own && lseek(fileno(f), 0, SEEK_CUR) >= 0 ? fs_seek : NULL;
+    out->why = fs_why;
+    out->finish = fs_finish;
+    out->ctx = s;
+    return 0;
+}
+
 int amph_file_sink_open(amph_sink *out, const char *path, amph_err *err) {
     memset(out, 0, sizeof *out);
     if (!path || !path[0]) return amph_errf(err, "no output file name given");
-    size_t len = strlen(path);
-    if (path[len - 1] == '/') return amph_errf(err, "'%s' names a folder, not a file", path);
+    if (!strcmp(path, "-")) return open_stream(out, path, stdout, 0, err);
+    size_t plen = strlen(path);
+    if (path[plen - 1] == '/') return amph_errf(err, "'%s' names a folder, not a file", path);
     struct stat st;
-    if (stat(path, &st) == 0 && S_ISDIR(st.st_mode)) return amph_errf(err, "'%s' is a folder, not a file", path);
-    const char *slash = strrchr(path, '/');
-    size_t dirlen = slash ? (size_t)(slash - path) + 1 : 0; // keeps the '/'
-    const char *base = slash ? slash + 1 : path;
+    int exists = stat(path, &st) == 0;
+    if (exists && S_ISDIR(st.st_mode)) return amph_errf(err, "'%s' is a folder, not a file", path);
+    int magic = 0;
+    char *target = follow_links(path, &magic);
+    if (!target) return amph_errf(err, "cannot write '%s': %s", path, strerror(errno));
+    if (exists && (!S_ISREG(st.st_mode) || magic)) {
+        /* a device node, a FIFO, or an open file by its /proc name: in place */
+        free(target);
+        int fd = open(path, O_WRONLY | O_CLOEXEC | O_NOCTTY | (S_ISREG(st.st_mode) ? O_APPEND : 0));
+        if (fd < 0) return amph_errf(err, "cannot write '%s': %s", path, strerror(errno));
+        FILE *f = fdopen(fd, "wb");
+        if (!f) {
+            int e = errno;
+            close(fd);
+            return amph_errf(err, "cannot write '%s': %s", path, strerror(e));
+        }
+        return open_stream(out, path, f, 1, err);
+    }
+    /* a regular file or a new one, through its symlinks: replaced atomically */
+    size_t len = strlen(target);
+    const char *slash = strrchr(target, '/');
+    size_t dirlen = slash ? (size_t)(slash - target) + 1 : 0; // keeps the '/'
+    const char *base = slash ? slash + 1 : target;
     file_sink *s = calloc(1, sizeof *s);
     if (s) s->slot = -1;
+    if (s) s->target = target;
+    else free(target);
     if (s) s->path = strdup(path);
     if (s) s->temp = malloc(len + 64);
     if (!s || !s->path || !s->temp) {
@@ -158,13 +318,12 @@ int amph_file_sink_open(amph_sink *out, const char *path, amph_err *err) {
     }
     int fd = -1, made_folder = 0;
     for (int tries = 0; tries < 100 && fd < 0; tries++) {
-        snprintf(s->temp, len + 64, "%.*s.%s.tmp-%ld-%u", (int)dirlen, path, base, (long)getpid(),
-                 atomic_fetch_add(&g_counter, 1u));
+        temp_name(s->temp, len + 64, target, dirlen, base);
         fd = open(s->temp, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-        if (fd < 0 && errno == ENOENT && !made_folder && dirlen > 1) {
+        if (fd < 0 && errno == ENOENT && !made_folder && dirlen > 1 && dirlen <= 4096) {
             /* the last folder is missing: make it (its parent must exist) */
             char dir[4096];
-            snprintf(dir, sizeof dir, "%.*s", (int)dirlen - 1, path);
+            snprintf(dir, sizeof dir, "%.*s", (int)dirlen - 1, target);
             made_folder = 1;
             if (mkdir(dir, 0777) == 0) {
                 s->made = strdup(dir);
@@ -179,7 +338,7 @@ int amph_file_sink_open(amph_sink *out, const char *path, amph_err *err) {
         int e = errno;
         if (s->made) rmdir(s->made);
         char dir[512];
-        snprintf(dir, sizeof dir, "%.*s", dirlen > 1 ? (int)dirlen - 1 : 1, dirlen ? path : ".");
+        snprintf(dir, sizeof dir, "%.*s", dirlen > 1 ? (int)dirlen - 1 : 1, dirlen ? s->target : ".");
         fs_free(s);
         if (e == ENOENT) return amph_errf(err, "cannot write '%s': folder '%s' does not exist", path, dir);
         if (e == ENOTDIR) return amph_errf(err, "cannot write '%s': a part of '%s' is a file, not a folder", path, dir);
@@ -209,7 +368,10 @@ static int stdio_write(void *ctx, const void *data, size_t n) {
 }
 
 static int stdio_finish(void *ctx, int ok, amph_err *err) {
-    if (fflush((FILE *)ctx) != 0 && ok) return amph_errf(err, "cannot write standard output: %s", strerror(errno));
+    FILE *f = ctx;
+    /* a write that failed earlier leaves the error flag (its bytes are gone) */
+    if ((fflush(f) != 0 || ferror(f)) && ok)
+        return amph_errf(err, "cannot write standard output: %s", strerror(errno ? errno : EIO));
     return 0;
 }
 

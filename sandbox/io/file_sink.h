@@ -40,6 +40,14 @@ typedef struct amph_sink {
 /// Opens an atomic file sink for `path`: creates a temporary file
 /// ".NAME.tmp-PID-N" beside it now, so a missing folder, a path through a
 /// regular file or an unwritable folder fails here, before any encoding.
+/// A symlink is written through: the temporary goes beside the file it leads
+/// to and is renamed onto that file, the link kept. A replaced file keeps its
+/// mode (and owner, where allowed). A name too long for a temporary beside it
+/// (NAME_MAX) gets a shortened one, ".PREFIX~HASH.tmp-PID-N".
+/// `-` (standard output), a device node, a FIFO and an open file named through
+/// /proc (/dev/stdout) are written in place, streamed: no temporary, no
+/// rename, seekable only where the file is; finish(ok=0) cannot take back
+/// what was written there.
 /// The last folder of the path may be missing and is then created (so that
 /// `out/fig9.csv` works in a fresh checkout); a folder missing further up is
 /// an error, as a mistyped path should be.
@@ -47,9 +55,11 @@ typedef struct amph_sink {
 /// finish(ok=0) or any failure removes it.
 int amph_file_sink_open(amph_sink *out, const char *path, amph_err *err);
 
-/// Makes SIGINT, SIGTERM and SIGHUP remove the temporary files of the sinks
-/// open at that moment before the program ends, so that an interrupted sweep
-/// or clip leaves no half-written file. Call once, early, from the program.
+/// Makes SIGINT, SIGTERM, SIGHUP and SIGQUIT remove the temporary files of the
+/// sinks open at that moment before the program ends, so that an interrupted
+/// sweep or clip leaves no half-written file; and ignores SIGXFSZ, so that a
+/// write past the file size limit fails with "File too large" instead of
+/// ending the program. Call once, early, from the program.
 void amph_file_sink_clean_on_signals(void);
 
 /// A sink writing to an open stdio stream (standard output): no seek, and

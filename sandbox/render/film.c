@@ -172,6 +172,10 @@ int amph_film_start(amph_film *f, const amph_view *m, const char *path, amph_err
 
 int amph_film_stop(amph_film *f, amph_err *err) {
     if (!f->rec) return amph_errf(err, "no clip is recording (record start FILE.mp4 first)");
+    if (f->frame == 0) { /* an MP4 of no frames is no clip: leave nothing */
+        amph_film_abort(f);
+        return amph_errf(err, "%s not written: the clip has no frames (nothing ran since record start)", f->path);
+    }
     amph_recorder *rec = f->rec;
     f->rec = NULL;
     return amph_recorder_close(rec, err);

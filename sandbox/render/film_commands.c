@@ -3,6 +3,8 @@
 // hooks that keep the past of every run and film it (film.h).
 #include <stdio.h>
 #include <string.h>
+#include <strings.h>
+#include <sys/stat.h>
 
 #include "console.h"
 #include "film.h"
@@ -14,18 +16,38 @@ static int refuse_writes(amph_console *c, amph_err *err) {
     return amph_console_writes_allowed(c) ? 0 : amph_errf(err, "writing files is turned off in this console");
 }
 
+/* A file's name says what it holds: a snapshot is a PNG, a clip an MP4 (any
+   case). '-' (standard output) and what exists and is not a regular file (a
+   device, a FIFO) need no extension. */
+static int check_extension(const char *path, const char *ext, const char *what, amph_err *err) {
+    struct stat st;
+    if (!strcmp(path, "-") || (stat(path, &st) == 0 && !S_ISREG(st.st_mode))) return 0;
+    const char *base = strrchr(path, '/');
+    base = base ? base + 1 : path;
+    size_t n = strlen(base), e = strlen(ext);
+    if (n > e && !strcasecmp(base + n - e, ext)) return 0;
+    const char *dot = strrchr(base, '.');
+    if (dot && dot != base && dot[1])
+        return amph_errf(err, "'%s': %s, so its name must end in %s, not %s", path, what, ext, dot);
+    return amph_errf(err, "'%s': %s, so its name must end in %s", path, what, ext);
+}
+
 static int cmd_snapshot(amph_console *c, int argc, char **argv, amph_err *err) {
     if (refuse_writes(c, err) != 0) return -1;
+    if (check_extension(argv[1], ".png", "a snapshot is written as a PNG image", err) != 0) return -1;
     amph_sim *s = amph_console_world(c, err);
     if (!s) return -1;
     int w, h;
     if (amph_film_snapshot(film_of(c), s, amph_console_view(c), argv[1], &w, &h, err) != 0) return -1;
-    fprintf(amph_console_out(c), "snapshot: wrote %s (%dx%d, t = %.3f s)\n", argv[1], w, h, amph_sim_time(s));
+    /* the PNG itself went to standard output for '-': the note goes beside it */
+    FILE *note = strcmp(argv[1], "-") ? amph_console_out(c) : amph_console_errout(c);
+    fprintf(note, "snapshot: wrote %s (%dx%d, t = %.3f s)\n", argv[1], w, h, amph_sim_time(s));
     return 0;
 }
 
 static int record_start(amph_console *c, const char *path, amph_err *err) {
     if (refuse_writes(c, err) != 0) return -1;
+    if (check_extension(path, ".mp4", "a clip is written as an H.264 MP4 video", err) != 0) return -1;
     return amph_film_start(film_of(c), amph_console_view(c), path, err);
 }
 
@@ -44,6 +66,9 @@ static int record_stop(amph_console *c, amph_err *err) {
 static int cmd_record(amph_console *c, int argc, char **argv, amph_err *err) {
     if (argc == 3 && !strcmp(argv[1], "start")) return record_start(c, argv[2], err);
     if (argc == 2 && !strcmp(argv[1], "stop")) return record_stop(c, err);
+    if (argc == 3 && !strcmp(argv[1], "stop"))
+        return amph_errf(err, "stop takes no arguments, got '%s' (a clip named 'stop' would need .mp4)",
+                         argv[2]);
     if (argc == 3) {
         double seconds;
         if (amph_value_parse(argv[2], "SECONDS", "s", &seconds, err) != 0) return -1;
@@ -76,16 +101,22 @@ static void hook_run_end(void *ctx, amph_console *c, const amph_sim *s) { amph_f
 
 static void hook_world_changed(void *ctx) { amph_film_forget(ctx); }
 
+/* At the end of the program, whether it succeeded or a command failed: a
+   clip still recording is finished and kept (one with no frames is removed,
+   and that is an error), and stderr says so beside any error. */
 static int hook_finish(void *ctx, amph_console *c, amph_err *err) {
     amph_film *f = ctx;
     if (!amph_film_recording(f)) return 0;
     long frames = amph_film_frames(f);
+    char path[4096];
+    snprintf(path, sizeof path, "%s", amph_film_path(f));
     if (amph_film_stop(f, err) != 0) {
         char msg[sizeof err->msg];
         snprintf(msg, sizeof msg, "%s", err->msg);
         return amph_errf(err, "record: %s", msg);
     }
-    fprintf(amph_console_out(c), "record: clip finished at exit (%ld frames)\n", frames);
+    fprintf(amph_console_errout(c), "record: clip kept: %s (%ld frame%s)\n", path, frames, frames == 1 ? "" : "s");
+    fflush(amph_console_errout(c));
     return 0;
 }
 

@@ -1,0 +1,137 @@
+// SPDX-License-Identifier: MIT
+// Ctrl-C in the interactive console (amphibox -i, through the real program):
+// a run stops at a step and the session goes on with its world and
+// settings; a sweep stops and writes nothing; at the prompt the line is
+// dropped and the session goes on.
+#include <dirent.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "ensure.h"
+
+#ifndef AMPH_BINARY
+#error "AMPH_BINARY must name the amphibox program"
+#endif
+
+typedef struct session {
+    pid_t pid;
+    int in;            /* write end of the program's standard input */
+    FILE *out, *err;   /* its standard output and error, read at the end */
+} session;
+
+static int start(session *s, const char *cwd) {
+    int p[2];
+    if (pipe(p) != 0) return -1;
+    s->out = tmpfile();
+    s->err = tmpfile();
+    if (!s->out || !s->err) return -1;
+    s->pid = fork();
+    if (s->pid < 0) return -1;
+    if (s->pid == 0) {
+        dup2(p[0], 0);
+        dup2(fileno(s->out), 1);
+        dup2(fileno(s->err), 2);
+        close(p[0]);
+        close(p[1]);
+        if (cwd && chdir(cwd) != 0) _exit(126);
+        setenv("HOME", cwd ? cwd : "/tmp", 1); /* its history file */
+        execl(AMPH_BINARY, "amphibox", "-i", (char *)NULL);
+        _exit(127);
+    }
+    close(p[0]);
+    s->in = p[1];
+    return 0;
+}
+
+static void say(session *s, const char *text) {
+    if (write(s->in, text, strlen(text)) < 0) perror("write");
+}
+
+static void nap(double seconds) {
+    struct timespec t = {(time_t)seconds, (long)((seconds - (double)(time_t)seconds) * 1e9)};
+    nanosleep(&t, NULL);
+}
+
+/* Ends the session (closes its input), returns its exit status; *out and
+   *err get what it printed (static buffers). */
+static int finish(session *s, char **out, char **err) {
+    static char ob[65536], eb[8192];
+    close(s->in);
+    int st;
+    waitpid(s->pid, &st, 0);
+    rewind(s->out);
+    size_t n = fread(ob, 1, sizeof ob - 1, s->out);
+    ob[n] = '\0';
+    rewind(s->err);
+    n = fread(eb, 1, sizeof eb - 1, s->err);
+    eb[n] = '\0';
+    fclose(s->out);
+    fclose(s->err);
+    *out = ob;
+    *err = eb;
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+AMPH_TEST(interrupt, run_stops_and_the_session_goes_on) {
+    session s;
+    ENSURE(start(&s, "/tmp") == 0);
+    say(&s, "set world.pool_length 100; set motor.omega 34\nrun 2500\n"); /* several s of wall time */
+    nap(0.8);
+    ENSURE(kill(s.pid, SIGINT) == 0);
+    nap(0.3);
+    say(&s, "get motor.omega\nmetrics\nquit\n");
+    char *out, *err;
+    int rc = finish(&s, &out, &err);
+    if (rc != 0 || !strstr(err, "repl: run: interrupted at t = ")) fprintf(stderr, "  out: %s\n  err: %s\n", out, err);
+    ENSURE(rc == 0);
+    ENSURE(strstr(err, "repl: run: interrupted at t = ") && strstr(err, "(the world and every setting are kept)"));
+    ENSURE(strstr(out, "motor.omega 34 rad/s"));      /* the settings kept */
+    ENSURE(strstr(out, "speed 0.0331") != NULL);      /* the run so far measured: 34 rad/s swims at 0.0332 m/s */
+}
+
+AMPH_TEST(interrupt, at_the_prompt_the_line_is_dropped) {
+    session s;
+    ENSURE(start(&s, "/tmp") == 0);
+    nap(0.3);
+    ENSURE(kill(s.pid, SIGINT) == 0);
+    nap(0.2);
+    say(&s, "echo still here\nquit\n");
+    char *out, *err;
+    int rc = finish(&s, &out, &err);
+    ENSURE(rc == 0 && strstr(out, "still here"));
+}
+
+AMPH_TEST(interrupt, sweep_stops_and_writes_nothing) {
+    char dir[] = "/tmp/amph_int_XXXXXX";
+    ENSURE(mkdtemp(dir) != NULL);
+    session s;
+    ENSURE(start(&s, dir) == 0);
+    say(&s, "sweep motor.omega 10 50 0.05 out x.csv\n"); /* 801 points: about 15 s */
+    nap(1.0);
+    ENSURE(kill(s.pid, SIGINT) == 0);
+    nap(0.5);
+    say(&s, "echo after\nquit\n");
+    char *out, *err;
+    int rc = finish(&s, &out, &err);
+    if (!strstr(err, "interrupted after")) fprintf(stderr, "  err: %s\n", err);
+    ENSURE(rc == 0 && strstr(out, "after"));
+    ENSURE(strstr(err, "repl: sweep: interrupted after ") && strstr(err, "of 801 points (nothing written)"));
+    /* nothing left behind but the history file */
+    DIR *d = opendir(dir);
+    ENSURE(d != NULL);
+    struct dirent *e;
+    int others = 0;
+    while ((e = readdir(d)) != NULL)
+        if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..") && strcmp(e->d_name, ".amphibox_history")) others++;
+    closedir(d);
+    ENSURE(others == 0);
+    char path[64];
+    snprintf(path, sizeof path, "%s/.amphibox_history", dir);
+    remove(path);
+    rmdir(dir);
+}

@@ -6,7 +6,8 @@ set -eu
 
 # build tools; physics (Box2D 2.4.1); console (readline); renderer: EGL and
 # OpenGL ES on Mesa's llvmpipe, FreeType with a Debian font, libpng, FFmpeg's
-# libraries (H.264 through libx264, pulled in by libavcodec)
+# libraries (H.264 through libx264, pulled in by libavcodec); CI's console
+# fuzzer: clang with libFuzzer and the sanitizer runtimes (libclang-rt-14-dev)
 PACKAGES="
 cmake make gcc g++ pkg-config
 libbox2d-dev
@@ -15,6 +16,7 @@ libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri
 libfreetype-dev fonts-dejavu-core
 libpng-dev
 libavformat-dev libavcodec-dev libavutil-dev libswscale-dev
+clang libclang-rt-14-dev
 "
 
 missing=""

@@ -18,6 +18,7 @@ add_executable(amph_tests
   test_console.c
   test_readme.c
   test_interrupt.c
+  test_outputs.c
 )
 target_compile_options(amph_tests PRIVATE ${AMPH_WARNINGS})
 target_link_libraries(amph_tests PRIVATE amph_app amph_physics_private)
@@ -26,12 +27,12 @@ target_compile_definitions(amph_tests PRIVATE
   AMPH_HAS_RENDER=$<BOOL:${AMPHIBOX_RENDER}>)
 add_dependencies(amph_tests amphibox)
 
-foreach(suite hydro model modes sim terrain determinism metrics oscillation reference paper console readme interrupt)
+foreach(suite hydro model modes sim terrain determinism metrics oscillation reference paper console readme interrupt outputs)
   add_test(NAME ${suite} COMMAND amph_tests ${suite}.)
 endforeach()
 # The console's tests run the program, which may open EGL: one-time leaks
 # inside Mesa/LLVM are suppressed, the project's own are not.
-set_tests_properties(console readme PROPERTIES
+set_tests_properties(console readme outputs PROPERTIES
   ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
 set_tests_properties(paper reference readme PROPERTIES TIMEOUT 1800)
 
@@ -56,8 +57,13 @@ if(AMPH_FUZZ)
   if(NOT CMAKE_C_COMPILER_ID MATCHES Clang)
     message(FATAL_ERROR "AMPH_FUZZ needs clang (CC=clang CXX=clang++)")
   endif()
-  # coverage feedback from the console library itself
+  # coverage feedback from the console library itself, the output files
+  # (amph_io: the harness lets commands write) and the film's commands
   target_compile_options(amph_console PRIVATE -fsanitize=fuzzer-no-link)
+  target_compile_options(amph_io PRIVATE -fsanitize=fuzzer-no-link)
+  if(AMPHIBOX_RENDER)
+    target_compile_options(amph_film PRIVATE -fsanitize=fuzzer-no-link)
+  endif()
   add_executable(amph_fuzz_console fuzz_console.c)
   target_compile_options(amph_fuzz_console PRIVATE ${AMPH_WARNINGS} -fsanitize=fuzzer)
   target_link_options(amph_fuzz_console PRIVATE -fsanitize=fuzzer)

@@ -135,3 +135,37 @@ AMPH_TEST(interrupt, sweep_stops_and_writes_nothing) {
     remove(path);
     rmdir(dir);
 }
+
+AMPH_TEST(progress, lines_on_request) {
+    /* `--progress=0.2` on a log (not a terminal): a line every 0.2 s of wall
+       time with the simulated time, the rate and the time left, for a run
+       and for a sweep; nothing on standard output changes. */
+    char out[8192], err[16384];
+    FILE *fo = tmpfile(), *fe = tmpfile();
+    ENSURE(fo && fe);
+    pid_t pid = fork();
+    ENSURE(pid >= 0);
+    if (pid == 0) {
+        dup2(fileno(fo), 1);
+        dup2(fileno(fe), 2);
+        execl(AMPH_BINARY, "amphibox", "--progress=0.2", "-c",
+              "set world.pool_length 100; set sim.dt 0.25ms; run 200; "
+              "sweep motor.omega 20 40 0.5 settle 4 measure 4 threads 1",
+              (char *)NULL);
+        _exit(127);
+    }
+    int st;
+    waitpid(pid, &st, 0);
+    rewind(fo);
+    out[fread(out, 1, sizeof out - 1, fo)] = '\0';
+    rewind(fe);
+    err[fread(err, 1, sizeof err - 1, fe)] = '\0';
+    fclose(fo);
+    fclose(fe);
+    ENSURE(WIFEXITED(st) && WEXITSTATUS(st) == 0);
+    ENSURE(strstr(err, "run: t = ") && strstr(err, "of 200 s (") && strstr(err, "x real time, ") &&
+           strstr(err, " left\n"));
+    ENSURE(strstr(err, "sweep: ") && strstr(err, "/41 points, ") && strstr(err, "41/41 points") &&
+           strstr(err, "done\n"));
+    ENSURE(!strstr(out, "run: t =") && strstr(out, "motor.omega[rad/s],speed[m/s]")); /* the CSV on stdout */
+}

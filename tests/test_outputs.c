@@ -59,9 +59,9 @@ static size_t slurp_fd(FILE *f, char *buf, size_t cap) {
 static int run_amph(const char *const *argv, const run_opts *o) {
     static const run_opts none = {NULL, -1, 0};
     if (!o) o = &none;
-    memset(&g_r, 0, sizeof g_r.status + sizeof g_r.out_n);
-    g_r.out[0] = g_r.err[0] = '\0';
     g_r.status = -1;
+    g_r.out_n = 0;
+    g_r.out[0] = g_r.err[0] = '\0';
     FILE *fo = tmpfile(), *fe = tmpfile();
     if (!fo || !fe) return -1;
     fflush(NULL);
@@ -500,7 +500,7 @@ AMPH_TEST(outputs, output_names_must_match_what_is_written) {
     }
     /* the right names, in any case */
     ENSURE(run_c_in(dir, "set render.width 64; set render.height 36; snapshot a.PNG; record b.mp4 0.1") == 0);
-    ENSURE(file_size("/dev/null") >= 0 && entries(dir, NULL) == 2);
+    ENSURE(entries(dir, NULL) == 2);
     remove_tree(dir);
 }
 

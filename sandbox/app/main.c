@@ -31,6 +31,9 @@ static void usage(FILE *f) {
             "  --help        show this help\n"
             "  --version     show the version\n"
             "  --params-md   print the parameter table as Markdown (the README's copy)\n"
+            "  --progress[=S]  report the progress of run, record and sweep every S seconds\n"
+            "                (default 5) as lines on standard error; on a terminal it shows\n"
+            "                as one line rewritten in place without this option\n"
             "\n"
             "Type 'help' in the console for the commands, 'list' for the parameters.\n");
 }
@@ -108,6 +111,7 @@ int main(int argc, char **argv) {
         return 1;
     }
     int nacts = 0, interactive = 0, options_done = 0;
+    double progress_every = 0.0; /* > 0: --progress, lines every this many seconds */
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         if (!options_done && a[0] == '-' && a[1] != '\0') {
@@ -138,6 +142,14 @@ int main(int argc, char **argv) {
                 return amph_manpage_write(stdout) != 0;
             } else if (!strcmp(a, "-i")) {
                 interactive = 1;
+            } else if (!strcmp(a, "--progress") || !strncmp(a, "--progress=", 11)) {
+                char *end = NULL;
+                progress_every = a[10] == '=' ? strtod(a + 11, &end) : 5.0;
+                if (a[10] == '=' && (end == a + 11 || *end || !(progress_every > 0.0) || progress_every > 86400.0)) {
+                    fprintf(stderr, "amphibox: --progress=%s: want a number of seconds in (0, 86400]\n", a + 11);
+                    free(acts);
+                    return 2;
+                }
             } else if (!strcmp(a, "-c")) {
                 if (i + 1 >= argc) {
                     fprintf(stderr, "amphibox: -c needs a command string (see --help)\n");
@@ -162,6 +174,11 @@ int main(int argc, char **argv) {
         free(acts);
         return 1;
     }
+    /* progress on a terminal by default; as lines on request (a log) */
+    if (progress_every > 0.0)
+        amph_console_set_progress(c, AMPH_PROGRESS_LINES, progress_every);
+    else if (isatty(STDERR_FILENO))
+        amph_console_set_progress(c, AMPH_PROGRESS_TTY, 0.25);
     int status = 0;
     if (nacts == 0 && !interactive) {
         if (isatty(STDIN_FILENO))

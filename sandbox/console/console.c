@@ -39,6 +39,13 @@ struct amph_console {
     int writes_allowed;   ///< 1: commands may write files
     int quit;
     volatile sig_atomic_t *interrupt; ///< set by a signal handler: stop at the next step
+    int progress;                 ///< amph_progress_mode
+    double progress_every;        ///< s of wall time between two reports
+    struct {
+        double wall0, last, sim0, total; ///< wall start, last report; sim time at the start, length
+        unsigned steps;
+        int shown;                ///< a tty line is showing
+    } run_progress;
     int depth;
     frame frames[AMPH_CONSOLE_MAX_DEPTH];
     const amph_command *cmds[AMPH_CONSOLE_MAX_COMMANDS];
@@ -88,6 +95,43 @@ int amph_console_writes_allowed(const amph_console *c) { return c->writes_allowe
 int amph_console_quit_requested(const amph_console *c) { return c->quit; }
 
 void amph_console_set_interrupt(amph_console *c, volatile sig_atomic_t *flag) { c->interrupt = flag; }
+
+void amph_console_set_progress(amph_console *c, int mode, double interval) {
+    c->progress = mode;
+    c->progress_every = interval > 0.0 ? interval : 5.0;
+}
+
+int amph_console_progress(const amph_console *c, double *interval) {
+    if (interval) *interval = c->progress_every;
+    return c->progress;
+}
+
+/* "12.3 s" or "4 min 5 s" for a time left. */
+static void format_left(double s, char *buf, size_t n) {
+    if (!(s >= 0.0) || !isfinite(s))
+        snprintf(buf, n, "?");
+    else if (s < 60.0)
+        snprintf(buf, n, "%.0f s", ceil(s));
+    else
+        snprintf(buf, n, "%.0f min %.0f s", floor(s / 60.0), fmod(floor(s), 60.0));
+}
+
+/* One progress report of the run in progress, at sim time t. */
+static void report_run_progress(amph_console *c, double t, double now) {
+    double done = t - c->run_progress.sim0, wall = now - c->run_progress.wall0;
+    double rate = wall > 0.0 ? done / wall : 0.0;
+    char left[48];
+    format_left(rate > 0.0 ? (c->run_progress.total - done) / rate : NAN, left, sizeof left);
+    if (c->progress == AMPH_PROGRESS_TTY) {
+        fprintf(c->errout, "\rrun: t = %.1f s, %.1f of %.4g s (%.0f %%), %.0fx real time, %s left\033[K", t, done,
+                c->run_progress.total, 100.0 * done / c->run_progress.total, rate, left);
+        c->run_progress.shown = 1;
+    } else {
+        fprintf(c->errout, "run: t = %.1f s, %.1f of %.4g s (%.0f %%), %.0fx real time, %s left\n", t, done,
+                c->run_progress.total, 100.0 * done / c->run_progress.total, rate, left);
+    }
+    fflush(c->errout);
+}
 
 int amph_console_interrupted(const amph_console *c) { return c->interrupt && *c->interrupt; }
 
@@ -257,6 +301,13 @@ static int observe_all(void *ctx, const amph_sim *s, amph_err *err) {
     amph_console *c = ctx;
     if (c->interrupt && *c->interrupt)
         return amph_errf(err, "interrupted at t = %.3f s (the world and every setting are kept)", amph_sim_time(s));
+    if (c->progress && (++c->run_progress.steps & 1023u) == 0) {
+        double now = amph_clock_seconds();
+        if (now - c->run_progress.last >= c->progress_every) {
+            c->run_progress.last = now;
+            report_run_progress(c, amph_sim_time(s), now);
+        }
+    }
     for (size_t i = 0; i < c->nmods; i++)
         if (c->mods[i].step && c->mods[i].step(c->mods[i].ctx, s, err) < 0) return -1;
     return 0;
@@ -284,12 +335,21 @@ int amph_console_run(amph_console *c, double seconds, amph_err *err) {
     int rc = 0;
     for (; begun < c->nmods && rc == 0; begun++)
         if (c->mods[begun].run_begin) rc = c->mods[begun].run_begin(c->mods[begun].ctx, c, s, err);
-    int any_step = c->interrupt != NULL;
+    int any_step = c->interrupt != NULL || c->progress != AMPH_PROGRESS_OFF;
+    c->run_progress.wall0 = c->run_progress.last = amph_clock_seconds();
+    c->run_progress.sim0 = amph_sim_time(s);
+    c->run_progress.total = seconds;
+    c->run_progress.steps = 0;
+    c->run_progress.shown = 0;
     for (size_t i = 0; i < c->nmods; i++) any_step |= c->mods[i].step != NULL;
     if (rc == 0)
         rc = amph_sim_run_observed(s, amph_sim_model(s), seconds, &c->trace, any_step ? observe_all : NULL, c, err);
     for (size_t i = 0; i < begun; i++)
         if (c->mods[i].run_end) c->mods[i].run_end(c->mods[i].ctx, c, s);
+    if (c->run_progress.shown) { /* the terminal's line made clean again */
+        fputs("\r\033[K", c->errout);
+        fflush(c->errout);
+    }
     if (rc != 0 && amph_console_interrupted(c)) {
         /* stopped between two steps: the world is whole, and the samples
            so far are the last run's */

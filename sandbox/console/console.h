@@ -87,6 +87,20 @@ int amph_console_quit_requested(const amph_console *c);
 /// claiming points, and the text being run stops before its next command.
 /// The owner of the flag clears it. NULL (the default): nothing interrupts.
 void amph_console_set_interrupt(amph_console *c, volatile sig_atomic_t *flag);
+/// How a long command shows that it is working, on the error stream.
+typedef enum amph_progress_mode {
+    AMPH_PROGRESS_OFF = 0,   ///< nothing (the default)
+    AMPH_PROGRESS_TTY = 1,   ///< one line rewritten in place, cleared at the end (a terminal)
+    AMPH_PROGRESS_LINES = 2, ///< a line every `interval` seconds (a log)
+} amph_progress_mode;
+
+/// Sets how `run`, `record` and `sweep` report progress: the simulated
+/// time or points done, the rate, and the time left, at most every
+/// interval seconds of wall time.
+void amph_console_set_progress(amph_console *c, int mode, double interval);
+/// The progress mode and its interval (s).
+int amph_console_progress(const amph_console *c, double *interval);
+
 /// 1 while the interrupt flag is set.
 int amph_console_interrupted(const amph_console *c);
 /// The flag given to amph_console_set_interrupt (NULL if none).

@@ -15,14 +15,26 @@
 /* ---------------------------------------------------------------- sweep */
 
 typedef struct progress_ctx {
-    FILE *tty;
+    FILE *to;
+    int tty;            ///< 1: one line rewritten in place
+    double wall0, last, every;
 } progress_ctx;
 
+/* Points done, the rate, and about how long is left. */
 static void show_progress(void *ctx, size_t done, size_t n) {
     progress_ctx *pc = ctx;
-    fprintf(pc->tty, "\rsweep: %zu/%zu points", done, n);
-    if (done == n) fputc('\n', pc->tty);
-    fflush(pc->tty);
+    double now = amph_clock_seconds();
+    if (done < n && now - pc->last < pc->every) return;
+    pc->last = now;
+    double wall = now - pc->wall0, left = done > 0 ? wall * (double)(n - done) / (double)done : NAN;
+    char eta[32];
+    if (isfinite(left))
+        snprintf(eta, sizeof eta, "about %.0f s left", ceil(left));
+    else
+        snprintf(eta, sizeof eta, "time left not known yet");
+    fprintf(pc->to, "%ssweep: %zu/%zu points, %.1f s, %s%s", pc->tty ? "\r" : "", done, n, wall,
+            done == n ? "done" : eta, pc->tty ? (done == n ? "\033[K\n" : "\033[K") : "\n");
+    fflush(pc->to);
 }
 
 /// Parses a sweep time option (settle, measure).
@@ -85,8 +97,11 @@ static int cmd_sweep(amph_console *c, int argc, char **argv, amph_err *err) {
     amph_sink sink;
     if (out_path && amph_file_sink_open(&sink, out_path, err) != 0) return -1;
 
-    progress_ctx pc = {amph_console_errout(c)};
-    if (isatty(fileno(pc.tty))) {
+    double every;
+    int mode = amph_console_progress(c, &every);
+    progress_ctx pc = {amph_console_errout(c), mode == AMPH_PROGRESS_TTY, amph_clock_seconds(), 0.0,
+                       mode == AMPH_PROGRESS_TTY ? 0.2 : every};
+    if (mode != AMPH_PROGRESS_OFF) {
         def.progress = show_progress;
         def.progress_ctx = &pc;
     }

@@ -807,3 +807,20 @@ AMPH_TEST(console, film_commands_in_this_build) {
     remove(png);
     rmdir(dir);
 }
+
+AMPH_TEST(console, sweep_of_a_parameter_with_no_effect_is_refused) {
+    /* robot.E feeds only `modes`; motor.torque is unused in speed mode;
+       metrics.settle is not what a sweep settles by: each would give
+       identical rows. In torque mode motor.torque is swept as usual. */
+    char out[4096], err[1024];
+    static const char *const refused[] = {"sweep robot.E 1e9 2e11 5e10 settle 1 measure 1",
+                                          "sweep motor.torque 1e-5 5e-5 1e-5 settle 1 measure 1",
+                                          "sweep metrics.settle 1 5 1 settle 1 measure 1"};
+    for (size_t i = 0; i < sizeof refused / sizeof refused[0]; i++) {
+        ENSURE(run_c(refused[i], out, sizeof out, err, sizeof err) == 1);
+        ENSURE(strstr(err, "does not change the simulation") && strstr(err, "every point would give the same numbers"));
+    }
+    ENSURE(run_c("set motor.mode torque; sweep motor.torque 1e-5 5e-5 2e-5 settle 1 measure 1", out, sizeof out, err,
+                 sizeof err) == 0);
+    ENSURE(strstr(out, "motor.torque[N*m],speed[m/s]") != NULL);
+}

@@ -5,6 +5,31 @@
 
 #include <string.h>
 
+/* A copy with the parts that the modes in force leave unused cleared. */
+static void effective(const amph_compiled *in, amph_compiled *out) {
+    *out = *in;
+    out->build_key = 0;   /* it hashes parameters that may not matter */
+    out->opt.settle = 0.0; /* read by the console's `metrics`, not by a world */
+    if (out->motor.mode == AMPH_MOTOR_SPEED) {
+        out->motor.torque = 0.0;
+        out->motor.omega0 = 0.0;
+    } else {
+        out->motor.omega = 0.0;
+    }
+    if (out->frame.rigid) out->frame.k_theta = out->frame.c_theta = 0.0;
+    if (!out->water.added_mass) out->water.m_add[0] = out->water.m_add[1] = 0.0;
+    if (out->water.model == AMPH_WATER_NONE) memset(&out->water.foot, 0, sizeof out->water.foot);
+}
+
+int amph_compiled_same_simulation(const amph_compiled *a, const amph_compiled *b) {
+    /* compiled structs are zeroed before they are filled, so that their
+       padding compares equal too */
+    amph_compiled ea, eb;
+    effective(a, &ea);
+    effective(b, &eb);
+    return memcmp(&ea, &eb, sizeof ea) == 0;
+}
+
 int amph_compile(const amph_model *m, amph_compiled *c, amph_err *err) {
     if (amph_model_check(m, err) < 0) return -1;
     memset(c, 0, sizeof *c);

@@ -130,6 +130,23 @@ int amph_sweep_run(const amph_model *base, const amph_sweep_def *def, amph_sweep
             return -1;
         }
     }
+    /* A parameter that changes nothing a world reads (robot.E, or
+       motor.torque in speed mode) would give n identical rows. */
+    if (n > 1) {
+        amph_model a = *base, b = *base;
+        amph_param_set(&a, def->param, out->x[0], NULL);
+        amph_param_set(&b, def->param, out->x[n - 1], NULL);
+        amph_compiled ca, cb;
+        if (amph_compile(&a, &ca, NULL) == 0 && amph_compile(&b, &cb, NULL) == 0 &&
+            amph_compiled_same_simulation(&ca, &cb)) {
+            amph_errf(err, "%s does not change the simulation as set up here (motor.mode %s, robot.rigid %d, "
+                           "water.added_mass %d): every point would give the same numbers",
+                      def->param->name, base->motor_mode == AMPH_MOTOR_SPEED ? "speed" : "torque", base->rigid,
+                      base->added_mass);
+            amph_sweep_result_free(out);
+            return -1;
+        }
+    }
 
     long cores = sysconf(_SC_NPROCESSORS_ONLN);
     int threads = def->threads > 0 ? def->threads : (cores > 0 ? (int)cores : 1);

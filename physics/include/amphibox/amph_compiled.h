@@ -83,6 +83,13 @@ typedef struct amph_compiled {
 /// Checks the spec (amph_model_check) and compiles it into out.
 AMPH_API int amph_compile(const amph_model *spec, amph_compiled *out, amph_err *err);
 
+/// 1 when a and b simulate the same thing: equal in every part a world
+/// built or stepped from them reads, where parts that the mode in force
+/// leaves unused (the torque in speed mode, the speed in torque mode, the
+/// leg joints of a rigid robot, added mass when it is off, the metrics'
+/// settle time) do not count.
+AMPH_API int amph_compiled_same_simulation(const amph_compiled *a, const amph_compiled *b);
+
 /// The build key of a spec: an FNV-1a hash of the values of every parameter
 /// whose table row says it rebuilds the world.
 AMPH_API uint64_t amph_build_key(const amph_model *spec);

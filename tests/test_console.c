@@ -824,3 +824,18 @@ AMPH_TEST(console, sweep_of_a_parameter_with_no_effect_is_refused) {
                  sizeof err) == 0);
     ENSURE(strstr(out, "motor.torque[N*m],speed[m/s]") != NULL);
 }
+
+AMPH_TEST(console, sizes_are_refused_up_front) {
+    /* What a user can ask for has a limit, refused before anything is
+       allocated, the limit in the message. */
+    char out[4096], err[1024];
+    ENSURE(run_c("sweep motor.omega 20 30 5 measure 1e5 threads 2", out, sizeof out, err, sizeof err) == 1);
+    ENSURE(strstr(err, "1e+08 steps a point, more than a point may record (1e+07)") != NULL);
+    ENSURE(run_c("set render.width 16384; set render.height 16384; snapshot big.png", out, sizeof out, err,
+                 sizeof err) == 1);
+#if AMPH_HAS_RENDER
+    ENSURE(strstr(err, "more than the 33.6 Mpx (8192 x 4096) a frame may have") != NULL);
+#endif
+    ENSURE(run_c("run 1e5", out, sizeof out, err, sizeof err) == 1);
+    ENSURE(strstr(err, "more than one run may record") != NULL);
+}

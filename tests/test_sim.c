@@ -492,3 +492,53 @@ AMPH_TEST(sim, run_stops_at_the_end_of_the_pool) {
     ENSURE(rc < 0 && strstr(e.msg, "reached the end of the pool") && strstr(e.msg, "world.pool_length longer"));
     ENSURE_RANGE(t, 11.0, 16.0);
 }
+
+/* Pushes the history after every step; notes the centre of mass at t_mark. */
+typedef struct hist_ctx {
+    amph_scene_history *h;
+    double t_mark, x_mark;
+} hist_ctx;
+
+static int push_history(void *ctx, const amph_sim *s, amph_err *err) {
+    hist_ctx *hc = ctx;
+    amph_scene_history_push(hc->h, s);
+    if (fabs(amph_sim_time(s) - hc->t_mark) < 0.5e-5) {
+        amph_state st;
+        amph_sim_state(s, &st);
+        hc->x_mark = st.com_x;
+    }
+    return 0;
+}
+
+AMPH_TEST(sim, history_is_bounded_by_time_not_steps) {
+    /* At sim.dt 1e-5 s (150,000 steps in 1.5 s) the pictures' history still
+       spans the whole run, so a still has its 1 s trail and the HUD's speed
+       is the mean over the last second: (x(1.5) - x(0.5)) / 1 s. */
+    amph_model m = defaults();
+    m.motor_omega = 34.0;
+    m.dt = 1e-5;
+    amph_compiled cm;
+    amph_err e;
+    amph_sim *s = sim_from(&m, &cm, &e);
+    ENSURE(s != NULL);
+    amph_scene_history *h = calloc(1, sizeof *h);
+    amph_scene *sc = amph_scene_create(NULL);
+    ENSURE(h && sc);
+    hist_ctx hc = {h, 0.5, NAN};
+    ENSURE(amph_sim_run_observed(s, &cm, 1.5, NULL, push_history, &hc, &e) == 0);
+    const size_t last = (h->n - 1) % AMPH_HISTORY_LEN;
+    ENSURE(h->n < AMPH_HISTORY_LEN);                 /* every sample kept: 3000, not 150,000 */
+    ENSURE_NEAR(h->t[last] - h->t[0], 1.5, 1e-3);    /* the ring spans the run */
+    amph_scene_opts o = {0, 1.0, 1.0, 0.0};
+    amph_scene_fill(s, h, &o, sc);
+    amph_state st;
+    amph_sim_state(s, &st);
+    const double want = (st.com_x - hc.x_mark) / 1.0 / m.L_h;
+    fprintf(stderr, "  HUD speed %.5f BL/s, over the last second %.5f\n", sc->speed_bl, want);
+    ENSURE(isfinite(hc.x_mark) && want > 0.1);
+    ENSURE_NEAR(sc->speed_bl, want, 0.01 * want);
+    ENSURE(sc->ntrails == 2 && sc->trail[0].n > 1000); /* a trail of 1 s: 2000 samples, thinned to the cap */
+    amph_scene_destroy(sc);
+    free(h);
+    amph_sim_destroy(s);
+}

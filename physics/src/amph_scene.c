@@ -212,9 +212,12 @@ static void foot_mid(const amph_sim *s, int i, double *x, double *y) {
 }
 
 void amph_scene_history_push(amph_scene_history *h, const amph_sim *s) {
-    size_t k = h->n % AMPH_HISTORY_LEN;
     amph_state st;
     amph_sim_state(s, &st);
+    /* closer than the spacing to the sample before the newest: the newest
+       moves on to now instead (trails still end at the feet) */
+    if (h->n >= 2 && st.t - h->t[(h->n - 2) % AMPH_HISTORY_LEN] < AMPH_HISTORY_SPACING) h->n--;
+    size_t k = h->n % AMPH_HISTORY_LEN;
     h->t[k] = st.t;
     h->com_x[k] = st.com_x;
     for (int i = 0; i < 2; i++) {

@@ -39,11 +39,19 @@ static void usage(FILE *f) {
 }
 
 /// Reads all of standard input into a new string (NULL on error).
-static char *read_stdin(void) {
+/// Reads all of standard input into a new string; NULL, with the reason in
+/// why, when it cannot be read, holds a NUL byte or passes 64 MiB (as much as
+/// `source` reads).
+static char *read_stdin(const char **why) {
     size_t cap = 4096, len = 0;
     char *buf = malloc(cap);
+    *why = "out of memory";
     while (buf) {
         if (len + 1 >= cap) {
+            if (cap >= (64u << 20)) {
+                *why = "it is larger than 64 MiB";
+                break;
+            }
             char *nb = realloc(buf, cap * 2);
             if (!nb) break;
             buf = nb;
@@ -52,9 +60,15 @@ static char *read_stdin(void) {
         size_t got = fread(buf + len, 1, cap - 1 - len, stdin);
         len += got;
         if (got == 0) {
-            if (ferror(stdin)) break;
+            if (ferror(stdin)) {
+                *why = strerror(errno ? errno : EIO);
+                break;
+            }
             buf[len] = '\0';
-            if (memchr(buf, '\0', len)) break;
+            if (memchr(buf, '\0', len)) {
+                *why = "it holds a NUL byte (not a text script)";
+                break;
+            }
             return buf;
         }
     }
@@ -63,9 +77,10 @@ static char *read_stdin(void) {
 }
 
 static int run_stdin(amph_console *c) {
-    char *text = read_stdin();
+    const char *why;
+    char *text = read_stdin(&why);
     if (!text) {
-        fprintf(stderr, "amphibox: cannot read standard input (or it holds a NUL byte)\n");
+        fprintf(stderr, "amphibox: cannot read standard input: %s\n", why);
         return -1;
     }
     int rc = amph_console_exec(c, text, "<stdin>");

@@ -115,6 +115,11 @@ amph_render_config amph_render_config_default(void) {
 int amph_render_config_check(const amph_render_config *c, amph_err *err) {
     if (c->width < 1 || c->width > 16384 || c->height < 1 || c->height > 16384)
         return amph_errf(err, "render size %dx%d: width and height must be 1..16384 px", c->width, c->height);
+    /* a frame is drawn, read back and converted in memory: 8192 x 4096 px is
+       128 MiB of RGBA, and the most one frame may have */
+    if ((long long)c->width * c->height > 8192LL * 4096LL)
+        return amph_errf(err, "render size %dx%d: %.1f Mpx is more than the %.1f Mpx (8192 x 4096) a frame may have",
+                         c->width, c->height, (double)c->width * c->height / 1e6, 8192.0 * 4096.0 / 1e6);
     if (c->fps < 1 || c->fps > 240) return amph_errf(err, "render.fps %d: must be 1..240", c->fps);
     if (c->aa != 0 && c->aa != 1 && c->aa != 4 && c->aa != 8)
         return amph_errf(err, "render.aa %d: must be 0 (none), 1 (edge coverage), 4 or 8 (MSAA samples)", c->aa);

@@ -151,8 +151,15 @@ AMPH_API int amph_experiment_point(const amph_compiled *cm, double settle, doubl
 /// that differ in count between a and b come from b. out may alias b.
 AMPH_API void amph_scene_lerp(const amph_scene *a, const amph_scene *b, double u, amph_scene *out);
 
-/// Samples kept for trails and the strip chart (one per step, newest last).
-#define AMPH_HISTORY_LEN 8192
+/// Samples kept for trails and the strip chart (newest last): one a step,
+/// but never closer than AMPH_HISTORY_SPACING in simulated time, so that
+/// what the ring holds is bounded by time, not by steps: 16384 samples of
+/// at least 0.5 ms are 8.2 s, the longest trail (render.trail 8 s) at any
+/// sim.dt.
+#define AMPH_HISTORY_LEN 16384
+/// s, the least simulated time between two kept samples (a step shorter
+/// than this replaces the newest sample instead of adding one).
+#define AMPH_HISTORY_SPACING 5e-4
 
 /// What a frame shows of the past: each foot's path and horizontal force.
 /// Push once a step (amph_scene_history_push) while filming.

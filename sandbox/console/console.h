@@ -233,7 +233,7 @@ typedef struct amph_console_module {
     void (*run_end)(void *ctx, amph_console *c, const amph_sim *s);
     /// The world was built anew: forget what was kept of the old one.
     void (*world_changed)(void *ctx);
-    /// At the end of a successful program (amph_console_finish).
+    /// At the end of the program, successful or not (amph_console_finish).
     int (*finish)(void *ctx, amph_console *c, amph_err *err);
     /// When the console is destroyed.
     void (*destroy)(void *ctx);
@@ -249,8 +249,9 @@ void *amph_console_module_ctx(const amph_console *c, const char *name);
 /// (units.h). Does not range-check (amph_param_set does).
 int amph_console_parse_value(const amph_param *p, const char *text, double *value, amph_err *err);
 
-/// At the end of a successful program: runs every module's finish hook (the
-/// film finalises a clip left recording and says so). 0 or negative.
+/// At the end of the program, successful or not: runs every module's finish
+/// hook (the film finalises a clip left recording, keeps it and says so).
+/// 0 or negative.
 int amph_console_finish(amph_console *c, amph_err *err);
 
 /// Registers the core commands (set, get, list, ..., help, quit); done by

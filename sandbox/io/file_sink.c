@@ -316,7 +316,7 @@ int amph_file_sink_open(amph_sink *out, const char *path, amph_err *err) {
         if (s) fs_free(s);
         return amph_errf(err, "out of memory opening '%s'", path);
     }
-    int fd = -1, made_folder = 0;
+    int fd = -1, made_folder = 0, mkdir_errno = 0;
     for (int tries = 0; tries < 100 && fd < 0; tries++) {
         temp_name(s->temp, len + 64, target, dirlen, base);
         fd = open(s->temp, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
@@ -330,6 +330,7 @@ int amph_file_sink_open(amph_sink *out, const char *path, amph_err *err) {
                 continue;
             }
             if (errno == EEXIST) continue;
+            mkdir_errno = errno; /* ENOENT: a folder further up is missing */
             errno = ENOENT;
         }
         if (fd < 0 && errno != EEXIST) break;
@@ -340,6 +341,8 @@ int amph_file_sink_open(amph_sink *out, const char *path, amph_err *err) {
         char dir[512];
         snprintf(dir, sizeof dir, "%.*s", dirlen > 1 ? (int)dirlen - 1 : 1, dirlen ? s->target : ".");
         fs_free(s);
+        if (e == ENOENT && mkdir_errno && mkdir_errno != ENOENT)
+            return amph_errf(err, "cannot write '%s': cannot make folder '%s': %s", path, dir, strerror(mkdir_errno));
         if (e == ENOENT) return amph_errf(err, "cannot write '%s': folder '%s' does not exist", path, dir);
         if (e == ENOTDIR) return amph_errf(err, "cannot write '%s': a part of '%s' is a file, not a folder", path, dir);
         return amph_errf(err, "cannot write '%s': %s", path, strerror(e));

@@ -41,7 +41,8 @@ int amph_film_snapshot(amph_film *f, const amph_sim *s, const amph_view *v, cons
 /// Starts a clip at path (size, fps and encoder fixed until stop); frames are
 /// added by the runs that follow. Refused while one is recording.
 int amph_film_start(amph_film *f, const amph_view *v, const char *path, amph_err *err);
-/// Finalises the clip (renames it onto its path). Refused when none is open.
+/// Finalises the clip (renames it onto its path). Refused when none is open;
+/// a clip of no frames is dropped, leaving no file, and reported as an error.
 int amph_film_stop(amph_film *f, amph_err *err);
 /// Drops the clip being recorded, leaving no file.
 void amph_film_abort(amph_film *f);

@@ -27,7 +27,7 @@ target_compile_definitions(amph_tests PRIVATE
   AMPH_HAS_RENDER=$<BOOL:${AMPHIBOX_RENDER}>)
 add_dependencies(amph_tests amphibox)
 
-foreach(suite hydro model modes sim terrain determinism metrics oscillation reference paper console readme interrupt outputs)
+foreach(suite hydro model modes sim terrain determinism metrics oscillation reference paper console readme interrupt progress outputs)
   add_test(NAME ${suite} COMMAND amph_tests ${suite}.)
 endforeach()
 # The console's tests run the program, which may open EGL: one-time leaks

@@ -25,6 +25,7 @@ typedef struct session {
 } session;
 
 static int start(session *s, const char *cwd) {
+    signal(SIGPIPE, SIG_IGN);
     int p[2];
     if (pipe(p) != 0) return -1;
     s->out = tmpfile();
@@ -49,7 +50,24 @@ static int start(session *s, const char *cwd) {
 }
 
 static void say(session *s, const char *text) {
-    if (write(s->in, text, strlen(text)) < 0) perror("write");
+    if (write(s->in, text, strlen(text)) < 0) perror("write"); /* EPIPE: it ended early (SIGPIPE ignored) */
+}
+
+/* Waits (up to 20 s: sanitizer builds start slowly) until the program's
+   standard output holds text, so that a signal reaches the console itself
+   and not a program still starting. 1 when it does. */
+static int wait_for(session *s, const char *text) {
+    static char buf[65536];
+    for (int i = 0; i < 1000; i++) {
+        ssize_t n = pread(fileno(s->out), buf, sizeof buf - 1, 0);
+        if (n > 0) {
+            buf[n] = '\0';
+            if (strstr(buf, text)) return 1;
+        }
+        struct timespec t = {0, 20000000};
+        nanosleep(&t, NULL);
+    }
+    return 0;
 }
 
 static void nap(double seconds) {
@@ -81,7 +99,8 @@ AMPH_TEST(interrupt, run_stops_and_the_session_goes_on) {
     session s;
     ENSURE(start(&s, "/tmp") == 0);
     say(&s, "set world.pool_length 100; set motor.omega 34\nrun 2500\n"); /* several s of wall time */
-    nap(0.8);
+    ENSURE(wait_for(&s, "amphibox> run 2500")); /* the run has started */
+    nap(0.5);
     ENSURE(kill(s.pid, SIGINT) == 0);
     nap(0.3);
     say(&s, "get motor.omega\nmetrics\nquit\n");
@@ -97,7 +116,8 @@ AMPH_TEST(interrupt, run_stops_and_the_session_goes_on) {
 AMPH_TEST(interrupt, at_the_prompt_the_line_is_dropped) {
     session s;
     ENSURE(start(&s, "/tmp") == 0);
-    nap(0.3);
+    ENSURE(wait_for(&s, "amphibox> ")); /* at the prompt */
+    nap(0.2);
     ENSURE(kill(s.pid, SIGINT) == 0);
     nap(0.2);
     say(&s, "echo still here\nquit\n");
@@ -112,7 +132,8 @@ AMPH_TEST(interrupt, sweep_stops_and_writes_nothing) {
     session s;
     ENSURE(start(&s, dir) == 0);
     say(&s, "sweep motor.omega 10 50 0.05 out x.csv\n"); /* 801 points: about 15 s */
-    nap(1.0);
+    ENSURE(wait_for(&s, "amphibox> sweep"));
+    nap(0.5);
     ENSURE(kill(s.pid, SIGINT) == 0);
     nap(0.5);
     say(&s, "echo after\nquit\n");

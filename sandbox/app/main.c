@@ -31,6 +31,7 @@ static void usage(FILE *f) {
             "  --help        show this help\n"
             "  --version     show the version\n"
             "  --params-md   print the parameter table as Markdown (the README's copy)\n"
+            "  --man         print the manual page amphibox(1), made from the same tables\n"
             "  --progress[=S]  report the progress of run, record and sweep every S seconds\n"
             "                (default 5) as lines on standard error; on a terminal it shows\n"
             "                as one line rewritten in place without this option\n"

@@ -839,3 +839,16 @@ AMPH_TEST(console, sizes_are_refused_up_front) {
     ENSURE(run_c("run 1e5", out, sizeof out, err, sizeof err) == 1);
     ENSURE(strstr(err, "more than one run may record") != NULL);
 }
+
+AMPH_TEST(console, messages_say_what_matters) {
+    /* a value just past a bound shows the digits that put it there; an
+       unknown word of 2000 characters is named by its start only */
+    char out[4096], err[4096];
+    ENSURE(run_c("set render.trail 8.0000001", out, sizeof out, err, sizeof err) == 1);
+    ENSURE(!strcmp(err, "-c: set: render.trail: value 8.0000001 s is out of range [0, 8] s\n"));
+    char word[2001];
+    memset(word, 'x', 2000);
+    word[2000] = '\0';
+    ENSURE(run_c(word, out, sizeof out, err, sizeof err) == 1);
+    ENSURE(strlen(err) < 120 && strstr(err, "unknown command or parameter 'xxxx") && strstr(err, "...'"));
+}

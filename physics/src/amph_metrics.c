@@ -44,7 +44,8 @@ int amph_metrics_compute(const amph_trace *tr, double t_begin, const amph_compil
     size_t first = 0;
     while (first < tr->n && tr->s[first].t < t_begin) first++;
     if (tr->n < 2 || first + 1 >= tr->n)
-        return amph_errf(err, "metrics: no samples after t = %.3f s (run longer than metrics.settle?)", t_begin);
+        return amph_errf(err, "metrics: no samples after t = %.3f s (run longer than metrics.settle?)",
+                         t_begin > 0.0 ? t_begin : 0.0);
     const amph_sample *s = tr->s;
     const size_t last = tr->n - 1;
     const double t1 = s[last].t, th1 = s[last].rotor_angle;

@@ -6,6 +6,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "amph_compiled.h"
@@ -115,6 +116,16 @@ double amph_param_get(const amph_model *m, const amph_param *p) { return amph_pa
 
 static void format_number(double v, char *buf, size_t n) { snprintf(buf, n, "%.6g", v); }
 
+/* A value in a message about its range: as many digits as it takes to tell
+   it from the bound it passes (8.0000001, not 8, against [0, 8]). */
+static void format_against(double v, double lo, double hi, char *buf, size_t n) {
+    for (int digits = 6; digits <= 17; digits++) {
+        snprintf(buf, n, "%.*g", digits, v);
+        double shown = strtod(buf, NULL);
+        if ((v < lo && shown < lo) || (v > hi && shown > hi) || (v >= lo && v <= hi)) return;
+    }
+}
+
 void amph_param_format_range(const amph_param *p, char *buf, size_t n) {
     if (p->kind == AMPH_ENUM || (p->kind == AMPH_INT && p->choices)) {
         snprintf(buf, n, "%s", p->choices);
@@ -138,8 +149,10 @@ int amph_param_store(void *m, const amph_param *p, double v, amph_err *err) {
     const char *sep = unit[0] ? " " : "";
     if (!isfinite(v))
         return amph_errf(err, "%s: value %s is not a finite number", p->name, val);
-    if (v < p->min || v > p->max)
+    if (v < p->min || v > p->max) {
+        format_against(v, p->min, p->max, val, sizeof val);
         return amph_errf(err, "%s: value %s%s%s is out of range %s%s%s", p->name, val, sep, unit, range, sep, unit);
+    }
     char *base = (char *)m + p->offset;
     if (p->kind == AMPH_REAL) {
         *(double *)base = v;

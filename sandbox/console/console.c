@@ -488,7 +488,9 @@ static int dispatch(amph_console *c, const frame *f, const amph_words *w) {
             const char *s =
                 hint[0] ? NULL : amph_console_suggest(c, name, AMPH_SUGGEST_COMMANDS | AMPH_SUGGEST_PARAMS);
             if (s) snprintf(hint, sizeof hint, " (did you mean '%s'?)", s);
-            report(c, f, w->line, "unknown command or parameter '%s'%s", name, hint);
+            /* a long word is shown by its start only */
+            report(c, f, w->line, "unknown command or parameter '%.64s%s'%s", name, strlen(name) > 64 ? "..." : "",
+                   hint);
             return -1;
         }
         /* Quake cvar style: NAME prints it, NAME VALUE sets it. */

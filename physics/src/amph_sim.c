@@ -437,8 +437,7 @@ amph_sim *amph_sim_create(const amph_compiled *cm, amph_err *err) {
             s->pool_x1 = x1;
         }
     }
-    s->reach_front = cm->geom.foot[0].x + cm->geom.foot[0].r2;
-    s->reach_hind = cm->geom.foot[1].x;
+    s->reach = fmax(fabs(cm->geom.foot[0].x) + cm->geom.foot[0].r2, fabs(cm->geom.foot[1].x) + cm->geom.foot[1].r2);
     return s;
 }
 
@@ -518,8 +517,9 @@ static int check_state(amph_sim *s, const amph_compiled *cm, amph_err *err) {
             return amph_errf(err, "sim: at t = %.4f s the robot left the scene (%.4g m %s the waterline)", s->t,
                              fabs(b.y), b.y < 0.0 ? "below" : "above");
         if (k == 0 && s->pool_check) {
-            const double c = cos(b.angle);
-            const double front = b.x + c * s->reach_front, hind = b.x + c * s->reach_hind;
+            /* the feet reach at most this far from the axis, whatever the
+               body's angle (no cosine a step) */
+            const double front = b.x + s->reach, hind = b.x - s->reach;
             if (front >= s->pool_x1 - 1e-3)
                 return amph_errf(err, "sim: at t = %.1f s the robot reached the end of the pool (x = %.4g m); make "
                                       "world.pool_length longer (now %g m)", s->t, front, s->pool_x1);

@@ -36,7 +36,7 @@ struct amph_sim {
     double com_y0;         /* m, the robot's centre of mass height at the start */
     int pool_check;        /* 1: stop at the ends of the pool the robot starts in */
     double pool_x0, pool_x1;      /* m, its ends */
-    double reach_front, reach_hind; /* m, the feet's farthest points along the body's x */
+    double reach;          /* m, how far the feet reach from the axis */
     int profile;           /* time the Box2D step (benchmarks) */
     double box2d_s;
 };

@@ -847,8 +847,8 @@ AMPH_TEST(console, messages_say_what_matters) {
     ENSURE(run_c("set render.trail 8.0000001", out, sizeof out, err, sizeof err) == 1);
     ENSURE(!strcmp(err, "-c: set: render.trail: value 8.0000001 s is out of range [0, 8] s\n"));
     char word[2001];
-    memset(word, 'x', 2000);
+    memset(word, 'q', 2000);
     word[2000] = '\0';
     ENSURE(run_c(word, out, sizeof out, err, sizeof err) == 1);
-    ENSURE(strlen(err) < 120 && strstr(err, "unknown command or parameter 'xxxx") && strstr(err, "...'"));
+    ENSURE(strlen(err) < 120 && strstr(err, "unknown command or parameter 'qqqq") && strstr(err, "...'"));
 }

@@ -47,6 +47,10 @@ set_tests_properties(install PROPERTIES LABELS install TIMEOUT 600)
 add_executable(amph_bench bench.c)
 target_compile_options(amph_bench PRIVATE ${AMPH_WARNINGS})
 target_link_libraries(amph_bench PRIVATE amph_console amph_physics_private)
+add_executable(amph_bench_memory bench_memory.c)
+target_compile_options(amph_bench_memory PRIVATE ${AMPH_WARNINGS})
+target_compile_definitions(amph_bench_memory PRIVATE AMPHIBOX_EXE="$<TARGET_FILE:amphibox>")
+add_dependencies(amph_bench_memory amphibox)
 
 # ---- console fuzzer (sandbox: console fuzz block) --------------------------
 # libFuzzer target for the console; needs clang. Build it in its own tree:

@@ -311,19 +311,19 @@ AMPH_TEST(console, compiled_model_follows_the_spec) {
     /* A parameter that needs no rebuild reaches the world between two runs
        without a rebuild (and a reset of one does not rebuild either); one
        that rebuilds says so; a view setting never touches the world. The
-       eccentric turns at exactly motor.omega in speed mode, so the trace's
-       last speed tells which value the steps used. */
+       eccentric turns at exactly motor.omega in speed mode, so the last
+       sample's speed tells which value the steps used. */
     fixture fx;
     ENSURE(fx_open(&fx) == 0);
     ENSURE(amph_console_exec(fx.c, "set motor.omega 20; run 0.2", "-c") == 0);
-    const amph_trace *tr = amph_console_trace(fx.c);
-    ENSURE_NEAR(tr->s[tr->n - 1].rotor_speed, 20.0, 0.0);
+    const amph_meter *mt = amph_console_meter(fx.c);
+    ENSURE_NEAR(amph_meter_last(mt)->rotor_speed, 20.0, 0.0);
     ENSURE(amph_console_exec(fx.c, "set motor.omega 30; run 0.2", "-c") == 0);
-    ENSURE_NEAR(tr->s[tr->n - 1].rotor_speed, 30.0, 0.0);
-    ENSURE_NEAR(tr->s[tr->n - 1].t, 0.4, 1e-9); /* the same world went on */
+    ENSURE_NEAR(amph_meter_last(mt)->rotor_speed, 30.0, 0.0);
+    ENSURE_NEAR(amph_meter_last(mt)->t, 0.4, 1e-9); /* the same world went on */
     ENSURE(amph_console_exec(fx.c, "reset motor.omega; run 0.1; set render.width 640; set camera.y 0.1; run 0.1", "-c") == 0);
-    ENSURE_NEAR(tr->s[tr->n - 1].rotor_speed, 24.0, 0.0);
-    ENSURE_NEAR(tr->s[tr->n - 1].t, 0.6, 1e-9);
+    ENSURE_NEAR(amph_meter_last(mt)->rotor_speed, 24.0, 0.0);
+    ENSURE_NEAR(amph_meter_last(mt)->t, 0.6, 1e-9);
     ENSURE(!strcmp(take(fx.out), ""));
     ENSURE(amph_console_exec(fx.c, "set foot.r2 6mm; run 0.1", "-c") == 0);
     ENSURE(!strcmp(take(fx.out), "world rebuilt (foot.r2 changed): t = 0\n"));
@@ -414,7 +414,11 @@ AMPH_TEST(console, run_and_metrics) {
     ENSURE(fx_open(&fx) == 0);
     ENSURE(amph_console_exec(fx.c, "metrics", "-c") < 0);
     ENSURE(!strcmp(take(fx.err), "-c: metrics: no run yet (run SECONDS first)\n"));
-    ENSURE(amph_console_exec(fx.c, "set metrics.settle 0.2; run 1; metrics", "-c") == 0);
+    /* the run is measured from the settle time it started with */
+    ENSURE(amph_console_exec(fx.c, "set metrics.settle 0.3; run 1; set metrics.settle 0.2; metrics", "-c") < 0);
+    ENSURE(!strcmp(take(fx.err), "-c: metrics: metrics.settle is 0.2 s but the last run was measured from 0.3 s "
+                                 "after its start: run again to measure with the new value\n"));
+    ENSURE(amph_console_exec(fx.c, "run 1; metrics", "-c") == 0);
     const char *out = take(fx.out);
     const char *names[] = {"window ", "periods ", "speed ", "speed ", "pitch_min ", "pitch_max ",
                            "pitch_amp ", "omega_mean ", "power ", "cot ", "phase_fy "};
@@ -428,25 +432,25 @@ AMPH_TEST(console, run_and_metrics) {
         ENSURE((size_t)(end - line) > ul && !strncmp(end - ul, units[i], ul));
         line = end + 1;
     }
-    const amph_trace *tr = amph_console_trace(fx.c);
-    ENSURE(tr->n >= 1000 && tr->n <= 1001); /* one sample per step, maybe one at the start */
+    /* one sample per step, and one of the starting state */
+    ENSURE(amph_meter_count(amph_console_meter(fx.c)) == 1001);
     fx_close(&fx);
 }
 
 AMPH_TEST(console, run_rebuilds_only_when_needed) {
     fixture fx;
     ENSURE(fx_open(&fx) == 0);
-    const amph_trace *tr = amph_console_trace(fx.c);
+    const amph_meter *mt = amph_console_meter(fx.c);
     ENSURE(amph_console_exec(fx.c, "run 0.2", "-c") == 0);
     ENSURE(take(fx.out)[0] == '\0');
-    /* rebuild = 0: the running world goes on; the trace holds the last run only */
+    /* rebuild = 0: the running world goes on; the meter holds the last run only */
     ENSURE(amph_console_exec(fx.c, "set motor.omega 30; run 0.1", "-c") == 0);
     ENSURE(take(fx.out)[0] == '\0');
-    ENSURE(tr->n >= 100 && tr->n <= 101 && tr->s[0].t > 0.2 - 1e-9);
+    ENSURE(amph_meter_count(mt) == 101 && amph_meter_first(mt)->t > 0.2 - 1e-9);
     /* rebuild = 1 */
     ENSURE(amph_console_exec(fx.c, "set foot.r1 11mm; run 0.1", "-c") == 0);
     ENSURE(!strcmp(take(fx.out), "world rebuilt (foot.r1 changed): t = 0\n"));
-    ENSURE(tr->n >= 100 && tr->n <= 101 && tr->s[0].t < 0.01);
+    ENSURE(amph_meter_count(mt) == 101 && amph_meter_first(mt)->t == 0.0);
     ENSURE(amph_console_exec(fx.c, "reset; run 0.1", "-c") == 0);
     ENSURE(!strcmp(take(fx.out), "world rebuilt (reset): t = 0\n"));
     ENSURE(amph_console_exec(fx.c, "run -1", "-c") < 0);
@@ -829,15 +833,17 @@ AMPH_TEST(console, sizes_are_refused_up_front) {
     /* What a user can ask for has a limit, refused before anything is
        allocated, the limit in the message. */
     char out[4096], err[1024];
-    ENSURE(run_c("sweep motor.omega 20 30 5 measure 1e5 threads 2", out, sizeof out, err, sizeof err) == 1);
-    ENSURE(strstr(err, "1e+08 steps a point, more than a point may record (1e+07)") != NULL);
+    ENSURE(run_c("sweep motor.omega 20 30 5 measure 1e6 threads 2", out, sizeof out, err, sizeof err) == 1);
+    ENSURE(strstr(err, "settle 15 s + measure 1e+06 s at sim.dt 0.001 s is 1e+09 steps a point, more than a point "
+                       "may take (1e+08)") != NULL);
     ENSURE(run_c("set render.width 16384; set render.height 16384; snapshot big.png", out, sizeof out, err,
                  sizeof err) == 1);
 #if AMPH_HAS_RENDER
     ENSURE(strstr(err, "more than the 33.6 Mpx (8192 x 4096) a frame may have") != NULL);
 #endif
-    ENSURE(run_c("run 1e5", out, sizeof out, err, sizeof err) == 1);
-    ENSURE(strstr(err, "more than one run may record") != NULL);
+    ENSURE(run_c("run 2e6", out, sizeof out, err, sizeof err) == 1);
+    ENSURE(strstr(err, "2e+06 s at sim.dt 0.001 s is 2e+09 steps, more than one run may take (1e+09); split it") !=
+           NULL);
 }
 
 AMPH_TEST(console, messages_say_what_matters) {

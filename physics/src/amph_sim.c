@@ -600,10 +600,9 @@ void amph_trace_free(amph_trace *tr) {
     tr->n = tr->cap = 0;
 }
 
-static void record(const amph_sim *s, amph_trace *tr) {
+void amph_sim_sample(const amph_sim *s, amph_sample *p) {
     amph_state st;
     amph_sim_state(s, &st);
-    amph_sample *p = &tr->s[tr->n++];
     p->t = st.t;
     p->com_x = st.com_x;
     p->pitch = st.pitch;
@@ -615,6 +614,8 @@ static void record(const amph_sim *s, amph_trace *tr) {
     p->fx_front = st.front.fx;
     p->fx_hind = st.hind.fx;
 }
+
+static void record(const amph_sim *s, amph_trace *tr) { amph_sim_sample(s, &tr->s[tr->n++]); }
 
 int amph_sim_run_observed(amph_sim *s, const amph_compiled *cm, double seconds, amph_trace *tr,
                           amph_step_fn observe, void *ctx, amph_err *err) {
@@ -639,15 +640,32 @@ int amph_sim_run(amph_sim *s, const amph_compiled *cm, double seconds, amph_trac
     return amph_sim_run_observed(s, cm, seconds, tr, NULL, NULL, err);
 }
 
+/* Feeds each step's sample to a meter. */
+static int feed_meter(void *ctx, const amph_sim *s, amph_err *err) {
+    amph_sample smp;
+    amph_sim_sample(s, &smp);
+    return amph_meter_add(ctx, &smp, err);
+}
+
 int amph_experiment_point(const amph_compiled *cm, double settle, double measure, amph_metrics *out,
                           amph_err *err) {
+    amph_meter *m = amph_meter_create(err);
+    if (!m) return -1;
     amph_sim *s = amph_sim_create(cm, err);
-    if (!s) return -1;
-    amph_trace tr = {0};
+    if (!s) {
+        amph_meter_destroy(m);
+        return -1;
+    }
     int rc = amph_sim_run(s, cm, settle, NULL, err);
-    if (rc == 0) rc = amph_sim_run(s, cm, measure, &tr, err);
-    if (rc == 0) rc = amph_metrics_compute(&tr, amph_sim_time(s) - measure - 0.5 * cm->opt.dt, cm, out, err);
-    amph_trace_free(&tr);
+    if (rc == 0) {
+        /* measured from the state after settling (half a step of slack, as
+           the settle time is rounded to whole steps) */
+        amph_meter_begin(m, amph_sim_time(s) - 0.5 * cm->opt.dt);
+        rc = feed_meter(m, s, err);
+    }
+    if (rc == 0) rc = amph_sim_run_observed(s, cm, measure, NULL, feed_meter, m, err);
+    if (rc == 0) rc = amph_meter_read(m, cm, out, err);
     amph_sim_destroy(s);
+    amph_meter_destroy(m);
     return rc;
 }

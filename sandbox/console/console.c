@@ -30,9 +30,10 @@ struct amph_console {
     amph_compiled cm;     ///< compiled from model when cm_ok and !cm_stale
     int cm_ok, cm_stale;
     amph_sim *sim;
-    amph_trace trace;
+    amph_meter *meter;    ///< the last run's samples, measured as it goes
     double run_t0;        ///< s, world time at the start of the last run
-    int have_run;         ///< 1 once a run has filled the trace
+    double run_settle;    ///< s, metrics.settle when it started
+    int have_run;         ///< 1 once a run has fed the meter
     int rebuild;          ///< 1: rebuild the world before its next use
     char rebuild_why[160];///< what marked it, for the "world rebuilt" line
     double max_sim_seconds;
@@ -67,7 +68,7 @@ amph_console *amph_console_create(FILE *out, FILE *errout) {
     c->max_sim_seconds = INFINITY;
     c->writes_allowed = 1;
     amph_err err;
-    if (amph_console_core_register(c, &err) != 0 || amph_sweep_register(c, &err) != 0) {
+    if (!(c->meter = amph_meter_create(&err)) || amph_console_core_register(c, &err) != 0 || amph_sweep_register(c, &err) != 0) {
         amph_console_destroy(c);
         return NULL;
     }
@@ -79,7 +80,7 @@ void amph_console_destroy(amph_console *c) {
     for (size_t i = c->nmods; i-- > 0;)
         if (c->mods[i].destroy) c->mods[i].destroy(c->mods[i].ctx);
     amph_sim_destroy(c->sim);
-    amph_trace_free(&c->trace);
+    amph_meter_destroy(c->meter);
     free(c);
 }
 
@@ -291,7 +292,7 @@ amph_sim *amph_console_world(amph_console *c, amph_err *err) {
     c->rebuild_why[0] = '\0';
     for (size_t i = 0; i < c->nmods; i++)
         if (c->mods[i].world_changed) c->mods[i].world_changed(c->mods[i].ctx);
-    amph_trace_clear(&c->trace);
+    amph_meter_begin(c->meter, 0.0);
     c->have_run = 0;
     return c->sim;
 }
@@ -299,6 +300,9 @@ amph_sim *amph_console_world(amph_console *c, amph_err *err) {
 /* After every step: each module's observer, in the order registered. */
 static int observe_all(void *ctx, const amph_sim *s, amph_err *err) {
     amph_console *c = ctx;
+    amph_sample smp;
+    amph_sim_sample(s, &smp);
+    if (amph_meter_add(c->meter, &smp, err) < 0) return -1;
     if (c->interrupt && *c->interrupt)
         return amph_errf(err, "interrupted at t = %.3f s (the world and every setting are kept)", amph_sim_time(s));
     if (c->progress && (++c->run_progress.steps & 1023u) == 0) {
@@ -324,26 +328,29 @@ int amph_console_run(amph_console *c, double seconds, amph_err *err) {
         return amph_errf(err, "%g s is shorter than one step (sim.dt %g s): it would not move the world", seconds,
                          c->model.dt);
     if (steps > AMPH_CONSOLE_MAX_RUN_STEPS)
-        return amph_errf(err, "%g s at sim.dt %g s is %.3g steps, more than one run may record (%.3g); split it",
+        return amph_errf(err, "%g s at sim.dt %g s is %.3g steps, more than one run may take (%.3g); split it",
                          seconds, c->model.dt, steps, AMPH_CONSOLE_MAX_RUN_STEPS);
     amph_sim *s = amph_console_world(c, err);
     if (!s) return -1;
-    amph_trace_clear(&c->trace);
     c->run_t0 = amph_sim_time(s);
+    c->run_settle = c->model.settle;
+    /* measured from the start plus metrics.settle; the starting state is
+       the first sample */
+    amph_meter_begin(c->meter, c->run_t0 + c->run_settle);
+    amph_sample start;
+    amph_sim_sample(s, &start);
+    if (amph_meter_add(c->meter, &start, err) < 0) return -1;
     c->have_run = 1;
     size_t begun = 0;
     int rc = 0;
     for (; begun < c->nmods && rc == 0; begun++)
         if (c->mods[begun].run_begin) rc = c->mods[begun].run_begin(c->mods[begun].ctx, c, s, err);
-    int any_step = c->interrupt != NULL || c->progress != AMPH_PROGRESS_OFF;
     c->run_progress.wall0 = c->run_progress.last = amph_clock_seconds();
     c->run_progress.sim0 = amph_sim_time(s);
     c->run_progress.total = seconds;
     c->run_progress.steps = 0;
     c->run_progress.shown = 0;
-    for (size_t i = 0; i < c->nmods; i++) any_step |= c->mods[i].step != NULL;
-    if (rc == 0)
-        rc = amph_sim_run_observed(s, amph_sim_model(s), seconds, &c->trace, any_step ? observe_all : NULL, c, err);
+    if (rc == 0) rc = amph_sim_run_observed(s, amph_sim_model(s), seconds, NULL, observe_all, c, err);
     for (size_t i = 0; i < begun; i++)
         if (c->mods[i].run_end) c->mods[i].run_end(c->mods[i].ctx, c, s);
     if (c->run_progress.shown) { /* the terminal's line made clean again */
@@ -369,12 +376,18 @@ int amph_console_finish(amph_console *c, amph_err *err) {
     return 0;
 }
 
-const amph_trace *amph_console_trace(const amph_console *c) { return &c->trace; }
+const amph_meter *amph_console_meter(const amph_console *c) { return c->meter; }
 
 int amph_console_metrics(amph_console *c, amph_metrics *out, amph_err *err) {
-    if (!c->have_run || c->trace.n == 0 || !c->sim) return amph_errf(err, "no run yet (run SECONDS first)");
-    /* the run's own model (its body length and weight), this spec's settle */
-    return amph_metrics_compute(&c->trace, c->run_t0 + c->model.settle, amph_sim_model(c->sim), out, err);
+    if (!c->have_run || !c->sim) return amph_errf(err, "no run yet (run SECONDS first)");
+    /* the run is measured as it goes, from the settle time it started with */
+    if (c->model.settle != c->run_settle)
+        return amph_errf(err,
+                         "metrics.settle is %g s but the last run was measured from %g s after its start: run again "
+                         "to measure with the new value",
+                         c->model.settle, c->run_settle);
+    /* the run's own model (its body length and weight) */
+    return amph_meter_read(c->meter, amph_sim_model(c->sim), out, err);
 }
 
 /* ---------------------------------------------------------------- suggestions */

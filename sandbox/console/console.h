@@ -51,9 +51,10 @@ typedef struct amph_console amph_console;
 #define AMPH_CONSOLE_MAX_MODULES 16
 #define AMPH_CONSOLE_MAX_COMMANDS 128
 
-/// Most steps one `run` may record: the trace holds one sample (80 bytes) per
-/// step, so this is 800 MB, or 2.8 hours at sim.dt = 1 ms.
-#define AMPH_CONSOLE_MAX_RUN_STEPS 1e7
+/// Most steps one `run` may take: a billion steps is about 20 minutes of
+/// wall time (memory does not grow with a run: it is measured as it goes),
+/// 11.6 days of simulated time at sim.dt = 1 ms.
+#define AMPH_CONSOLE_MAX_RUN_STEPS 1e9
 
 /* ---------------------------------------------------------------- life */
 
@@ -151,10 +152,12 @@ amph_sim *amph_console_world(amph_console *c, amph_err *err);
 /// after each step, run_end). A failed run marks the world for rebuilding.
 int amph_console_run(amph_console *c, double seconds, amph_err *err);
 
-/// The last run's samples (empty before the first run).
-const amph_trace *amph_console_trace(const amph_console *c);
+/// The meter of the last run (amph_metrics.h): its sample count, first and
+/// last samples (empty before the first run).
+const amph_meter *amph_console_meter(const amph_console *c);
 
-/// Computes the metrics of the last run from its start plus metrics.settle.
+/// The metrics of the last run, from its start plus metrics.settle (the
+/// value it started with: a changed metrics.settle is refused, run again).
 int amph_console_metrics(amph_console *c, amph_metrics *out, amph_err *err);
 
 /* ---------------------------------------------------------------- streams and limits */

@@ -107,11 +107,12 @@ int amph_sweep_run(const amph_model *base, const amph_sweep_def *def, amph_sweep
         return amph_errf(err, "measure must be a time > 0, got %g s", def->measure);
     size_t n;
     if (amph_sweep_count(def->from, def->to, def->step, &n, err) != 0) return -1;
-    /* each point records its measured part, one sample a step */
-    const double steps = def->measure / base->dt;
-    if (steps > AMPH_SWEEP_MAX_RECORD_STEPS)
-        return amph_errf(err, "measure %g s at sim.dt %g s is %.3g steps a point, more than a point may record (%.3g)",
-                         def->measure, base->dt, steps, AMPH_SWEEP_MAX_RECORD_STEPS);
+    const double steps = (def->settle + def->measure) / base->dt;
+    if (steps > AMPH_SWEEP_MAX_POINT_STEPS)
+        return amph_errf(err,
+                         "settle %g s + measure %g s at sim.dt %g s is %.3g steps a point, more than a point may take "
+                         "(%.3g)",
+                         def->settle, def->measure, base->dt, steps, AMPH_SWEEP_MAX_POINT_STEPS);
 
     double t0 = amph_clock_seconds();
     out->x = malloc(n * sizeof *out->x);

@@ -42,9 +42,9 @@ typedef struct amph_sweep_def {
     volatile sig_atomic_t *cancel;
 } amph_sweep_def;
 
-/// Most steps the measured part of one point may record (80 bytes each: a
-/// point, on each thread, holds its samples until it is measured).
-#define AMPH_SWEEP_MAX_RECORD_STEPS 1e7
+/// Most steps one point may take, settle and measure together (about two
+/// minutes of wall time a point; a point's memory does not grow with it).
+#define AMPH_SWEEP_MAX_POINT_STEPS 1e8
 
 /// The defaults: no parameter, settle 15 s, measure 15 s, all cores.
 amph_sweep_def amph_sweep_default_def(void);

@@ -48,14 +48,68 @@ AMPH_API const amph_metric_def *amph_metric_at(size_t i);
 /// The value of row d in m.
 AMPH_API double amph_metric_value(const amph_metrics *m, const amph_metric_def *d);
 
+/// One sample per step: what the metrics need (SI units, world axes).
+typedef struct amph_sample {
+    double t;            ///< s
+    double com_x;        ///< m, centre of mass of the whole robot
+    double pitch;        ///< rad, + nose up
+    double rotor_angle;  ///< rad, eccentric relative to the body, unwrapped
+    double rotor_speed;  ///< rad/s
+    double motor_power;  ///< W
+    double fy_front, fy_hind, fx_front, fx_hind; ///< N, water force on each foot
+} amph_sample;
+
+/* ---------------------------------------------------------------- meter */
+
+/// A meter takes a run's samples one at a time, as the run goes, and gives
+/// its metrics at any point: memory does not grow with the run's length.
+/// What it keeps: running sums, and the samples whose eccentric angle lies
+/// within one turn of the angle at the start of the window (the window's
+/// start lies among them). In a steady run that is the first turn after
+/// t_begin; when that turn takes more than AMPH_METER_KEEP steps (a stalled
+/// or rocking eccentric in torque mode) every second kept sample is dropped
+/// as often as needed, and the window's start is then found to within as
+/// many steps as were merged (amph_meter_coarse() says how many).
+typedef struct amph_meter amph_meter;
+
+/// Most samples a meter keeps (96 bytes each: 6.3 MB).
+#define AMPH_METER_KEEP 65536
+
+/// A new, empty meter measuring from t = 0. NULL (with a message) when out of memory.
+AMPH_API amph_meter *amph_meter_create(amph_err *err);
+/// Frees it. NULL is accepted.
+AMPH_API void amph_meter_destroy(amph_meter *m);
+/// Forgets every sample; the window will start at the first sample with
+/// t >= t_begin (s). Keeps its memory.
+AMPH_API void amph_meter_begin(amph_meter *m, double t_begin);
+/// Adds the next sample (times increasing). Fails only when out of memory.
+AMPH_API int amph_meter_add(amph_meter *m, const amph_sample *s, amph_err *err);
+/// Samples added since amph_meter_begin (those before t_begin included).
+AMPH_API size_t amph_meter_count(const amph_meter *m);
+/// The first and the last sample added; NULL when none.
+AMPH_API const amph_sample *amph_meter_first(const amph_meter *m);
+AMPH_API const amph_sample *amph_meter_last(const amph_meter *m);
+/// t_begin of the last amph_meter_begin, s.
+AMPH_API double amph_meter_t_begin(const amph_meter *m);
+/// Samples the meter keeps now (at most AMPH_METER_KEEP).
+AMPH_API size_t amph_meter_kept(const amph_meter *m);
+/// 1 when the kept samples were all consecutive (the window's start is
+/// exact); otherwise the most steps one kept sample now stands for.
+AMPH_API size_t amph_meter_coarse(const amph_meter *m);
+
+/// The metrics of the samples so far, under cm (its body length, weight and
+/// motor). The window is cut to a whole number of eccentric turns ending at
+/// the last sample; when it holds no whole turn (a stalled or rocking
+/// eccentric in torque mode, or a motor at rest) the whole span is used and
+/// `periods` is 0. Fails when fewer than two samples lie after t_begin, and
+/// in speed mode with the eccentric turning when the window holds no whole
+/// turn (the run was too short).
+AMPH_API int amph_meter_read(const amph_meter *m, const amph_compiled *cm, amph_metrics *out, amph_err *err);
+
 struct amph_trace;
 
-/// Computes the metrics from the samples with t >= t_begin. The window is cut
-/// to a whole number of eccentric turns ending at the last sample; when it
-/// holds no whole turn (a stalled or rocking eccentric in torque mode, or a
-/// motor at rest) the whole span is used and `periods` is 0. Fails when fewer
-/// than two samples lie after t_begin, and in speed mode with the eccentric
-/// turning when the window holds no whole turn (the run was too short).
+/// The same over a recorded trace: the samples with t >= t_begin, fed to a
+/// meter (so the two give the same figures).
 AMPH_API int amph_metrics_compute(const struct amph_trace *tr, double t_begin, const amph_compiled *cm,
                                   amph_metrics *out, amph_err *err);
 

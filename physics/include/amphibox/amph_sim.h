@@ -103,17 +103,17 @@ AMPH_API double amph_sim_box2d_seconds(const amph_sim *s);
 
 /* ---------------------------------------------------------------- trace */
 
-/// One sample per step: what the metrics need.
-typedef struct amph_sample {
-    double t, com_x, pitch, rotor_angle, rotor_speed, motor_power;
-    double fy_front, fy_hind, fx_front, fx_hind;
-} amph_sample;
-
-/// A growable list of samples, reserved before stepping.
+/// A growable list of every sample of a run, reserved before stepping: one
+/// sample (80 bytes) a step, for tests and programs that want them all. The
+/// console measures with a meter instead (amph_metrics.h), whose memory
+/// does not grow with the run.
 typedef struct amph_trace {
     amph_sample *s;
     size_t n, cap;
 } amph_trace;
+
+/// The sample (amph_metrics.h) of the state after the last step.
+AMPH_API void amph_sim_sample(const amph_sim *s, amph_sample *out);
 
 /// Makes room for at least n more samples. 0 or negative (out of memory).
 AMPH_API int amph_trace_reserve(amph_trace *tr, size_t more, amph_err *err);

@@ -472,6 +472,21 @@ AMPH_TEST(outputs, run_shorter_than_a_step_is_refused) {
     ENSURE(run_c_in(NULL, "set sim.dt 1e-4; run 0.0004") == 0 && g_r.err[0] == '\0');
 }
 
+AMPH_TEST(outputs, sweep_csv_name_must_say_csv) {
+    char dir[] = "/tmp/amph_out_XXXXXX";
+    ENSURE(mkdtemp(dir) != NULL);
+    run_c_in(dir, "sweep motor.omega 24 24 1 settle 0 measure 0.5 out a.txt");
+    ENSURE(g_r.status == 1 &&
+           !strcmp(g_r.err, "-c: sweep: 'a.txt': a sweep is written as CSV, so its name must end in .csv, not .txt\n"));
+    run_c_in(dir, "sweep motor.omega 24 24 1 settle 0 measure 0.5 out table");
+    ENSURE(g_r.status == 1 &&
+           !strcmp(g_r.err, "-c: sweep: 'table': a sweep is written as CSV, so its name must end in .csv\n"));
+    ENSURE(entries(dir, NULL) == 0);
+    ENSURE(run_c_in(dir, "sweep motor.omega 24 24 1 settle 0 measure 0.5 out A.CSV") == 0);
+    ENSURE(entries(dir, NULL) == 1);
+    remove_tree(dir);
+}
+
 #if AMPH_HAS_RENDER
 
 AMPH_TEST(outputs, output_names_must_match_what_is_written) {
@@ -516,6 +531,18 @@ AMPH_TEST(outputs, clip_is_kept_when_a_later_command_fails) {
     snprintf(mp4, sizeof mp4, "%s/a.mp4", dir);
     ENSURE(file_size(mp4) > 1000);
     ENSURE(entries(dir, NULL) == 1);
+    /* the short form's own run fails (the eccentric outruns the step): what
+       was filmed up to there is kept, and the one error line says so */
+    run_c_in(dir, "set render.width 64; set render.height 36; set motor.mode torque; set motor.torque 5e-4; "
+                  "record c.mp4 2");
+    ENSURE(g_r.status == 1);
+    if (!strstr(g_r.err, "; record: clip kept: c.mp4 (16 frames)\n")) show("record c.mp4 2");
+    ENSURE(!strncmp(g_r.err, "-c: record: sim: at t = 0.2520 s the eccentric turns 0.25 rad a step", 68) &&
+           strstr(g_r.err, "; record: clip kept: c.mp4 (16 frames)\n") && count_lines(g_r.err) == 1);
+    snprintf(mp4, sizeof mp4, "%s/c.mp4", dir);
+    ENSURE(file_size(mp4) > 1000);
+    ENSURE(entries(dir, NULL) == 2);
+    remove(mp4);
     /* a clip left open by a program that succeeds is kept the same way */
     run_c_in(dir, "set render.width 64; set render.height 36; record start b.mp4; run 0.5");
     ENSURE(g_r.status == 0 && !strcmp(g_r.err, "record: clip kept: b.mp4 (30 frames)\n"));

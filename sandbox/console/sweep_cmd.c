@@ -93,6 +93,7 @@ static int cmd_sweep(amph_console *c, int argc, char **argv, amph_err *err) {
     if (out_path && !strcmp(out_path, "-")) out_path = NULL; /* out -: standard output, as without out */
     if (out_path && !amph_console_writes_allowed(c))
         return amph_errf(err, "cannot write %s: writing files is off in this console", out_path);
+    if (out_path && amph_output_check_extension(out_path, ".csv", "a sweep is written as CSV", err) != 0) return -1;
     /* Open the output first, so that a bad path fails before the work. */
     amph_sink sink;
     if (out_path && amph_file_sink_open(&sink, out_path, err) != 0) return -1;

@@ -12,6 +12,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <sys/stat.h>
 #include <unistd.h>
 #ifdef __linux__
@@ -379,3 +380,16 @@ static int stdio_finish(void *ctx, int ok, amph_err *err) {
 }
 
 amph_sink amph_stdio_sink(FILE *f) { return (amph_sink){stdio_write, NULL, NULL, stdio_finish, f}; }
+
+int amph_output_check_extension(const char *path, const char *ext, const char *what, amph_err *err) {
+    struct stat st;
+    if (!strcmp(path, "-") || (stat(path, &st) == 0 && !S_ISREG(st.st_mode))) return 0;
+    const char *base = strrchr(path, '/');
+    base = base ? base + 1 : path;
+    size_t n = strlen(base), e = strlen(ext);
+    if (n > e && !strcasecmp(base + n - e, ext)) return 0;
+    const char *dot = strrchr(base, '.');
+    if (dot && dot != base && dot[1])
+        return amph_errf(err, "'%s': %s, so its name must end in %s, not %s", path, what, ext, dot);
+    return amph_errf(err, "'%s': %s, so its name must end in %s", path, what, ext);
+}

@@ -55,6 +55,12 @@ typedef struct amph_sink {
 /// finish(ok=0) or any failure removes it.
 int amph_file_sink_open(amph_sink *out, const char *path, amph_err *err);
 
+/// A file's name says what it holds: 0 when path ends in ext (any case,
+/// ".csv"), is "-" (standard output), or names what exists and is not a
+/// regular file (a device, a FIFO); otherwise -1 with "'PATH': WHAT, so its
+/// name must end in EXT[, not .X]".
+int amph_output_check_extension(const char *path, const char *ext, const char *what, amph_err *err);
+
 /// Makes SIGINT, SIGTERM, SIGHUP and SIGQUIT remove the temporary files of the
 /// sinks open at that moment before the program ends, so that an interrupted
 /// sweep or clip leaves no half-written file; and ignores SIGXFSZ, so that a

@@ -3,10 +3,9 @@
 // hooks that keep the past of every run and film it (film.h).
 #include <stdio.h>
 #include <string.h>
-#include <strings.h>
-#include <sys/stat.h>
 
 #include "console.h"
+#include "file_sink.h"
 #include "film.h"
 #include "units.h"
 
@@ -16,25 +15,9 @@ static int refuse_writes(amph_console *c, amph_err *err) {
     return amph_console_writes_allowed(c) ? 0 : amph_errf(err, "writing files is turned off in this console");
 }
 
-/* A file's name says what it holds: a snapshot is a PNG, a clip an MP4 (any
-   case). '-' (standard output) and what exists and is not a regular file (a
-   device, a FIFO) need no extension. */
-static int check_extension(const char *path, const char *ext, const char *what, amph_err *err) {
-    struct stat st;
-    if (!strcmp(path, "-") || (stat(path, &st) == 0 && !S_ISREG(st.st_mode))) return 0;
-    const char *base = strrchr(path, '/');
-    base = base ? base + 1 : path;
-    size_t n = strlen(base), e = strlen(ext);
-    if (n > e && !strcasecmp(base + n - e, ext)) return 0;
-    const char *dot = strrchr(base, '.');
-    if (dot && dot != base && dot[1])
-        return amph_errf(err, "'%s': %s, so its name must end in %s, not %s", path, what, ext, dot);
-    return amph_errf(err, "'%s': %s, so its name must end in %s", path, what, ext);
-}
-
 static int cmd_snapshot(amph_console *c, int argc, char **argv, amph_err *err) {
     if (refuse_writes(c, err) != 0) return -1;
-    if (check_extension(argv[1], ".png", "a snapshot is written as a PNG image", err) != 0) return -1;
+    if (amph_output_check_extension(argv[1], ".png", "a snapshot is written as a PNG image", err) != 0) return -1;
     amph_sim *s = amph_console_world(c, err);
     if (!s) return -1;
     int w, h;
@@ -47,7 +30,7 @@ static int cmd_snapshot(amph_console *c, int argc, char **argv, amph_err *err) {
 
 static int record_start(amph_console *c, const char *path, amph_err *err) {
     if (refuse_writes(c, err) != 0) return -1;
-    if (check_extension(path, ".mp4", "a clip is written as an H.264 MP4 video", err) != 0) return -1;
+    if (amph_output_check_extension(path, ".mp4", "a clip is written as an H.264 MP4 video", err) != 0) return -1;
     return amph_film_start(film_of(c), amph_console_view(c), path, err);
 }
 
@@ -63,6 +46,22 @@ static int record_stop(amph_console *c, amph_err *err) {
     return 0;
 }
 
+/* Finishes a clip that was left recording and says so in note: "the clip so
+   far was kept: PATH (N frames)". One with no frames is removed, and that is
+   an error. */
+static int keep_clip(amph_film *f, char *note, size_t cap, amph_err *err) {
+    long frames = amph_film_frames(f);
+    char path[4096];
+    snprintf(path, sizeof path, "%s", amph_film_path(f));
+    if (amph_film_stop(f, err) != 0) {
+        char msg[sizeof err->msg];
+        snprintf(msg, sizeof msg, "%s", err->msg);
+        return amph_errf(err, "record: %s", msg);
+    }
+    snprintf(note, cap, "record: clip kept: %s (%ld frame%s)", path, frames, frames == 1 ? "" : "s");
+    return 0;
+}
+
 static int cmd_record(amph_console *c, int argc, char **argv, amph_err *err) {
     if (argc == 3 && !strcmp(argv[1], "start")) return record_start(c, argv[2], err);
     if (argc == 2 && !strcmp(argv[1], "stop")) return record_stop(c, err);
@@ -75,8 +74,14 @@ static int cmd_record(amph_console *c, int argc, char **argv, amph_err *err) {
         if (!(seconds > 0.0)) return amph_errf(err, "SECONDS must be a positive time, got %g s", seconds);
         if (record_start(c, argv[1], err) != 0) return -1;
         if (amph_console_run(c, seconds, err) != 0) {
-            amph_film_abort(film_of(c));
-            return -1;
+            /* what was filmed up to the failure (or Ctrl-C) is kept, as a
+               clip left open by `record start` would be */
+            char why[sizeof err->msg];
+            snprintf(why, sizeof why, "%s", err->msg);
+            char kept[4200];
+            amph_err e2;
+            if (keep_clip(film_of(c), kept, sizeof kept, &e2) != 0) return amph_errf(err, "%s; %s", why, e2.msg);
+            return amph_errf(err, "%s; %s", why, kept);
         }
         return record_stop(c, err);
     }
@@ -107,15 +112,9 @@ static void hook_world_changed(void *ctx) { amph_film_forget(ctx); }
 static int hook_finish(void *ctx, amph_console *c, amph_err *err) {
     amph_film *f = ctx;
     if (!amph_film_recording(f)) return 0;
-    long frames = amph_film_frames(f);
-    char path[4096];
-    snprintf(path, sizeof path, "%s", amph_film_path(f));
-    if (amph_film_stop(f, err) != 0) {
-        char msg[sizeof err->msg];
-        snprintf(msg, sizeof msg, "%s", err->msg);
-        return amph_errf(err, "record: %s", msg);
-    }
-    fprintf(amph_console_errout(c), "record: clip kept: %s (%ld frame%s)\n", path, frames, frames == 1 ? "" : "s");
+    char note[4200];
+    if (keep_clip(f, note, sizeof note, err) != 0) return -1;
+    fprintf(amph_console_errout(c), "%s\n", note);
     fflush(amph_console_errout(c));
     return 0;
 }

@@ -302,6 +302,13 @@ AMPH_TEST(metrics, meter_thins_a_first_turn_too_long_to_keep) {
     cm.motor.mode = AMPH_MOTOR_TORQUE;
     amph_trace tr = shaped(260001, stalled);
     ENSURE(tr.n == 260001);
+    /* pitch spikes on samples that the thinning drops (odd indices, kept
+       neither at the 2 ms nor at the 4 ms stride): inside the window
+       (t0 = 73 s) they must count, merged into the next kept sample's
+       range; before it (50 s) not */
+    tr.s[100001].pitch = 0.3;
+    tr.s[90001].pitch = -0.3;
+    tr.s[50001].pitch = 0.5;
     amph_meter *m = amph_meter_create(NULL);
     ENSURE(m != NULL);
     amph_meter_begin(m, 0.0);
@@ -316,8 +323,11 @@ AMPH_TEST(metrics, meter_thins_a_first_turn_too_long_to_keep) {
     ENSURE_NEAR(r.t0, o.t0, 1e-3 * (double)coarse);
     ENSURE_NEAR(r.speed, o.speed, 1e-6);
     ENSURE_NEAR(r.power, o.power, 1e-8);
-    ENSURE_NEAR(r.pitch_max, o.pmax, 1e-3);
-    ENSURE_NEAR(r.pitch_min, o.pmin, 1e-3);
+    ENSURE_NEAR(o.t0, 73.0, 1.0);
+    ENSURE_NEAR(o.pmax, 0.3 * 180.0 / M_PI, 1e-12);
+    ENSURE_NEAR(o.pmin, -0.3 * 180.0 / M_PI, 1e-12);
+    ENSURE_NEAR(r.pitch_max, o.pmax, 1e-12);
+    ENSURE_NEAR(r.pitch_min, o.pmin, 1e-12);
     amph_meter_destroy(m);
     amph_trace_free(&tr);
 }

@@ -542,3 +542,23 @@ AMPH_TEST(sim, history_is_bounded_by_time_not_steps) {
     free(h);
     amph_sim_destroy(s);
 }
+
+AMPH_TEST(sim, box2d_profile_timers_are_off) {
+    /* The bridge replaces Box2D's b2Timer with no-ops (a step spent 43 % of
+       its time in them): the world's profile of a step then reads zero.
+       With the library's own timer, 2000 steps of this world add up to
+       some milliseconds (about 0.8 us a step). */
+    amph_model m;
+    amph_model_default(&m);
+    amph_compiled cm;
+    amph_err e;
+    amph_sim *s = sim_from(&m, &cm, &e);
+    ENSURE(s != NULL);
+    double total = 0.0;
+    for (int k = 0; k < 2000; k++) {
+        ENSURE(amph_sim_step(s, &cm, &e) == 0);
+        total += amph_bw_profile_step_ms(amph_sim_bridge(s));
+    }
+    ENSURE(total == 0.0);
+    amph_sim_destroy(s);
+}

@@ -32,6 +32,18 @@ struct amph_bw {
     explicit amph_bw(b2Vec2 g) : world(g) {}
 };
 
+/* Box2D 2.4.1 times every step and every phase of it with b2Timer
+   (gettimeofday through the vDSO) to fill b2World::GetProfile(); amphibox
+   reads no profile, and on this robot the timer calls were 43 % of a step
+   (perf, tests/amph_bench). These definitions take the place of the
+   library's: the executable's dynamic symbols come before libbox2d.so's,
+   and the library's own calls go through its PLT, so they bind here (ELF
+   interposition, as a malloc replacement does). The profile then reads
+   zero, which amph_bw_profile_step_ms lets a test check. */
+b2Timer::b2Timer() {}
+void b2Timer::Reset() {}
+float b2Timer::GetMilliseconds() const { return 0.0f; }
+
 static b2Vec2 to_b2(const amph_bw *w, double x, double y) {
     return b2Vec2((float)((x - w->ox) * L), (float)(y * L));
 }
@@ -201,6 +213,11 @@ void amph_bw_set_velocity(amph_bw *w, int body, double vx, double vy, double av)
 
 void amph_bw_step(amph_bw *w, double dt, int vel_iters, int pos_iters) {
     w->world.Step((float)dt, vel_iters, pos_iters);
+}
+
+double amph_bw_profile_step_ms(const amph_bw *w) {
+    const b2Profile &p = w->world.GetProfile();
+    return (double)p.step + (double)p.collide + (double)p.solve + (double)p.solveTOI;
 }
 
 void amph_bw_follow(amph_bw *w, int focus_body, double reach) {

@@ -74,6 +74,9 @@ void amph_bw_apply_torque(amph_bw *w, int body, double t);
 void amph_bw_set_velocity(amph_bw *w, int body, double vx, double vy, double av);
 /// Advances the world by dt seconds.
 void amph_bw_step(amph_bw *w, double dt, int vel_iters, int pos_iters);
+/// Box2D's own profile of the last step (step + collide + solve + TOI, ms):
+/// zero while the bridge's no-op b2Timer is in effect.
+double amph_bw_profile_step_ms(const amph_bw *w);
 /// Keeps Box2D's float coordinates small: when the focus body strays more than
 /// `reach` metres from the float origin, the origin moves to it. Positions read
 /// through this API stay in the original world frame.

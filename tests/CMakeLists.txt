@@ -44,7 +44,7 @@ add_test(NAME install COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh
 set_tests_properties(install PROPERTIES LABELS install TIMEOUT 600)
 
 # ---- benchmark (run by hand)
-add_executable(amph_bench bench.c)
+add_executable(amph_bench bench.c ref_integrator.c)
 target_compile_options(amph_bench PRIVATE ${AMPH_WARNINGS})
 target_link_libraries(amph_bench PRIVATE amph_console amph_physics_private)
 add_executable(amph_bench_memory bench_memory.c)

@@ -3,14 +3,17 @@
 //  1. simulated seconds per wall second for one world (default model, 34 rad/s);
 //  2. the cost of one amph_sim_step beside a bare Box2D step of the same
 //     bodies and joints (no water forces, no probes), interleaved in one run;
-//  3. the wall time of the demo sweep (81 points x 30 s) on all cores and on one.
-// Targets: per-step cost <= 1.3x the bare world; the demo sweep under 5 s on 2 cores.
+//  3. the cost of one amph_sim_step beside the floor: the same rigid robot in
+//     the same water stepped in plain C with no engine (ref_integrator.c);
+//  4. the wall time of the demo sweep (81 points x 30 s) on all cores and on one.
+// Targets: per-step cost <= 10x the floor (aim 6x); the demo sweep under 5 s on 2 cores.
 #include <stdio.h>
 #include <unistd.h>
 
 #include "amph_bridge.h"
 #include "amph_sim.h"
 #include "compiled.h"
+#include "ref_integrator.h"
 #include "sweep.h"
 
 
@@ -60,8 +63,7 @@ int main(void) {
         if ((b - a) / block < best_full) best_full = (b - a) / block;
         if ((c - b) / block < best_bare) best_bare = (c - b) / block;
     }
-    printf("step cost (best of %d blocks of %d): amph_sim_step %.3f us, bare Box2D step %.3f us, ratio %.2f "
-           "(target <= 1.3)\n",
+    printf("step cost (best of %d blocks of %d): amph_sim_step %.3f us, bare Box2D step %.3f us, ratio %.2f\n",
            rounds, block, 1e6 * best_full, 1e6 * best_bare, best_full / best_bare);
     amph_sim_destroy(bare);
     /* The bare world above turns freely (no gravity, no water) while the
@@ -73,11 +75,40 @@ int main(void) {
         if (amph_sim_step(s, &s_cm, &e) < 0) return fail("step", &e);
     double total = amph_clock_seconds() - a, inside = amph_sim_box2d_seconds(s);
     printf("same world, 100000 steps: %.3f us a step, of which Box2D's step %.3f us: ratio %.2f "
-           "(the timer calls count against amphibox)\n",
+           "(the clock calls count against amphibox)\n",
            1e6 * total / 1e5, 1e6 * inside / 1e5, total / inside);
     amph_sim_destroy(s);
 
-    /* 3. the demo sweep */
+    /* 3. the floor: the same rigid robot in the same water stepped by plain
+       C with no engine (tests/ref_integrator.c), against amph_sim_step, in
+       interleaved blocks of 30 s (settle 15 s, measure 15 s) each; their
+       speeds side by side say that the two are the same robot. */
+    double best_floor = 1e9, best_sim = 1e9, v_floor = 0.0, v_sim = 0.0;
+    for (int r = 0; r < 5; r++) {
+        ref_result fr;
+        double fw;
+        if (ref_floor_run(&s_cm, 15.0, 15.0, s_cm.opt.dt, &fr, &fw) != 0) {
+            fprintf(stderr, "amph_bench: the floor integrator failed\n");
+            return 1;
+        }
+        v_floor = fr.speed_bl;
+        if (fw / 30000.0 < best_floor) best_floor = fw / 30000.0;
+        amph_sim *w = sim_from(&m, &s_cm, &e);
+        if (!w) return fail("create", &e);
+        double a0 = amph_clock_seconds();
+        if (amph_sim_run(w, &s_cm, 30.0, NULL, &e) < 0) return fail("run", &e);
+        double sw = amph_clock_seconds() - a0;
+        amph_sim_destroy(w);
+        if (sw / 30000.0 < best_sim) best_sim = sw / 30000.0;
+        amph_metrics mt;
+        if (amph_experiment_point(&s_cm, 15.0, 15.0, &mt, &e) != 0) return fail("point", &e);
+        v_sim = mt.speed_bl;
+    }
+    printf("floor (best of 5 runs of 30000 steps): plain C, no engine %.3f us a step, amph_sim_step %.3f us: "
+           "ratio %.1f (target <= 10, aim 6); speed at 34 rad/s %.3f BL/s (plain C) and %.3f (amphibox)\n",
+           1e6 * best_floor, 1e6 * best_sim, best_sim / best_floor, v_floor, v_sim);
+
+    /* 4. the demo sweep */
     amph_model d;
     amph_model_default(&d);
     long cores = sysconf(_SC_NPROCESSORS_ONLN);

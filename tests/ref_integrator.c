@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The reference integrator (see ref_integrator.h).
 #include "ref_integrator.h"
+#include "amph_clock.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -107,9 +108,8 @@ static double lowest(const ref_model *m, int i, double y, double s, double c) {
 
 /* Water forces on foot i (eqs 38-45), their point of application, for the
    state (x, y, phi) and velocities (vx, vy, w). */
-static void water_force(const ref_model *m, int i, const double q[4], const double v[4], double *Fx, double *Fy,
-                        double *Px, double *Py) {
-    const double s = sin(q[2]), c = cos(q[2]);
+static void water_force(const ref_model *m, int i, const double q[4], const double v[4], double s, double c,
+                        double *Fx, double *Fy, double *Px, double *Py) {
     const double ylow = lowest(m, i, q[1], s, c) - m->water_y;
     const amph_hydro_coef *k = &m->foot[i].c;
     const double h = 2.0 * m->foot[i].r1;
@@ -129,22 +129,26 @@ static void water_force(const ref_model *m, int i, const double q[4], const doub
           - 0.5 * k->rho * cy * k->length * m->foot[i].r2eq * uy * fabs(uy); /* drag, eqs 44-45 */
 }
 
-/* Generalized forces without the motor: gravity, water, velocity terms. */
-static void forces(const ref_model *m, const double q[4], const double v[4], double Q[4]) {
-    const double c = cos(q[2]), s = sin(q[2]);
+/* Generalized forces without the motor: gravity, water, velocity terms;
+   (c, s) and (cp, sp) are the cosine and sine of phi and psi. */
+static void forces_at(const ref_model *m, const double q[4], const double v[4], double c, double s, double cp,
+                      double sp, double Q[4]) {
     const double cwx = c * m->cbx - s * m->cby, cwy = s * m->cbx + c * m->cby;
-    const double cp = cos(q[3]), sp = sin(q[3]);
     Q[0] = m->Mb * cwx * v[2] * v[2] + m->mp * m->r * cp * v[3] * v[3];
     Q[1] = -m->Mt * m->g + m->Mb * cwy * v[2] * v[2] + m->mp * m->r * sp * v[3] * v[3];
     Q[2] = -m->Mb * m->g * cwx;
     Q[3] = -m->mp * m->g * m->r * cp;
     for (int i = 0; i < 2; i++) {
         double Fx, Fy, Px, Py;
-        water_force(m, i, q, v, &Fx, &Fy, &Px, &Py);
+        water_force(m, i, q, v, s, c, &Fx, &Fy, &Px, &Py);
         Q[0] += Fx;
         Q[1] += Fy;
         Q[2] += (Px - q[0]) * Fy - (Py - q[1]) * Fx;
     }
+}
+
+static void forces(const ref_model *m, const double q[4], const double v[4], double Q[4]) {
+    forces_at(m, q, v, cos(q[2]), sin(q[2]), cos(q[3]), sin(q[3]), Q);
 }
 
 /* Accelerations and the motor torque at (q, v). */
@@ -182,7 +186,7 @@ static void rest_residual(const ref_model *m, double y, double phi, double angle
     *tz = 0.0;
     for (int i = 0; i < 2; i++) {
         double Fx, Fy, Px, Py;
-        water_force(m, i, q, v, &Fx, &Fy, &Px, &Py);
+        water_force(m, i, q, v, s, c, &Fx, &Fy, &Px, &Py);
         *fy += Fy;
         *tz += (Px - gx) * Fy;
     }
@@ -193,10 +197,12 @@ static int ref_integrate(const ref_model *m, double q[4], double v[4], double dt
 static int ref_window(const amph_compiled *cm, double dt, long n, const double *sx, const double *buf_th,
                       const double *buf_p, const double *buf_pw, ref_result *out);
 
-int ref_run(const amph_compiled *cm, double settle, double measure, double dt, ref_result *out) {
-    if (cm->water.added_mass || !cm->frame.rigid) return -1;
-    ref_model m;
-    model_of(cm, &m);
+static int floor_integrate(const ref_model *m, double q[4], double v[4], double dt, long steps, long first,
+                           double *sx, double *buf_th, double *buf_p, double *buf_pw, double *wall);
+
+/* The state at rest with the motor just started, in (q, v). */
+static int start_state(const amph_compiled *cm, const ref_model *mp, double q[4], double v[4]) {
+    const ref_model m = *mp;
     /* static equilibrium: Newton on (y, phi) from the formula's draft */
     double y = m.water_y - cm->geom.foot[0].bottom_y -
                m.Mt / (2.0 * m.foot[0].c.rho * m.foot[0].c.length * m.foot[0].r2eq);
@@ -213,16 +219,26 @@ int ref_run(const amph_compiled *cm, double settle, double measure, double dt, r
         y -= (f * d - b * t) / det;
         phi -= (a * t - c * f) / det;
     }
-    double q[4] = {0.0, y, phi, phi + cm->motor.angle0}, v[4] = {0.0, 0.0, 0.0, 0.0};
+    q[0] = 0.0, q[1] = y, q[2] = phi, q[3] = phi + cm->motor.angle0;
     /* the motor starts: an internal impulse J along e gives theta' = w0 */
     const double w0 = m.speed_mode ? m.omega : cm->motor.omega0;
-    {
-        double M[5][5], b[5] = {0.0, 0.0, 0.0, 0.0, w0};
-        mass_matrix(&m, q[2], q[3], M);
-        M[2][4] = 1.0, M[3][4] = -1.0, M[4][2] = -1.0, M[4][3] = 1.0;
-        if (solve(5, M, b) != 0) return -1;
-        for (int i = 0; i < 4; i++) v[i] = b[i];
-    }
+    double M[5][5], b[5] = {0.0, 0.0, 0.0, 0.0, w0};
+    mass_matrix(&m, q[2], q[3], M);
+    M[2][4] = 1.0, M[3][4] = -1.0, M[4][2] = -1.0, M[4][3] = 1.0;
+    if (solve(5, M, b) != 0) return -1;
+    for (int i = 0; i < 4; i++) v[i] = b[i];
+    return 0;
+}
+
+/* Runs with RK4 (floor 0) or the floor's semi-implicit Euler (floor 1). */
+static int run_with(const amph_compiled *cm, double settle, double measure, double dt, int floor_euler,
+                    ref_result *out, double *wall) {
+    if (cm->water.added_mass || !cm->frame.rigid) return -1;
+    if (floor_euler && cm->motor.mode != AMPH_MOTOR_SPEED) return -1;
+    ref_model m;
+    model_of(cm, &m);
+    double q[4], v[4];
+    if (start_state(cm, &m, q, v) != 0) return -1;
     const long steps = lround((settle + measure) / dt), first = lround(settle / dt);
     /* samples of the measured part: time, centre of mass x, theta, pitch */
     const long n = steps - first + 1;
@@ -230,10 +246,56 @@ int ref_run(const amph_compiled *cm, double settle, double measure, double dt, r
     double *mem = malloc(4 * (size_t)n * sizeof *mem);
     if (!mem) return -1;
     double *sx = mem, *buf_th = mem + n, *buf_p = mem + 2 * n, *buf_pw = mem + 3 * n;
-    int rc = ref_integrate(&m, q, v, dt, steps, first, sx, buf_th, buf_p, buf_pw);
+    int rc = floor_euler ? floor_integrate(&m, q, v, dt, steps, first, sx, buf_th, buf_p, buf_pw, wall)
+                         : ref_integrate(&m, q, v, dt, steps, first, sx, buf_th, buf_p, buf_pw);
     if (rc == 0) rc = ref_window(cm, dt, n, sx, buf_th, buf_p, buf_pw, out);
     free(mem);
     return rc;
+}
+
+int ref_run(const amph_compiled *cm, double settle, double measure, double dt, ref_result *out) {
+    return run_with(cm, settle, measure, dt, 0, out, NULL);
+}
+
+int ref_floor_run(const amph_compiled *cm, double settle, double measure, double dt, ref_result *out,
+                  double *wall) {
+    return run_with(cm, settle, measure, dt, 1, out, wall);
+}
+
+/* The floor's step: in speed mode psi' = phi' + omega exactly, so the
+   4 x 4 system of (x, y, phi, psi) folds to 3 x 3 (the rows and columns of
+   phi and psi summed: the motor's torque, + on psi and - on phi, drops out),
+   solved in closed form; then semi-implicit Euler (velocities first). One
+   sine and cosine of each angle a step. */
+static int floor_integrate(const ref_model *mp, double q[4], double v[4], double dt, long steps, long first,
+                           double *sx, double *buf_th, double *buf_p, double *buf_pw, double *wall) {
+    const ref_model m = *mp;
+    const double a33 = m.Ib + m.Mb * (m.cbx * m.cbx + m.cby * m.cby) + m.Io + m.mp * m.r * m.r;
+    const double t0 = amph_clock_seconds();
+    for (long k = 0; k <= steps; k++) {
+        const double c = cos(q[2]), s = sin(q[2]), cp = cos(q[3]), sp = sin(q[3]);
+        if (k >= first) {
+            long j = k - first;
+            sx[j] = (m.Mb * (q[0] + c * m.cbx - s * m.cby) + m.mp * (q[0] + m.r * cp)) / m.Mt;
+            buf_th[j] = q[3] - q[2];
+            buf_p[j] = q[2];
+            buf_pw[j] = 0.0; /* not measured by the floor */
+        }
+        if (k == steps) break;
+        double Q[4];
+        forces_at(&m, q, v, c, s, cp, sp, Q);
+        const double cwx = c * m.cbx - s * m.cby, cwy = s * m.cbx + c * m.cby;
+        const double a13 = -m.Mb * cwy - m.mp * m.r * sp, a23 = m.Mb * cwx + m.mp * m.r * cp;
+        const double b0 = Q[0], b1 = Q[1], b2 = Q[2] + Q[3];
+        const double ph = (b2 - (a13 * b0 + a23 * b1) / m.Mt) / (a33 - (a13 * a13 + a23 * a23) / m.Mt);
+        v[0] += dt * (b0 - a13 * ph) / m.Mt;
+        v[1] += dt * (b1 - a23 * ph) / m.Mt;
+        v[2] += dt * ph;
+        v[3] = v[2] + m.omega;
+        for (int i = 0; i < 4; i++) q[i] += dt * v[i];
+    }
+    if (wall) *wall = amph_clock_seconds() - t0;
+    return isfinite(q[0]) && isfinite(q[1]) && isfinite(q[2]) ? 0 : -1;
 }
 
 /* Steps from (q, v), keeping the samples from step `first` on. */

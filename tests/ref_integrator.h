@@ -39,4 +39,12 @@ typedef struct ref_result {
 /// being finite.
 int ref_run(const amph_compiled *cm, double settle, double measure, double dt, ref_result *out);
 
+/// The benchmark's floor: the same robot in the same water, speed mode
+/// only, stepped by semi-implicit Euler at dt with one sine and cosine of
+/// each angle a step and no engine; what a step costs with nothing but the
+/// physics. Its figures as ref_run's (power not measured: 0); *wall (when
+/// not NULL) the seconds its stepping loop took. -1 in torque mode.
+int ref_floor_run(const amph_compiled *cm, double settle, double measure, double dt, ref_result *out,
+                  double *wall);
+
 #endif

@@ -205,6 +205,14 @@ static void run_read(bench *b) {
         if (amph_renderer_read_rgba(b->r, b->pix, b->stride, &err)) die("read-back", &err);
 }
 
+static void run_read_yuv(bench *b) {
+    amph_err err = {{0}};
+    uint8_t *yuv = malloc((size_t)b->w * (size_t)b->h * 3 / 2);
+    for (int i = 0; i < b->frames; i++)
+        if (amph_renderer_read_yuv420(b->r, yuv, &err)) die("YUV read-back", &err);
+    free(yuv);
+}
+
 static void run_convert(bench *b) {
     struct SwsContext *sws = sws_getContext(b->w, b->h, AV_PIX_FMT_RGBA, b->w, b->h, AV_PIX_FMT_YUV420P, SWS_BILINEAR,
                                             NULL, NULL, NULL);
@@ -366,6 +374,10 @@ int main(int argc, char **argv) {
     }
     dt = measure(&b, run_convert, repeat, &cpu);
     row("RGBA -> yuv420p (libswscale, bilinear)", dt, cpu, "");
+    if (amph_renderer_yuv420_ok(b.r)) {
+        dt = measure(&b, run_read_yuv, repeat, &cpu);
+        row("yuv420p read-back (shader pass + glReadPixels)", dt, cpu, "");
+    }
 
     // encoding alone: a pre-rendered sequence of frames through libavcodec's libx264
     b.seq = malloc(b.stride * (size_t)h * SEQ);

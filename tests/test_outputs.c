@@ -519,6 +519,26 @@ AMPH_TEST(outputs, output_names_must_match_what_is_written) {
     remove_tree(dir);
 }
 
+AMPH_TEST(outputs, encoder_settings_reach_the_clip) {
+    /* record.crf and record.preset reach x264: a lower CRF keeps more of
+       the picture in more bytes; a preset name outside x264's is refused
+       with the choices. */
+    char dir[] = "/tmp/amph_out_XXXXXX";
+    ENSURE(mkdtemp(dir) != NULL);
+    ENSURE(run_c_in(dir, "set render.width 320; set render.height 180; set record.crf 10; record a.mp4 0.5; "
+                         "set record.crf 45; record b.mp4 0.5; set record.preset veryslow; record c.mp4 0.5") == 0);
+    char a[128], b[128], c[128];
+    snprintf(a, sizeof a, "%s/a.mp4", dir);
+    snprintf(b, sizeof b, "%s/b.mp4", dir);
+    snprintf(c, sizeof c, "%s/c.mp4", dir);
+    ENSURE(file_size(a) > 3 * file_size(b) && file_size(b) > 1000);
+    /* the same CRF 45, a slower preset: a smaller file */
+    ENSURE(file_size(c) > 1000 && file_size(c) < file_size(b));
+    run_c_in(dir, "set record.preset fastest");
+    ENSURE(g_r.status == 1 && strstr(g_r.err, "ultrafast|superfast|veryfast") != NULL);
+    remove_tree(dir);
+}
+
 AMPH_TEST(outputs, clip_is_kept_when_a_later_command_fails) {
     char dir[] = "/tmp/amph_out_XXXXXX";
     ENSURE(mkdtemp(dir) != NULL);

@@ -486,6 +486,82 @@ AMPH_TEST(render, known_scene_pixels) {
     amph_scene_destroy(s);
 }
 
+/* A sink that keeps nothing (the clip's bytes are not looked at). */
+typedef struct null_sink_ctx {
+    int64_t pos;
+} null_sink_ctx;
+static int ns_write_cb(void *ctx, const void *data, size_t n) {
+    (void)data;
+    ((null_sink_ctx *)ctx)->pos += (int64_t)n;
+    return 0;
+}
+static int64_t ns_seek_cb(void *ctx, int64_t off, int whence) {
+    null_sink_ctx *ns = ctx;
+    if (whence == SEEK_SET) ns->pos = off;
+    return ns->pos;
+}
+
+AMPH_TEST(render, yuv420_on_the_gpu_matches_libswscale) {
+    /* The shader pass that converts a frame to yuv420p on a GPU, checked
+       against libswscale's conversion of the same frame read back as RGBA
+       (BT.709, limited range): every luma byte within 1 level (rounding),
+       and chroma, which the two filter differently at edges (a 2 x 2 mean
+       here, swscale's bilinear), within 1 level on average; a flat colour
+       gives the formula's value exactly. */
+    amph_scene *s = known_scene();
+    amph_render_config c = fixed_camera(640, 360);
+    amph_err err = {{0}};
+    amph_gl *gl = NULL;
+    amph_renderer *r = NULL;
+    ENSURE(gl_open(&gl, c.platform, &err) == 0 && amph_renderer_open(&r, gl, &c, &err) == 0);
+    ENSURE(amph_renderer_yuv420_ok(r));
+    ENSURE(amph_renderer_draw(r, s, &err) == 0);
+    const size_t npx = 640 * 360;
+    uint8_t *rgba = malloc(npx * 4), *gpu = malloc(npx * 3 / 2);
+    ENSURE(rgba && gpu);
+    ENSURE(amph_renderer_read_rgba(r, rgba, 640 * 4, &err) == 0);
+    ENSURE(amph_renderer_read_yuv420(r, gpu, &err) == 0);
+    amph_mp4 *v = NULL;
+    amph_mp4_config mc = amph_mp4_config_default(640, 360, 30);
+    null_sink_ctx ns = {0};
+    ENSURE(amph_mp4_open_sink(&v, (amph_sink){ns_write_cb, ns_seek_cb, NULL, NULL, &ns}, &mc, &err) == 0);
+    amph_yuv_frame f;
+    ENSURE(amph_yuv_frame_alloc(&f, 640, 360, &err) == 0);
+    ENSURE(amph_mp4_convert(v, rgba, 640 * 4, &f, &err) == 0);
+    int ymax = 0;
+    for (int y = 0; y < 360; y++)
+        for (int x = 0; x < 640; x++) {
+            int d = abs((int)gpu[(size_t)y * 640 + (size_t)x] - (int)f.plane[0][(size_t)y * f.stride[0] + (size_t)x]);
+            if (d > ymax) ymax = d;
+        }
+    double csum = 0.0;
+    for (int p = 1; p <= 2; p++)
+        for (int y = 0; y < 180; y++)
+            for (int x = 0; x < 320; x++) {
+                size_t off = npx + (size_t)(p - 1) * (npx / 4) + (size_t)y * 320 + (size_t)x;
+                csum += abs((int)gpu[off] - (int)f.plane[p][(size_t)y * f.stride[p] + (size_t)x]);
+            }
+    const double cmean = csum / (2.0 * 320 * 180);
+    if (ymax > 1 || cmean > 1.0) fprintf(stderr, "  luma max diff %d, chroma mean diff %.3f\n", ymax, cmean);
+    ENSURE(ymax <= 1);
+    ENSURE(cmean <= 1.0);
+    /* the sky (0.80, 0.90, 1.00) at the top left: Y' = 0.2126 R + 0.7152 G +
+       0.0722 B = 0.8866, Y = 16 + 219 Y' = 210.2; Cb = 128 + 224 (B - Y') /
+       1.8556 = 141.7; Cr = 128 + 224 (R - Y') / 1.5748 = 115.7, from the
+       8-bit sky (204, 230, 255) */
+    const double R = 204 / 255.0, G = 230 / 255.0, B = 1.0, Yp = 0.2126 * R + 0.7152 * G + 0.0722 * B;
+    ENSURE_NEAR(gpu[0], 16.0 + 219.0 * Yp, 0.5 + 1e-9);
+    ENSURE_NEAR(gpu[npx], 128.0 + 224.0 * (B - Yp) / 1.8556, 0.5 + 1e-9);
+    ENSURE_NEAR(gpu[npx + npx / 4], 128.0 + 224.0 * (R - Yp) / 1.5748, 0.5 + 1e-9);
+    amph_yuv_frame_free(&f);
+    amph_mp4_abort(v);
+    free(rgba);
+    free(gpu);
+    amph_renderer_close(r);
+    amph_gl_close(gl);
+    amph_scene_destroy(s);
+}
+
 AMPH_TEST(render, follow_camera_and_toggles) {
     amph_scene *s = known_scene();
     s->focus = (amph_vec2){-0.06, 0.04}; // the body's centre
@@ -700,7 +776,7 @@ AMPH_TEST(render, mp4_clip_readback) {
     ENSURE(amph_renderer_open(&r, gl, &c, &err) == 0);
     char path[160];
     snprintf(path, sizeof path, "%s/clip.mp4", t.path);
-    ENSURE(amph_recorder_open(&rec, r, path, &err) == 0);
+    ENSURE(amph_recorder_open(&rec, r, path, NULL, &err) == 0);
     ENSURE(!exists(path)); // only the temporary file until the clip is finished
     double dt = amph_render_frame_dt(&c);
     for (int i = 0; i < 120; i++) {
@@ -826,7 +902,7 @@ AMPH_TEST(render, recorder_failure_and_abort) {
     ENSURE(rc < 0 && strstr(err.msg, "No space left on device"));
     ENSURE(!exists(path) && tmp_count(&t) == 0);
     // abort of a clip that was going well
-    ENSURE(amph_recorder_open(&rec, r, path, &err) == 0);
+    ENSURE(amph_recorder_open(&rec, r, path, NULL, &err) == 0);
     for (int i = 0; i < 10; i++) ENSURE(amph_recorder_frame(rec, s, &err) == 0);
     amph_recorder_abort(rec);
     ENSURE(!exists(path) && tmp_count(&t) == 0);

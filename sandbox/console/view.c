@@ -24,6 +24,10 @@ static const amph_param k_view[] = {
     AMPH_ROW_REAL(amph_view, "camera.width", "m", camera_width, 0.30, 1e-3, 1e3, 0, "width of the view"),
     AMPH_ROW_REAL(amph_view, "record.speed", "-", record_speed, 1.0, 0.01, 100.0, 0,
          "video plays simulated time at this rate (0.25: quarter speed, slow motion)"),
+    AMPH_ROW_ENUM(amph_view, "record.preset", record_preset, 0, AMPH_VIEW_PRESETS, 9, 0,
+         "x264 preset: ultrafast is quickest; slower ones make smaller files at the same record.crf"),
+    AMPH_ROW_INT(amph_view, "record.crf", record_crf, 28, 0, 51, 0,
+         "x264 constant rate factor: lower is closer to the picture and bigger (0: lossless)"),
 };
 
 size_t amph_view_param_count(void) { return sizeof k_view / sizeof k_view[0]; }

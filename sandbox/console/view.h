@@ -30,7 +30,12 @@ typedef struct amph_view {
     double camera_x, camera_y;       ///< m, view centre (x only when not following)
     double camera_width;             ///< m, width of the view
     double record_speed;             ///< video plays simulated time at this rate
+    int record_preset;               ///< x264 preset, an index into AMPH_VIEW_PRESETS
+    int record_crf;                  ///< x264 constant rate factor, 0..51
 } amph_view;
+
+/// The x264 presets record.preset names, fastest first.
+#define AMPH_VIEW_PRESETS "ultrafast|superfast|veryfast|faster|fast|medium|slow|slower|veryslow"
 
 /// Number of rows of the view table.
 size_t amph_view_param_count(void);

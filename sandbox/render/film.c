@@ -29,6 +29,7 @@ struct amph_film {
     double vt_end;           /* s, video time reached by the clip */
     long frame;              /* next frame index */
     char path[4096];         /* the open clip's */
+    char preset[16];          /* x264 preset of the clip recording */
     amph_film_tap_fn tap;    /* sees each frame, may be NULL */
     void *tap_ctx;
 };
@@ -159,7 +160,17 @@ int amph_film_start(amph_film *f, const amph_view *m, const char *path, amph_err
         return amph_errf(err, "video needs an even size (yuv420p), got render.width %d x render.height %d",
                          m->render_width, m->render_height);
     if (ensure_renderer(f, m, err) < 0) return -1;
-    if (amph_recorder_open(&f->rec, f->r, path, err) < 0) {
+    /* the encoder's settings from the view: record.preset is an index into
+       the names of AMPH_VIEW_PRESETS */
+    char *preset = f->preset; /* outlives the clip: the encoder keeps the pointer */
+    preset[0] = '\0';
+    const char *p = AMPH_VIEW_PRESETS;
+    for (int k = 0; k < m->record_preset && p; k++) p = strchr(p, '|') ? strchr(p, '|') + 1 : NULL;
+    if (p) snprintf(preset, sizeof f->preset, "%.*s", (int)(strchr(p, '|') ? strchr(p, '|') - p : (long)strlen(p)), p);
+    amph_mp4_config enc = amph_mp4_config_default(m->render_width, m->render_height, m->render_fps);
+    if (preset[0]) enc.preset = preset;
+    enc.crf = m->record_crf;
+    if (amph_recorder_open(&f->rec, f->r, path, &enc, err) < 0) {
         f->rec = NULL;
         return -1;
     }

@@ -28,8 +28,9 @@ struct amph_recorder {
     amph_mp4 *mp4;
     int w, h;
     size_t stride;
-    uint8_t *rgba;                         ///< read-back buffer (drawing thread)
-    amph_yuv_frame slot[AMPH_RECORDER_RING]; ///< converted frames waiting for x264
+    int gpu_yuv; ///< 1: the GPU converts, slots hold yuv420p; 0: slots hold RGBA, the encoder thread converts
+    uint8_t *rgba[AMPH_RECORDER_RING];        ///< frames waiting for the encoder (gpu_yuv 0)
+    amph_yuv_frame slot[AMPH_RECORDER_RING]; ///< frames waiting for x264 (gpu_yuv 1)
     int head, tail, count; ///< next slot to fill, next to encode, slots queued (the one encoding included)
     int closing, stop, failed;
     int64_t frames;
@@ -48,13 +49,15 @@ static void *encoder_main(void *arg) {
     for (;;) {
         while (rec->count == 0 && !rec->closing && !rec->stop) pthread_cond_wait(&rec->ready, &rec->lock);
         if (rec->stop || rec->count == 0) break;
-        const amph_yuv_frame *pic = &rec->slot[rec->tail];
+        const int k = rec->tail;
         int skip = rec->failed;
         pthread_mutex_unlock(&rec->lock);
         amph_err e = {{0}};
         int bad = 0;
         double t0 = amph_clock_seconds();
-        if (!skip) bad = amph_mp4_push_yuv(rec->mp4, pic, &e) != 0;
+        if (!skip)
+            bad = (rec->gpu_yuv ? amph_mp4_push_yuv(rec->mp4, &rec->slot[k], &e)
+                                : amph_mp4_push_rgba(rec->mp4, rec->rgba[k], rec->stride, &e)) != 0;
         double dt = amph_clock_seconds() - t0;
         pthread_mutex_lock(&rec->lock);
         rec->encode_s += dt;
@@ -71,8 +74,10 @@ static void *encoder_main(void *arg) {
 }
 
 static void destroy(amph_recorder *rec) {
-    for (int i = 0; i < AMPH_RECORDER_RING; i++) amph_yuv_frame_free(&rec->slot[i]);
-    free(rec->rgba);
+    for (int i = 0; i < AMPH_RECORDER_RING; i++) {
+        amph_yuv_frame_free(&rec->slot[i]);
+        free(rec->rgba[i]);
+    }
     pthread_mutex_destroy(&rec->lock);
     pthread_cond_destroy(&rec->ready);
     pthread_cond_destroy(&rec->freed);
@@ -100,10 +105,16 @@ int amph_recorder_open_sink(amph_recorder **out, amph_renderer *r, amph_sink sin
     rec->w = rc->width;
     rec->h = rc->height;
     rec->stride = (size_t)rec->w * 4;
-    rec->rgba = malloc(rec->stride * (size_t)rec->h);
-    int bad = !rec->rgba;
+    /* Where the RGB to YUV conversion runs: on a GPU, a shader pass (a
+       quarter of the bytes to read back, no CPU work); on a software
+       rasteriser the same pass costs three times libswscale's CPU time
+       (amph_bench_render), so the encoder thread converts there, beside the
+       drawing thread instead of after it. */
+    rec->gpu_yuv = amph_renderer_yuv420_ok(r) && !amph_renderer_software(r);
+    int bad = 0;
     for (int i = 0; i < AMPH_RECORDER_RING && !bad; i++)
-        bad = amph_yuv_frame_alloc(&rec->slot[i], rec->w, rec->h, err) != 0;
+        bad = rec->gpu_yuv ? amph_yuv_frame_alloc(&rec->slot[i], rec->w, rec->h, err) != 0
+                           : !(rec->rgba[i] = malloc(rec->stride * (size_t)rec->h));
     if (bad) {
         if (sink.finish) sink.finish(sink.ctx, 0, NULL);
         destroy(rec);
@@ -124,10 +135,17 @@ int amph_recorder_open_sink(amph_recorder **out, amph_renderer *r, amph_sink sin
     return 0;
 }
 
-int amph_recorder_open(amph_recorder **out, amph_renderer *r, const char *path, amph_err *err) {
+int amph_recorder_open(amph_recorder **out, amph_renderer *r, const char *path, const amph_mp4_config *enc,
+                       amph_err *err) {
     *out = NULL;
     const amph_render_config *rc = amph_renderer_config(r);
     amph_mp4_config cfg = amph_mp4_config_default(rc->width, rc->height, rc->fps);
+    if (enc) {
+        cfg.preset = enc->preset;
+        cfg.crf = enc->crf;
+        cfg.threads = enc->threads;
+        cfg.keyint = enc->keyint;
+    }
     if (rc->width % 2 || rc->height % 2)
         return amph_errf(err, "'%s': MP4 size %dx%d: yuv420p needs an even width and height", path, rc->width,
                          rc->height);
@@ -138,14 +156,14 @@ int amph_recorder_open(amph_recorder **out, amph_renderer *r, const char *path, 
     return 0;
 }
 
-// Waits for a free slot; returns it, or NULL (with err) once the encoder failed.
-static amph_yuv_frame *acquire(amph_recorder *rec, amph_err *err) {
+// Waits for a free slot; returns its index, or -1 (with err) once the encoder failed.
+static int acquire(amph_recorder *rec, amph_err *err) {
     pthread_mutex_lock(&rec->lock);
     while (rec->count == AMPH_RECORDER_RING && !rec->failed) pthread_cond_wait(&rec->freed, &rec->lock);
-    amph_yuv_frame *p = rec->failed ? NULL : &rec->slot[rec->head];
-    if (!p) amph_errf(err, "%s", rec->err.msg);
+    int k = rec->failed ? -1 : rec->head;
+    if (k < 0) amph_errf(err, "%s", rec->err.msg);
     pthread_mutex_unlock(&rec->lock);
-    return p;
+    return k;
 }
 
 static void submit(amph_recorder *rec) {
@@ -158,18 +176,26 @@ static void submit(amph_recorder *rec) {
 }
 
 int amph_recorder_frame(amph_recorder *rec, const amph_scene *s, amph_err *err) {
-    // Draw, read back and convert here while the encoder thread runs x264 on
-    // earlier frames: the ring carries yuv420p, 1.5 bytes a pixel.
+    // Draw and read back here while the encoder thread converts and runs
+    // x264 on earlier frames, read straight into a free slot of the ring.
     if (amph_renderer_draw(rec->r, s, err)) return -1;
-    if (amph_renderer_read_rgba(rec->r, rec->rgba, rec->stride, err)) return -1;
-    return amph_recorder_push_rgba(rec, rec->rgba, rec->stride, err);
+    int k = acquire(rec, err);
+    if (k < 0) return -1;
+    if (rec->gpu_yuv ? amph_renderer_read_yuv420(rec->r, rec->slot[k].plane[0], err)
+                     : amph_renderer_read_rgba(rec->r, rec->rgba[k], rec->stride, err))
+        return -1;
+    submit(rec);
+    return 0;
 }
 
 int amph_recorder_push_rgba(amph_recorder *rec, const uint8_t *rgba, size_t stride, amph_err *err) {
     if (stride < rec->stride) return amph_errf(err, "recorder: stride %zu is below 4 * width %d", stride, rec->w);
-    amph_yuv_frame *p = acquire(rec, err);
-    if (!p) return -1;
-    if (amph_mp4_convert(rec->mp4, rgba, stride, p, err)) return -1;
+    int k = acquire(rec, err);
+    if (k < 0) return -1;
+    if (rec->gpu_yuv ? amph_mp4_convert(rec->mp4, rgba, stride, &rec->slot[k], err) : 0) return -1;
+    if (!rec->gpu_yuv)
+        for (int y = 0; y < rec->h; y++)
+            memcpy(rec->rgba[k] + (size_t)y * rec->stride, rgba + (size_t)y * stride, rec->stride);
     submit(rec);
     return 0;
 }

@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: MIT
 // amphibox — frames to files: a PNG still of one scene (amph_render_snapshot),
-// and a clip recorder that draws, reads back and converts to yuv420p on the
-// caller's thread (the one where the GL context is current) while an encoder
-// thread runs x264 on earlier frames, through a ring of AMPH_RECORDER_RING
-// yuv420p frames.
+// and a clip recorder that draws and reads back on the caller's thread (the
+// one where the GL context is current) while an encoder thread converts to
+// yuv420p and runs x264 on earlier frames, through a ring of
+// AMPH_RECORDER_RING frames (on a GPU, a shader pass converts before the
+// read-back and the ring carries yuv420p).
 // The caller renders one frame each 1/fps s of video time, that is each
 // amph_render_frame_dt() simulated seconds.
 //
@@ -35,10 +36,11 @@ int amph_render_snapshot(amph_renderer *r, const amph_scene *s, const char *path
 /// A clip being recorded.
 typedef struct amph_recorder amph_recorder;
 
-/// Starts a clip at `path` of r's size and fps with the default encoder
-/// settings (amph_mp4_config_default). r must outlive the recorder and be
-/// used on this thread only.
-int amph_recorder_open(amph_recorder **out, amph_renderer *r, const char *path, amph_err *err);
+/// Starts a clip at `path` of r's size and fps with enc's preset, CRF,
+/// threads and key-frame interval (NULL: amph_mp4_config_default). r must
+/// outlive the recorder and be used on this thread only.
+int amph_recorder_open(amph_recorder **out, amph_renderer *r, const char *path, const amph_mp4_config *enc,
+                       amph_err *err);
 
 /// Starts a clip written to `sink` (taken, as amph_mp4_open_sink does) with
 /// explicit encoder settings; cfg's size must be r's.

@@ -51,7 +51,10 @@ struct amph_renderer {
     GLint u_shape_px, u_shape_feather, u_text_px, u_text_atlas;
     GLuint vao_shape, vbo_shape, vao_text, vbo_text, atlas_tex;
     size_t vbo_shape_bytes, vbo_text_bytes; ///< storage of the vertex buffers
-    GLuint fbo, rb, fbo_ms, rb_ms;
+    GLuint fbo, tex, fbo_ms, rb_ms;
+    /* the RGB to YUV pass, made on first use (amph_renderer_read_yuv420) */
+    GLuint prog_yuv, vao_yuv, fbo_yuv, tex_yuv;
+    GLint u_yuv_frame, u_yuv_size;
     amph_text_atlas *atlas;
 
     svtx *sv;
@@ -926,13 +929,24 @@ static GLuint link(const char *vs_name, const char *fs_name, amph_err *err) {
     return p;
 }
 
+/* An RGBA8 texture of w x h that texelFetch reads as it is. */
+static GLuint make_target_texture(int w, int h) {
+    GLuint t;
+    glGenTextures(1, &t);
+    glBindTexture(GL_TEXTURE_2D, t);
+    glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA8, w, h);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    return t;
+}
+
 static int make_framebuffer(amph_renderer *r, amph_err *err) {
+    /* the finished frame lives in a texture, so that the YUV pass can read it */
     glGenFramebuffers(1, &r->fbo);
-    glGenRenderbuffers(1, &r->rb);
-    glBindRenderbuffer(GL_RENDERBUFFER, r->rb);
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, r->w, r->h);
+    r->tex = make_target_texture(r->w, r->h);
     glBindFramebuffer(GL_FRAMEBUFFER, r->fbo);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, r->rb);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, r->tex, 0);
     GLenum st = glCheckFramebufferStatus(GL_FRAMEBUFFER);
     if (st != GL_FRAMEBUFFER_COMPLETE)
         return amph_errf(err, "framebuffer %dx%d: %s (0x%04X)", r->w, r->h, amph_gl_error_name(st), st);
@@ -961,14 +975,16 @@ void amph_renderer_close(amph_renderer *r) {
     amph_gl_ensure_current(r->gl, NULL); // GL objects are deleted in their context
     if (r->prog_shape) glDeleteProgram(r->prog_shape);
     if (r->prog_text) glDeleteProgram(r->prog_text);
-    GLuint vaos[2] = {r->vao_shape, r->vao_text}, bufs[2] = {r->vbo_shape, r->vbo_text};
-    glDeleteVertexArrays(2, vaos);
+    if (r->prog_yuv) glDeleteProgram(r->prog_yuv);
+    GLuint vaos[3] = {r->vao_shape, r->vao_text, r->vao_yuv}, bufs[2] = {r->vbo_shape, r->vbo_text};
+    glDeleteVertexArrays(3, vaos);
     glDeleteBuffers(2, bufs);
-    glDeleteTextures(1, &r->atlas_tex);
-    GLuint fbos[2] = {r->fbo, r->fbo_ms}, rbs[2] = {r->rb, r->rb_ms};
+    GLuint texs[3] = {r->atlas_tex, r->tex, r->tex_yuv};
+    glDeleteTextures(3, texs);
+    GLuint fbos[3] = {r->fbo, r->fbo_ms, r->fbo_yuv};
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
-    glDeleteFramebuffers(2, fbos);
-    glDeleteRenderbuffers(2, rbs);
+    glDeleteFramebuffers(3, fbos);
+    glDeleteRenderbuffers(1, &r->rb_ms);
     glGetError(); // names of 0 are ignored; nothing here is worth reporting
     amph_text_atlas_close(r->atlas);
     free(r->sv);
@@ -1181,4 +1197,51 @@ int amph_renderer_read_rgba(amph_renderer *r, uint8_t *dst, size_t stride, amph_
     glReadPixels(0, 0, r->w, r->h, GL_RGBA, GL_UNSIGNED_BYTE, dst);
     glPixelStorei(GL_PACK_ROW_LENGTH, 0);
     return amph_gl_check(err, "reading the frame back (glReadPixels)");
+}
+
+int amph_renderer_yuv420_ok(const amph_renderer *r) { return r->w % 8 == 0 && r->h % 4 == 0; }
+
+int amph_renderer_software(const amph_renderer *r) { return amph_gl_get_info(r->gl)->software; }
+
+/* The YUV pass's program, empty vertex array and W/4 x 3H/2 target. */
+static int make_yuv_pass(amph_renderer *r, amph_err *err) {
+    if (!(r->prog_yuv = link("yuv.vert", "yuv.frag", err))) return -1;
+    r->u_yuv_frame = glGetUniformLocation(r->prog_yuv, "u_frame");
+    r->u_yuv_size = glGetUniformLocation(r->prog_yuv, "u_size");
+    glGenVertexArrays(1, &r->vao_yuv);
+    r->tex_yuv = make_target_texture(r->w / 4, r->h * 3 / 2);
+    glGenFramebuffers(1, &r->fbo_yuv);
+    glBindFramebuffer(GL_FRAMEBUFFER, r->fbo_yuv);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, r->tex_yuv, 0);
+    GLenum st = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+    if (st != GL_FRAMEBUFFER_COMPLETE)
+        return amph_errf(err, "YUV framebuffer %dx%d: %s (0x%04X)", r->w / 4, r->h * 3 / 2, amph_gl_error_name(st),
+                         st);
+    return amph_gl_check(err, "making the YUV pass");
+}
+
+int amph_renderer_read_yuv420(amph_renderer *r, uint8_t *dst, amph_err *err) {
+    if (!amph_renderer_yuv420_ok(r))
+        return amph_errf(err, "YUV read-back of %dx%d: needs a width that is a multiple of 8 and a height of 4",
+                         r->w, r->h);
+    if (amph_gl_ensure_current(r->gl, err)) return -1;
+    if (!r->prog_yuv && make_yuv_pass(r, err)) return -1;
+    const int tw = r->w / 4, th = r->h * 3 / 2;
+    glBindFramebuffer(GL_FRAMEBUFFER, r->fbo_yuv);
+    glViewport(0, 0, tw, th);
+    glDisable(GL_BLEND);
+    glUseProgram(r->prog_yuv);
+    glUniform1i(r->u_yuv_frame, 0);
+    glUniform2i(r->u_yuv_size, r->w, r->h);
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, r->tex);
+    glBindVertexArray(r->vao_yuv);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glBindVertexArray(0);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    glPixelStorei(GL_PACK_ROW_LENGTH, 0);
+    glReadPixels(0, 0, tw, th, GL_RGBA, GL_UNSIGNED_BYTE, dst);
+    glEnable(GL_BLEND);
+    return amph_gl_check(err, "converting the frame to YUV and reading it back");
 }

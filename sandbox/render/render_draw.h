@@ -106,6 +106,21 @@ int amph_renderer_draw(amph_renderer *r, const amph_scene *s, amph_err *err);
 /// first, `stride` bytes apart (a multiple of 4, >= 4 * width).
 int amph_renderer_read_rgba(amph_renderer *r, uint8_t *dst, size_t stride, amph_err *err);
 
+/// 1 when amph_renderer_read_yuv420 can serve this size (a width that is a
+/// multiple of 8, a height of 4).
+int amph_renderer_yuv420_ok(const amph_renderer *r);
+
+/// 1 when the GL underneath is a software rasteriser (llvmpipe).
+int amph_renderer_software(const amph_renderer *r);
+
+/// Converts the last frame to yuv420p on the GPU (BT.709, limited range, as
+/// clips are tagged; chroma the mean of each 2 x 2 block) and reads it into
+/// dst: the Y plane (width x height bytes), then Cb and Cr (width/2 x
+/// height/2 each), rows top first with no padding: width * height * 3 / 2
+/// bytes in all. A quarter of an RGBA read-back's bytes less, and no CPU
+/// conversion.
+int amph_renderer_read_yuv420(amph_renderer *r, uint8_t *dst, amph_err *err);
+
 /// Vertices in the last frame (shapes and glyph quads), for benchmarks.
 size_t amph_renderer_vertex_count(const amph_renderer *r);
 

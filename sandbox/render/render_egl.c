@@ -14,6 +14,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 struct amph_gl {
     EGLDisplay dpy;
@@ -337,11 +338,29 @@ static int pin_driver(struct dl_phdr_info *info, size_t size, void *data) {
     return 0;
 }
 
+/* llvmpipe's rasteriser threads (LP_NUM_THREADS, one a core by default)
+   wait for each other at every read-back; beside the program's own drawing
+   and encoder threads they cost more than they give: on 2 cores a 10 s clip
+   took 4.1 s with them and 3.3 s with none (rasterising on the drawing
+   thread). So, unless the user chose, llvmpipe gets the cores beyond those
+   two, and none when that leaves fewer than two. Read when the driver
+   starts its screen, so set before eglInitialize; other drivers ignore it. */
+static void choose_llvmpipe_threads(void) {
+    if (getenv("LP_NUM_THREADS")) return;
+    long cores = sysconf(_SC_NPROCESSORS_ONLN);
+    long n = cores - 2 >= 2 ? cores - 2 : 0;
+    if (n > 16) n = 16;
+    char v[8];
+    snprintf(v, sizeof v, "%ld", n);
+    setenv("LP_NUM_THREADS", v, 0);
+}
+
 int amph_gl_open(amph_gl **out, int platform, amph_err *err) {
     *out = NULL;
     if (platform != AMPH_GL_AUTO && platform != AMPH_GL_SURFACELESS && platform != AMPH_GL_DEVICE)
         return amph_errf(err, "EGL platform %d is not auto, surfaceless or device", platform);
     pthread_once(&g_debug_once, install_debug);
+    choose_llvmpipe_threads();
     const char *client_ext = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
     if (!client_ext) {
         EGLint code = eglGetError();

@@ -118,8 +118,12 @@ static int64_t io_seek(void *opaque, int64_t offset, int whence) {
 /* ---------------------------------------------------------------- open */
 
 amph_mp4_config amph_mp4_config_default(int width, int height, int fps) {
-    return (amph_mp4_config){
-        .width = width, .height = height, .fps = fps, .crf = 21, .preset = "veryfast", .threads = 1, .keyint = 0};
+    /* ultrafast at CRF 28 keeps a clip of this program's flat shapes as close
+       to the lossless picture as veryfast at CRF 21 did (SSIM 0.9972 against
+       0.9967, 10 s at 1280x720) for a third of the encoder's time; the file
+       is about twice as big (README, "Benchmarks") */
+    return (amph_mp4_config){.width = width, .height = height, .fps = fps, .crf = AMPH_MP4_CRF_DEFAULT,
+                             .preset = AMPH_MP4_PRESET_DEFAULT, .threads = 1, .keyint = 0};
 }
 
 static void release(amph_mp4 *v) {
@@ -297,8 +301,10 @@ int amph_yuv_frame_alloc(amph_yuv_frame *f, int width, int height, amph_err *err
     if (width < 2 || height < 2 || width % 2 || height % 2)
         return amph_errf(err, "yuv420p picture %dx%d: needs an even width and height", width, height);
     f->width = width, f->height = height;
-    f->stride[0] = (width + 63) & ~63;
-    f->stride[1] = f->stride[2] = (width / 2 + 63) & ~63;
+    /* packed: the three planes one after the other, no row padding, as the
+       renderer's YUV read-back writes them */
+    f->stride[0] = width;
+    f->stride[1] = f->stride[2] = width / 2;
     size_t ysz = (size_t)f->stride[0] * (size_t)height, csz = (size_t)f->stride[1] * (size_t)(height / 2);
     uint8_t *p = av_malloc(ysz + 2 * csz);
     if (!p) return amph_errf(err, "yuv420p picture %dx%d: out of memory", width, height);

@@ -6,14 +6,12 @@
 // a path: a temporary file beside it, renamed onto the path by a successful
 // amph_mp4_close and removed otherwise.
 //
-// Defaults (amph_mp4_config_default): preset "veryfast", CRF 21, 1 x264
-// thread, x264's key-frame interval (250), High profile, BT.709 tags. x264
-// shares two cores with llvmpipe: at 1280x720 one x264 thread encodes about
-// 115 frames/s alone (conversion included, ~1.2 Mbit/s for the robot), and in
-// the recorder (conversion on the drawing thread, x264 on its own) the whole
-// pipeline reaches 110-140 frames/s; a second x264 thread only adds
-// contention there (tests/bench_render.c). "superfast" is about 1.4x faster
-// for twice the bytes.
+// Defaults (amph_mp4_config_default): preset "ultrafast", CRF 28, 1 x264
+// thread, x264's key-frame interval (250), BT.709 tags. For this program's
+// flat shapes ultrafast at CRF 28 stays as close to the lossless picture as
+// veryfast at CRF 21 (SSIM 0.9972 against 0.9967) in a third of the encoder
+// time, for about twice the bytes; in the recorder, conversion and x264
+// share one thread beside the drawing thread (tests/bench_render.c).
 //
 // Error contract: functions returning int give 0 on success and a negative
 // value on error, with a one-line message in *err.
@@ -31,6 +29,10 @@ extern "C" {
 #endif
 
 /// How a clip is encoded.
+/// The default encoder settings (see above).
+#define AMPH_MP4_PRESET_DEFAULT "ultrafast"
+#define AMPH_MP4_CRF_DEFAULT 28
+
 typedef struct amph_mp4_config {
     int width, height;  ///< px, both even (yuv420p halves the chroma planes)
     int fps;            ///< frames per second of video time, 1..240

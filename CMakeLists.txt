@@ -42,6 +42,7 @@ add_library(amph_physics STATIC
   physics/src/amph_modes.c
   physics/src/amph_sim.c
   physics/src/amph_metrics.c
+  physics/src/amph_channels.c
   physics/src/amph_scene.c
   physics/water/amph_hydro_paper.c
   physics/world/amph_terrain.c
@@ -76,6 +77,7 @@ add_library(amph_console STATIC
   sandbox/console/commands.c
   sandbox/console/sweep.c
   sandbox/console/sweep_cmd.c
+  sandbox/console/trace_cmd.c
 )
 target_include_directories(amph_console PUBLIC sandbox/console)
 target_compile_options(amph_console PRIVATE ${AMPH_WARNINGS})

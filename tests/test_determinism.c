@@ -5,7 +5,9 @@
 // it; when a change is meant to move results, run this suite, check the new
 // results by the other tests, and write the new hashes here. The values were
 // first taken from the code before the compiled model was introduced, and
-// the refactor left them unchanged.
+// the refactor left them unchanged. The state hash changed once since, when
+// amph_foot_forces gained its fy_added field (the bytes of amph_state, not
+// the physics: the sweep's hash, and every other suite, stayed the same).
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
@@ -42,8 +44,8 @@ static uint64_t state_hash(void) {
 
 AMPH_TEST(determinism, state_of_a_fixed_run) {
     uint64_t h = state_hash();
-    if (h != 0xf6cac174449f71c9ull) fprintf(stderr, "  state hash 0x%016llx\n", (unsigned long long)h);
-    ENSURE(h == 0xf6cac174449f71c9ull);
+    if (h != 0xd64412d67e948f69ull) fprintf(stderr, "  state hash 0x%016llx\n", (unsigned long long)h);
+    ENSURE(h == 0xd64412d67e948f69ull);
 }
 
 /* Collects written bytes into a hash. */

@@ -112,6 +112,7 @@ static void foot_forces(amph_sim *s, const amph_compiled *cm, int i, const posed
     f->fx_lift = o.fx_lift;
     f->fy_buoy = o.fy_buoy;
     f->fy_drag = o.fy_drag;
+    f->fy_added = 0.0;
     f->fx = o.fx_drag + o.fx_lift;
     f->fy = o.fy_buoy + o.fy_drag;
     if (cm->water.added_mass && o.depth > 0.0) {
@@ -119,7 +120,8 @@ static void foot_forces(amph_sim *s, const amph_compiled *cm, int i, const posed
            last step (explicit: stable while m_add is well below the foot's
            share of the robot's mass). */
         double ay = (f->vy - s->vy_prev[i]) / cm->opt.dt;
-        f->fy += -cm->water.m_add[i] * ay;
+        f->fy_added = -cm->water.m_add[i] * ay;
+        f->fy += f->fy_added;
     }
     s->vy_prev[i] = f->vy;
     if (apply && (f->fx != 0.0 || f->fy != 0.0))

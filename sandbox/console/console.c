@@ -12,6 +12,7 @@
 #include <sys/stat.h>
 
 #include "lexer.h"
+#include "trace_cmd.h"
 
 /// Largest script `source` reads, bytes.
 #define MAX_SCRIPT_BYTES (64u << 20)
@@ -68,7 +69,8 @@ amph_console *amph_console_create(FILE *out, FILE *errout) {
     c->max_sim_seconds = INFINITY;
     c->writes_allowed = 1;
     amph_err err;
-    if (!(c->meter = amph_meter_create(&err)) || amph_console_core_register(c, &err) != 0 || amph_sweep_register(c, &err) != 0) {
+    if (!(c->meter = amph_meter_create(&err)) || amph_console_core_register(c, &err) != 0 || amph_sweep_register(c, &err) != 0 ||
+        amph_trace_cmd_register(c, &err) != 0) {
         amph_console_destroy(c);
         return NULL;
     }

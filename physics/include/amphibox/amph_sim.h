@@ -16,6 +16,7 @@
 #include "amph_error.h"
 #include "amph_export.h"
 #include "amph_model.h"
+#include "amph_channels.h"
 #include "amph_metrics.h"
 #include "amph_scene.h"
 
@@ -32,7 +33,8 @@ typedef struct amph_foot_forces {
     double fx_lift;  ///< lift, eq 40 (always forward, as printed)
     double fy_buoy;  ///< buoyancy, eqs 42-43
     double fy_drag;  ///< vertical drag, eqs 44-45
-    double fx, fy;   ///< totals
+    double fy_added; ///< added-mass force, eq 22 times L_p (0 unless water.added_mass)
+    double fx, fy;   ///< totals: fx = fx_drag + fx_lift, fy = fy_buoy + fy_drag + fy_added
     double px, py;   ///< point of application, m
     double y_low;    ///< m, height of the foot's lowest point above the waterline
     double vx, vy;   ///< m/s, velocity of the application point

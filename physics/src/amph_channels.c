@@ -1,0 +1,51 @@
+// SPDX-License-Identifier: MIT
+// amphibox — the channel table: every quantity of a state a trace writes.
+#include "amph_channels.h"
+
+#include <string.h>
+
+#include "amph_sim.h"
+
+#define CH(name, unit, field, doc) {name, unit, doc, offsetof(amph_state, field)}
+#define FOOT(f, F)                                                                                            \
+    CH(f ".x", "m", F.px, "x of the point the " f " foot's water forces act at"),                               \
+    CH(f ".y", "m", F.py, "height of that point"),                                                              \
+    CH(f ".vx", "m/s", F.vx, "its horizontal velocity (the water is still)"),                                   \
+    CH(f ".vy", "m/s", F.vy, "its vertical velocity"),                                                          \
+    CH(f ".y_low", "m", F.y_low, "height of the foot's lowest point above the waterline (below 0: its depth)"), \
+    CH(f ".fx_drag", "N", F.fx_drag, "horizontal drag, eqs 38-39"),                                             \
+    CH(f ".fx_lift", "N", F.fx_lift, "lift, eq 40"),                                                            \
+    CH(f ".fy_buoy", "N", F.fy_buoy, "buoyancy, eqs 42-43"),                                                    \
+    CH(f ".fy_drag", "N", F.fy_drag, "vertical drag, eqs 44-45"),                                               \
+    CH(f ".fy_added", "N", F.fy_added, "added-mass force, eq 22 (water.added_mass)"),                           \
+    CH(f ".fx", "N", F.fx, "horizontal water force: fx_drag + fx_lift"),                                        \
+    CH(f ".fy", "N", F.fy, "vertical water force: fy_buoy + fy_drag + fy_added")
+
+static const amph_channel k_channels[] = {
+    CH("t", "s", t, "simulated time"),
+    CH("com_x", "m", com_x, "centre of mass of the whole robot, forward"),
+    CH("com_y", "m", com_y, "its height above the waterline"),
+    CH("com_vx", "m/s", com_vx, "its forward velocity"),
+    CH("com_vy", "m/s", com_vy, "its vertical velocity"),
+    CH("pitch", "rad", pitch, "body angle, + nose up"),
+    CH("rotor_angle", "rad", rotor_angle, "eccentric angle relative to the body, unwrapped"),
+    CH("rotor_speed", "rad/s", rotor_speed, "eccentric speed relative to the body"),
+    CH("motor_torque", "N*m", motor_torque, "torque of the motor on the eccentric"),
+    CH("motor_power", "W", motor_power, "motor torque times relative speed"),
+    FOOT("front", front),
+    FOOT("hind", hind),
+};
+
+size_t amph_channel_count(void) { return sizeof k_channels / sizeof k_channels[0]; }
+
+const amph_channel *amph_channel_at(size_t i) { return i < amph_channel_count() ? &k_channels[i] : NULL; }
+
+const amph_channel *amph_channel_find(const char *name) {
+    for (size_t i = 0; i < amph_channel_count(); i++)
+        if (!strcmp(k_channels[i].name, name)) return &k_channels[i];
+    return NULL;
+}
+
+double amph_channel_value(const amph_state *st, const amph_channel *ch) {
+    return *(const double *)((const char *)st + ch->offset);
+}

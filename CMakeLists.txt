@@ -83,6 +83,18 @@ target_include_directories(amph_console PUBLIC sandbox/console)
 target_compile_options(amph_console PRIVATE ${AMPH_WARNINGS})
 target_link_libraries(amph_console PUBLIC amph_physics amph_io Threads::Threads)
 
+# ---------------------------------------------------------------- plots
+# Charts of sweep and trace CSVs drawn by PLplot (cairo: PNG, SVG); no GL.
+pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
+add_library(amph_plots STATIC
+  sandbox/plots/chart.c
+  sandbox/plots/chart_plplot.c
+  sandbox/plots/plot_cmd.c
+)
+target_include_directories(amph_plots PUBLIC sandbox/plots)
+target_compile_options(amph_plots PRIVATE ${AMPH_WARNINGS})
+target_link_libraries(amph_plots PUBLIC amph_console amph_io PRIVATE PkgConfig::PLPLOT m)
+
 # ---------------------------------------------------------------- renderer
 # Offscreen EGL + OpenGL ES 3.0 renderer, FreeType text, PNG and MP4 writers,
 # and the film (the console module that draws and records the world). The
@@ -124,10 +136,10 @@ endif()
 # the program: main and the REPL.
 if(AMPHIBOX_RENDER)
   add_library(amph_app STATIC sandbox/app/app.c sandbox/app/with_render.c)
-  target_link_libraries(amph_app PUBLIC amph_console amph_film)
+  target_link_libraries(amph_app PUBLIC amph_console amph_plots amph_film)
 else()
   add_library(amph_app STATIC sandbox/app/app.c sandbox/app/no_render.c)
-  target_link_libraries(amph_app PUBLIC amph_console)
+  target_link_libraries(amph_app PUBLIC amph_console amph_plots)
 endif()
 target_include_directories(amph_app PUBLIC sandbox/app)
 target_compile_options(amph_app PRIVATE ${AMPH_WARNINGS})

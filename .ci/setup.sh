@@ -7,7 +7,8 @@ set -eu
 # build tools; physics (Box2D 2.4.1); console (readline); renderer: EGL and
 # OpenGL ES on Mesa's llvmpipe, FreeType with a Debian font, libpng, FFmpeg's
 # libraries (H.264 through libx264, pulled in by libavcodec); CI's console
-# fuzzer: clang with libFuzzer and the sanitizer runtimes (libclang-rt-14-dev)
+# fuzzer: clang with libFuzzer and the sanitizer runtimes (libclang-rt-14-dev);
+# charts: PLplot with its cairo drivers (PNG, SVG)
 PACKAGES="
 cmake make gcc g++ pkg-config
 libbox2d-dev
@@ -17,6 +18,7 @@ libfreetype-dev fonts-dejavu-core
 libpng-dev
 libavformat-dev libavcodec-dev libavutil-dev libswscale-dev
 clang libclang-rt-14-dev
+libplplot-dev plplot-driver-cairo
 "
 
 missing=""

@@ -1,0 +1,294 @@
+// SPDX-License-Identifier: MIT
+// amphibox — charts drawn with PLplot (chart_plplot.h).
+#include "chart_plplot.h"
+
+#include <errno.h>
+#include <math.h>
+#include <plplot.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "file_sink.h"
+
+/* Series colours (cmap0 indices 2..): the renderer's front orange and hind
+   purple first, then others that stay apart in print. */
+static const int k_palette[][3] = {{230, 97, 1}, {94, 60, 153}, {0, 114, 178}, {0, 158, 115},
+                                   {204, 121, 167}, {213, 94, 0}, {86, 180, 233}, {120, 120, 120}};
+
+static void axis_label(char *out, size_t cap, const char *name, const char *unit) {
+    if (unit[0]) snprintf(out, cap, "%.63s (%.39s)", name, unit);
+    else snprintf(out, cap, "%.63s", name);
+}
+
+/* A quantity in N*s written with an SI prefix that suits it. */
+static void impulse_text(char *out, size_t cap, double v) {
+    double a = fabs(v);
+    if (a >= 1.0 || a == 0.0) snprintf(out, cap, "%+.3g N\u00b7s", v);
+    else if (a >= 1e-3) snprintf(out, cap, "%+.3g mN\u00b7s", v * 1e3);
+    else snprintf(out, cap, "%+.3g \u00b5N\u00b7s", v * 1e6);
+}
+
+/* The factor a y axis is drawn in (1, 1e3 or 1e6) and its unit with the
+   prefix ("mN"), for values up to amax: SI units that take a prefix only. */
+static double y_prefix(const char *unit, double amax, char *shown, size_t cap) {
+    static const char *const plain[] = {"", "-", "deg", "rad", "rad/s", "BL/s", "s"};
+    for (size_t i = 0; i < sizeof plain / sizeof plain[0]; i++)
+        if (!strcmp(unit, plain[i])) {
+            snprintf(shown, cap, "%s", unit);
+            return 1.0;
+        }
+    if (amax > 0.0 && amax < 1e-3) {
+        snprintf(shown, cap, "\u00b5%s", unit);
+        return 1e6;
+    }
+    if (amax > 0.0 && amax < 1.0) {
+        snprintf(shown, cap, "m%s", unit);
+        return 1e3;
+    }
+    snprintf(shown, cap, "%s", unit);
+    return 1.0;
+}
+
+/* The colour (cmap0 index 2..7) of series s: a foot's channels in the
+   renderer's colours (front orange, hind purple), the rest in turn. */
+static int series_colour(const amph_chart *c, int s) {
+    if (!strncmp(c->s[s].name, "front.", 6)) return 2;
+    if (!strncmp(c->s[s].name, "hind.", 5)) return 3;
+    int other = 0;
+    for (int k = 0; k < s; k++) other += strncmp(c->s[k].name, "front.", 6) && strncmp(c->s[k].name, "hind.", 5);
+    return 2 + (2 + other) % 6;
+}
+
+/* Shades the area between series y and zero, above in one tint and below in
+   another: a polygon for each run of one sign, closed on the axis. */
+static void shade(const double *x, const double *y, size_t n, int col) {
+    double *px = malloc((2 * n + 4) * sizeof *px), *py = malloc((2 * n + 4) * sizeof *py);
+    if (!px || !py) {
+        free(px);
+        free(py);
+        return;
+    }
+    size_t i = 0;
+    while (i + 1 < n) {
+        int sign = y[i] > 0.0 ? 1 : y[i] < 0.0 ? -1 : 0;
+        if (sign == 0 || !isfinite(y[i])) {
+            i++;
+            continue;
+        }
+        PLINT m = 0;
+        px[m] = x[i], py[m] = 0.0, m++;
+        size_t j = i;
+        for (; j < n && isfinite(y[j]) && (sign > 0 ? y[j] > 0.0 : y[j] < 0.0); j++) px[m] = x[j], py[m] = y[j], m++;
+        double xe = x[j - 1];
+        if (j < n && isfinite(y[j])) { /* where the line meets zero */
+            double u = y[j - 1] / (y[j - 1] - y[j]);
+            xe = x[j - 1] + u * (x[j] - x[j - 1]);
+        }
+        px[m] = xe, py[m] = 0.0, m++;
+        plcol0(sign > 0 ? col + 8 : col + 16);
+        if (m >= 3) plfill(m, px, py);
+        i = j;
+    }
+    free(px);
+    free(py);
+}
+
+/* A line through the finite points, broken at NaN. */
+static void line_with_gaps(const double *x, const double *y, size_t n) {
+    size_t i = 0;
+    while (i < n) {
+        while (i < n && !isfinite(y[i])) i++;
+        size_t j = i;
+        while (j < n && isfinite(y[j])) j++;
+        if (j - i >= 2) plline((PLINT)(j - i), x + i, y + i);
+        else if (j - i == 1) plpoin(1, x + i, y + i, 1);
+        i = j;
+    }
+}
+
+static void draw(const amph_chart *c0, const char *device, const char *file, int w, int h) {
+    /* the y values in the unit shown (a prefix for small SI values): a copy */
+    amph_chart cc = *c0, *c = &cc;
+    double amax = 0.0;
+    for (int s = 0; s < c0->nseries; s++)
+        for (size_t i = 0; i < c0->n; i++)
+            if (isfinite(c0->s[s].y[i])) amax = fmax(amax, fabs(c0->s[s].y[i]));
+    char yunit[40];
+    const double scale = y_prefix(c0->s[0].unit, amax, yunit, sizeof yunit);
+    for (int s = 0; s < c0->nseries; s++) {
+        cc.s[s].y = malloc(c0->n * sizeof(double));
+        if (!cc.s[s].y) return;
+        for (size_t i = 0; i < c0->n; i++) cc.s[s].y[i] = scale * c0->s[s].y[i];
+    }
+    plsdev(device);
+    plsfnam(file);
+    plspage(0.0, 0.0, w, h, 0, 0);
+    /* cmap0: 1 text, 2..7 series, 10..15 their forward shading, 18..23 their
+       backward shading, 30 grey marks */
+    plscmap0n(32);
+    plscolbg(255, 255, 255);
+    plscol0(1, 40, 40, 40);
+    plscol0(30, 150, 150, 150);
+    for (int k = 0; k < 6; k++) {
+        plscol0(2 + k, k_palette[k][0], k_palette[k][1], k_palette[k][2]);
+        plscol0a(10 + k, k_palette[k][0], k_palette[k][1], k_palette[k][2], 0.40);
+        plscol0a(18 + k, k_palette[k][0], k_palette[k][1], k_palette[k][2], 0.15);
+    }
+    plinit();
+    pladv(0);
+    /* text a fixed share of the picture's height: readable at 640x360 as at
+       1280x720 */
+    plschr(0.0, 1.0);
+    double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
+    int shaded = 0;
+    for (size_t i = 0; i < c->n; i++) {
+        xmin = fmin(xmin, c->x[i]);
+        xmax = fmax(xmax, c->x[i]);
+        for (int s = 0; s < c->nseries; s++)
+            if (isfinite(c->s[s].y[i])) ymin = fmin(ymin, c->s[s].y[i]), ymax = fmax(ymax, c->s[s].y[i]);
+    }
+    for (int s = 0; s < c->nseries; s++) shaded |= c->s[s].shaded;
+    if (shaded) ymin = fmin(ymin, 0.0), ymax = fmax(ymax, 0.0);
+    if (!(ymax > ymin)) ymin -= 1.0, ymax += 1.0;
+    if (!(xmax > xmin)) xmin -= 1.0, xmax += 1.0;
+    double pad = 0.06 * (ymax - ymin);
+    ymin -= pad, ymax += pad;
+    /* room above the plot for the title, and one line per impulse note */
+    int notes = 0;
+    for (int s = 0; s < c->nseries; s++) notes += c->s[s].shaded;
+    double top = 0.88 - 0.045 * notes;
+    /* a legend (outside, on the right) for the curves no note names */
+    const int legend = c->nseries > notes && c->nseries > 1;
+    plvpor(0.11, legend ? 0.84 : 0.96, 0.14, top);
+    plwind(xmin, xmax, ymin, ymax);
+    for (int s = 0; s < c->nseries; s++)
+        if (c->s[s].shaded) shade(c->x, c->s[s].y, c->n, series_colour(c, s));
+    plcol0(30);
+    pllsty(2);
+    plwidth(1.0);
+    if (shaded && ymin < 0.0 && ymax > 0.0) pljoin(xmin, 0.0, xmax, 0.0);
+    for (int l = 0; l < c->nlines; l++) {
+        pljoin(c->line[l].x, ymin, c->line[l].x, ymax);
+        /* its label beside it, near the top, each a line lower than the last */
+        plptex(c->line[l].x + 0.008 * (xmax - xmin), ymax - (0.05 + 0.07 * l) * (ymax - ymin), 1.0, 0.0, 0.0,
+               c->line[l].label);
+    }
+    pllsty(1);
+    plcol0(1);
+    plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
+    char xl[128], yl[128]; /* name (63) and unit (39) at most */
+    axis_label(xl, sizeof xl, c->xname, c->xunit);
+    axis_label(yl, sizeof yl, c->nseries == 1 ? c->s[0].name : "", yunit);
+    pllab(xl, yl, "");
+    plmtex("t", 2.0 + 1.6 * notes, 0.5, 0.5, c->title);
+    int line_no = 0;
+    for (int s = 0; s < c->nseries; s++) {
+        if (!c->s[s].shaded) continue;
+        char f[48], b[48], net[48], text[256];
+        impulse_text(f, sizeof f, c->s[s].impulse_fwd);
+        impulse_text(b, sizeof b, c->s[s].impulse_back);
+        impulse_text(net, sizeof net, c->s[s].impulse_fwd + c->s[s].impulse_back);
+        if (c->turns > 0)
+            snprintf(text, sizeof text, "%s over %d whole turns: forward %s, backward %s, net %s", c->s[s].name,
+                     c->turns, f, b, net);
+        else
+            snprintf(text, sizeof text, "%s: forward %s, backward %s, net %s", c->s[s].name, f, b, net);
+        plcol0(series_colour(c, s));
+        plmtex("t", 0.8 + 1.6 * (notes - 1 - line_no), 0.0, 0.0, text);
+        line_no++;
+    }
+    plwidth(2.0);
+    for (int s = 0; s < c->nseries; s++) {
+        plcol0(series_colour(c, s));
+        line_with_gaps(c->x, c->s[s].y, c->n);
+    }
+    if (legend) {
+        PLINT opt[AMPH_CHART_MAX_SERIES], tcol[AMPH_CHART_MAX_SERIES], lcol[AMPH_CHART_MAX_SERIES],
+            lsty[AMPH_CHART_MAX_SERIES];
+        PLFLT lwid[AMPH_CHART_MAX_SERIES];
+        const char *text[AMPH_CHART_MAX_SERIES];
+        for (int s = 0; s < c->nseries; s++) {
+            opt[s] = PL_LEGEND_LINE;
+            tcol[s] = 1;
+            lcol[s] = series_colour(c, s);
+            lsty[s] = 1;
+            lwid[s] = 2.0;
+            text[s] = c->s[s].name;
+        }
+        PLFLT lw, lh;
+        pllegend(&lw, &lh, 0, PL_POSITION_RIGHT | PL_POSITION_OUTSIDE, 0.01, 0.0, 0.05, 0, 1, 1, 0,
+                 0, c->nseries, opt, 0.8, 0.8, 1.5, 1.0, tcol,
+                 text, NULL, NULL, NULL, NULL, lcol, lsty, lwid, NULL, NULL, NULL, NULL);
+    }
+    plend();
+    for (int s = 0; s < c0->nseries; s++) free(cc.s[s].y);
+}
+
+/* Copies the file at from to the sink for path. */
+static int copy_out(const char *from, const char *path, amph_err *err) {
+    FILE *f = fopen(from, "rb");
+    if (!f) return amph_errf(err, "plot: PLplot wrote nothing");
+    amph_sink sink;
+    int rc = 0;
+    if (!strcmp(path, "-")) sink = amph_stdio_sink(stdout);
+    else if (amph_file_sink_open(&sink, path, err) != 0) rc = -1;
+    if (rc == 0) {
+        char buf[65536];
+        size_t n;
+        while (rc == 0 && (n = fread(buf, 1, sizeof buf, f)) > 0)
+            if (sink.write(sink.ctx, buf, n) != 0) {
+                const char *why = sink.why ? sink.why(sink.ctx) : NULL;
+                rc = amph_errf(err, "cannot write '%s': %s", path, why ? why : "write failed");
+            }
+        if (rc == 0) rc = sink.finish ? sink.finish(sink.ctx, 1, err) : 0;
+        else if (sink.finish) sink.finish(sink.ctx, 0, NULL);
+    }
+    fclose(f);
+    return rc;
+}
+
+int amph_chart_write(const amph_chart *c, const char *format, const char *path, int width, int height,
+                     amph_err *err) {
+    const char *device = !strcmp(format, "png") ? "pngcairo" : !strcmp(format, "svg") ? "svgcairo" : NULL;
+    if (!device) return amph_errf(err, "plot: format '%s' is not png or svg", format);
+    char dir[] = "/tmp/amphibox-plot-XXXXXX";
+    if (!mkdtemp(dir)) return amph_errf(err, "plot: cannot make a temporary folder: %s", strerror(errno));
+    char file[64], log[64];
+    snprintf(file, sizeof file, "%s/chart", dir);
+    snprintf(log, sizeof log, "%s/log", dir);
+    fflush(NULL);
+    pid_t pid = fork();
+    if (pid < 0) {
+        rmdir(dir);
+        return amph_errf(err, "plot: cannot start PLplot's process: %s", strerror(errno));
+    }
+    if (pid == 0) {
+        /* PLplot's messages go to a log the parent reads back */
+        if (!freopen(log, "w", stderr) || !freopen("/dev/null", "w", stdout)) _exit(3);
+        draw(c, device, file, width, height);
+        fflush(stderr);
+        _exit(0);
+    }
+    int status = 0;
+    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
+    int rc = 0;
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+        char msg[256] = "";
+        FILE *lf = fopen(log, "r");
+        if (lf) {
+            if (!fgets(msg, sizeof msg, lf)) msg[0] = '\0';
+            fclose(lf);
+        }
+        msg[strcspn(msg, "\n")] = '\0';
+        rc = amph_errf(err, "plot: PLplot failed%s%s", msg[0] ? ": " : "", msg);
+    } else {
+        rc = copy_out(file, path, err);
+    }
+    unlink(file);
+    unlink(log);
+    rmdir(dir);
+    return rc;
+}

@@ -1,0 +1,113 @@
+// SPDX-License-Identifier: MIT
+// amphibox — the `plot` command (plot_cmd.h).
+#include "plot_cmd.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+#include "amph_modes.h"
+#include "chart.h"
+#include "chart_plplot.h"
+#include "console.h"
+#include "file_sink.h"
+#include "units.h"
+
+static int is_option(const char *w) {
+    return !strcmp(w, "from") || !strcmp(w, "to") || !strcmp(w, "out") || !strcmp(w, "title") ||
+           !strcmp(w, "size");
+}
+
+/* The chart's default name: the CSV's with .png for .csv. */
+static void default_out(char *out, size_t cap, const char *csv) {
+    size_t n = strlen(csv);
+    if (n > 4 && !strcasecmp(csv + n - 4, ".csv")) snprintf(out, cap, "%.*s.png", (int)(n - 4), csv);
+    else snprintf(out, cap, "%s.png", csv);
+}
+
+static int cmd_plot(amph_console *c, int argc, char **argv, amph_err *err) {
+    const char *csv = argv[1];
+    int i = 2;
+    const char *cols[1 + AMPH_CHART_MAX_SERIES];
+    int ncols = 0;
+    for (; i < argc && !is_option(argv[i]); i++) {
+        if (ncols == 1 + AMPH_CHART_MAX_SERIES)
+            return amph_errf(err, "at most %d columns against X", AMPH_CHART_MAX_SERIES);
+        cols[ncols++] = argv[i];
+    }
+    if (ncols < 2) return amph_errf(err, "usage: plot FILE.csv X Y... [from X0] [to X1] [out FILE.png|svg] [title TEXT] [size WxH]");
+    double from = -INFINITY, to = INFINITY;
+    char out[4096] = "", title[256] = "";
+    int w = 1280, h = 720;
+    for (; i < argc; i += 2) {
+        const char *opt = argv[i];
+        if (!is_option(opt))
+            return amph_errf(err, "unknown option '%s' (from X0, to X1, out FILE.png|svg, title TEXT, size WxH)", opt);
+        if (i + 1 >= argc) return amph_errf(err, "option '%s' needs a value", opt);
+        const char *v = argv[i + 1];
+        if (!strcmp(opt, "from") || !strcmp(opt, "to")) {
+            char *end;
+            double x = strtod(v, &end);
+            if (end == v || *end || !isfinite(x)) return amph_errf(err, "%s: '%s' is not a number", opt, v);
+            if (!strcmp(opt, "from")) from = x; else to = x;
+        } else if (!strcmp(opt, "out")) {
+            snprintf(out, sizeof out, "%s", v);
+        } else if (!strcmp(opt, "title")) {
+            snprintf(title, sizeof title, "%s", v);
+        } else {
+            char tail;
+            if (sscanf(v, "%dx%d%c", &w, &h, &tail) != 2 || w < 320 || h < 180 || w > 8192 || h > 8192)
+                return amph_errf(err, "size: '%s' is not WxH in pixels, 320x180 to 8192x8192", v);
+        }
+    }
+    if (!(from <= to)) return amph_errf(err, "from %g is after to %g", from, to);
+    if (!out[0]) default_out(out, sizeof out, csv);
+    size_t n = strlen(out);
+    const char *format = n > 4 && !strcasecmp(out + n - 4, ".svg") ? "svg" : "png";
+    if (strcmp(out, "-") && amph_output_check_extension(out, !strcmp(format, "svg") ? ".svg" : ".png",
+                                                         "a chart is written as PNG or SVG", err) != 0)
+        return -1;
+    if (!amph_console_writes_allowed(c)) return amph_errf(err, "writing files is turned off in this console");
+    amph_chart ch;
+    if (amph_chart_from_csv(&ch, csv, cols[0], cols + 1, ncols - 1, from, to, err) != 0) return -1;
+    if (title[0]) {
+        snprintf(ch.title, sizeof ch.title, "%s", title);
+    } else {
+        const char *base = strrchr(csv, '/');
+        snprintf(ch.title, sizeof ch.title, "%s", base ? base + 1 : csv);
+    }
+    /* a sweep over the motor's speed: where the simulated model's heave and
+       pitch resonate (modes, for the model as configured now) */
+    if (!strcmp(ch.xname, "motor.omega")) {
+        amph_modes md;
+        amph_modes_compute(amph_console_model(c), &md);
+        char label[64];
+        snprintf(label, sizeof label, "sim.pitch %.1f", md.sim_pitch);
+        if (isfinite(md.sim_pitch)) amph_chart_add_line(&ch, md.sim_pitch, label, NULL);
+        snprintf(label, sizeof label, "sim.heave %.1f", md.sim_heave);
+        if (isfinite(md.sim_heave)) amph_chart_add_line(&ch, md.sim_heave, label, NULL);
+    }
+    int rc = amph_chart_write(&ch, format, out, w, h, err);
+    if (rc == 0) {
+        FILE *note = strcmp(out, "-") ? amph_console_out(c) : amph_console_errout(c);
+        fprintf(note, "plot: wrote %s (%dx%d, %zu points", out, w, h, ch.n);
+        for (int s = 0; s < ch.nseries; s++)
+            if (ch.s[s].shaded)
+                fprintf(note, "; %s forward %.4g N*s, backward %.4g N*s over %d turns", ch.s[s].name,
+                        ch.s[s].impulse_fwd, ch.s[s].impulse_back, ch.turns);
+        fprintf(note, ")\n");
+    }
+    amph_chart_free(&ch);
+    return rc;
+}
+
+static const amph_command k_plot_commands[] = {
+    {"plot", "FILE.csv X Y... [from X0] [to X1] [out FILE.png|svg] [title TEXT] [size WxH]",
+     "chart columns of a sweep's or a trace's CSV with PLplot (PNG or SVG)", 3, 24, AMPH_ARG_FILE, cmd_plot},
+};
+
+int amph_plot_register(amph_console *c, amph_err *err) {
+    return amph_console_add_commands(c, k_plot_commands, sizeof k_plot_commands / sizeof k_plot_commands[0], err);
+}

@@ -1,0 +1,240 @@
+// SPDX-License-Identifier: MIT
+// Charts: the data a chart is drawn from is the CSV's (the rows in range, the
+// columns named), a foot's horizontal force against time is shaded and its
+// forward and backward impulses over whole turns are the integrals of the
+// curve (checked against a fine numerical integration written here), and
+// PLplot's PNG and SVG come out at the size asked for. Then bad input.
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "chart.h"
+#include "chart_plplot.h"
+#include "ensure.h"
+
+static char g_dir[32];
+
+static const char *tmp_path(const char *name) {
+    static char p[128];
+    if (!g_dir[0]) {
+        snprintf(g_dir, sizeof g_dir, "/tmp/amph_plot_XXXXXX");
+        if (!mkdtemp(g_dir)) return NULL;
+    }
+    snprintf(p, sizeof p, "%s/%s", g_dir, name);
+    return p;
+}
+
+static void tmp_clear(void) {
+    char cmd[80];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", g_dir);
+    if (g_dir[0] && system(cmd) != 0) fprintf(stderr, "  could not remove %s\n", g_dir);
+    g_dir[0] = '\0';
+}
+
+/* A trace-like CSV: 2 s at 1 kHz, an eccentric at 10 rad/s, a front foot's
+   fx = sin(theta) + 0.3 and a column in m. */
+static int write_trace(const char *path) {
+    FILE *f = fopen(path, "w");
+    if (!f) return -1;
+    fprintf(f, "t[s],rotor_angle[rad],front.fx[N],com_x[m]\n");
+    for (int k = 0; k <= 2000; k++) {
+        double t = 1e-3 * k, th = 10.0 * t;
+        fprintf(f, "%.12g,%.12g,%.12g,%.12g\n", t, th, sin(th) + 0.3, 0.01 * t);
+    }
+    return fclose(f);
+}
+
+AMPH_TEST(plot, chart_data_is_the_csv) {
+    const char *p = tmp_path("trace.csv");
+    ENSURE(p && write_trace(p) == 0);
+    char path[128];
+    snprintf(path, sizeof path, "%s", p);
+    amph_chart c;
+    amph_err e;
+    const char *ys[] = {"front.fx", "com_x[m]"};
+    ENSURE(amph_chart_from_csv(&c, path, "t", ys, 2, 0.5, 1.5, &e) == 0);
+    /* rows 500..1500 */
+    ENSURE(c.n == 1001);
+    ENSURE_NEAR(c.x[0], 0.5, 1e-12);
+    ENSURE_NEAR(c.x[1000], 1.5, 1e-12);
+    ENSURE(!strcmp(c.xname, "t") && !strcmp(c.xunit, "s"));
+    ENSURE(c.nseries == 2 && !strcmp(c.s[0].name, "front.fx") && !strcmp(c.s[0].unit, "N"));
+    for (size_t i = 0; i < c.n; i++) {
+        double t = 0.5 + 1e-3 * (double)i;
+        ENSURE_NEAR(c.s[0].y[i], sin(10.0 * t) + 0.3, 1e-11);
+        ENSURE_NEAR(c.s[1].y[i], 0.01 * t, 1e-13);
+    }
+    /* the force is shaded, the position not */
+    ENSURE(c.s[0].shaded && !c.s[1].shaded);
+    /* whole turns from t = 0.5: 10 rad in 1 s is 1 turn (2 pi / 10 s) */
+    ENSURE(c.turns == 1);
+    ENSURE_NEAR(c.turn_x0, 0.5, 1e-12);
+    ENSURE_NEAR(c.turn_x1, 0.5 + 0.2 * M_PI, 1e-3);
+    /* the impulses: the positive and negative parts of the curve through the
+       points, integrated here by 200 sub-steps of each step */
+    double pos = 0.0, neg = 0.0;
+    for (size_t i = 0; i + 1 < c.n && c.x[i + 1] <= c.turn_x1 + 1e-12; i++)
+        for (int k = 0; k < 200; k++) {
+            double u = (k + 0.5) / 200.0, y = c.s[0].y[i] + u * (c.s[0].y[i + 1] - c.s[0].y[i]);
+            double h = (c.x[i + 1] - c.x[i]) / 200.0;
+            if (y > 0.0) pos += y * h; else neg += y * h;
+        }
+    ENSURE_NEAR(c.s[0].impulse_fwd, pos, 1e-9);
+    ENSURE_NEAR(c.s[0].impulse_back, neg, 1e-9);
+    /* and over one whole turn the sine's parts: 0.3 * 2 pi / 10 net */
+    ENSURE_NEAR(c.s[0].impulse_fwd + c.s[0].impulse_back, 0.3 * 0.2 * M_PI, 2e-3);
+    amph_chart_free(&c);
+    tmp_clear();
+}
+
+AMPH_TEST(plot, signed_areas_by_hand) {
+    /* a line from +1 to -3 over 4 s: zero at 1 s; above 0.5 N*s, below -4.5 */
+    const double x[2] = {0.0, 4.0}, y[2] = {1.0, -3.0};
+    double p, n;
+    amph_chart_signed_areas(x, y, 0, 1, &p, &n);
+    ENSURE_NEAR(p, 0.5, 1e-15);
+    ENSURE_NEAR(n, -4.5, 1e-15);
+}
+
+static int png_size(const char *path, int *w, int *h) {
+    unsigned char b[24];
+    FILE *f = fopen(path, "rb");
+    if (!f) return -1;
+    size_t got = fread(b, 1, sizeof b, f);
+    fclose(f);
+    if (got != sizeof b || memcmp(b, "\x89PNG\r\n\x1a\n", 8) || memcmp(b + 12, "IHDR", 4)) return -1;
+    *w = (b[16] << 24) | (b[17] << 16) | (b[18] << 8) | b[19];
+    *h = (b[20] << 24) | (b[21] << 16) | (b[22] << 8) | b[23];
+    return 0;
+}
+
+AMPH_TEST(plot, png_and_svg_of_the_size_asked) {
+    const char *p = tmp_path("trace.csv");
+    ENSURE(p && write_trace(p) == 0);
+    char csv[128], png[128], svg[128];
+    snprintf(csv, sizeof csv, "%s", p);
+    snprintf(png, sizeof png, "%s", tmp_path("a.png"));
+    snprintf(svg, sizeof svg, "%s", tmp_path("a.svg"));
+    amph_chart c;
+    amph_err e;
+    const char *ys[] = {"front.fx"};
+    ENSURE(amph_chart_from_csv(&c, csv, "t", ys, 1, -INFINITY, INFINITY, &e) == 0);
+    snprintf(c.title, sizeof c.title, "a test");
+    int w = 0, h = 0;
+    ENSURE(amph_chart_write(&c, "png", png, 640, 360, &e) == 0);
+    ENSURE(png_size(png, &w, &h) == 0 && w == 640 && h == 360);
+    ENSURE(amph_chart_write(&c, "png", png, 1280, 720, &e) == 0);
+    ENSURE(png_size(png, &w, &h) == 0 && w == 1280 && h == 720);
+    ENSURE(amph_chart_write(&c, "svg", svg, 1280, 720, &e) == 0);
+    FILE *f = fopen(svg, "r");
+    char head[512] = "";
+    ENSURE(f != NULL);
+    size_t got = fread(head, 1, sizeof head - 1, f);
+    head[got] = '\0';
+    fclose(f);
+    ENSURE(strstr(head, "<svg") && strstr(head, "width=\"1280pt\"") && strstr(head, "height=\"720pt\""));
+    /* a folder that does not exist: no file, a message */
+    char bad[160];
+    snprintf(bad, sizeof bad, "%s/no/such/a.png", g_dir);
+    ENSURE(amph_chart_write(&c, "png", bad, 640, 360, &e) < 0 && access(bad, F_OK) != 0);
+    amph_chart_free(&c);
+    tmp_clear();
+}
+
+AMPH_TEST(plot, bad_columns_and_files) {
+    const char *p = tmp_path("sweep.csv");
+    FILE *f = fopen(p, "w");
+    ENSURE(f != NULL);
+    fprintf(f, "motor.omega[rad/s],speed[m/s],speed[BL/s]\n10,0.004,0.05\n20,0.012,0.145\nx,1,2\n");
+    fclose(f);
+    char csv[128];
+    snprintf(csv, sizeof csv, "%s", p);
+    amph_chart c;
+    amph_err e;
+    const char *amb[] = {"speed"}, *none[] = {"spede"}, *ok[] = {"speed[BL/s]"};
+    ENSURE(amph_chart_from_csv(&c, csv, "motor.omega", amb, 1, -INFINITY, INFINITY, &e) < 0);
+    ENSURE(strstr(e.msg, "'speed' matches speed[m/s] and speed[BL/s]: name one with its unit") != NULL);
+    ENSURE(amph_chart_from_csv(&c, csv, "motor.omega", none, 1, -INFINITY, INFINITY, &e) < 0);
+    ENSURE(strstr(e.msg, "no column 'spede' (it has motor.omega, speed, speed)") != NULL);
+    /* the row that is not a number is named by its line */
+    ENSURE(amph_chart_from_csv(&c, csv, "motor.omega", ok, 1, -INFINITY, INFINITY, &e) < 0);
+    ENSURE(strstr(e.msg, "sweep.csv:4: column 1 (motor.omega) is not a number") != NULL);
+    /* in range the bad row is still read: a range cannot hide it */
+    ENSURE(amph_chart_from_csv(&c, csv, "motor.omega", ok, 1, 10, 20, &e) < 0);
+    ENSURE(amph_chart_from_csv(&c, "/nonexistent/x.csv", "t", ok, 1, 0, 1, &e) < 0);
+    ENSURE(strstr(e.msg, "cannot read '/nonexistent/x.csv': No such file or directory") != NULL);
+    tmp_clear();
+}
+
+#include "app.h"
+
+AMPH_TEST(plot, command_in_the_console) {
+    FILE *out = tmpfile(), *err = tmpfile();
+    ENSURE(out && err);
+    amph_err e;
+    amph_console *c = amph_app_console_create(out, err, &e);
+    ENSURE(c != NULL);
+    const char *p = tmp_path("f.csv");
+    char cmd[512], png[160];
+    snprintf(cmd, sizeof cmd, "set motor.omega 34; run 2; trace %s 1; plot %s t front.fx hind.fx", p, p);
+    ENSURE(amph_console_exec(c, cmd, "-c") == 0);
+    snprintf(png, sizeof png, "%s/f.png", g_dir); /* the CSV's name, .png */
+    int w = 0, h = 0;
+    ENSURE(png_size(png, &w, &h) == 0 && w == 1280 && h == 720);
+    char text[2048] = "";
+    fflush(out);
+    rewind(out);
+    size_t got = fread(text, 1, sizeof text - 1, out);
+    text[got] = '\0';
+    ENSURE(strstr(text, "plot: wrote ") && strstr(text, "f.png (1280x720, 1001 points; front.fx forward "));
+    ENSURE(strstr(text, "over 5 turns; hind.fx forward ") != NULL);
+    snprintf(cmd, sizeof cmd, "plot %s t front.fx out %s/x.jpg", p, g_dir);
+    ENSURE(amph_console_exec(c, cmd, "-c") < 0);
+    snprintf(cmd, sizeof cmd, "plot %s t front.fx size 100x100", p);
+    ENSURE(amph_console_exec(c, cmd, "-c") < 0);
+    fflush(err);
+    rewind(err);
+    got = fread(text, 1, sizeof text - 1, err);
+    text[got] = '\0';
+    ENSURE(strstr(text, "x.jpg': a chart is written as PNG or SVG, so its name must end in .png, not .jpg") != NULL);
+    ENSURE(strstr(text, "size: '100x100' is not WxH in pixels, 320x180 to 8192x8192") != NULL);
+    amph_console_destroy(c);
+    fclose(out);
+    fclose(err);
+    tmp_clear();
+}
+
+AMPH_TEST(plot, paper_figures_script_makes_its_files) {
+    /* assets/scripts/paper_figures.amph, as the README runs it, in a fresh
+       folder: every chart and CSV (and, with the renderer, the eight stills
+       of Figure 6) */
+    char dir[] = "/tmp/amph_figs_XXXXXX";
+    ENSURE(mkdtemp(dir) != NULL);
+    char cmd[1024];
+    snprintf(cmd, sizeof cmd, "cd '%s' && ln -s '%s/assets' assets && '%s' assets/scripts/paper_figures.amph >log 2>&1",
+             dir, AMPH_SOURCE_DIR, AMPH_BINARY);
+    int rc = system(cmd);
+    static const char *const files[] = {"fig7.csv", "fig7_fx.png", "fig7_fy.png", "fig8.csv", "fig8_motor.png",
+                                        "fig8_robot.png", "fig9.csv", "fig9.png", "fig10.csv", "fig10_y.png",
+                                        "fig10_x.png"};
+    for (size_t i = 0; i < sizeof files / sizeof files[0]; i++) {
+        char p[256];
+        snprintf(p, sizeof p, "%s/out/%s", dir, files[i]);
+        if (access(p, F_OK) != 0) fprintf(stderr, "  missing %s\n", p);
+        ENSURE(access(p, F_OK) == 0);
+    }
+#if AMPH_HAS_RENDER
+    ENSURE(rc == 0);
+    for (char k = 'a'; k <= 'h'; k++) {
+        char p[256];
+        snprintf(p, sizeof p, "%s/out/fig6%c.png", dir, k);
+        ENSURE(access(p, F_OK) == 0);
+    }
+#else
+    ENSURE(rc != 0); /* the stills need the renderer: the script stops there */
+#endif
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    ENSURE(system(cmd) == 0);
+}

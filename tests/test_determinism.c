@@ -5,9 +5,10 @@
 // it; when a change is meant to move results, run this suite, check the new
 // results by the other tests, and write the new hashes here. The values were
 // first taken from the code before the compiled model was introduced, and
-// the refactor left them unchanged. The state hash changed once since, when
-// amph_foot_forces gained its fy_added field (the bytes of amph_state, not
-// the physics: the sweep's hash, and every other suite, stayed the same).
+// the refactor left them unchanged. The state hash changed twice since, when
+// amph_foot_forces gained its fy_added field and amph_state its tether_fx
+// (the bytes of amph_state, not the physics: the sweep's hash, and every
+// other suite, stayed the same).
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
@@ -44,8 +45,8 @@ static uint64_t state_hash(void) {
 
 AMPH_TEST(determinism, state_of_a_fixed_run) {
     uint64_t h = state_hash();
-    if (h != 0xd64412d67e948f69ull) fprintf(stderr, "  state hash 0x%016llx\n", (unsigned long long)h);
-    ENSURE(h == 0xd64412d67e948f69ull);
+    if (h != 0x7c3735fdebcd1d89ull) fprintf(stderr, "  state hash 0x%016llx\n", (unsigned long long)h);
+    ENSURE(h == 0x7c3735fdebcd1d89ull);
 }
 
 /* Collects written bytes into a hash. */

@@ -68,3 +68,19 @@ AMPH_TEST(hydro, added_mass) {
     amph_hydro_coef_from_model(&m, &c); /* added mass takes the foot's coefficients now */
     ENSURE_NEAR(amph_hydro_added_mass(&c, m.water_cv), 1.4955684e-3, 1e-9);
 }
+
+AMPH_TEST(hydro, fixed_area_holds_the_horizontal_forces_on_a_fixed_depth) {
+    /* water.fixed_area: at 5 mm deep with a fixed depth of 7.58 mm, drag and
+       lift are those at 7.58 mm (eqs 38, 40 are linear in the depth),
+       buoyancy and vertical drag those at 5 mm; out of the water, nothing */
+    amph_hydro_coef c = coef();
+    c.fixed_depth = 0.00758;
+    amph_hydro_out o;
+    amph_hydro_paper(&c, -0.005, 0.1, 0.2, &o);
+    ENSURE_NEAR(o.fx_drag, -0.5 * 1000 * 1.15 * 0.09 * 0.00758 * 0.01, 1e-12);
+    ENSURE_NEAR(o.fx_lift, 0.5 * 1000 * 0.045 * 0.09 * 0.007 * (0.00758 / 0.02) * 0.04, 1e-12);
+    ENSURE_NEAR(o.fy_buoy, 2.426998e-2, 1e-8);
+    ENSURE_NEAR(o.depth, 0.005, 1e-15);
+    amph_hydro_paper(&c, 0.001, 0.1, 0.2, &o);
+    ENSURE(o.fx_drag == 0.0 && o.fx_lift == 0.0 && o.fy_buoy == 0.0);
+}

@@ -239,3 +239,61 @@ AMPH_TEST(trace, refusals_and_what_is_kept) {
     free(t.v);
     tfx_close(&f);
 }
+
+static double metric_of(tfx *f, const char *cmd, const char *name) {
+    if (amph_console_exec(f->c, cmd, "-c") != 0) return NAN;
+    const char *out = take(f->out);
+    const char *p = strstr(out, name);
+    return p ? strtod(p + strlen(name), NULL) : NAN;
+}
+
+AMPH_TEST(trace, tether_thrust_balances_the_water) {
+    /* Held by the tether at 34 rad/s the robot stays put (its mean speed
+       under 0.1 % of its free 0.0332 m/s) and its thrust is positive; the
+       mean tether pull and the mean horizontal water force over whole
+       turns cancel (momentum), to 2 % of the thrust; the thrust does not
+       depend on when the tether came on (1 %); with symmetric drag, a fixed
+       area and no lift (eq 40's lift always points forward) what is left
+       is under a tenth of it (measured: -0.073 against 1.44 mN, the
+       quadratic drag of a foot whose stroke is faster one way). */
+    tfx f;
+    ENSURE(tfx_open(&f) == 0);
+    const double thrust = metric_of(&f, "set motor.omega 34; set tether.on 1; set metrics.settle 15; run 30; metrics",
+                                    "\nthrust ");
+    ENSURE(thrust > 1e-3 && thrust < 2e-3);
+    char cmd[512], path[128];
+    snprintf(path, sizeof path, "%s/tether.csv", f.dir);
+    snprintf(cmd, sizeof cmd, "trace %s 10", path);
+    ENSURE(amph_console_exec(f.c, cmd, "-c") == 0);
+    csv t;
+    ENSURE(csv_read(path, &t) == 0);
+    const int th = col(&t, "rotor_angle[rad]"), kt = col(&t, "tether_fx[N]"), kf = col(&t, "front.fx[N]"),
+              kh = col(&t, "hind.fx[N]"), kx = col(&t, "com_x[m]");
+    ENSURE(th >= 0 && kt >= 0 && kf >= 0 && kh >= 0 && kx >= 0);
+    const double turns = floor((at(&t, t.nrow - 1, th) - at(&t, 0, th)) / (2.0 * M_PI));
+    const double end = at(&t, 0, th) + 2.0 * M_PI * turns;
+    double pull = 0.0, water = 0.0;
+    long n = 0, last = 0;
+    for (long r = 0; r < t.nrow && at(&t, r, th) < end; r++, n++, last = r) {
+        pull += at(&t, r, kt);
+        water += at(&t, r, kf) + at(&t, r, kh);
+    }
+    pull /= (double)n, water /= (double)n;
+    ENSURE_NEAR(-pull, thrust, 0.02 * thrust);
+    ENSURE_NEAR(pull + water, 0.0, 0.02 * thrust);
+    const double drift = (at(&t, last, kx) - at(&t, 0, kx)) / (at(&t, last, 0) - at(&t, 0, 0));
+    ENSURE(fabs(drift) < 1e-3 * 0.0332);
+    free(t.v);
+    /* on from the start of a fresh world, or switched on after 30 s free */
+    const double later = metric_of(&f, "reset; set motor.omega 34; set metrics.settle 15; run 30; set tether.on 1; "
+                                       "run 30; metrics", "\nthrust ");
+    ENSURE_NEAR(later, thrust, 0.01 * thrust);
+    const double bare = metric_of(&f, "reset; set motor.omega 34; set tether.on 1; set foot.cx_fwd 1.65; "
+                                      "set foot.cx_back 1.65; set water.fixed_area 1; set foot.cl 0; "
+                                      "set metrics.settle 15; run 30; metrics", "\nthrust ");
+    ENSURE(fabs(bare) < 0.1 * thrust);
+    /* no tether, no thrust line */
+    ENSURE(amph_console_exec(f.c, "reset; run 6; metrics", "-c") == 0);
+    ENSURE(strstr(take(f.out), "thrust") == NULL);
+    tfx_close(&f);
+}

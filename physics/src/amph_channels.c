@@ -32,6 +32,7 @@ static const amph_channel k_channels[] = {
     CH("rotor_speed", "rad/s", rotor_speed, "eccentric speed relative to the body"),
     CH("motor_torque", "N*m", motor_torque, "torque of the motor on the eccentric"),
     CH("motor_power", "W", motor_power, "motor torque times relative speed"),
+    CH("tether_fx", "N", tether_fx, "the tether's horizontal pull on the robot (0 without one)"),
     FOOT("front", front),
     FOOT("hind", hind),
 };

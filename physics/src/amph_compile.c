@@ -19,6 +19,7 @@ static void effective(const amph_compiled *in, amph_compiled *out) {
     if (out->frame.rigid) out->frame.k_theta = out->frame.c_theta = 0.0;
     if (!out->water.added_mass) out->water.m_add[0] = out->water.m_add[1] = 0.0;
     if (out->water.model == AMPH_WATER_NONE) memset(&out->water.foot, 0, sizeof out->water.foot);
+    if (!out->tether.on) memset(&out->tether, 0, sizeof out->tether);
 }
 
 int amph_compiled_same_simulation(const amph_compiled *a, const amph_compiled *b) {
@@ -63,6 +64,10 @@ int amph_compile(const amph_model *m, amph_compiled *c, amph_err *err) {
         c->water.m_add[i] = amph_hydro_added_mass(&c->water.foot[i], m->water_cv);
     }
     c->draft = amph_robot_static_draft(m);
+    for (int i = 0; i < 2; i++) c->water.foot[i].fixed_depth = m->fixed_area ? c->draft : 0.0;
+    c->tether.on = m->tether_on;
+    c->tether.k = c->geom.m_tot * m->tether_omega * m->tether_omega;
+    c->tether.c = 2.0 * m->tether_zeta * c->geom.m_tot * m->tether_omega;
 
     if (amph_terrain_pool(&c->terrain, AMPH_POOL_BEHIND, m->pool_length, AMPH_POOL_BANK, m->pool_depth,
                           AMPH_POOL_SLAB, m->friction, m->ground, err) != 0)

@@ -9,7 +9,7 @@
 #include "amph_metrics.h"
 #include "amph_sim.h"
 
-#define MET(name, unit, field, csv, doc) {name, unit, doc, offsetof(amph_metrics, field), csv}
+#define MET(name, unit, field, csv, doc) {name, unit, doc, offsetof(amph_metrics, field), csv, 0}
 
 static const amph_metric_def k_metrics[] = {
     MET("speed", "m/s", speed, 1, "mean forward speed of the centre of mass over the window"),
@@ -22,6 +22,8 @@ static const amph_metric_def k_metrics[] = {
     MET("cot", "-", cot, 1, "cost of transport P / (m_tot g v); nan when the robot does not go forward"),
     MET("phase_fy", "deg", phase_fy, 1,
         "first-harmonic phase of the front foot's vertical water force minus the hind foot's"),
+    {"thrust", "N", "mean pull of the robot on its tether (tether.on): its thrust at zero mean speed",
+     offsetof(amph_metrics, thrust), 0, 1},
 };
 
 size_t amph_metric_count(void) { return sizeof k_metrics / sizeof k_metrics[0]; }
@@ -40,6 +42,7 @@ typedef struct kept {
     double t, com_x, theta, pitch;
     double seg_min, seg_max; /* pitch over (previous kept, this] */
     double psum;             /* motor power summed over the samples before this one */
+    double tsum;             /* tether pull, the same */
     double complex hf, hh;   /* first-harmonic sums before this one */
     size_t n;                /* samples before this one: its index among the measured */
 } kept;
@@ -52,7 +55,7 @@ struct amph_meter {
     size_t n;                /* how many */
     double theta_head;       /* eccentric angle at the first: the window is measured from it */
     amph_sample head;
-    double psum, pmin, pmax;
+    double psum, pmin, pmax, tsum;
     double complex hf, hh;
     double seg_min, seg_max; /* pitch since the newest kept sample */
     kept cand;               /* the newest measured sample, ready to be kept */
@@ -82,7 +85,7 @@ void amph_meter_begin(amph_meter *m, double t_begin) {
     m->t_begin = t_begin;
     m->count = m->n = m->nkeep = 0;
     m->merged = 1;
-    m->psum = 0.0;
+    m->psum = m->tsum = 0.0;
     m->hf = m->hh = 0.0;
     m->pmin = m->seg_min = INFINITY;
     m->pmax = m->seg_max = -INFINITY;
@@ -166,7 +169,7 @@ int amph_meter_add(amph_meter *m, const amph_sample *s, amph_err *err) {
     const int bracket = m->n == 0 || reaches_first_turn(m, theta_prev, s->rotor_angle);
     if (bracket && m->n > 0 && keep_candidate(m, err) < 0) return -1;
     m->cand = (kept){.t = s->t, .com_x = s->com_x, .theta = s->rotor_angle, .pitch = s->pitch,
-                     .psum = m->psum, .hf = m->hf, .hh = m->hh, .n = m->n};
+                     .psum = m->psum, .tsum = m->tsum, .hf = m->hf, .hh = m->hh, .n = m->n};
     m->cand_kept = 0;
     if (bracket && keep_candidate(m, err) < 0) return -1;
     if (!m->cand_kept) {
@@ -176,6 +179,7 @@ int amph_meter_add(amph_meter *m, const amph_sample *s, amph_err *err) {
     m->pmin = fmin(m->pmin, s->pitch);
     m->pmax = fmax(m->pmax, s->pitch);
     m->psum += s->motor_power;
+    m->tsum += s->tether_fx;
     /* first harmonic against the eccentric's own angle, so that it holds in
        torque mode too; the direction is applied when read (conjugate) */
     double complex e = cexp(-I * s->rotor_angle);
@@ -198,7 +202,7 @@ int amph_meter_read(const amph_meter *m, const amph_compiled *cm, amph_metrics *
     /* Start of the window: the last time the eccentric stood `periods` whole
        turns before its final angle; with no whole turn, the whole span. */
     double t0 = m->head.t, x0 = m->head.com_x, th0 = m->theta_head;
-    double psum0 = 0.0, pmin = m->pmin, pmax = m->pmax;
+    double psum0 = 0.0, tsum0 = 0.0, pmin = m->pmin, pmax = m->pmax;
     double complex hf0 = 0.0, hh0 = 0.0;
     size_t n0 = 0;
     if (periods > 0) {
@@ -214,7 +218,7 @@ int amph_meter_read(const amph_meter *m, const amph_compiled *cm, amph_metrics *
                 x0 = ka->com_x + (t0 - ka->t) / (kb->t - ka->t) * (kb->com_x - ka->com_x);
                 th0 = target;
                 /* the window's first sample is kb */
-                psum0 = kb->psum, hf0 = kb->hf, hh0 = kb->hh, n0 = kb->n;
+                psum0 = kb->psum, tsum0 = kb->tsum, hf0 = kb->hf, hh0 = kb->hh, n0 = kb->n;
                 pmin = kb->pitch, pmax = kb->pitch;
                 if (kb != &m->cand) pmin = fmin(pmin, m->seg_min), pmax = fmax(pmax, m->seg_max);
                 for (size_t i = j + 2; i < m->nkeep; i++) {
@@ -250,6 +254,8 @@ int amph_meter_read(const amph_meter *m, const amph_compiled *cm, amph_metrics *
     out->pitch_amp = 0.5 * (out->pitch_max - out->pitch_min);
     out->omega_mean = (th1 - th0) / span;
     out->power = (m->psum - psum0) / (double)n;
+    /* the robot pulls on the tether with minus the tether's pull on it */
+    out->thrust = cm->tether.on ? -(m->tsum - tsum0) / (double)n : NAN;
     double weight = cm->geom.m_tot * cm->opt.g;
     out->cot = out->speed > 0.0 && weight > 0.0 ? out->power / (weight * out->speed) : NAN;
     if (periods > 0 && cabs(hf) > 0.0 && cabs(hh) > 0.0) { /* no turn, no first harmonic */

@@ -80,6 +80,13 @@ static const amph_param k_params[] = {
          "paper: eqs 38-45 of Section 4; none: no water forces"),
     BOOL("water.added_mass", added_mass, 0, 0, "1: each foot carries the added mass of eq 22 times L_p (off in Section 4)"),
     REAL("water.cv", "-", water_cv, 1.4, 0.0, 10.0, 0, "added-mass coefficient c_V (eq 22)"),
+    BOOL("water.fixed_area", fixed_area, 0, 0,
+         "1: horizontal drag and lift act on the static draft, not the depth of the moment (tells the two effects apart)"),
+    /* tether */
+    BOOL("tether.on", tether_on, 0, 0, "1: a soft horizontal spring holds the robot; metrics gives its thrust"),
+    REAL("tether.omega", "rad/s", tether_omega, 2.0, 0.01, 100.0, 0,
+         "natural frequency of the robot on the tether (keep it below a tenth of the motor's)"),
+    REAL("tether.zeta", "-", tether_zeta, 1.0, 0.0, 10.0, 0, "damping ratio of the tether"),
     /* world */
     REAL("world.g", "m/s^2", g, 9.81, 0.0, 100.0, 0, "gravitational acceleration"),
     BOOL("world.ground", ground, 1, 1, "1: the pool floor and banks collide with the robot; 0: no ground contact"),

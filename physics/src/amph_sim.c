@@ -32,6 +32,7 @@ int amph_sim_update(amph_sim *s, const amph_compiled *cm, amph_err *err) {
     s->cm.opt = cm->opt;
     s->cm.motor = cm->motor;
     s->cm.water = cm->water;
+    s->cm.tether = cm->tether;
     return 0;
 }
 
@@ -465,6 +466,17 @@ int amph_sim_step(amph_sim *s, const amph_compiled *cm, amph_err *err) {
         if (s->foot_body[1] != s->foot_body[0]) p = pose_of(s, s->foot_body[1]);
         foot_forces(s, cm, 1, &p, 1);
     }
+    if (cm->tether.on) {
+        /* a horizontal spring and damper on the frame's centre of mass */
+        amph_body_state b;
+        amph_bw_body(s->w, s->top, &b);
+        if (!s->tether_held) s->tether_x0 = b.cx, s->tether_held = 1;
+        s->tether_fx = -cm->tether.k * (b.cx - s->tether_x0) - cm->tether.c * b.vx;
+        amph_bw_apply_force(s->w, s->top, s->tether_fx, 0.0, b.cx, b.cy);
+    } else {
+        s->tether_fx = 0.0;
+        s->tether_held = 0;
+    }
     if (s->profile) {
         double t0 = amph_clock_seconds();
         amph_bw_step(s->w, o->dt, o->vel_iters, o->pos_iters);
@@ -580,6 +592,7 @@ void amph_sim_state(const amph_sim *s, amph_state *o) {
     o->motor_power = s->motor_power;
     o->front = s->foot[AMPH_FRONT];
     o->hind = s->foot[AMPH_HIND];
+    o->tether_fx = s->tether_fx;
 }
 
 /* ---------------------------------------------------------------- trace */
@@ -615,6 +628,7 @@ void amph_sim_sample(const amph_sim *s, amph_sample *p) {
     p->fy_hind = st.hind.fy;
     p->fx_front = st.front.fx;
     p->fx_hind = st.hind.fx;
+    p->tether_fx = st.tether_fx;
 }
 
 static void record(const amph_sim *s, amph_trace *tr) { amph_sim_sample(s, &tr->s[tr->n++]); }

@@ -33,6 +33,9 @@ struct amph_sim {
     double vy_prev[2];
     amph_foot_forces foot[2];
     double work;           /* J, the motor's work since the start */
+    double tether_fx;      /* N, the tether's pull in the last step */
+    int tether_held;       /* 1: the tether holds the frame at tether_x0 */
+    double tether_x0;      /* m, where (the frame's centre of mass when it came on) */
     double com_y0;         /* m, the robot's centre of mass height at the start */
     int pool_check;        /* 1: stop at the ends of the pool the robot starts in */
     double pool_x0, pool_x1;      /* m, its ends */

@@ -29,6 +29,7 @@ void amph_hydro_coef_from_model(const amph_model *m, amph_hydro_coef *c) {
     c->cy_fwd = m->cy_fwd;
     c->cy_back = m->cy_back;
     c->cl = m->cl;
+    c->fixed_depth = 0.0; /* set by the compile step for water.fixed_area */
 }
 
 void amph_hydro_paper(const amph_hydro_coef *c, double y, double vx, double vy, amph_hydro_out *o) {
@@ -49,6 +50,13 @@ void amph_hydro_paper(const amph_hydro_coef *c, double y, double vx, double vy, 
     /* eqs 44-45: c_y,f rising, c_y,b sinking; always against the motion */
     const double cy = vy >= 0.0 ? c->cy_fwd : c->cy_back;
     o->fy_drag = -half_rho * cy * c->length * r2eq * vy * fabs(vy);
+    /* water.fixed_area: the horizontal forces on a fixed depth (both are
+       linear in it); buoyancy and the vertical drag are left as they are */
+    if (c->fixed_depth > 0.0) {
+        const double k = c->fixed_depth / depth;
+        o->fx_drag *= k;
+        o->fx_lift *= k;
+    }
 }
 
 double amph_hydro_added_mass(const amph_hydro_coef *c, double cv) {

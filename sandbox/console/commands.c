@@ -131,6 +131,7 @@ static int cmd_metrics(amph_console *c, int argc, char **argv, amph_err *err) {
     fprintf(out, "periods %d -\n", m.periods);
     for (size_t i = 0; i < amph_metric_count(); i++) {
         const amph_metric_def *d = amph_metric_at(i);
+        if (d->optional && isnan(amph_metric_value(&m, d))) continue;
         put_metric(out, d->name, amph_metric_value(&m, d), d->unit);
     }
     return 0;

@@ -59,6 +59,15 @@ typedef struct amph_water {
     double m_add[2];           ///< kg, eq 22 times L_p, per foot
 } amph_water;
 
+/// The tether: a horizontal spring and damper on the robot's frame, between
+/// two steps of one world. It holds the frame's centre of mass where it was
+/// at the step the tether came on.
+typedef struct amph_tether {
+    int on;
+    double k;   ///< N/m, m_tot tether.omega^2
+    double c;   ///< N*s/m, 2 tether.zeta m_tot tether.omega
+} amph_tether;
+
 /// The robot's frame as Box2D builds it.
 typedef struct amph_frame {
     int rigid;          ///< 1: one rigid body; 0: legs on soft weld joints
@@ -76,6 +85,7 @@ typedef struct amph_compiled {
     amph_frame frame;
     amph_robot_geom geom;   ///< masses, inertias and the two feet
     amph_water water;
+    amph_tether tether;
     amph_terrain terrain;
     double draft;           ///< m, static draft of each foot (paper's water model)
 } amph_compiled;

@@ -18,6 +18,11 @@ typedef struct amph_hydro_coef {
     double r1, r2;        ///< m, D semi-axes: height 2 r1, bulge r2
     double r2eq;          ///< m, equivalent cuboid width pi r2 / 4 (amph_hydro_equivalent_width)
     double cx_fwd, cx_back, cy_fwd, cy_back, cl; ///< -
+    /// m; 0: the horizontal drag and the lift act on the foot's depth of the
+    /// moment (eqs 38-40); > 0: on this fixed depth whenever the foot is wet
+    /// (water.fixed_area: the static draft), so that a lesson can tell the
+    /// drag asymmetry from the dipping of the feet
+    double fixed_depth;
 } amph_hydro_coef;
 
 /// Forces on one foot, N, world axes (x forward, y up).

@@ -30,6 +30,7 @@ typedef struct amph_metrics {
     double cot;           ///< -, cost of transport P/(m_tot g v); NaN when v <= 0
     double phase_fy;      ///< deg, (-180, 180]: first-harmonic phase of the front
                           ///< foot's vertical force minus the hind foot's
+    double thrust;        ///< N, the mean pull the robot puts on its tether; NaN without one
 } amph_metrics;
 
 /// One row of the metric table: a double field of amph_metrics.
@@ -39,6 +40,7 @@ typedef struct amph_metric_def {
     const char *doc;    ///< one line: what it is and how it is computed
     size_t offset;      ///< offsetof(amph_metrics, field)
     int in_csv;         ///< 1: a column of sweep CSVs (0: derived from other columns)
+    int optional;       ///< 1: shown by `metrics` only where defined (NaN: left out)
 } amph_metric_def;
 
 /// Number of rows of the metric table.
@@ -57,6 +59,7 @@ typedef struct amph_sample {
     double rotor_speed;  ///< rad/s
     double motor_power;  ///< W
     double fy_front, fy_hind, fx_front, fx_hind; ///< N, water force on each foot
+    double tether_fx;    ///< N, the tether's pull (0 without one)
 } amph_sample;
 
 /* ---------------------------------------------------------------- meter */

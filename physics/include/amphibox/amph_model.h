@@ -74,6 +74,11 @@ typedef struct amph_model {
     int water_model;   ///< amph_water_model
     int added_mass;    ///< 1: apply eq 22 added mass (times L_p) to each foot
     double water_cv;   ///< -, added-mass coefficient c_V
+    int fixed_area;    ///< 1: horizontal drag and lift on the static draft, not the depth of the moment
+    /* tether: a soft horizontal spring holding the robot (a thrust meter) */
+    int tether_on;       ///< 1: on
+    double tether_omega; ///< rad/s, the robot's natural frequency on it
+    double tether_zeta;  ///< -, its damping ratio
     /* world */
     double g;           ///< m/s^2
     int ground;         ///< 1: pool floor and banks collide with the robot

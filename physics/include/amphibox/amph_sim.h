@@ -52,6 +52,7 @@ typedef struct amph_state {
     double motor_power;    ///< W, torque times relative speed
     amph_foot_forces front, hind;
     double body_x, body_y; ///< m, motor axis (spine centre)
+    double tether_fx;      ///< N, the tether's horizontal pull on the robot (0 when tether.on is 0)
 } amph_state;
 
 /// Which foot.

@@ -34,7 +34,7 @@ foreach(suite hydro model modes sim terrain determinism metrics oscillation refe
 endforeach()
 # The console's tests run the program, which may open EGL: one-time leaks
 # inside Mesa/LLVM are suppressed, the project's own are not.
-set_tests_properties(console readme outputs PROPERTIES
+set_tests_properties(console readme outputs plot PROPERTIES
   ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
 set_tests_properties(paper reference readme PROPERTIES TIMEOUT 1800)
 

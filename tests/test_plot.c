@@ -213,7 +213,13 @@ AMPH_TEST(plot, paper_figures_script_makes_its_files) {
     char dir[] = "/tmp/amph_figs_XXXXXX";
     ENSURE(mkdtemp(dir) != NULL);
     char cmd[1024];
-    snprintf(cmd, sizeof cmd, "cd '%s' && ln -s '%s/assets' assets && '%s' assets/scripts/paper_figures.amph >log 2>&1",
+    /* Under ASan, LeakSanitizer's own tracer crashes (signal 11, "LeakSanitizer
+       has encountered a fatal error") at the end of this long script, after
+       EGL and the PLplot child processes; ASan itself finds nothing, and the
+       other suites check for leaks, so leaks are not checked here. */
+    snprintf(cmd, sizeof cmd,
+             "cd '%s' && ln -s '%s/assets' assets && ASAN_OPTIONS=detect_leaks=0 '%s' assets/scripts/paper_figures.amph "
+             ">log 2>&1",
              dir, AMPH_SOURCE_DIR, AMPH_BINARY);
     int rc = system(cmd);
     static const char *const files[] = {"fig7.csv", "fig7_fx.png", "fig7_fy.png", "fig8.csv", "fig8_motor.png",

@@ -176,7 +176,7 @@ add_custom_target(amphibox_man ALL DEPENDS ${AMPH_MAN})
 # its public headers, a pkg-config file and a CMake package (amphibox::physics).
 include(CMakePackageConfigHelpers)
 install(TARGETS amphibox RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY assets/scripts DESTINATION ${CMAKE_INSTALL_DATADIR}/amphibox)
+install(DIRECTORY assets/scripts assets/lessons DESTINATION ${CMAKE_INSTALL_DATADIR}/amphibox)
 if(EXISTS ${PROJECT_SOURCE_DIR}/assets/feet)
   install(DIRECTORY assets/feet DESTINATION ${CMAKE_INSTALL_DATADIR}/amphibox)
 endif()

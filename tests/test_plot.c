@@ -244,3 +244,72 @@ AMPH_TEST(plot, paper_figures_script_makes_its_files) {
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
     ENSURE(system(cmd) == 0);
 }
+
+/* Runs a script as the lessons' README does, in dir; its output in dir/log. */
+static int run_script(const char *dir, const char *script) {
+    char cmd[1024];
+    snprintf(cmd, sizeof cmd, "cd '%s' && ASAN_OPTIONS=detect_leaks=0 '%s' %s >log 2>&1", dir, AMPH_BINARY, script);
+    return system(cmd);
+}
+
+AMPH_TEST(plot, lessons_run_and_say_what_their_readme_says) {
+    /* every lesson runs from the repository root's layout and makes its
+       charts; lesson 4's speeds and thrusts are the table of
+       assets/lessons/README.md, to the digits it prints */
+    char dir[] = "/tmp/amph_lessons_XXXXXX";
+    ENSURE(mkdtemp(dir) != NULL);
+    char cmd[1024];
+    snprintf(cmd, sizeof cmd, "ln -s '%s/assets' '%s/assets'", AMPH_SOURCE_DIR, dir);
+    ENSURE(system(cmd) == 0);
+    static const char *const lessons[] = {"1_floating", "2_thrust", "3_resonance", "4_what_drives_it"};
+    static const char *const made[] = {"l1_heave.png", "l2_forces.png", "l3_speed.png", "l3_pitch.png"};
+    for (size_t i = 0; i < 4; i++) {
+        char script[128];
+        snprintf(script, sizeof script, "assets/lessons/%s.amph", lessons[i]);
+        int rc = run_script(dir, script);
+#if AMPH_HAS_RENDER
+        ENSURE(rc == 0);
+#else
+        (void)rc; /* lesson 1's still needs the renderer */
+#endif
+    }
+    for (size_t i = 0; i < 4; i++) {
+        char p[256];
+        snprintf(p, sizeof p, "%s/out/%s", dir, made[i]);
+#if !AMPH_HAS_RENDER
+        if (i == 0) continue;
+#endif
+        ENSURE(access(p, F_OK) == 0);
+    }
+    /* lesson 4 ran last: its log holds, per case, the free speed, then the
+       held speed and thrust */
+    char logp[256], text[16384];
+    snprintf(logp, sizeof logp, "%s/log", dir);
+    FILE *f = fopen(logp, "r");
+    ENSURE(f != NULL);
+    size_t got = fread(text, 1, sizeof text - 1, f);
+    text[got] = '\0';
+    fclose(f);
+    static const double speed[6] = {0.390, 0.297, 0.118, 0.041, -0.009, -0.159};
+    static const double thrust_mN[5] = {1.44, 1.23, 0.61, 0.22, -0.07};
+    const char *p = text;
+    for (int k = 0; k < 6; k++) {
+        char tag[16];
+        snprintf(tag, sizeof tag, "case %d:", k + 1);
+        p = strstr(p, tag);
+        ENSURE(p != NULL);
+        const char *v = strstr(p, "BL/s");
+        ENSURE(v != NULL);
+        while (v > p && v[-1] != '\n') v--; /* "speed X BL/s" */
+        const double s = strtod(v + 6, NULL);
+        ENSURE_NEAR(s, speed[k], 0.0005 + 1e-12);
+        if (k < 5) {
+            const char *t = strstr(p, "\nthrust ");
+            ENSURE(t != NULL);
+            ENSURE_NEAR(1e3 * strtod(t + 8, NULL), thrust_mN[k], 0.005 + 1e-12);
+        }
+        p = v;
+    }
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    ENSURE(system(cmd) == 0);
+}

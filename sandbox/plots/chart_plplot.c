@@ -159,10 +159,10 @@ static void draw(const amph_chart *c0, const char *device, const char *file, int
     /* room above the plot for the title, and one line per impulse note */
     int notes = 0;
     for (int s = 0; s < c->nseries; s++) notes += c->s[s].shaded;
-    double top = 0.88 - 0.045 * notes;
-    /* a legend (outside, on the right) for the curves no note names */
+    /* a legend (one row above the plot) for the curves no note names */
     const int legend = c->nseries > notes && c->nseries > 1;
-    plvpor(0.11, legend ? 0.84 : 0.96, 0.14, top);
+    double top = 0.88 - 0.045 * notes - (legend ? 0.05 : 0.0);
+    plvpor(0.11, 0.96, 0.14, top);
     plwind(xmin, xmax, ymin, ymax);
     for (int s = 0; s < c->nseries; s++)
         if (c->s[s].shaded) shade(c->x, c->s[s].y, c->n, series_colour(c, s));
@@ -183,7 +183,7 @@ static void draw(const amph_chart *c0, const char *device, const char *file, int
     axis_label(xl, sizeof xl, c->xname, c->xunit);
     axis_label(yl, sizeof yl, c->nseries == 1 ? c->s[0].name : "", yunit);
     pllab(xl, yl, "");
-    plmtex("t", 2.0 + 1.6 * notes, 0.5, 0.5, c->title);
+    plmtex("t", 2.0 + 1.6 * notes + (legend ? 1.6 : 0.0), 0.5, 0.5, c->title);
     int line_no = 0;
     for (int s = 0; s < c->nseries; s++) {
         if (!c->s[s].shaded) continue;
@@ -219,8 +219,8 @@ static void draw(const amph_chart *c0, const char *device, const char *file, int
             text[s] = c->s[s].name;
         }
         PLFLT lw, lh;
-        pllegend(&lw, &lh, 0, PL_POSITION_RIGHT | PL_POSITION_OUTSIDE, 0.01, 0.0, 0.05, 0, 1, 1, 0,
-                 0, c->nseries, opt, 0.8, 0.8, 1.5, 1.0, tcol,
+        pllegend(&lw, &lh, PL_LEGEND_ROW_MAJOR, PL_POSITION_TOP | PL_POSITION_OUTSIDE, 0.0, 0.01, 0.05, 0, 1, 1,
+                 1, c->nseries, c->nseries, opt, 0.8, 0.8, 1.0, 0.0, tcol,
                  text, NULL, NULL, NULL, NULL, lcol, lsty, lwid, NULL, NULL, NULL, NULL);
     }
     plend();

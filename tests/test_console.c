@@ -564,9 +564,12 @@ AMPH_TEST(console, sweep_parallel_matches_serial) {
     static char serial[1 << 14];
     ENSURE(amph_console_exec(fx.c, "sweep motor.omega 20 30 5 settle 0.2 measure 0.8 threads 1", "-c") == 0);
     snprintf(serial, sizeof serial, "%s", take(fx.out));
-    ENSURE(starts_with(serial, "motor.omega[rad/s],speed[m/s],speed[BL/s],pitch_min[deg],pitch_max[deg],"
-                               "omega_mean[rad/s],power[W],cot[-],phase_fy[deg]\n20,"));
-    ENSURE(count_lines(serial) == 4 && strstr(serial, "\n25,") && strstr(serial, "\n30,"));
+    /* the provenance line, then the header */
+    ENSURE(starts_with(serial, "# amphibox "));
+    ENSURE(strstr(serial, "; reproduce: amphibox -c \"sweep motor.omega 20 30 5 settle 0.2 measure 0.8\"\n"
+                          "motor.omega[rad/s],speed[m/s],speed[BL/s],pitch_min[deg],pitch_max[deg],"
+                          "omega_mean[rad/s],power[W],cot[-],phase_fy[deg],status\n20,") != NULL);
+    ENSURE(count_lines(serial) == 5 && strstr(serial, "\n25,") && strstr(serial, "\n30,"));
     ENSURE(amph_console_exec(fx.c, "sweep motor.omega 20 30 5 settle 0.2 measure 0.8 threads 3", "-c") == 0);
     ENSURE(!strcmp(take(fx.out), serial));
     fx_close(&fx);
@@ -648,7 +651,7 @@ AMPH_TEST(console, program_reports_bad_input) {
         {"sweep motor.omega 10 50 0", "-c: sweep: STEP must not be 0\n"},
         {"sweep motor.omega 10 50 -1", "-c: sweep: STEP -1 goes away from TO (from 10 to 50 needs a positive step)\n"},
         {"sweep motor.omega 10 50 1 out /etc/passwd/x.csv", "-c: sweep: cannot write '/etc/passwd/x.csv': a part of '/etc/passwd' is a file, not a folder\n"},
-        {"sweep motor.omega 10 50 1 speed 3", "-c: sweep: unknown option 'speed' (settle S, measure S, out FILE.csv, threads N)\n"},
+        {"sweep motor.omega 10 50 1 speed 3", "-c: sweep: unknown option 'speed' (settle S, measure S, out FILE.csv, threads N, shard K/N)\n"},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         int st = run_c(cases[i].cmd, OUT_ERR);
@@ -740,7 +743,7 @@ AMPH_TEST(console, same_script_twice_same_bytes) {
     }
     remove(script);
     rmdir(dir);
-    ENSURE(len[0] > 200 && count_lines(bytes[0]) == 6); /* header and 5 points */
+    ENSURE(len[0] > 200 && count_lines(bytes[0]) == 7); /* provenance, header and 5 points */
     ENSURE(len[0] == len[2] && memcmp(bytes[0], bytes[2], len[0]) == 0); /* parallel, twice */
     ENSURE(len[0] == len[1] && memcmp(bytes[0], bytes[1], len[0]) == 0); /* parallel = serial */
 }

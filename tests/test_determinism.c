@@ -8,7 +8,9 @@
 // the refactor left them unchanged. The state hash changed twice since, when
 // amph_foot_forces gained its fy_added field and amph_state its tether_fx
 // (the bytes of amph_state, not the physics: the sweep's hash, and every
-// other suite, stayed the same).
+// other suite, stayed the same). The sweep's hash changed once, when its
+// CSV gained the status column (its numbers stayed the same: the README's
+// excerpt and tables, compared to their digits, did not move).
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
@@ -73,16 +75,16 @@ static uint64_t sweep_hash(int threads) {
     if (amph_sweep_run(&m, &def, &res, &e) != 0) return 0;
     hash_sink hs = {1469598103934665603ull};
     amph_sink sink = {hash_write, NULL, NULL, NULL, &hs};
-    int rc = amph_sweep_write_csv(&res, def.param, &sink);
+    int rc = amph_sweep_write_csv(&res, NULL, &sink);
     amph_sweep_result_free(&res);
     return rc == 0 ? hs.h : 0;
 }
 
 AMPH_TEST(determinism, sweep_csv_on_one_and_three_threads) {
     uint64_t one = sweep_hash(1), three = sweep_hash(3);
-    if (one != 0x0371372ba7c424ceull || three != one)
+    if (one != 0xa035ef48a0606c0aull || three != one)
         fprintf(stderr, "  sweep hash 0x%016llx (1 thread), 0x%016llx (3 threads)\n", (unsigned long long)one,
                 (unsigned long long)three);
     ENSURE(three == one);
-    ENSURE(one == 0x0371372ba7c424ceull);
+    ENSURE(one == 0xa035ef48a0606c0aull);
 }

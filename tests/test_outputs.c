@@ -31,6 +31,13 @@
 #define SWEEP1 "sweep motor.omega 24 24 1 settle 0 measure 0.5"
 #define CSV_HEADER "motor.omega[rad/s],speed[m/s]"
 
+/* A sweep CSV after its provenance comment line ("# amphibox ..."). */
+static const char *csv_body(const char *csv) {
+    if (strncmp(csv, "# amphibox ", 11) != 0) return csv;
+    const char *nl = strchr(csv, '\n');
+    return nl ? nl + 1 : csv;
+}
+
 /* ---------------------------------------------------------------- helpers */
 
 typedef struct run_opts {
@@ -210,8 +217,8 @@ AMPH_TEST(outputs, fifo_is_streamed_not_replaced) {
     if (g_r.status != 0 || strncmp(g_r.out, expect, strlen(expect)) != 0) show(cmd);
     ENSURE(g_r.status == 0 && !strncmp(g_r.out, expect, strlen(expect)) && g_r.err[0] == '\0');
     static char bytes[1 << 16];
-    ENSURE(read_file(got, bytes, sizeof bytes) > 100 && !strncmp(bytes, CSV_HEADER, strlen(CSV_HEADER)));
-    ENSURE(count_lines(bytes) == 2);
+    ENSURE(read_file(got, bytes, sizeof bytes) > 100 && !strncmp(csv_body(bytes), CSV_HEADER, strlen(CSV_HEADER)));
+    ENSURE(count_lines(bytes) == 3); /* provenance, header, the point */
     struct stat st;
     ENSURE(lstat(fifo, &st) == 0 && S_ISFIFO(st.st_mode)); /* still a FIFO */
     ENSURE(no_temps(dir));
@@ -270,8 +277,8 @@ AMPH_TEST(outputs, device_node_is_written_in_place) {
 AMPH_TEST(outputs, dash_is_standard_output) {
     run_c_in(NULL, SWEEP1 " out -");
     if (g_r.status != 0) show("out -");
-    ENSURE(g_r.status == 0 && !strncmp(g_r.out, CSV_HEADER, strlen(CSV_HEADER)));
-    ENSURE(count_lines(g_r.out) == 2 && !strstr(g_r.out, "sweep: wrote")); /* the CSV alone */
+    ENSURE(g_r.status == 0 && !strncmp(csv_body(g_r.out), CSV_HEADER, strlen(CSV_HEADER)));
+    ENSURE(count_lines(g_r.out) == 3 && !strstr(g_r.out, "sweep: wrote")); /* the CSV alone */
 #if AMPH_HAS_RENDER
     run_c_in(NULL, "set render.width 64; set render.height 36; snapshot -");
     if (g_r.status != 0) show("snapshot -");
@@ -315,9 +322,9 @@ AMPH_TEST(outputs, symlink_is_written_through) {
     ENSURE(lstat(far, &st) == 0 && S_ISLNK(st.st_mode));
     /* the targets hold the CSV; the replaced one keeps its mode */
     static char bytes[1 << 14];
-    ENSURE(read_file(real, bytes, sizeof bytes) > 100 && !strncmp(bytes, CSV_HEADER, strlen(CSV_HEADER)));
+    ENSURE(read_file(real, bytes, sizeof bytes) > 100 && !strncmp(csv_body(bytes), CSV_HEADER, strlen(CSV_HEADER)));
     ENSURE(lstat(real, &st) == 0 && S_ISREG(st.st_mode) && (st.st_mode & 07777) == 0640);
-    ENSURE(read_file(made, bytes, sizeof bytes) > 100 && !strncmp(bytes, CSV_HEADER, strlen(CSV_HEADER)));
+    ENSURE(read_file(made, bytes, sizeof bytes) > 100 && !strncmp(csv_body(bytes), CSV_HEADER, strlen(CSV_HEADER)));
     ENSURE(lstat(made, &st) == 0 && S_ISREG(st.st_mode));
     ENSURE(entries(dir, NULL) == 4 && entries(a, NULL) == 1 && entries(b, NULL) == 1);
     ENSURE(no_temps(dir) && no_temps(a) && no_temps(b));

@@ -539,7 +539,8 @@ static const char *take_text(const char *p, const char *lit) {
 typedef struct demo_run {
     int done, status;
     char *out, *csv;
-    lines csv_lines;
+    lines csv_lines; ///< the CSV after its provenance line: the header first
+    char *provenance; ///< that line ("# amphibox ..."), or NULL
     double wall_s;
 } demo_run;
 
@@ -557,6 +558,11 @@ static const demo_run *demo(void) {
     snprintf(path, sizeof path, "%s/out/fig9.csv", dir);
     g_demo.csv = slurp(path);
     g_demo.csv_lines = split_lines(g_demo.csv);
+    if (g_demo.csv_lines.n > 0 && starts_with(g_demo.csv_lines.v[0], "# ")) {
+        g_demo.provenance = g_demo.csv_lines.v[0];
+        g_demo.csv_lines.v++;
+        g_demo.csv_lines.n--;
+    }
     remove_workdir(dir);
     return &g_demo;
 }
@@ -720,15 +726,19 @@ AMPH_TEST(readme, quick_start_is_the_demo_output) {
 }
 
 AMPH_TEST(readme, sweep_csv_excerpt_is_the_demo_csv) {
-    /* the CSV excerpt (header and first row) is the start of out/fig9.csv */
+    /* the CSV excerpt (provenance, header and first row) is the start of
+       out/fig9.csv */
     const fences *fs = readme_fences();
     const fence *f = NULL;
     for (int k = 0; k < fs->n && !f; k++)
-        if (fs->v[k].body.n > 0 && starts_with(fs->v[k].body.v[0], "motor.omega[rad/s],")) f = &fs->v[k];
-    ENSURE(f != NULL && f->body.n >= 2);
+        if (fs->v[k].body.n > 1 && starts_with(fs->v[k].body.v[0], "# amphibox ") &&
+            starts_with(fs->v[k].body.v[1], "motor.omega[rad/s],"))
+            f = &fs->v[k];
+    ENSURE(f != NULL && f->body.n >= 3);
     const demo_run *d = demo();
-    ENSURE(d->csv_lines.n >= f->body.n);
-    ENSURE(same_lines("out/fig9.csv", f->line + 2, f->body.v, f->body.n, d->csv_lines.v, f->body.n));
+    ENSURE(d->provenance != NULL && d->csv_lines.n >= f->body.n - 1);
+    ENSURE(same_lines("out/fig9.csv", f->line + 2, f->body.v, 1, &d->provenance, 1));
+    ENSURE(same_lines("out/fig9.csv", f->line + 3, f->body.v + 1, f->body.n - 1, d->csv_lines.v, f->body.n - 1));
 }
 
 AMPH_TEST(readme, figure9_table_is_the_demo_csv) {

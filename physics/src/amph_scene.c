@@ -41,7 +41,7 @@ amph_scene_caps amph_scene_default_caps(void) {
     return (amph_scene_caps){
         .polys = 32, .poly_pts = AMPH_FOOT_MAX_PTS, .ground = 4, .ground_pts = AMPH_TERRAIN_MAX_PROFILE + 2,
         .water = AMPH_TERRAIN_MAX_WATER, .water_pts = AMPH_TERRAIN_MAX_WATER_PTS, .circles = 16, .arrows = 32,
-        .labels = 16, .trails = 4, .trail_pts = 1024, .series = 8, .series_pts = 1024,
+        .labels = 16, .trails = 4, .trail_pts = 1024, .series = 8, .series_pts = 1024, .feet = 4,
     };
 }
 
@@ -50,7 +50,7 @@ static size_t span_of(size_t n, size_t sz) { return (n * sz + 15u) & ~(size_t)15
 
 static int caps_ok(const amph_scene_caps *c) {
     const int v[] = {c->polys, c->poly_pts, c->ground, c->ground_pts, c->water, c->water_pts, c->circles,
-                     c->arrows, c->labels, c->trails, c->trail_pts, c->series, c->series_pts};
+                     c->arrows, c->labels, c->trails, c->trail_pts, c->series, c->series_pts, c->feet};
     for (size_t i = 0; i < sizeof v / sizeof v[0]; i++)
         if (v[i] < 0 || v[i] > (1 << 20)) return 0;
     return 1;
@@ -72,6 +72,7 @@ static size_t layout(amph_scene *s, const amph_scene_caps *c, unsigned char *blo
     TAKE(s->trail, c->trails, amph_scene_trail);
     TAKE(s->label, c->labels, amph_scene_label);
     TAKE(s->series, c->series, amph_scene_series);
+    TAKE(s->foot, c->feet, amph_scene_foot);
     const struct {
         amph_scene_poly *list;
         int n, pts;
@@ -124,6 +125,7 @@ void amph_scene_destroy(amph_scene *s) {
 
 void amph_scene_clear(amph_scene *s) {
     s->nwater = s->nground = s->npolys = s->ncircles = s->narrows = s->ntrails = s->nlabels = s->nseries = 0;
+    s->nfeet = 0;
 }
 
 static int clampi(int n, int cap) { return n < 0 ? 0 : n > cap ? cap : n; }
@@ -158,6 +160,8 @@ void amph_scene_copy(amph_scene *dst, const amph_scene *src) {
     memcpy(dst->arrow, src->arrow, (size_t)dst->narrows * sizeof *dst->arrow);
     dst->nlabels = clampi(src->nlabels, dst->caps.labels);
     memcpy(dst->label, src->label, (size_t)dst->nlabels * sizeof *dst->label);
+    dst->nfeet = clampi(src->nfeet, dst->caps.feet);
+    memcpy(dst->foot, src->foot, (size_t)dst->nfeet * sizeof *dst->foot);
     dst->ntrails = clampi(src->ntrails, dst->caps.trails);
     for (int i = 0; i < dst->ntrails; i++) {
         amph_scene_trail *d = &dst->trail[i];
@@ -258,6 +262,28 @@ static void arrow(amph_scene *sc, double x, double y, double fx, double fy, int 
     sc->arrow[sc->narrows++] = (amph_scene_arrow){{x, y}, {fx, fy}, kind, kArrow[kind]};
 }
 
+/* Foot i as the renderer may label it: its box (from its outline p, may be
+   NULL), the middle of its face and that point's velocity (the water is
+   still, so this is its velocity relative to the water). */
+static void describe_foot(const amph_sim *s, int i, const amph_scene_poly *p, amph_scene *sc) {
+    static const char *const names[2] = {"front", "hind"};
+    if (sc->nfeet >= sc->caps.feet) return;
+    amph_scene_foot *f = &sc->foot[sc->nfeet++];
+    memset(f, 0, sizeof *f);
+    foot_mid(s, i, &f->at.x, &f->at.y);
+    f->lo = f->hi = f->at;
+    for (int k = 0; p && k < p->n; k++) {
+        f->lo.x = fmin(f->lo.x, p->p[k].x), f->lo.y = fmin(f->lo.y, p->p[k].y);
+        f->hi.x = fmax(f->hi.x, p->p[k].x), f->hi.y = fmax(f->hi.y, p->p[k].y);
+    }
+    amph_body_state b;
+    amph_bw_body(s->w, s->foot_body[i], &b);
+    f->v_rel = (amph_vec2){b.vx - b.w * (f->at.y - b.cy), b.vy + b.w * (f->at.x - b.cx)};
+    f->wet = s->foot[i].y_low < 0.0;
+    snprintf(f->name, sizeof f->name, "%s", names[i]);
+    f->color = kTrail[i];
+}
+
 /* ---------------------------------------------------------------- history */
 
 /* Ring index j samples before `last`. */
@@ -356,6 +382,7 @@ void amph_scene_fill(const amph_sim *s, const amph_scene_history *h, const amph_
             p->fill = kFoot;
             p->outline = kOutline;
         }
+        describe_foot(s, i, p, sc);
     }
     /* motor, crank and eccentric */
     double mx, my;
@@ -461,5 +488,13 @@ void amph_scene_lerp(const amph_scene *a, const amph_scene *b, double u, amph_sc
         for (int i = 0; i < out->narrows; i++) {
             out->arrow[i].at = mix2(a->arrow[i].at, b->arrow[i].at, u);
             out->arrow[i].f = mix2(a->arrow[i].f, b->arrow[i].f, u);
+        }
+    if (a->nfeet == b->nfeet)
+        for (int i = 0; i < out->nfeet; i++) {
+            amph_scene_foot *f = &out->foot[i];
+            f->at = mix2(a->foot[i].at, b->foot[i].at, u);
+            f->lo = mix2(a->foot[i].lo, b->foot[i].lo, u);
+            f->hi = mix2(a->foot[i].hi, b->foot[i].hi, u);
+            f->v_rel = mix2(a->foot[i].v_rel, b->foot[i].v_rel, u);
         }
 }

@@ -32,6 +32,9 @@ static void usage(FILE *f) {
             "  --version     show the version\n"
             "  --params-md   print the parameter table as Markdown (the README's copy)\n"
             "  --man         print the manual page amphibox(1), made from the same tables\n"
+            "  --rerun FILE.csv  run again the sweep that made FILE.csv (its '# amphibox'\n"
+            "                provenance line), its CSV to standard output\n"
+            "  merge OUT.csv SHARD.csv...  recombine the shards of one sweep (as -c \"merge ...\")\n"
             "  --progress[=S]  report the progress of run, record and sweep every S seconds\n"
             "                (default 5) as lines on standard error; on a terminal it shows\n"
             "                as one line rewritten in place without this option\n"
@@ -119,14 +122,65 @@ static int stdout_failed(void) {
     return 1;
 }
 
+/* The commands a sweep CSV's provenance line records ("# amphibox V;
+   reproduce: amphibox -c "COMMANDS"[; shard K/N]"), into a new string; NULL
+   with a message on stderr. */
+static char *rerun_commands(const char *path) {
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        fprintf(stderr, "amphibox: --rerun: cannot read '%s': %s\n", path, strerror(errno));
+        return NULL;
+    }
+    static char line[16384];
+    int ok = fgets(line, sizeof line, f) != NULL;
+    fclose(f);
+    const char *key = "; reproduce: amphibox -c \"";
+    char *a = ok ? strstr(line, key) : NULL;
+    char *b = a ? strchr(a + strlen(key), '"') : NULL;
+    if (strncmp(line, "# amphibox ", 11) != 0 || !a || !b) {
+        fprintf(stderr, "amphibox: --rerun: '%s' has no '# amphibox ...; reproduce: amphibox -c \"...\"' first line\n",
+                path);
+        return NULL;
+    }
+    a += strlen(key);
+    int k = 0, n = 0;
+    char tail;
+    int shard = sscanf(b + 1, "; shard %d/%d%c", &k, &n, &tail) >= 2;
+    char *cmd = malloc((size_t)(b - a) + 32);
+    if (!cmd) return NULL;
+    int len = sprintf(cmd, "%.*s", (int)(b - a), a);
+    if (shard) sprintf(cmd + len, " shard %d/%d", k, n);
+    return cmd;
+}
+
 int main(int argc, char **argv) {
     amph_file_sink_clean_on_signals();
+    /* amphibox merge OUT.csv SHARD.csv...: the console's merge command */
+    char *merge_cmd = NULL, *rerun_cmd = NULL;
+    if (argc >= 2 && !strcmp(argv[1], "merge")) {
+        size_t need = 8;
+        for (int i = 2; i < argc; i++) need += strlen(argv[i]) * 2 + 3;
+        merge_cmd = malloc(need);
+        if (!merge_cmd) return 1;
+        size_t len = (size_t)sprintf(merge_cmd, "merge");
+        for (int i = 2; i < argc; i++) {
+            merge_cmd[len++] = ' ', merge_cmd[len++] = '"';
+            for (const char *q = argv[i]; *q; q++) {
+                if (*q == '"' || *q == '\\') merge_cmd[len++] = '\\';
+                merge_cmd[len++] = *q;
+            }
+            merge_cmd[len++] = '"';
+        }
+        merge_cmd[len] = '\0';
+        argc = 1;
+    }
     action *acts = calloc((size_t)argc + 1, sizeof *acts);
     if (!acts) {
         fprintf(stderr, "amphibox: out of memory\n");
         return 1;
     }
     int nacts = 0, interactive = 0, options_done = 0;
+    if (merge_cmd) acts[nacts++] = (action){'c', merge_cmd};
     double progress_every = 0.0; /* > 0: --progress, lines every this many seconds */
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -158,6 +212,17 @@ int main(int argc, char **argv) {
                 return amph_manpage_write(stdout) != 0;
             } else if (!strcmp(a, "-i")) {
                 interactive = 1;
+            } else if (!strcmp(a, "--rerun")) {
+                if (i + 1 >= argc || rerun_cmd) {
+                    fprintf(stderr, "amphibox: --rerun needs one sweep CSV (see --help)\n");
+                    free(acts);
+                    return 2;
+                }
+                if (!(rerun_cmd = rerun_commands(argv[++i]))) {
+                    free(acts);
+                    return 2;
+                }
+                acts[nacts++] = (action){'c', rerun_cmd};
             } else if (!strcmp(a, "--progress") || !strncmp(a, "--progress=", 11)) {
                 char *end = NULL;
                 progress_every = a[10] == '=' ? strtod(a + 11, &end) : 5.0;
@@ -231,5 +296,7 @@ int main(int argc, char **argv) {
     if (!status) status = stdout_failed();
     amph_console_destroy(c);
     free(acts);
+    free(merge_cmd);
+    free(rerun_cmd);
     return status;
 }

@@ -6,6 +6,8 @@
 #include <fcntl.h>
 #include <math.h>
 #include <pthread.h>
+#include <stdarg.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -47,19 +49,125 @@ double amph_sweep_value(const amph_sweep_def *def, size_t i) {
     return x;
 }
 
-/* ---------------------------------------------------------------- running */
+int amph_sweep_axes(const amph_sweep_def *def, amph_sweep_axis *axes, size_t *total, amph_err *err) {
+    int na = def->naxes;
+    if (na == 0) {
+        if (!def->param) return amph_errf(err, "no parameter to sweep");
+        memset(&axes[0], 0, sizeof axes[0]);
+        axes[0].param = def->param;
+        axes[0].from = def->from, axes[0].to = def->to, axes[0].step = def->step;
+        na = 1;
+    } else {
+        if (na < 0 || na > AMPH_SWEEP_MAX_AXES)
+            return amph_errf(err, "a sweep varies 1 to %d parameters, got %d", AMPH_SWEEP_MAX_AXES, na);
+        memcpy(axes, def->axis, (size_t)na * sizeof *axes);
+    }
+    double count = 1.0;
+    for (int a = 0; a < na; a++) {
+        if (!axes[a].param) return amph_errf(err, "no parameter to sweep");
+        for (int b = 0; b < a; b++)
+            if (axes[b].param == axes[a].param) return amph_errf(err, "%s is swept twice", axes[a].param->name);
+        size_t k;
+        if (axes[a].nlist > 0) {
+            if (axes[a].nlist > AMPH_SWEEP_MAX_LIST)
+                return amph_errf(err, "a list holds %d values at most", AMPH_SWEEP_MAX_LIST);
+            k = (size_t)axes[a].nlist;
+        } else if (amph_sweep_count(axes[a].from, axes[a].to, axes[a].step, &k, err) != 0) {
+            return -1;
+        }
+        count *= (double)k;
+    }
+    if (!(count <= MAX_POINTS)) return amph_errf(err, "%.3g points are more than a sweep may have (%u)", count, MAX_POINTS);
+    *total = (size_t)count;
+    return na;
+}
+
+/* The values of global point g: the first axis slowest. */
+static void point_values(const amph_sweep_axis *axes, int na, size_t g, double *x) {
+    for (int a = na - 1; a >= 0; a--) {
+        size_t k;
+        if (axes[a].nlist > 0) {
+            k = (size_t)axes[a].nlist;
+            x[a] = axes[a].list[g % k];
+        } else {
+            amph_sweep_count(axes[a].from, axes[a].to, axes[a].step, &k, NULL);
+            amph_sweep_def one = {.from = axes[a].from, .to = axes[a].to, .step = axes[a].step};
+            x[a] = amph_sweep_value(&one, g % k);
+        }
+        g /= k;
+    }
+}
+
+const char *amph_point_status_name(int st) {
+    switch (st) {
+    case AMPH_POINT_OK: return "ok";
+    case AMPH_POINT_BLEW_UP: return "blew_up";
+    case AMPH_POINT_POOL_END: return "pool_end";
+    case AMPH_POINT_UNRESOLVED: return "unresolved";
+    case AMPH_POINT_FELL: return "fell";
+    case AMPH_POINT_NOT_MEASURED: return "not_measured";
+    default: return "failed";
+    }
+}
+
+/* What a point's failure message says happened. */
+static int classify(const char *msg) {
+    if (strstr(msg, "blew up")) return AMPH_POINT_BLEW_UP;
+    if (strstr(msg, "of the pool")) return AMPH_POINT_POOL_END;
+    if (strstr(msg, "not resolving")) return AMPH_POINT_UNRESOLVED;
+    if (strstr(msg, "falls") || strstr(msg, "left the scene")) return AMPH_POINT_FELL;
+    if (strstr(msg, "metrics:")) return AMPH_POINT_NOT_MEASURED;
+    return AMPH_POINT_FAILED;
+}
+
+static void set_point(amph_model *m, const amph_sweep_result *r, size_t i) {
+    for (int a = 0; a < r->naxes; a++) amph_param_set(m, r->param[a], r->x[i * (size_t)r->naxes + (size_t)a], NULL);
+}
+
+void amph_sweep_describe_point(const amph_sweep_result *r, size_t i, char *buf, size_t n) {
+    size_t len = 0;
+    buf[0] = '\0';
+    for (int a = 0; a < r->naxes && len < n; a++) {
+        const amph_param *p = r->param[a];
+        char v[64];
+        amph_param_format_number(p, r->x[i * (size_t)r->naxes + (size_t)a], v, sizeof v);
+        if (p->kind == AMPH_REAL) snprintf(v, sizeof v, "%.9g", r->x[i * (size_t)r->naxes + (size_t)a]);
+        int dimless = strcmp(p->unit, "-") == 0;
+        int w = snprintf(buf + len, n - len, "%s%s = %s%s%s", a ? ", " : "", p->name, v, dimless ? "" : " ",
+                         dimless ? "" : p->unit);
+        if (w < 0) break;
+        len += (size_t)w;
+    }
+}
 
 typedef struct pool {
     const amph_model *base;
     const amph_sweep_def *def;
     amph_sweep_result *res;
     pthread_mutex_t lock;
-    size_t next;       ///< next point to claim
-    size_t done;       ///< points finished
-    int failed;        ///< 1 once a point failed: claim no more
-    size_t fail_index; ///< lowest failed point
-    amph_err fail_err; ///< its message
+    size_t next; ///< next point to claim
+    size_t done; ///< points finished
 } pool;
+
+static void run_point(const pool *pl, size_t i) {
+    amph_sweep_result *r = pl->res;
+    amph_model m = *pl->base;
+    set_point(&m, r, i);
+    amph_compiled cm;
+    amph_err err = {{0}};
+    int rc = amph_compile(&m, &cm, &err);
+    if (rc == 0) rc = amph_experiment_point(&cm, pl->def->settle, pl->def->measure, &r->m[i], &err);
+    if (rc != 0) {
+        r->status[i] = classify(err.msg);
+        snprintf(r->why[i], sizeof r->why[i], "%s", err.msg);
+        amph_metrics nan_m;
+        for (size_t k = 0; k < amph_metric_count(); k++)
+            *(double *)((char *)&nan_m + amph_metric_at(k)->offset) = NAN;
+        nan_m.t0 = nan_m.t1 = NAN;
+        nan_m.periods = 0;
+        r->m[i] = nan_m;
+    }
+}
 
 static void *worker(void *arg) {
     pool *pl = arg;
@@ -67,24 +175,12 @@ static void *worker(void *arg) {
     for (;;) {
         pthread_mutex_lock(&pl->lock);
         size_t i = pl->next;
-        int stop = pl->failed || i >= pl->res->n || (def->cancel && *def->cancel);
+        int stop = i >= pl->res->n || (def->cancel && *def->cancel);
         if (!stop) pl->next++;
         pthread_mutex_unlock(&pl->lock);
         if (stop) break;
-
-        amph_model m = *pl->base;
-        amph_compiled cm;
-        amph_err err = {{0}};
-        int rc = amph_param_set(&m, def->param, pl->res->x[i], &err);
-        if (rc == 0) rc = amph_compile(&m, &cm, &err);
-        if (rc == 0) rc = amph_experiment_point(&cm, def->settle, def->measure, &pl->res->m[i], &err);
-
+        run_point(pl, i);
         pthread_mutex_lock(&pl->lock);
-        if (rc != 0 && (!pl->failed || i < pl->fail_index)) {
-            pl->failed = 1;
-            pl->fail_index = i;
-            pl->fail_err = err;
-        }
         pl->done++;
         if (def->progress) def->progress(def->progress_ctx, pl->done, pl->res->n);
         pthread_mutex_unlock(&pl->lock);
@@ -92,62 +188,87 @@ static void *worker(void *arg) {
     return NULL;
 }
 
-/// "motor.omega = 12.5 rad/s" for messages.
-static void describe_point(const amph_param *p, double x, char *buf, size_t n) {
-    int dimless = strcmp(p->unit, "-") == 0;
-    snprintf(buf, n, "%s = %.9g%s%s", p->name, x, dimless ? "" : " ", dimless ? "" : p->unit);
-}
-
 int amph_sweep_run(const amph_model *base, const amph_sweep_def *def, amph_sweep_result *out, amph_err *err) {
     memset(out, 0, sizeof *out);
-    if (!def->param) return amph_errf(err, "no parameter to sweep");
+    amph_sweep_axis axes[AMPH_SWEEP_MAX_AXES];
+    size_t total;
+    int na = amph_sweep_axes(def, axes, &total, err);
+    if (na < 0) return -1;
     if (!(def->settle >= 0.0) || !isfinite(def->settle))
         return amph_errf(err, "settle must be a time >= 0, got %g s", def->settle);
     if (!(def->measure > 0.0) || !isfinite(def->measure))
         return amph_errf(err, "measure must be a time > 0, got %g s", def->measure);
-    size_t n;
-    if (amph_sweep_count(def->from, def->to, def->step, &n, err) != 0) return -1;
+    if (def->shard_n != 0 && !(def->shard_n >= 1 && def->shard_k >= 1 && def->shard_k <= def->shard_n))
+        return amph_errf(err, "shard %d/%d: K must be 1 to N", def->shard_k, def->shard_n);
     const double steps = (def->settle + def->measure) / base->dt;
     if (steps > AMPH_SWEEP_MAX_POINT_STEPS)
         return amph_errf(err,
                          "settle %g s + measure %g s at sim.dt %g s is %.3g steps a point, more than a point may take "
                          "(%.3g)",
                          def->settle, def->measure, base->dt, steps, AMPH_SWEEP_MAX_POINT_STEPS);
+    /* this shard's points: g = k - 1, k - 1 + N, ... */
+    const size_t N = def->shard_n ? (size_t)def->shard_n : 1, k0 = def->shard_n ? (size_t)def->shard_k - 1 : 0;
+    const size_t n = total > k0 ? (total - k0 + N - 1) / N : 0;
+    if (n == 0) return amph_errf(err, "shard %d/%d of %zu points holds none", def->shard_k, def->shard_n, total);
 
     double t0 = amph_clock_seconds();
-    out->x = malloc(n * sizeof *out->x);
+    out->x = malloc(n * (size_t)na * sizeof *out->x);
     out->m = calloc(n, sizeof *out->m);
-    if (!out->x || !out->m) {
+    out->status = calloc(n, sizeof *out->status);
+    out->why = calloc(n, sizeof *out->why);
+    if (!out->x || !out->m || !out->status || !out->why) {
         amph_sweep_result_free(out);
         return amph_errf(err, "out of memory for %zu points", n);
     }
     out->n = n;
+    out->total = total;
+    out->naxes = na;
+    for (int a = 0; a < na; a++) out->param[a] = axes[a].param;
 
     /* Check every point before running any. */
-    char what[160];
+    char what[320];
     for (size_t i = 0; i < n; i++) {
-        out->x[i] = amph_sweep_value(def, i);
+        point_values(axes, na, k0 + i * N, out->x + i * (size_t)na);
         amph_model m = *base;
         amph_err e = {{0}};
-        if (amph_param_set(&m, def->param, out->x[i], &e) != 0 || amph_model_check(&m, &e) != 0) {
-            describe_point(def->param, out->x[i], what, sizeof what);
+        int bad = 0;
+        for (int a = 0; a < na && !bad; a++)
+            bad = amph_param_set(&m, axes[a].param, out->x[i * (size_t)na + (size_t)a], &e) != 0;
+        if (bad || amph_model_check(&m, &e) != 0) {
+            amph_sweep_describe_point(out, i, what, sizeof what);
             amph_errf(err, "%s: %s", what, e.msg);
             amph_sweep_result_free(out);
             return -1;
         }
     }
-    /* A parameter that changes nothing a world reads (robot.E, or
-       motor.torque in speed mode) would give n identical rows. */
-    if (n > 1) {
-        amph_model a = *base, b = *base;
-        amph_param_set(&a, def->param, out->x[0], NULL);
-        amph_param_set(&b, def->param, out->x[n - 1], NULL);
+    /* An axis that changes nothing a world reads (robot.E, or motor.torque
+       in speed mode) would give identical rows: its two ends, the other
+       axes at their first values, compiled the same. */
+    for (int a = 0; a < na; a++) {
+        amph_model lo = *base, hi = *base;
+        double xa[AMPH_SWEEP_MAX_AXES], xb[AMPH_SWEEP_MAX_AXES];
+        size_t stride = 1, ka;
+        for (int b = na - 1; b > a; b--) {
+            size_t kb;
+            if (axes[b].nlist > 0) kb = (size_t)axes[b].nlist;
+            else amph_sweep_count(axes[b].from, axes[b].to, axes[b].step, &kb, NULL);
+            stride *= kb;
+        }
+        if (axes[a].nlist > 0) ka = (size_t)axes[a].nlist;
+        else amph_sweep_count(axes[a].from, axes[a].to, axes[a].step, &ka, NULL);
+        if (ka < 2) continue;
+        point_values(axes, na, 0, xa);
+        point_values(axes, na, (ka - 1) * stride, xb);
+        for (int b = 0; b < na; b++) {
+            amph_param_set(&lo, axes[b].param, xa[b], NULL);
+            amph_param_set(&hi, axes[b].param, xb[b], NULL);
+        }
         amph_compiled ca, cb;
-        if (amph_compile(&a, &ca, NULL) == 0 && amph_compile(&b, &cb, NULL) == 0 &&
+        if (amph_compile(&lo, &ca, NULL) == 0 && amph_compile(&hi, &cb, NULL) == 0 &&
             amph_compiled_same_simulation(&ca, &cb)) {
             amph_errf(err, "%s does not change the simulation as set up here (motor.mode %s, robot.rigid %d, "
                            "water.added_mass %d): every point would give the same numbers",
-                      def->param->name, base->motor_mode == AMPH_MOTOR_SPEED ? "speed" : "torque", base->rigid,
+                      axes[a].param->name, base->motor_mode == AMPH_MOTOR_SPEED ? "speed" : "torque", base->rigid,
                       base->added_mass);
             amph_sweep_result_free(out);
             return -1;
@@ -165,6 +286,13 @@ int amph_sweep_run(const amph_model *base, const amph_sweep_def *def, amph_sweep
     pl.def = def;
     pl.res = out;
     pthread_mutex_init(&pl.lock, NULL);
+    /* the first point alone: its time says how long the rest will take */
+    double f0 = amph_clock_seconds();
+    run_point(&pl, 0);
+    out->first_s = amph_clock_seconds() - f0;
+    pl.next = pl.done = 1;
+    if (def->progress) def->progress(def->progress_ctx, 1, n);
+    if (def->estimate && n > 1) def->estimate(def->estimate_ctx, out->first_s, n, threads);
 
     pthread_t tid[MAX_THREADS];
     int started = 0;
@@ -178,23 +306,21 @@ int amph_sweep_run(const amph_model *base, const amph_sweep_def *def, amph_sweep
 
     out->threads = started + 1;
     out->wall_s = amph_clock_seconds() - t0;
-    if (!pl.failed && def->cancel && *def->cancel && pl.done < n) {
+    if (def->cancel && *def->cancel && pl.done < n) {
         amph_errf(err, "interrupted after %zu of %zu points (nothing written)", pl.done, n);
         amph_sweep_result_free(out);
         return -1;
     }
-    if (pl.failed) {
-        describe_point(def->param, out->x[pl.fail_index], what, sizeof what);
-        amph_errf(err, "%s: %s", what, pl.fail_err.msg);
-        amph_sweep_result_free(out);
-        return -1;
-    }
+    for (size_t i = 0; i < n; i++)
+        if (out->status[i] != AMPH_POINT_OK && out->nfailed++ == 0) out->first_failed = i;
     return 0;
 }
 
 void amph_sweep_result_free(amph_sweep_result *r) {
     free(r->x);
     free(r->m);
+    free(r->status);
+    free(r->why);
     memset(r, 0, sizeof *r);
 }
 
@@ -220,27 +346,112 @@ static size_t csv_columns(const amph_metric_def **cols, size_t cap) {
     return n;
 }
 
-int amph_sweep_write_csv(const amph_sweep_result *r, const amph_param *p, const amph_sink *out) {
-    char line[1024];
+int amph_sweep_write_csv(const amph_sweep_result *r, const char *comment, const amph_sink *out) {
+    char line[2048];
     const amph_metric_def *cols[64];
     if (amph_metric_count() > 64) return -1; /* more metrics than this writer was made for */
     const size_t nc = csv_columns(cols, 64);
-    int w = snprintf(line, sizeof line, "%s[%s]%s", p->name, p->unit, nc ? "" : "\n");
-    if (w < 0 || (size_t)w >= sizeof line) return -1;
-    size_t len = (size_t)w;
-    for (size_t k = 0; k < nc; k++) {
-        w = snprintf(line + len, sizeof line - len, ",%s[%s]%s", cols[k]->name, cols[k]->unit, k + 1 < nc ? "" : "\n");
+    if (comment) {
+        if (out->write(out->ctx, "# ", 2) != 0 || out->write(out->ctx, comment, strlen(comment)) != 0 ||
+            out->write(out->ctx, "\n", 1) != 0)
+            return -1;
+    }
+    size_t len = 0;
+    int w;
+    for (int a = 0; a < r->naxes; a++) {
+        w = snprintf(line + len, sizeof line - len, "%s%s[%s]", a ? "," : "", r->param[a]->name, r->param[a]->unit);
         if (w < 0 || (size_t)w >= sizeof line - len) return -1;
         len += (size_t)w;
     }
+    for (size_t k = 0; k < nc; k++) {
+        w = snprintf(line + len, sizeof line - len, ",%s[%s]", cols[k]->name, cols[k]->unit);
+        if (w < 0 || (size_t)w >= sizeof line - len) return -1;
+        len += (size_t)w;
+    }
+    w = snprintf(line + len, sizeof line - len, ",status\n");
+    if (w < 0 || (size_t)w >= sizeof line - len) return -1;
+    len += (size_t)w;
     if (out->write(out->ctx, line, len) != 0) return -1;
     for (size_t i = 0; i < r->n; i++) {
         len = 0;
-        if (put_num(line, sizeof line, &len, r->x[i], nc ? ',' : '\n') != 0) return -1;
+        for (int a = 0; a < r->naxes; a++)
+            if (put_num(line, sizeof line, &len, r->x[i * (size_t)r->naxes + (size_t)a], ',') != 0) return -1;
         for (size_t k = 0; k < nc; k++)
-            if (put_num(line, sizeof line, &len, amph_metric_value(&r->m[i], cols[k]), k + 1 < nc ? ',' : '\n') != 0)
-                return -1;
+            if (put_num(line, sizeof line, &len, amph_metric_value(&r->m[i], cols[k]), ',') != 0) return -1;
+        w = snprintf(line + len, sizeof line - len, "%s\n", amph_point_status_name(r->status[i]));
+        if (w < 0 || (size_t)w >= sizeof line - len) return -1;
+        len += (size_t)w;
         if (out->write(out->ctx, line, len) != 0) return -1;
     }
+    return 0;
+}
+
+/* A parameter's value as the console reads it back exactly: enum names,
+   integers, reals with the digits that round-trip. */
+static void exact_value(const amph_param *p, double v, char *buf, size_t n) {
+    if (p->kind != AMPH_REAL) {
+        amph_param_format_number(p, v, buf, n);
+        return;
+    }
+    for (int digits = 9; digits <= 17; digits++) {
+        snprintf(buf, n, "%.*g", digits, v);
+        if (strtod(buf, NULL) == v) return;
+    }
+}
+
+static int append(char *buf, size_t cap, size_t *len, const char *fmt, ...) __attribute__((format(printf, 4, 5)));
+static int append(char *buf, size_t cap, size_t *len, const char *fmt, ...) {
+    va_list ap;
+    va_start(ap, fmt);
+    int w = vsnprintf(buf + *len, cap - *len, fmt, ap);
+    va_end(ap);
+    if (w < 0 || (size_t)w >= cap - *len) return -1;
+    *len += (size_t)w;
+    return 0;
+}
+
+int amph_sweep_provenance(const amph_model *base, const amph_sweep_def *def, char *buf, size_t cap) {
+    size_t len = 0;
+    char v[64];
+    if (append(buf, cap, &len, "amphibox %s; reproduce: amphibox -c \"", amph_version()) != 0) return -1;
+    amph_model d;
+    amph_model_default(&d);
+    for (size_t i = 0; i < amph_param_count(); i++) {
+        const amph_param *p = amph_param_at(i);
+        double x = amph_param_get(base, p);
+        if (x == amph_param_get(&d, p)) continue;
+        exact_value(p, x, v, sizeof v);
+        if (append(buf, cap, &len, "set %s %s; ", p->name, v) != 0) return -1;
+    }
+    amph_sweep_axis axes[AMPH_SWEEP_MAX_AXES];
+    size_t total;
+    int na = amph_sweep_axes(def, axes, &total, NULL);
+    if (na < 0) return -1;
+    if (append(buf, cap, &len, "sweep") != 0) return -1;
+    for (int a = 0; a < na; a++) {
+        if (append(buf, cap, &len, " %s ", axes[a].param->name) != 0) return -1;
+        if (axes[a].nlist > 0) {
+            for (int k = 0; k < axes[a].nlist; k++) {
+                exact_value(axes[a].param, axes[a].list[k], v, sizeof v);
+                if (append(buf, cap, &len, "%s%s", k ? "," : "", v) != 0) return -1;
+            }
+        } else {
+            char f[32], t[32], s[32];
+            snprintf(f, sizeof f, "%.17g", axes[a].from);
+            snprintf(t, sizeof t, "%.17g", axes[a].to);
+            snprintf(s, sizeof s, "%.17g", axes[a].step);
+            exact_value(axes[a].param, axes[a].from, f, sizeof f);
+            exact_value(axes[a].param, axes[a].to, t, sizeof t);
+            amph_param ps = *axes[a].param;
+            ps.kind = AMPH_REAL; /* a step is a number even for an int */
+            exact_value(&ps, axes[a].step, s, sizeof s);
+            if (append(buf, cap, &len, "%s %s %s", f, t, s) != 0) return -1;
+        }
+    }
+    exact_value(&(amph_param){.kind = AMPH_REAL}, def->settle, v, sizeof v);
+    if (append(buf, cap, &len, " settle %s", v) != 0) return -1;
+    exact_value(&(amph_param){.kind = AMPH_REAL}, def->measure, v, sizeof v);
+    if (append(buf, cap, &len, " measure %s\"", v) != 0) return -1;
+    if (def->shard_n && append(buf, cap, &len, "; shard %d/%d", def->shard_k, def->shard_n) != 0) return -1;
     return 0;
 }

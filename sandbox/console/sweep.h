@@ -28,10 +28,35 @@ extern "C" {
 /// concurrently (under the sweep's lock).
 typedef void (*amph_sweep_progress_fn)(void *ctx, size_t done, size_t n);
 
+/// Called once the first point has run alone, with its wall time: a place
+/// to print an estimate of the rest.
+typedef void (*amph_sweep_estimate_fn)(void *ctx, double first_s, size_t n, int threads);
+
+/// Most parameters one sweep varies together (a grid), and most values of a list.
+#define AMPH_SWEEP_MAX_AXES 4
+#define AMPH_SWEEP_MAX_LIST 256
+
+/// One swept parameter: a range (nlist 0) or a list of values.
+typedef struct amph_sweep_axis {
+    const amph_param *param;
+    double from, to, step;   ///< SI: from + i*step up to `to`
+    int nlist;               ///< > 0: the values are list[0..nlist), in that order
+    double list[AMPH_SWEEP_MAX_LIST];
+} amph_sweep_axis;
+
 /// What to sweep. Make one with amph_sweep_default_def().
 typedef struct amph_sweep_def {
-    const amph_param *param; ///< the swept parameter
-    double from, to, step;   ///< SI, in param's unit; points from + i*step up to `to`
+    /// One parameter over a range: param, from, to, step (used when naxes
+    /// is 0; the same as one range axis).
+    const amph_param *param;
+    double from, to, step;
+    /// Or up to AMPH_SWEEP_MAX_AXES axes, a grid: every combination, the
+    /// first axis slowest.
+    int naxes;
+    amph_sweep_axis axis[AMPH_SWEEP_MAX_AXES];
+    /// 1 <= shard_k <= shard_n: only the points i with i % shard_n ==
+    /// shard_k - 1 (interleaved, so shards take about as long); 0: all.
+    int shard_k, shard_n;
     double settle;           ///< s, simulated before measuring (default 15)
     double measure;          ///< s, measured (default 15)
     int threads;             ///< worker threads; 0: one per online core (default)
@@ -40,6 +65,8 @@ typedef struct amph_sweep_def {
     /// When non-NULL and set (by a signal handler), no more points start and
     /// the sweep fails with "interrupted after N of M points".
     volatile sig_atomic_t *cancel;
+    amph_sweep_estimate_fn estimate; ///< may be NULL
+    void *estimate_ctx;
 } amph_sweep_def;
 
 /// Most steps one point may take, settle and measure together (about two
@@ -53,34 +80,79 @@ amph_sweep_def amph_sweep_default_def(void);
 /// gives 81. Fails when step is 0, not finite, or points away from `to`.
 int amph_sweep_count(double from, double to, double step, size_t *n, amph_err *err);
 
-/// Value of point i, SI: from + i*step, kept from overshooting `to` by rounding.
+/// Value of point i of a one-parameter range sweep, SI: from + i*step, kept
+/// from overshooting `to` by rounding.
 double amph_sweep_value(const amph_sweep_def *def, size_t i);
 
-/// A finished sweep: point i swept x[i] and measured m[i].
+/// The axes of def (its one-parameter form as one axis) into axes; their
+/// count, or negative with a message (no parameter, a bad range).
+int amph_sweep_axes(const amph_sweep_def *def, amph_sweep_axis *axes, size_t *total, amph_err *err);
+
+/// A point's outcome.
+typedef enum amph_point_status {
+    AMPH_POINT_OK = 0,
+    AMPH_POINT_BLEW_UP,     ///< the simulation diverged
+    AMPH_POINT_POOL_END,    ///< the robot reached an end of the pool
+    AMPH_POINT_UNRESOLVED,  ///< the step cannot follow the eccentric
+    AMPH_POINT_FELL,        ///< nothing held the robot, or it left the scene
+    AMPH_POINT_NOT_MEASURED,///< no metrics (too short, no whole turn)
+    AMPH_POINT_FAILED,      ///< anything else
+} amph_point_status;
+
+/// The word a CSV's status column holds for s ("ok", "blew_up", ...).
+const char *amph_point_status_name(int s);
+
+/// A finished sweep: point i swept x[i * naxes + a] (axis a) and measured
+/// m[i]; a point that failed has status[i] != OK, its message in why[i] and
+/// NaN metrics.
 typedef struct amph_sweep_result {
-    size_t n;          ///< points
-    double *x;         ///< n values, SI
+    size_t n;          ///< points in this result (a shard's share of `total`)
+    size_t total;      ///< points of the whole sweep
+    int naxes;
+    const amph_param *param[AMPH_SWEEP_MAX_AXES];
+    double *x;         ///< n * naxes values, SI
     amph_metrics *m;   ///< n metrics
+    int *status;       ///< n amph_point_status
+    char (*why)[160];  ///< n messages ("" when ok)
+    size_t nfailed;    ///< points whose status is not ok
+    size_t first_failed; ///< the lowest of them (when nfailed > 0)
     int threads;       ///< threads used
     double wall_s;     ///< s, wall-clock time of the whole sweep
+    double first_s;    ///< s, wall time of the first point (run alone, for the estimate)
 } amph_sweep_result;
 
-/// Checks every point (range, amph_model_check), then runs them in fresh
-/// worlds on def->threads threads. The first failing point (lowest index)
-/// fails the sweep with "motor.omega = 12.5 rad/s: <message>".
+/// Checks every point (range, amph_model_check: a bad one refuses the whole
+/// sweep), then runs them in fresh worlds on def->threads threads, the first
+/// one alone (its time is def->estimate's, when set). A point that fails
+/// (blows up, reaches the pool's end...) is kept with its status and NaN
+/// metrics, and the sweep goes on: 0 even then (see nfailed).
 int amph_sweep_run(const amph_model *base, const amph_sweep_def *def, amph_sweep_result *out,
                    amph_err *err);
+
+/// "motor.omega = 12.5 rad/s, foot.r2 = 0.006 m": point i of r.
+void amph_sweep_describe_point(const amph_sweep_result *r, size_t i, char *buf, size_t n);
 
 /// Frees a result's memory (a zeroed result is accepted).
 void amph_sweep_result_free(amph_sweep_result *r);
 
 /* ---------------------------------------------------------------- CSV */
 
-/// Writes the CSV to out: header `NAME[unit]` then `name[unit]` of every
-/// metric table row marked in_csv (speed[m/s],speed[BL/s],pitch_min[deg],
-/// pitch_max[deg],omega_mean[rad/s],power[W],cot[-],phase_fy[deg]), then one
-/// row per point with %.9g values (NaN as `nan`). Fails when a write fails.
-int amph_sweep_write_csv(const amph_sweep_result *r, const amph_param *p, const amph_sink *out);
+/// Writes the CSV to out: the comment line `# TEXT` when comment is not
+/// NULL (provenance: how to make the file again), then the header, one
+/// `NAME[unit]` column per swept parameter, `name[unit]` of every metric
+/// table row marked in_csv (speed[m/s],speed[BL/s],pitch_min[deg],
+/// pitch_max[deg],omega_mean[rad/s],power[W],cot[-],phase_fy[deg]) and
+/// `status`, then one row per point with %.9g values (NaN as `nan`) and its
+/// status word. Fails when a write fails.
+int amph_sweep_write_csv(const amph_sweep_result *r, const char *comment, const amph_sink *out);
+
+/// The provenance of a sweep of def from base: "amphibox VERSION;
+/// reproduce: amphibox -c "set NAME VALUE; ...; sweep ..."" with every
+/// physics parameter that differs from its default (values exact) and the
+/// sweep in canonical form (settle and measure written out, no out or
+/// threads); a shard's ends with "; shard K/N". Into buf (cap bytes); 0, or
+/// negative when it does not fit.
+int amph_sweep_provenance(const amph_model *base, const amph_sweep_def *def, char *buf, size_t cap);
 
 #ifdef __cplusplus
 }

@@ -172,12 +172,19 @@ int amph_chart_from_csv(amph_chart *out, const char *path, const char *x, const 
         char *s = line;
         for (int k = 0; k < ncol; k++) {
             char *end;
-            errno = 0;
             row[k] = strtod(s, &end);
-            if (end == s || (*end != ',' && *end != '\n' && *end != '\r' && *end != '\0')) {
+            int bad = end == s || (*end != ',' && *end != '\n' && *end != '\r' && *end != '\0');
+            /* only the columns drawn must be numbers (a sweep's status is a word) */
+            int needed = k == kx || k == kth;
+            for (int j = 0; j < ny && !needed; j++) needed = k == ky[j];
+            if (bad && needed) {
                 amph_errf(err, "%s:%d: column %d (%s) is not a number", path, lineno, k + 1, cols[k].name);
                 free(row);
                 goto done;
+            }
+            if (bad) {
+                row[k] = NAN;
+                end = s + strcspn(s, ",\n\r");
             }
             s = *end == ',' ? end + 1 : end;
         }

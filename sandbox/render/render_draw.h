@@ -11,6 +11,24 @@
 // a strip chart of scene.series over scene.chart_span seconds and a scale bar
 // in millimetres (with the force scale when arrows are shown).
 //
+// What explains the picture, each switched on its own: a legend of the
+// arrows' colours; "front" and "hind" beside the feet; an arrow marked
+// "forward" (+x); distance marks along the waterline (a tick every 10 mm, a
+// number every 50 mm, in world coordinates, so that progress shows while the
+// camera follows); each wet foot's velocity through the water as an arrow
+// (off by default); a caption line; and, in clips filmed at a speed other
+// than real time, a "×0.25 slow motion" marker.
+//
+// Layout: text is sized from the frame's smaller side (13 px small text at
+// 720 px, never under 11 px from 360 px up) and every panel from its text.
+// Panels are placed first (HUD top left, chart top right, scale bar bottom
+// left, the speed marker under the HUD, the legend under the chart,
+// "forward" top centre, the caption bottom centre), each moved along its
+// edge past those placed before it; then the feet's labels and the marks'
+// numbers, each where it overlaps nothing placed. What does not fit inside
+// the frame is left out, so no two boxes overlap and none is cut at an
+// edge; amph_renderer_boxes gives the last frame's.
+//
 // Anti-aliasing (config aa): 1, the default, is edge-distance coverage: each
 // polygon edge gets a 1-px feather strip whose per-vertex coverage the GPU
 // interpolates, and discs and lines compute their distance in the fragment
@@ -59,11 +77,23 @@ typedef struct amph_render_config {
     double record_speed;   ///< simulated s per video s (record.speed): 1 real time, 0.1 ten times slower
     double water_overlay;  ///< 0..1, opacity of the water tint over submerged bodies
     const char *font_path; ///< TrueType font; NULL: AMPH_FONT_DEFAULT (DejaVuSans)
+    int show_legend;       ///< 1: a panel saying what each arrow colour means (render.legend)
+    int show_labels;       ///< 1: each foot's name ("front", "hind") beside it (render.labels)
+    int show_forward;      ///< 1: an arrow marked "forward", along +x (render.forward)
+    int show_marks;        ///< 1: distance marks along the waterline, world mm (render.marks)
+    int show_rel_velocity; ///< 1: each wet foot's velocity through the water, as an arrow (render.rel_velocity)
+    int show_speed;        ///< 1: the "×0.25 slow motion" marker when clip_speed is not 1 (render.slowmo)
+    double clip_speed;     ///< playback rate of the clip being drawn (its run's record.speed); 1 for stills
+    const char *caption;   ///< one line shown at the bottom; NULL or "": none (up to 255 bytes)
 } amph_render_config;
+
+/// s of motion a foot's velocity arrow shows: its length is |v| times this.
+#define AMPH_RENDER_VELOCITY_SPAN 0.2
 
 /// 1280x720 px, 60 fps, aa 1, platform auto, arrows, trails, HUD and chart on,
 /// camera following with a 0.30 m wide view, 0.5 m/N, record_speed 1,
-/// water tint 0.25, the default font.
+/// water tint 0.25, the default font; legend, labels, forward arrow, marks
+/// and speed marker on, velocity arrows off, clip_speed 1, no caption.
 amph_render_config amph_render_config_default(void);
 
 /// Checks every field's range (sizes 1..16384 px; aa 0, 1, 4 or 8; ...).
@@ -123,6 +153,43 @@ int amph_renderer_read_yuv420(amph_renderer *r, uint8_t *dst, amph_err *err);
 
 /// Vertices in the last frame (shapes and glyph quads), for benchmarks.
 size_t amph_renderer_vertex_count(const amph_renderer *r);
+
+/* ---------------------------------------------------------------- layout */
+
+/// What a box of a frame's layout holds.
+typedef enum amph_render_box_kind {
+    AMPH_BOX_HUD = 0,        ///< panel: time, omega, speed
+    AMPH_BOX_CHART = 1,      ///< panel: the strip chart
+    AMPH_BOX_LEGEND = 2,     ///< panel: what each arrow colour means
+    AMPH_BOX_SCALE = 3,      ///< panel: the scale bar
+    AMPH_BOX_FORWARD = 4,    ///< panel: the "forward" arrow
+    AMPH_BOX_SPEED = 5,      ///< panel: the "×0.25 slow motion" marker
+    AMPH_BOX_CAPTION = 6,    ///< panel: the caption
+    AMPH_BOX_FOOT_LABEL = 7, ///< text: a foot's name
+    AMPH_BOX_MARK_LABEL = 8, ///< text: a distance mark's number
+    AMPH_BOX_LABEL = 9,      ///< text: one of the scene's labels
+    AMPH_BOX_TEXT = 10,      ///< text inside a panel (its parent)
+    AMPH_BOX_KINDS = 11,     ///< number of kinds
+} amph_render_box_kind;
+
+/// A box of a frame's layout, px (x right, y down from the top-left corner;
+/// x0 < x1, y0 < y1).
+typedef struct amph_render_box {
+    int kind;              ///< amph_render_box_kind
+    int parent;            ///< index of the panel a text lies in; -1: placed on its own
+    double x0, y0, x1, y1;
+} amph_render_box;
+
+/// Most boxes one frame records (panels, their texts, labels, numbers).
+#define AMPH_RENDER_MAX_BOXES 256
+
+/// The boxes of the last frame drawn, *n of them (0 before the first): the
+/// panels and the texts placed on their own (parent -1), inside the frame and
+/// overlapping no other such box, and the texts within each panel.
+const amph_render_box *amph_renderer_boxes(const amph_renderer *r, int *n);
+
+/// A kind's name ("hud", "chart", "legend", ...), for messages.
+const char *amph_render_box_name(int kind);
 
 #ifdef __cplusplus
 }

@@ -79,6 +79,17 @@ typedef struct amph_scene_label {
     amph_rgba color;
 } amph_scene_label;
 
+/// A foot, for what the renderer may say about it: its name beside it and
+/// its velocity through the water as an arrow.
+typedef struct amph_scene_foot {
+    amph_vec2 at;     ///< m, middle of its flat face (where its velocity is taken)
+    amph_vec2 lo, hi; ///< m, lower-left and upper-right corners of the box around its outline
+    amph_vec2 v_rel;  ///< m/s, velocity of `at` relative to the water (still water: its own velocity)
+    int wet;          ///< 1: its lowest point is below the waterline
+    char name[16];    ///< e.g. "front", "hind"
+    amph_rgba color;  ///< its trail's and its chart series' colour
+} amph_scene_foot;
+
 /// A time series for the strip chart: t in s, v in `unit`.
 typedef struct amph_scene_series {
     int n, cap;     ///< samples used; samples t and v can hold
@@ -98,6 +109,7 @@ typedef struct amph_scene_caps {
     int circles, arrows, labels;
     int trails, trail_pts;     ///< foot trails and points each
     int series, series_pts;    ///< chart series and samples each
+    int feet;                  ///< feet described (labels, velocities)
 } amph_scene_caps;
 
 /// Everything a frame shows.
@@ -116,6 +128,7 @@ typedef struct amph_scene {
     int narrows;  amph_scene_arrow *arrow;
     int ntrails;  amph_scene_trail *trail;
     int nlabels;  amph_scene_label *label;
+    int nfeet;    amph_scene_foot *foot;        ///< the feet, front first
     /* strip chart: series over the last chart_span seconds */
     char chart_title[48]; ///< e.g. "foot Fx"
     char chart_unit[16];  ///< e.g. "N"
@@ -124,7 +137,8 @@ typedef struct amph_scene {
     void *mem_;        ///< the one block every array lives in
 } amph_scene;
 
-/// Room for the robot, a terrain of up to 64 points and a chart of 8 series.
+/// Room for the robot (and 4 feet described), a terrain of up to 64 points
+/// and a chart of 8 series.
 AMPH_API amph_scene_caps amph_scene_default_caps(void);
 /// Makes an empty scene (counts 0, colours clear) with the given
 /// capacities (NULL: the defaults), in one allocation. NULL when out of memory.

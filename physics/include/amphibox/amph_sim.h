@@ -150,7 +150,8 @@ AMPH_API int amph_experiment_point(const amph_compiled *cm, double settle, doubl
 /* ---------------------------------------------------------------- scene */
 
 /// A frame between two steps: out = a + u (b - a) for every point, disc,
-/// arrow, time and speed (0 <= u <= 1); trails and chart come from b. Shapes
+/// arrow, foot (place, box, velocity), time and speed (0 <= u <= 1); trails
+/// and chart come from b. Shapes
 /// that differ in count between a and b come from b. out may alias b.
 AMPH_API void amph_scene_lerp(const amph_scene *a, const amph_scene *b, double u, amph_scene *out);
 

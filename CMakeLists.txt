@@ -95,6 +95,14 @@ target_include_directories(amph_plots PUBLIC sandbox/plots)
 target_compile_options(amph_plots PRIVATE ${AMPH_WARNINGS})
 target_link_libraries(amph_plots PUBLIC amph_console amph_io PRIVATE PkgConfig::PLPLOT m)
 
+# ---------------------------------------------------------------- studies
+# Optimisation and calibration with NLopt (BOBYQA); no GL.
+pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
+add_library(amph_studies STATIC sandbox/studies/study_cmd.c)
+target_include_directories(amph_studies PUBLIC sandbox/studies)
+target_compile_options(amph_studies PRIVATE ${AMPH_WARNINGS})
+target_link_libraries(amph_studies PUBLIC amph_console amph_io PRIVATE PkgConfig::NLOPT m)
+
 # ---------------------------------------------------------------- renderer
 # Offscreen EGL + OpenGL ES 3.0 renderer, FreeType text, PNG and MP4 writers,
 # and the film (the console module that draws and records the world). The
@@ -136,10 +144,10 @@ endif()
 # the program: main and the REPL.
 if(AMPHIBOX_RENDER)
   add_library(amph_app STATIC sandbox/app/app.c sandbox/app/with_render.c)
-  target_link_libraries(amph_app PUBLIC amph_console amph_plots amph_film)
+  target_link_libraries(amph_app PUBLIC amph_console amph_plots amph_studies amph_film)
 else()
   add_library(amph_app STATIC sandbox/app/app.c sandbox/app/no_render.c)
-  target_link_libraries(amph_app PUBLIC amph_console amph_plots)
+  target_link_libraries(amph_app PUBLIC amph_console amph_plots amph_studies)
 endif()
 target_include_directories(amph_app PUBLIC sandbox/app)
 target_compile_options(amph_app PRIVATE ${AMPH_WARNINGS})

@@ -8,7 +8,8 @@ set -eu
 # OpenGL ES on Mesa's llvmpipe, FreeType with a Debian font, libpng, FFmpeg's
 # libraries (H.264 through libx264, pulled in by libavcodec); CI's console
 # fuzzer: clang with libFuzzer and the sanitizer runtimes (libclang-rt-14-dev);
-# charts: PLplot with its cairo drivers (PNG, SVG); sharded sweeps: GNU parallel
+# charts: PLplot with its cairo drivers (PNG, SVG); sharded sweeps: GNU parallel;
+# optimisation and fitting: NLopt
 PACKAGES="
 cmake make gcc g++ pkg-config
 libbox2d-dev
@@ -20,6 +21,7 @@ libavformat-dev libavcodec-dev libavutil-dev libswscale-dev
 clang libclang-rt-14-dev
 libplplot-dev plplot-driver-cairo
 parallel
+libnlopt-dev
 "
 
 missing=""

@@ -4,6 +4,7 @@
 // the provenance line re-runs to the same bytes; shards run under GNU
 // parallel merge to the unsharded sweep byte for byte. Through the real
 // program (AMPH_BINARY), in a folder under /tmp.
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -168,5 +169,52 @@ AMPH_TEST(study, shards_under_gnu_parallel_merge_to_the_whole) {
     char bad[96];
     snprintf(bad, sizeof bad, "%s/bad.csv", g_dir);
     ENSURE(access(bad, F_OK) != 0);
+    teardown();
+}
+
+/* The value after "NAME " on the first line of text that has it. */
+static double value_after(const char *text, const char *name) {
+    const char *p = text ? strstr(text, name) : NULL;
+    return p ? strtod(p + strlen(name), NULL) : -1e300;
+}
+
+AMPH_TEST(study, optimize_finds_the_known_peak_and_a_faster_foot) {
+    /* through the command path: the speed against motor.omega peaks at 34
+       rad/s (Figure 9's sweep, 0.5 rad/s apart); BOBYQA over 26..42 must
+       find it within half a step; over the foot's size and the motor's
+       speed it must beat the default foot's 0.390 BL/s */
+    setup();
+    ENSURE(g_dir[0]);
+    ENSURE(amph("optimize speed[BL/s] max over motor.omega 26 42 settle 10 measure 10 evals 40 out o.csv") == 0);
+    const char *log = slurp("log");
+    ENSURE(log && strstr(log, "optimize: max speed "));
+    ENSURE(fabs(value_after(log, "motor.omega = ") - 34.0) < 0.5);
+    ENSURE(value_after(log, "max speed ") > 0.389);
+    ENSURE(strstr(slurp("o.csv"), "\nmotor.omega[rad/s],speed[m/s],") != NULL);
+    ENSURE(amph("optimize speed[BL/s] max over foot.r1 5mm 15mm foot.r2 4mm 12mm motor.omega 26 44 settle 10 "
+                "measure 10 evals 80") == 0);
+    log = slurp("log");
+    const char *second = strstr(strstr(log, "optimize: max speed ") + 1, "optimize: max speed ");
+    ENSURE(second && value_after(second, "max speed ") > 0.45);
+    ENSURE(amph("optimize speed max over motor.omega 26 42") == 1);
+    ENSURE(strstr(slurp("log"), "'speed' is speed[m/s] or speed[BL/s]: name one with its unit") != NULL);
+    teardown();
+}
+
+AMPH_TEST(study, fit_recovers_known_drag_coefficients) {
+    /* measurements made by the model itself with c_x,f 1.4 and c_x,b 2.5:
+       fitted from the defaults (1.15, 2.15) they come back within 2 % */
+    setup();
+    ENSURE(g_dir[0]);
+    ENSURE(amph("set foot.cx_fwd 1.4; set foot.cx_back 2.5; sweep motor.omega 20,26,30,34,38,44 settle 10 measure 10 "
+                "out meas.csv") == 0);
+    ENSURE(amph("fit foot.cx_fwd foot.cx_back to meas.csv out fitted.csv") == 0);
+    const char *log = slurp("log");
+    ENSURE(log && strstr(log, "fit: 6 points of meas.csv"));
+    const double fwd = value_after(log, "  foot.cx_fwd "), back = value_after(log, "  foot.cx_back ");
+    if (fabs(fwd - 1.4) > 0.028 || fabs(back - 2.5) > 0.05) fprintf(stderr, "  fitted %g, %g\n", fwd, back);
+    ENSURE(fabs(fwd - 1.4) <= 0.02 * 1.4);
+    ENSURE(fabs(back - 2.5) <= 0.02 * 2.5);
+    ENSURE(strstr(slurp("fitted.csv"), "motor.omega[rad/s],measured[m/s],model[m/s]\n20,") != NULL);
     teardown();
 }

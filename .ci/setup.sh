@@ -9,7 +9,7 @@ set -eu
 # libraries (H.264 through libx264, pulled in by libavcodec); CI's console
 # fuzzer: clang with libFuzzer and the sanitizer runtimes (libclang-rt-14-dev);
 # charts: PLplot with its cairo drivers (PNG, SVG); sharded sweeps: GNU parallel;
-# optimisation and fitting: NLopt
+# optimisation and fitting: NLopt; a single-node Slurm for the job-array test
 PACKAGES="
 cmake make gcc g++ pkg-config
 libbox2d-dev
@@ -22,6 +22,7 @@ clang libclang-rt-14-dev
 libplplot-dev plplot-driver-cairo
 parallel
 libnlopt-dev
+slurmctld slurmd slurm-client munge
 "
 
 missing=""

@@ -46,6 +46,12 @@ add_test(NAME install COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh
   "$<$<BOOL:${AMPH_SANITIZE}>:-fsanitize=address,undefined>")
 set_tests_properties(install PROPERTIES LABELS install TIMEOUT 600)
 
+# ---- Slurm: a sweep as a job array on a single-node Slurm started by the
+# test (slurm_test.sh), merged and compared with the unsharded sweep
+add_test(NAME slurm COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:amphibox> ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm PROPERTIES LABELS slurm TIMEOUT 300 RUN_SERIAL TRUE
+  ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+
 # ---- benchmark (run by hand)
 add_executable(amph_bench bench.c ref_integrator.c)
 target_compile_options(amph_bench PRIVATE ${AMPH_WARNINGS})

@@ -298,3 +298,178 @@ AMPH_TEST(film, record_speed_per_run) {
     remove(cmd);
     rmdir(dir);
 }
+
+/* ---------------------------------------------------------------- explanations */
+
+/// In test_render.c: faults in a frame's layout, each printed.
+int amph_layout_faults(const amph_render_box *b, int n, int w, int h);
+
+/* How many boxes of `kind` the film's last frame had. */
+static int boxes_of(amph_console *c, int kind) {
+    const amph_renderer *r = amph_film_renderer(amph_console_module_ctx(c, "film"));
+    int n = 0, count = 0;
+    const amph_render_box *b = r ? amph_renderer_boxes(r, &n) : NULL;
+    for (int i = 0; i < n; i++) count += b[i].kind == kind;
+    return count;
+}
+
+/* Runs cmd in console c; 0, or the error printed and -1. */
+static int exec_ok(amph_console *c, FILE *err, const char *cmd) {
+    if (amph_console_exec(c, cmd, "-c") == 0) return 0;
+    fprintf(stderr, "  %s: %s", cmd, slurp(err));
+    return -1;
+}
+
+AMPH_TEST(film, view_rows_of_the_explanations) {
+    /* The rows exist with their defaults: legend, labels, forward arrow,
+       distance marks and the slow-motion marker on, velocity arrows off. */
+    static const struct {
+        const char *name;
+        double def;
+        size_t off;
+    } rows[] = {{"render.legend", 1, offsetof(amph_view, render_legend)},
+                {"render.labels", 1, offsetof(amph_view, render_labels)},
+                {"render.forward", 1, offsetof(amph_view, render_forward)},
+                {"render.marks", 1, offsetof(amph_view, render_marks)},
+                {"render.rel_velocity", 0, offsetof(amph_view, render_rel_velocity)},
+                {"render.slowmo", 1, offsetof(amph_view, render_slowmo)}};
+    amph_view v;
+    amph_view_default(&v);
+    const amph_param *t = amph_view_params();
+    for (size_t k = 0; k < sizeof rows / sizeof rows[0]; k++) {
+        const amph_param *p = NULL;
+        for (size_t i = 0; i < amph_view_param_count(); i++)
+            if (!strcmp(t[i].name, rows[k].name)) p = &t[i];
+        if (!p) fprintf(stderr, "  no view row %s\n", rows[k].name);
+        ENSURE(p != NULL && p->kind == AMPH_BOOL && p->def == rows[k].def && p->offset == rows[k].off);
+        ENSURE(*(const int *)(const void *)((const char *)&v + rows[k].off) == (int)rows[k].def);
+    }
+}
+
+AMPH_TEST(film, robot_frames_are_explained_at_four_sizes) {
+    /* The real robot, swimming, at 640x360, 1280x720, 1920x1080 and
+       720x1280 with every explanation on: the panels, the feet's names and
+       the marks' numbers all inside the frame and clear of each other. */
+    FILE *out = tmpfile(), *err = tmpfile();
+    amph_console *c = amph_console_create(out, err);
+    ENSURE(c != NULL && amph_film_register(c, NULL) == 0);
+    char dir[] = "/tmp/amph_film_XXXXXX", cmd[512];
+    ENSURE(mkdtemp(dir) != NULL);
+    ENSURE(exec_ok(c, err, "set motor.omega 34; run 1.5; set render.rel_velocity 1; caption the feet push back") == 0);
+    static const int sizes[4][2] = {{640, 360}, {1280, 720}, {1920, 1080}, {720, 1280}};
+    for (int i = 0; i < 4; i++) {
+        snprintf(cmd, sizeof cmd, "set render.width %d; set render.height %d; snapshot %s/f.png", sizes[i][0],
+                 sizes[i][1], dir);
+        ENSURE(exec_ok(c, err, cmd) == 0);
+        int n;
+        const amph_render_box *b = amph_renderer_boxes(amph_film_renderer(amph_console_module_ctx(c, "film")), &n);
+        ENSURE(amph_layout_faults(b, n, sizes[i][0], sizes[i][1]) == 0);
+        const int panels[] = {AMPH_BOX_HUD, AMPH_BOX_CHART, AMPH_BOX_LEGEND, AMPH_BOX_SCALE, AMPH_BOX_FORWARD,
+                              AMPH_BOX_CAPTION};
+        for (size_t k = 0; k < sizeof panels / sizeof panels[0]; k++) {
+            if (boxes_of(c, panels[k]) != 1)
+                fprintf(stderr, "  %dx%d: no %s\n", sizes[i][0], sizes[i][1], amph_render_box_name(panels[k]));
+            ENSURE(boxes_of(c, panels[k]) == 1);
+        }
+        ENSURE(boxes_of(c, AMPH_BOX_FOOT_LABEL) == 2 && boxes_of(c, AMPH_BOX_MARK_LABEL) >= 2);
+        ENSURE(boxes_of(c, AMPH_BOX_SPEED) == 0); /* a still */
+    }
+    amph_console_destroy(c);
+    fclose(out);
+    fclose(err);
+    snprintf(cmd, sizeof cmd, "%s/f.png", dir);
+    remove(cmd);
+    rmdir(dir);
+}
+
+AMPH_TEST(film, caption_comes_and_goes) {
+    /* `caption TEXT` shows on the frames that follow until `caption` alone
+       clears it; a caption too long is refused and keeps the one before. */
+    FILE *out = tmpfile(), *err = tmpfile();
+    amph_console *c = amph_console_create(out, err);
+    ENSURE(c != NULL && amph_film_register(c, NULL) == 0);
+    amph_film *f = amph_console_module_ctx(c, "film");
+    char dir[] = "/tmp/amph_film_XXXXXX", cmd[512];
+    ENSURE(mkdtemp(dir) != NULL);
+    snprintf(cmd, sizeof cmd, "set render.width 640; set render.height 360; snapshot %s/a.png", dir);
+    ENSURE(exec_ok(c, err, cmd) == 0 && boxes_of(c, AMPH_BOX_CAPTION) == 0);
+    ENSURE(exec_ok(c, err, "caption The feet   push \"back; harder\"") == 0);
+    ENSURE(!strcmp(amph_film_caption(f), "The feet push back; harder"));
+    snprintf(cmd, sizeof cmd, "snapshot %s/a.png", dir);
+    ENSURE(exec_ok(c, err, cmd) == 0 && boxes_of(c, AMPH_BOX_CAPTION) == 1);
+    ENSURE(exec_ok(c, err, cmd) == 0 && boxes_of(c, AMPH_BOX_CAPTION) == 1); /* until replaced */
+    char longer[300];
+    memset(longer, 'x', sizeof longer - 1);
+    longer[sizeof longer - 1] = '\0';
+    snprintf(cmd, sizeof cmd, "caption %s", longer);
+    ENSURE(amph_console_exec(c, cmd, "-c") != 0 && strstr(slurp(err), "caption is longer than"));
+    ENSURE(!strcmp(amph_film_caption(f), "The feet push back; harder"));
+    snprintf(cmd, sizeof cmd, "caption; snapshot %s/a.png", dir);
+    ENSURE(exec_ok(c, err, cmd) == 0 && boxes_of(c, AMPH_BOX_CAPTION) == 0 && amph_film_caption(f)[0] == '\0');
+    amph_console_destroy(c);
+    fclose(out);
+    fclose(err);
+    snprintf(cmd, sizeof cmd, "%s/a.png", dir);
+    remove(cmd);
+    rmdir(dir);
+}
+
+/* Which frames of a clip had the speed marker and the caption. */
+typedef struct marker_log {
+    amph_film *film;
+    int n, speed[64], caption[64];
+} marker_log;
+
+static void tap_markers(void *ctx, long frame, const amph_scene *shown) {
+    (void)shown;
+    marker_log *l = ctx;
+    if (frame < 0 || frame >= 64) return;
+    int n;
+    const amph_render_box *b = amph_renderer_boxes(amph_film_renderer(l->film), &n);
+    l->speed[frame] = l->caption[frame] = 0;
+    for (int i = 0; i < n; i++) {
+        l->speed[frame] += b[i].kind == AMPH_BOX_SPEED;
+        l->caption[frame] += b[i].kind == AMPH_BOX_CAPTION;
+    }
+    l->n = (int)frame + 1;
+}
+
+AMPH_TEST(film, slow_motion_marker_exactly_where_record_speed_is_not_1) {
+    /* At 20 fps: 0.1 s at a quarter speed is frames 0-7, marked; 0.1 s in
+       real time is frames 8-9, not marked; a caption set between the runs
+       is on frames 8-9 only. A still at record.speed 0.25 is not marked, and
+       render.slowmo 0 takes the marker away. */
+    FILE *out = tmpfile(), *err = tmpfile();
+    amph_console *c = amph_console_create(out, err);
+    ENSURE(c != NULL && amph_film_register(c, NULL) == 0);
+    marker_log log = {amph_console_module_ctx(c, "film"), 0, {0}, {0}};
+    amph_film_set_tap(log.film, tap_markers, &log);
+    char dir[] = "/tmp/amph_film_XXXXXX", cmd[512];
+    ENSURE(mkdtemp(dir) != NULL);
+    snprintf(cmd, sizeof cmd,
+             "set render.width 640; set render.height 360; set render.fps 20; set motor.omega 34; "
+             "record start %s/c.mp4; set record.speed 0.25; run 0.1; set record.speed 1; caption real time; run 0.1; "
+             "record stop",
+             dir);
+    ENSURE(exec_ok(c, err, cmd) == 0);
+    ENSURE(log.n == 10);
+    for (int k = 0; k < log.n; k++) {
+        if (log.speed[k] != (k < 8) || log.caption[k] != (k >= 8))
+            fprintf(stderr, "  frame %d: %d speed markers, %d captions\n", k, log.speed[k], log.caption[k]);
+        ENSURE(log.speed[k] == (k < 8) && log.caption[k] == (k >= 8));
+    }
+    snprintf(cmd, sizeof cmd, "set record.speed 0.25; snapshot %s/s.png", dir);
+    ENSURE(exec_ok(c, err, cmd) == 0 && boxes_of(c, AMPH_BOX_SPEED) == 0);
+    log.n = 0;
+    snprintf(cmd, sizeof cmd, "set render.slowmo 0; record %s/c.mp4 0.05", dir);
+    ENSURE(exec_ok(c, err, cmd) == 0 && log.n == 4);
+    for (int k = 0; k < log.n; k++) ENSURE(log.speed[k] == 0);
+    amph_console_destroy(c);
+    fclose(out);
+    fclose(err);
+    snprintf(cmd, sizeof cmd, "%s/c.mp4", dir);
+    remove(cmd);
+    snprintf(cmd, sizeof cmd, "%s/s.png", dir);
+    remove(cmd);
+    rmdir(dir);
+}

@@ -1005,3 +1005,165 @@ AMPH_TEST(render, capacities_series_and_palette) {
     amph_scene_destroy(s);
     amph_scene_destroy(two);
 }
+
+/* ---------------------------------------------------------------- explanations and layout */
+
+/// Faults in a frame's layout (amph_renderer_boxes), each printed: a box not
+/// inside the w x h frame, two boxes placed on their own that overlap, a
+/// text not inside its panel. Shared with test_film.c.
+int amph_layout_faults(const amph_render_box *b, int n, int w, int h);
+
+int amph_layout_faults(const amph_render_box *b, int n, int w, int h) {
+    int faults = 0;
+    for (int i = 0; i < n; i++) {
+        const amph_render_box *p = &b[i];
+        if (!(p->x0 < p->x1 && p->y0 < p->y1 && p->x0 >= 0 && p->y0 >= 0 && p->x1 <= w && p->y1 <= h)) {
+            fprintf(stderr, "  %dx%d: %s box %d (%.1f, %.1f)-(%.1f, %.1f) is not inside the frame\n", w, h,
+                    amph_render_box_name(p->kind), i, p->x0, p->y0, p->x1, p->y1);
+            faults++;
+        }
+        if (p->parent >= 0) {
+            const amph_render_box *q = p->parent < n ? &b[p->parent] : NULL;
+            if (!q || q->parent >= 0 || p->x0 < q->x0 - 1e-6 || p->y0 < q->y0 - 1e-6 || p->x1 > q->x1 + 1e-6 ||
+                p->y1 > q->y1 + 1e-6) {
+                fprintf(stderr, "  %dx%d: text %d (%.1f, %.1f)-(%.1f, %.1f) is not inside its %s\n", w, h, i, p->x0,
+                        p->y0, p->x1, p->y1, q ? amph_render_box_name(q->kind) : "panel");
+                faults++;
+            }
+            continue;
+        }
+        for (int j = i + 1; j < n; j++) {
+            const amph_render_box *o = &b[j];
+            if (o->parent >= 0 || !(p->x0 < o->x1 && o->x0 < p->x1 && p->y0 < o->y1 && o->y0 < p->y1)) continue;
+            fprintf(stderr, "  %dx%d: %s (%.1f, %.1f)-(%.1f, %.1f) overlaps %s (%.1f, %.1f)-(%.1f, %.1f)\n", w, h,
+                    amph_render_box_name(p->kind), p->x0, p->y0, p->x1, p->y1, amph_render_box_name(o->kind), o->x0,
+                    o->y0, o->x1, o->y1);
+            faults++;
+        }
+    }
+    return faults;
+}
+
+// The known scene with what the explanations are about: an arrow of each
+// kind, two feet (front at +x) in the water, and six chart series.
+static amph_scene *explained_scene(void) {
+    amph_scene *s = known_scene();
+    s->narrows = 0;
+    for (int k = 0; k < AMPH_ARROW_KINDS; k++)
+        s->arrow[s->narrows++] =
+            (amph_scene_arrow){{0.04, -0.01}, {k % 2 ? 0.0 : 0.004, k % 2 ? 0.03 : 0.0}, k, {0, 0, 0, 0}};
+    const char *names[2] = {"front", "hind"};
+    for (int i = 0; i < 2; i++) {
+        amph_scene_foot *f = &s->foot[s->nfeet++];
+        double x = i ? -0.05 : 0.04;
+        *f = (amph_scene_foot){{x, -0.005}, {x, -0.015}, {x + 0.007, 0.005}, {i ? -0.2 : 0.25, 0.1}, 1, "",
+                               {0, 0, 0, 0}};
+        snprintf(f->name, sizeof f->name, "%s", names[i]);
+        f->color = i ? (amph_rgba){0.55f, 0.20f, 0.85f, 1} : (amph_rgba){0.95f, 0.35f, 0.10f, 1};
+    }
+    for (int k = 2; k < 6; k++) {
+        amph_scene_series *se = &s->series[s->nseries++];
+        *se = (amph_scene_series){s->series[0].n, se->cap, se->t, se->v, {0.5f, 0.9f, 0.3f, 1}, "", ""};
+        snprintf(se->name, sizeof se->name, "series number %d", k);
+        memcpy(se->t, s->series[0].t, (size_t)se->n * sizeof *se->t);
+        memcpy(se->v, s->series[0].v, (size_t)se->n * sizeof *se->v);
+    }
+    return s;
+}
+
+static const int k_sizes[4][2] = {{640, 360}, {1280, 720}, {1920, 1080}, {720, 1280}};
+#define LONG_CAPTION "Drag on the feet is larger backward than forward, so the robot swims forward, as the paper says"
+
+// Draws s at w x h with cfg's switches and counts the boxes of each kind
+// in seen; the smallest text's height in *text_h. 0, or -1 on an error.
+static int draw_counting(amph_gl *gl, amph_render_config c, const amph_scene *s, int seen[AMPH_BOX_KINDS],
+                         double *text_h, int *faults) {
+    amph_err err = {{0}};
+    amph_renderer *r = NULL;
+    if (amph_renderer_open(&r, gl, &c, &err) || amph_renderer_draw(r, s, &err)) {
+        fprintf(stderr, "  %s\n", err.msg);
+        amph_renderer_close(r);
+        return -1;
+    }
+    int n;
+    const amph_render_box *b = amph_renderer_boxes(r, &n);
+    memset(seen, 0, sizeof(int) * AMPH_BOX_KINDS);
+    *text_h = 1e9;
+    for (int k = 0; k < n; k++) {
+        seen[b[k].kind]++;
+        if (b[k].kind >= AMPH_BOX_FOOT_LABEL) *text_h = fmin(*text_h, b[k].y1 - b[k].y0);
+    }
+    *faults = amph_layout_faults(b, n, c.width, c.height);
+    amph_renderer_close(r);
+    return 0;
+}
+
+AMPH_TEST(render, layout_fits_640x360_to_1080p_and_portrait) {
+    /* Everything on (a caption too long for the smaller frames, a clip at a
+       quarter speed, six chart series): at each size every panel and label
+       is drawn, inside the frame, overlapping nothing, its texts inside it,
+       no text under 11 px tall. */
+    amph_scene *s = explained_scene();
+    amph_err err = {{0}};
+    amph_gl *gl = NULL;
+    ENSURE(gl_open(&gl, AMPH_GL_AUTO, &err) == 0);
+    for (int i = 0; i < 4; i++) {
+        amph_render_config c = fixed_camera(k_sizes[i][0], k_sizes[i][1]);
+        c.show_rel_velocity = 1;
+        c.clip_speed = 0.25;
+        c.caption = LONG_CAPTION;
+        int seen[AMPH_BOX_KINDS], faults;
+        double text_h;
+        ENSURE(draw_counting(gl, c, s, seen, &text_h, &faults) == 0);
+        printf("     %dx%d: %d texts in panels, %d mark numbers, smallest text %.1f px\n", c.width, c.height,
+               seen[AMPH_BOX_TEXT], seen[AMPH_BOX_MARK_LABEL], text_h);
+        ENSURE(faults == 0);
+        for (int k = AMPH_BOX_HUD; k <= AMPH_BOX_CAPTION; k++) {
+            if (seen[k] != 1)
+                fprintf(stderr, "  %dx%d: %d %s panels\n", c.width, c.height, seen[k], amph_render_box_name(k));
+            ENSURE(seen[k] == 1);
+        }
+        ENSURE(seen[AMPH_BOX_FOOT_LABEL] == 2 && seen[AMPH_BOX_LABEL] == 1 && seen[AMPH_BOX_MARK_LABEL] >= 2);
+        ENSURE(text_h >= 11.0);
+    }
+    amph_gl_close(gl);
+    amph_scene_destroy(s);
+}
+
+AMPH_TEST(render, explanations_switch_on_and_off) {
+    /* Each switch takes its part away; the speed marker shows only for a
+       clip at a speed other than 1, the caption only when there is one. */
+    amph_scene *s = explained_scene();
+    amph_err err = {{0}};
+    amph_gl *gl = NULL;
+    ENSURE(gl_open(&gl, AMPH_GL_AUTO, &err) == 0);
+    amph_render_config c = fixed_camera(1280, 720);
+    int seen[AMPH_BOX_KINDS], faults;
+    double text_h;
+    ENSURE(draw_counting(gl, c, s, seen, &text_h, &faults) == 0 && faults == 0);
+    ENSURE(seen[AMPH_BOX_LEGEND] == 1 && seen[AMPH_BOX_FORWARD] == 1 && seen[AMPH_BOX_FOOT_LABEL] == 2);
+    ENSURE(seen[AMPH_BOX_MARK_LABEL] >= 3 && seen[AMPH_BOX_SPEED] == 0 && seen[AMPH_BOX_CAPTION] == 0);
+    int legend_texts = seen[AMPH_BOX_TEXT];
+    c.show_rel_velocity = 1; /* one more line in the legend */
+    ENSURE(draw_counting(gl, c, s, seen, &text_h, &faults) == 0 && faults == 0);
+    ENSURE(seen[AMPH_BOX_TEXT] == legend_texts + 1);
+    c = fixed_camera(1280, 720);
+    c.show_legend = c.show_labels = c.show_forward = c.show_marks = 0;
+    c.clip_speed = 4.0;
+    c.caption = "";
+    ENSURE(draw_counting(gl, c, s, seen, &text_h, &faults) == 0 && faults == 0);
+    ENSURE(seen[AMPH_BOX_LEGEND] == 0 && seen[AMPH_BOX_FORWARD] == 0 && seen[AMPH_BOX_FOOT_LABEL] == 0);
+    ENSURE(seen[AMPH_BOX_MARK_LABEL] == 0 && seen[AMPH_BOX_SPEED] == 1 && seen[AMPH_BOX_CAPTION] == 0);
+    c.show_speed = 0;
+    c.caption = "hello";
+    ENSURE(draw_counting(gl, c, s, seen, &text_h, &faults) == 0 && faults == 0);
+    ENSURE(seen[AMPH_BOX_SPEED] == 0 && seen[AMPH_BOX_CAPTION] == 1);
+    /* no arrows drawn, no legend */
+    c = fixed_camera(1280, 720);
+    c.show_forces = 0;
+    ENSURE(draw_counting(gl, c, s, seen, &text_h, &faults) == 0 && faults == 0 && seen[AMPH_BOX_LEGEND] == 0);
+    c.clip_speed = 0.0;
+    ENSURE(amph_render_config_check(&c, &err) < 0 && strstr(err.msg, "clip speed"));
+    amph_gl_close(gl);
+    amph_scene_destroy(s);
+}

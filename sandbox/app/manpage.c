@@ -104,7 +104,8 @@ int amph_manpage_write(FILE *f) {
           "5e\\-5N*m, 1114g*mm^2; a bare number is SI; rpm and Hz count turns.\n",
           f);
     if (!amph_app_has_renderer())
-        fputs(".PP\nThis build has no renderer: \\fBsnapshot\\fR and \\fBrecord\\fR say so and fail.\n", f);
+        fputs(".PP\nThis build has no renderer: \\fBsnapshot\\fR, \\fBrecord\\fR and \\fBcaption\\fR say so and fail.\n",
+              f);
 
     fputs(".SH OPTIONS\n", f);
     for (size_t i = 0; i < sizeof k_options / sizeof k_options[0]; i++)

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // amphibox — the film's commands in a build without a renderer
-// (AMPHIBOX_RENDER=OFF): `snapshot` and `record` exist, so that help lists
+// (AMPHIBOX_RENDER=OFF): `snapshot`, `record` and `caption` exist, so that help lists
 // them and a script that films stops with a message saying why, instead of
 // "unknown command".
 #include "app.h"
@@ -18,6 +18,8 @@ static const amph_command k_no_film[] = {
     {"record", "start FILE.mp4 | stop | FILE.mp4 SECONDS",
      "film the runs that follow into an MP4 (not in this build: no renderer)", 1, 2, AMPH_ARG_FILE,
      cmd_no_renderer},
+    {"caption", "[TEXT...]", "show TEXT on the stills and clips that follow (not in this build: no renderer)", 0, -1,
+     AMPH_ARG_NONE, cmd_no_renderer},
 };
 
 int amph_app_register_modules(amph_console *c, amph_err *err) {

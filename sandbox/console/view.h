@@ -26,6 +26,12 @@ typedef struct amph_view {
     int render_platform;             ///< EGL platform: an amph_gl_platform (render_egl.h)
     double render_force_scale;       ///< m of arrow per N of force
     double render_force_gain_x;      ///< horizontal arrows drawn this many times longer
+    int render_legend;               ///< 1: a legend of the arrows' colours
+    int render_labels;               ///< 1: "front" and "hind" beside the feet
+    int render_forward;              ///< 1: an arrow marked "forward" (+x)
+    int render_marks;                ///< 1: distance marks along the waterline
+    int render_rel_velocity;         ///< 1: each wet foot's velocity through the water as an arrow
+    int render_slowmo;               ///< 1: clips say "×0.25 slow motion" where record.speed is not 1
     int camera_follow;               ///< 1: the camera follows the robot
     double camera_x, camera_y;       ///< m, view centre (x only when not following)
     double camera_width;             ///< m, width of the view

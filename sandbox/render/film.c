@@ -29,7 +29,8 @@ struct amph_film {
     double vt_end;           /* s, video time reached by the clip */
     long frame;              /* next frame index */
     char path[4096];         /* the open clip's */
-    char preset[16];          /* x264 preset of the clip recording */
+    char preset[16];         /* x264 preset of the clip recording */
+    char caption[AMPH_FILM_CAPTION_MAX + 1]; /* shown on the frames that follow ("" none) */
     amph_film_tap_fn tap;    /* sees each frame, may be NULL */
     void *tap_ctx;
 };
@@ -60,6 +61,21 @@ void amph_film_destroy(amph_film *f) {
     free(f);
 }
 
+int amph_film_set_caption(amph_film *f, const char *text, amph_err *err) {
+    size_t n = text ? strlen(text) : 0;
+    if (n > AMPH_FILM_CAPTION_MAX)
+        return amph_errf(err, "a caption of %zu bytes is too long: at most %d fit on one line", n,
+                         AMPH_FILM_CAPTION_MAX);
+    if (text && strpbrk(text, "\n\r"))
+        return amph_errf(err, "a caption is one line: it may not hold a line break");
+    snprintf(f->caption, sizeof f->caption, "%s", text ? text : "");
+    return 0;
+}
+
+const char *amph_film_caption(const amph_film *f) { return f->caption; }
+
+const amph_renderer *amph_film_renderer(const amph_film *f) { return f->r; }
+
 void amph_film_forget(amph_film *f) {
     amph_scene_history_reset(f->hist);
     f->have_prev = 0;
@@ -86,13 +102,22 @@ static amph_render_config config_from_view(const amph_view *m) {
     c.force_scale = m->render_force_scale;
     c.force_gain_x = m->render_force_gain_x;
     c.record_speed = m->record_speed;
+    c.show_legend = m->render_legend;
+    c.show_labels = m->render_labels;
+    c.show_forward = m->render_forward;
+    c.show_marks = m->render_marks;
+    c.show_rel_velocity = m->render_rel_velocity;
+    c.show_speed = m->render_slowmo;
     return c;
 }
 
-/* Opens the context and the renderer as the model asks, or reconfigures them.
-   While a clip is open its size, aa and platform stay as they were. */
-static int ensure_renderer(amph_film *f, const amph_view *m, amph_err *err) {
+/* Opens the context and the renderer as the model asks, or reconfigures them,
+   for frames played at clip_speed (1 for stills) with the caption. While a
+   clip is open its size, aa and platform stay as they were. */
+static int ensure_renderer(amph_film *f, const amph_view *m, double clip_speed, amph_err *err) {
     amph_render_config want = config_from_view(m);
+    want.clip_speed = clip_speed;
+    want.caption = f->caption;
     if (f->rec) {
         want.width = f->cfg.width;
         want.height = f->cfg.height;
@@ -137,7 +162,7 @@ static void fill(amph_film *f, const amph_sim *s, const amph_view *m, amph_scene
 
 int amph_film_snapshot(amph_film *f, const amph_sim *s, const amph_view *m, const char *path, int *w, int *h,
                        amph_err *err) {
-    if (ensure_renderer(f, m, err) < 0) return -1;
+    if (ensure_renderer(f, m, 1.0, err) < 0) return -1;
     fill(f, s, m, f->cur);
     if (w) *w = f->cfg.width;
     if (h) *h = f->cfg.height;
@@ -159,7 +184,7 @@ int amph_film_start(amph_film *f, const amph_view *m, const char *path, amph_err
     if (m->render_width % 2 || m->render_height % 2)
         return amph_errf(err, "video needs an even size (yuv420p), got render.width %d x render.height %d",
                          m->render_width, m->render_height);
-    if (ensure_renderer(f, m, err) < 0) return -1;
+    if (ensure_renderer(f, m, 1.0, err) < 0) return -1;
     /* the encoder's settings from the view: record.preset is an index into
        the names of AMPH_VIEW_PRESETS */
     char *preset = f->preset; /* outlives the clip: the encoder keeps the pointer */
@@ -211,11 +236,11 @@ void amph_film_set_tap(amph_film *f, amph_film_tap_fn fn, void *ctx) {
 }
 
 static int emit(amph_film *f, const amph_scene *s, amph_err *err) {
-    if (f->tap) f->tap(f->tap_ctx, f->frame, s);
     if (amph_recorder_frame(f->rec, s, err) < 0) {
         amph_film_abort(f);
         return -1;
     }
+    if (f->tap) f->tap(f->tap_ctx, f->frame, s);
     f->frame++;
     return 0;
 }
@@ -240,7 +265,7 @@ int amph_film_begin_run(amph_film *f, const amph_sim *s, const amph_view *m, amp
     f->t_run0 = amph_sim_time(s);
     if (f->hist->n == 0) amph_scene_history_push(f->hist, s);
     if (!f->rec) return 0;
-    if (ensure_renderer(f, m, err) < 0) {
+    if (ensure_renderer(f, m, m->record_speed, err) < 0) {
         amph_film_abort(f);
         return -1;
     }

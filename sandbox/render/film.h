@@ -6,7 +6,9 @@
 // renderer, and samples frames by simulated time: frame k of a clip shows the
 // state at video time k / render.fps, interpolated between the two physics
 // steps around it, each run played at the record.speed in force when it
-// started.
+// started (and, with render.slowmo, marked "×0.25 slow motion" where that is
+// not 1). A caption, once set, is shown on every frame that follows, stills
+// and clips, until it is replaced or cleared.
 //
 // Error contract: functions returning int give 0 on success and a negative
 // value on error, with a one-line message in *err; a failed still or clip
@@ -16,6 +18,7 @@
 
 #include "amph_error.h"
 #include "amph_sim.h"
+#include "render_draw.h"
 #include "view.h"
 
 #ifdef __cplusplus
@@ -32,6 +35,19 @@ void amph_film_destroy(amph_film *f);
 
 /// Forgets the recorded past (the world was rebuilt).
 void amph_film_forget(amph_film *f);
+
+/// Longest caption, bytes (UTF-8); wider than the frame, it is cut with "…".
+#define AMPH_FILM_CAPTION_MAX 200
+
+/// Sets the one line of text shown on the frames that follow (NULL or "":
+/// none). Refused when longer than AMPH_FILM_CAPTION_MAX bytes or when it
+/// holds a line break.
+int amph_film_set_caption(amph_film *f, const char *text, amph_err *err);
+/// The caption ("" when none).
+const char *amph_film_caption(const amph_film *f);
+/// The renderer (NULL until the first still or clip), whose
+/// amph_renderer_boxes give the layout of the last frame drawn.
+const amph_renderer *amph_film_renderer(const amph_film *f);
 
 /// Draws the world as it is now into a PNG at path; *w and *h (may be NULL)
 /// get the size drawn (a clip being recorded keeps its own size).
@@ -65,8 +81,9 @@ int amph_film_observe(void *film, const amph_sim *s, amph_err *err);
 /// After a run (failed or not).
 void amph_film_end_run(amph_film *f, const amph_sim *s);
 
-/// Called with each frame of a clip as it goes to the encoder: its index and
-/// the scene it shows (valid during the call only).
+/// Called with each frame of a clip once it is drawn and goes to the encoder:
+/// its index and the scene it shows (valid during the call only); the
+/// renderer's boxes (amph_film_renderer) are that frame's.
 typedef void (*amph_film_tap_fn)(void *ctx, long frame, const amph_scene *shown);
 /// Sets (or, with fn NULL, clears) the tap: a test reads what each frame
 /// shows, a live view could show it.
@@ -76,7 +93,7 @@ void amph_film_set_tap(amph_film *f, amph_film_tap_fn fn, void *ctx);
 
 struct amph_console;
 
-/// Registers the film with a console: the `snapshot` and `record` commands,
+/// Registers the film with a console: the `snapshot`, `record` and `caption` commands,
 /// and a module whose step observer keeps the past of every run and films it
 /// (film_commands.c).
 int amph_film_register(struct amph_console *c, amph_err *err);

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// amphibox — the film's console module: `snapshot` and `record`, and the
-// hooks that keep the past of every run and film it (film.h).
+// amphibox — the film's console module: `snapshot`, `record` and `caption`,
+// and the hooks that keep the past of every run and film it (film.h).
 #include <stdio.h>
 #include <string.h>
 
@@ -88,12 +88,32 @@ static int cmd_record(amph_console *c, int argc, char **argv, amph_err *err) {
     return amph_errf(err, "usage: record start FILE.mp4 | record stop | record FILE.mp4 SECONDS");
 }
 
+/* `caption TEXT...`: the words, joined by one blank, on the frames that
+   follow; no words clear it. */
+static int cmd_caption(amph_console *c, int argc, char **argv, amph_err *err) {
+    char text[AMPH_FILM_CAPTION_MAX + 1];
+    size_t n = 0;
+    for (int i = 1; i < argc; i++) {
+        size_t len = strlen(argv[i]), sep = i > 1;
+        if (n + sep + len > AMPH_FILM_CAPTION_MAX)
+            return amph_errf(err, "the caption is longer than the %d bytes that fit on one line",
+                             AMPH_FILM_CAPTION_MAX);
+        if (sep) text[n++] = ' ';
+        memcpy(text + n, argv[i], len);
+        n += len;
+    }
+    text[n] = '\0';
+    return amph_film_set_caption(film_of(c), text, err);
+}
+
 static const amph_command k_film_commands[] = {
     {"snapshot", "FILE.png", "write the current frame as a PNG (render.*, camera.*)", 1, 1, AMPH_ARG_FILE,
      cmd_snapshot},
     {"record", "start FILE.mp4 | stop | FILE.mp4 SECONDS",
      "film the runs that follow into an H.264 MP4 at record.speed; the short form runs SECONDS", 1, 2,
      AMPH_ARG_FILE, cmd_record},
+    {"caption", "[TEXT...]", "show TEXT as one line on the stills and clip frames that follow; no TEXT clears it", 0,
+     -1, AMPH_ARG_NONE, cmd_caption},
 };
 
 /* ---------------------------------------------------------------- hooks */

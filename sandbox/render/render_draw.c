@@ -45,7 +45,9 @@ struct amph_renderer {
     amph_render_config cfg;
     char font_path[256];
     int w, h, samples, edge_aa;
-    double ui; ///< interface scale: height / 720
+    double ui; ///< scale of the scene's strokes: the frame's smaller side / 720
+    double tu; ///< text unit, what panels are measured in: small text's size / 13 px
+    char caption[256]; ///< cfg.caption's text
 
     GLuint prog_shape, prog_text;
     GLint u_shape_px, u_shape_feather, u_text_px, u_text_atlas;
@@ -76,6 +78,8 @@ struct amph_renderer {
     p2 *wp, *winner, *wouter;
     int *widx, *wtris;
     size_t wcap; ///< points a polygon may have here (the arrays hold wcap + 4)
+    amph_render_box boxes[AMPH_RENDER_MAX_BOXES]; ///< the last frame's layout
+    int nboxes;
 };
 
 // Grows the work arrays for polylines of `line` points and polygons of
@@ -112,6 +116,8 @@ amph_render_config amph_render_config_default(void) {
         .show_forces = 1, .show_trail = 1, .show_hud = 1, .show_chart = 1,
         .camera_follow = 1, .camera_x = 0.0, .camera_y = 0.0, .camera_width = 0.30,
         .force_scale = 0.5, .force_gain_x = 10.0, .record_speed = 1.0, .water_overlay = 0.25, .font_path = NULL,
+        .show_legend = 1, .show_labels = 1, .show_forward = 1, .show_marks = 1, .show_rel_velocity = 0,
+        .show_speed = 1, .clip_speed = 1.0, .caption = NULL,
     };
 }
 
@@ -141,6 +147,10 @@ int amph_render_config_check(const amph_render_config *c, amph_err *err) {
     if (!(c->water_overlay >= 0.0 && c->water_overlay <= 1.0))
         return amph_errf(err, "water overlay %g: must be 0..1", c->water_overlay);
     if (c->font_path && strlen(c->font_path) >= 256) return amph_errf(err, "font path is longer than 255 bytes");
+    if (!(c->clip_speed > 0.0 && c->clip_speed <= 1e6))
+        return amph_errf(err, "clip speed %g: must be > 0 (simulated s per video s; 1 for stills)", c->clip_speed);
+    if (c->caption && strlen(c->caption) >= 256)
+        return amph_errf(err, "caption of %zu bytes: at most 255 fit", strlen(c->caption));
     return 0;
 }
 
@@ -178,6 +188,9 @@ static c8 with_alpha(c8 c, double a) {
     c.v[3] = u8((float)(a * c.v[3] / 255.0));
     return c;
 }
+
+// A scene's count n clamped to its capacity.
+static int count_of(int n, int cap) { return n < 0 ? 0 : n > cap ? cap : n; }
 
 // Keeps pixel coordinates well inside float range; far-away shapes are clipped anyway.
 static float fpx(double v) { return (float)(v < -1e6 ? -1e6 : v > 1e6 ? 1e6 : v); }
@@ -657,8 +670,24 @@ static void draw_bodies(amph_renderer *r, const amph_scene *s) {
     }
 }
 
+// An arrow in px from (x, y) along (dx, dy): a shaft of half-width hw and a
+// head at most `head` px long (and never more than 45 % of the arrow).
+static void arrow_px(amph_renderer *r, double x, double y, double dx, double dy, double hw, double head, c8 c) {
+    double l = hypot(dx, dy);
+    if (!(l >= 1.0) || !isfinite(x) || !isfinite(y)) return;
+    double ux = dx / l, uy = dy / l;
+    double hl = fmin(head, 0.45 * l), hwid = 0.45 * hl;
+    double bx = x + ux * (l - hl), by = y + uy * (l - hl);
+    line(r, x, y, x + ux * (l - 0.7 * hl), y + uy * (l - 0.7 * hl), hw, c);
+    p2 tip[3] = {{x + dx, y + dy}, {bx - uy * hwid, by + ux * hwid}, {bx + uy * hwid, by - ux * hwid}};
+    fill_poly(r, tip, 3, c, 1);
+}
+
+// 1 for the kinds drawn force_gain_x times longer (horizontal drag, lift).
+static int gained(int kind) { return kind == AMPH_ARROW_DRAG_X || kind == AMPH_ARROW_LIFT; }
+
 static void draw_arrows(amph_renderer *r, const amph_scene *s) {
-    int na = s->narrows < 0 ? 0 : s->narrows > s->caps.arrows ? s->caps.arrows : s->narrows;
+    int na = count_of(s->narrows, s->caps.arrows);
     for (int i = 0; i < na; i++) {
         const amph_scene_arrow *a = &s->arrow[i];
         if (!isfinite(a->f.x) || !isfinite(a->f.y) || !isfinite(a->at.x) || !isfinite(a->at.y)) continue;
@@ -667,20 +696,170 @@ static void draw_arrows(amph_renderer *r, const amph_scene *s) {
         double k = r->cfg.force_scale * r->s; // px per N
         /* horizontal forces (drag, lift) are a few mN against the buoyancy's
            tens: drawn force_gain_x times longer, as the scale bar says */
-        double kx = a->kind == AMPH_ARROW_DRAG_X || a->kind == AMPH_ARROW_LIFT ? k * r->cfg.force_gain_x : k;
-        double dx = a->f.x * kx, dy = -a->f.y * k, l = hypot(dx, dy);
-        if (l < 1.0) continue;
-        double ux = dx / l, uy = dy / l;
-        double hl = fmin(11.0 * r->ui, 0.45 * l), hw = 0.45 * hl;
-        double bx = t.x + ux * (l - hl), by = t.y + uy * (l - hl);
-        line(r, t.x, t.y, t.x + ux * (l - 0.7 * hl), t.y + uy * (l - 0.7 * hl), 1.1 * r->ui, c);
-        p2 head[3] = {{t.x + dx, t.y + dy}, {bx - uy * hw, by + ux * hw}, {bx + uy * hw, by - ux * hw}};
-        fill_poly(r, head, 3, c, 1);
+        double kx = gained(a->kind) ? k * r->cfg.force_gain_x : k;
+        arrow_px(r, t.x, t.y, a->f.x * kx, -a->f.y * k, 1.1 * r->ui, 11.0 * r->ui, c);
     }
 }
 
+static const amph_rgba kVelocity = {1.0f, 1.0f, 1.0f, 1.0f};
+
+// A velocity arrow: white on a dark edge, so that it shows on sky and water.
+static void velocity_arrow(amph_renderer *r, double x, double y, double dx, double dy) {
+    double tu = r->tu;
+    arrow_px(r, x, y, dx, dy, 2.0 * tu, 13.0 * tu, rgba8(0.05f, 0.05f, 0.08f, 0.85f));
+    arrow_px(r, x, y, dx, dy, 1.1 * tu, 11.0 * tu, col(kVelocity));
+}
+
+// 1 when foot f is in the water with a velocity that can be drawn.
+static int foot_moves_in_water(const amph_scene_foot *f) {
+    return f->wet && isfinite(f->at.x) && isfinite(f->at.y) && isfinite(f->v_rel.x) && isfinite(f->v_rel.y);
+}
+
+// Each wet foot's velocity through the water, AMPH_RENDER_VELOCITY_SPAN s of motion long.
+static void draw_velocities(amph_renderer *r, const amph_scene *s) {
+    int nf = count_of(s->nfeet, s->caps.feet);
+    for (int i = 0; i < nf; i++) {
+        const amph_scene_foot *f = &s->foot[i];
+        if (!foot_moves_in_water(f)) continue;
+        p2 t = to_px(r, f->at);
+        const double k = AMPH_RENDER_VELOCITY_SPAN * r->s; // px per m/s
+        velocity_arrow(r, t.x, t.y, f->v_rel.x * k, -f->v_rel.y * k);
+    }
+}
+
+/* ---------------------------------------------------------------- layout */
+
+typedef struct box { double x0, y0, x1, y1; } box;
+
+// px of free frame kept around the panels, and between two of them.
+static double margin(const amph_renderer *r) { return 12.0 * r->tu; }
+static double spacing(const amph_renderer *r) { return 6.0 * r->tu; }
+
+static int box_inside(const amph_renderer *r, box b) {
+    return b.x1 > b.x0 && b.y1 > b.y0 && b.x0 >= 0.0 && b.y0 >= 0.0 && b.x1 <= r->w && b.y1 <= r->h;
+}
+
+static int boxes_meet(box a, const amph_render_box *b) {
+    return a.x0 < b->x1 && b->x0 < a.x1 && a.y0 < b->y1 && b->y0 < a.y1;
+}
+
+// Index of the first box placed on its own that b overlaps, or -1.
+static int blocker(const amph_renderer *r, box b) {
+    for (int i = 0; i < r->nboxes; i++)
+        if (r->boxes[i].parent < 0 && boxes_meet(b, &r->boxes[i])) return i;
+    return -1;
+}
+
+// Records a box of the frame's layout: its index, or -1 when the list is full.
+static int add_box(amph_renderer *r, int kind, int parent, box b) {
+    if (r->nboxes >= AMPH_RENDER_MAX_BOXES) return -1;
+    r->boxes[r->nboxes] = (amph_render_box){kind, parent, b.x0, b.y0, b.x1, b.y1};
+    return r->nboxes++;
+}
+
+// Takes b for something placed on its own when it lies inside the frame and
+// overlaps nothing placed before: its index, or -1.
+static int claim(amph_renderer *r, int kind, box b) {
+    if (!box_inside(r, b) || blocker(r, b) >= 0) return -1;
+    return add_box(r, kind, -1, b);
+}
+
+// Places a w x h panel with its top-left corner at (x, y), moved down (dir >
+// 0) or up (dir < 0) past each panel it would overlap: its index, or -1 when
+// it leaves the frame first.
+static int place(amph_renderer *r, int kind, double x, double y, double w, double h, int dir) {
+    box b = {x, y, x + w, y + h};
+    for (int i = 0; i <= AMPH_RENDER_MAX_BOXES; i++) {
+        if (!box_inside(r, b)) return -1;
+        int k = blocker(r, b);
+        if (k < 0) return add_box(r, kind, -1, b);
+        b.y0 = dir > 0 ? r->boxes[k].y1 + spacing(r) : r->boxes[k].y0 - spacing(r) - h;
+        b.y1 = b.y0 + h;
+    }
+    return -1;
+}
+
+static box box_at(const amph_renderer *r, int i) {
+    const amph_render_box *b = &r->boxes[i];
+    return (box){b->x0, b->y0, b->x1, b->y1};
+}
+
+// Draws s with its baseline starting at (x, y) inside panel `parent` and
+// records its box; returns its advance.
+static double panel_text(amph_renderer *r, int parent, int font, const char *s, double x, double y, c8 c) {
+    double asc, desc, lh;
+    amph_text_metrics(r->atlas, font, &asc, &desc, &lh);
+    double w = text(r, font, s, x, y, c);
+    if (w > 0) add_box(r, AMPH_BOX_TEXT, parent, (box){x, y - asc, x + w, y + desc});
+    return w;
+}
+
+// s into buf, cut at a character and ended with "…" where it is wider than
+// maxw px in font (nothing left when not even "…" fits).
+static const char *fit_text(amph_renderer *r, int font, const char *s, double maxw, char *buf, size_t n) {
+    snprintf(buf, n, "%s", s);
+    if (n < 4 || text_width(r, font, buf) <= maxw) return buf;
+    size_t len = strlen(buf);
+    if (len > n - 4) len = n - 4;
+    for (;;) {
+        while (len > 0 && ((unsigned char)buf[len] & 0xC0) == 0x80) len--; // to a character's first byte
+        memcpy(buf + len, "\xE2\x80\xA6", 4);
+        if (text_width(r, font, buf) <= maxw) return buf;
+        if (len == 0) break;
+        len--;
+    }
+    buf[0] = '\0';
+    return buf;
+}
+
+const char *amph_render_box_name(int kind) {
+    static const char *const names[AMPH_BOX_KINDS] = {"hud", "chart", "legend", "scale bar", "forward", "speed marker",
+                                                      "caption", "foot label", "mark label", "label", "text"};
+    return kind >= 0 && kind < AMPH_BOX_KINDS ? names[kind] : "box";
+}
+
+const amph_render_box *amph_renderer_boxes(const amph_renderer *r, int *n) {
+    *n = r->nboxes;
+    return r->boxes;
+}
+
+/* ---------------------------------------------------------------- scene text */
+
+// A name tag beside each foot ("front", "hind"), in its trail's colour: below
+// it, else left, right or above it, wherever it overlaps nothing placed.
+static void draw_foot_labels(amph_renderer *r, const amph_scene *s) {
+    double tu = r->tu, asc, desc, lh;
+    amph_text_metrics(r->atlas, FONT_SMALL, &asc, &desc, &lh);
+    int nf = count_of(s->nfeet, s->caps.feet);
+    for (int i = 0; i < nf; i++) {
+        const amph_scene_foot *f = &s->foot[i];
+        char name[sizeof f->name + 1];
+        memcpy(name, f->name, sizeof f->name), name[sizeof f->name] = '\0';
+        if (!name[0] || !isfinite(f->lo.x) || !isfinite(f->lo.y) || !isfinite(f->hi.x) || !isfinite(f->hi.y)) continue;
+        p2 a = to_px(r, f->lo), b = to_px(r, f->hi); // a: bottom left, b: top right
+        double px = 4 * tu, py = 2 * tu, w = text_width(r, FONT_SMALL, name) + 2 * px, h = asc + desc + 2 * py;
+        double cx = 0.5 * (a.x + b.x), cy = 0.5 * (a.y + b.y), g = 4 * tu;
+        const box at[4] = {{cx - 0.5 * w, a.y + g, cx + 0.5 * w, a.y + g + h},
+                           {a.x - g - w, cy - 0.5 * h, a.x - g, cy + 0.5 * h},
+                           {b.x + g, cy - 0.5 * h, b.x + g + w, cy + 0.5 * h},
+                           {cx - 0.5 * w, b.y - g - h, cx + 0.5 * w, b.y - g}};
+        for (int k = 0; k < 4; k++) {
+            if (claim(r, AMPH_BOX_FOOT_LABEL, at[k]) < 0) continue;
+            fill_rect(r, at[k].x0, at[k].y0, at[k].x1, at[k].y1, rgba8(0.02f, 0.03f, 0.06f, 0.62f));
+            amph_rgba c = f->color;
+            c8 ink = rgba8(0.45f + 0.55f * c.r, 0.45f + 0.55f * c.g, 0.45f + 0.55f * c.b, 1);
+            text(r, FONT_SMALL, name, at[k].x0 + px, at[k].y0 + py + asc, ink);
+            break;
+        }
+    }
+}
+
+// The scene's own labels: above right of their point, else above left,
+// wherever they overlap nothing placed.
 static void draw_labels(amph_renderer *r, const amph_scene *s) {
-    int nl = s->nlabels < 0 ? 0 : s->nlabels > s->caps.labels ? s->caps.labels : s->nlabels;
+    double asc, desc, lh;
+    amph_text_metrics(r->atlas, FONT_SMALL, &asc, &desc, &lh);
+    int nl = count_of(s->nlabels, s->caps.labels);
     for (int i = 0; i < nl; i++) {
         const amph_scene_label *lb = &s->label[i];
         if (!isfinite(lb->at.x) || !isfinite(lb->at.y)) continue;
@@ -688,9 +867,14 @@ static void draw_labels(amph_renderer *r, const amph_scene *s) {
         memcpy(t, lb->text, sizeof lb->text);
         t[sizeof lb->text] = '\0';
         p2 q = to_px(r, lb->at);
-        double x = q.x + 4 * r->ui, y = q.y - 4 * r->ui;
-        text(r, FONT_SMALL, t, x + 1, y + 1, rgba8(0, 0, 0, 0.55f * lb->color.a)); // shadow for legibility
-        text(r, FONT_SMALL, t, x, y, col(lb->color));
+        double w = text_width(r, FONT_SMALL, t), y = q.y - 4 * r->ui;
+        const double xs[2] = {q.x + 4 * r->ui, q.x - 4 * r->ui - w - 1};
+        for (int k = 0; k < 2; k++) {
+            if (claim(r, AMPH_BOX_LABEL, (box){xs[k], y - asc, xs[k] + w + 1, y + desc + 1}) < 0) continue;
+            text(r, FONT_SMALL, t, xs[k] + 1, y + 1, rgba8(0, 0, 0, 0.55f * lb->color.a)); // shadow for legibility
+            text(r, FONT_SMALL, t, xs[k], y, col(lb->color));
+            break;
+        }
     }
 }
 
@@ -707,33 +891,134 @@ static double nice_ceil(double v) {
     return (m <= 1 ? 1 : m <= 2 ? 2 : m <= 5 ? 5 : 10) * e;
 }
 
-static void draw_scale_bar(amph_renderer *r) {
-    double ui = r->ui;
-    double len_m = nice_floor(0.18 * r->w / r->s); // about a fifth of the view
-    double len = len_m * r->s;
-    double x0 = 16 * ui, y = r->h - 18 * ui;
-    c8 ink = rgba8(0.05f, 0.05f, 0.08f, 1), halo = rgba8(1, 1, 1, 0.75f);
-    char buf[128], a[32], b[32], c[32];
-    double mm = len_m * 1e3;
-    snprintf(a, sizeof a, mm >= 1 ? "%.0f mm" : "%.2g mm", mm);
-    if (r->cfg.show_forces && r->cfg.force_gain_x != 1.0)
-        snprintf(buf, sizeof buf, "%s = %s N (horizontal %s N)", a,
-                 (snprintf(b, sizeof b, "%.3g", len_m / r->cfg.force_scale), b),
-                 (snprintf(c, sizeof c, "%.3g", len_m / (r->cfg.force_scale * r->cfg.force_gain_x)), c));
-    else if (r->cfg.show_forces)
-        snprintf(buf, sizeof buf, "%s = %s N", a, (snprintf(b, sizeof b, "%.3g", len_m / r->cfg.force_scale), b));
-    else
-        snprintf(buf, sizeof buf, "%s", a);
-    double wide = fmax(len, text_width(r, FONT_SMALL, buf));
-    fill_rect(r, x0 - 6 * ui, y - 30 * ui, x0 + wide + 6 * ui, y + 8 * ui, halo);
-    fill_rect(r, x0, y - 2 * ui, x0 + len, y + 2 * ui, ink);
-    fill_rect(r, x0, y - 7 * ui, x0 + 1.5 * ui, y + 2 * ui, ink);
-    fill_rect(r, x0 + len - 1.5 * ui, y - 7 * ui, x0 + len, y + 2 * ui, ink);
-    text(r, FONT_SMALL, buf, x0, y - 11 * ui, ink);
+// World x range (m) of the scene's water that the view shows; 0 when none.
+static int marks_span(const amph_renderer *r, const amph_scene *s, double *x0, double *x1) {
+    double lo = INFINITY, hi = -INFINITY, b[4];
+    int nw = count_of(s->nwater, s->caps.water);
+    for (int i = 0; i < nw; i++) {
+        axis_rect(&s->water_poly[i], &b[0], &b[1], &b[2], &b[3]);
+        lo = fmin(lo, b[0]), hi = fmax(hi, b[2]);
+    }
+    *x0 = fmax(lo, r->cx - 0.5 * r->w / r->s);
+    *x1 = fmin(hi, r->cx + 0.5 * r->w / r->s);
+    return isfinite(*x0) && isfinite(*x1) && *x1 > *x0;
 }
 
-static void draw_hud(amph_renderer *r, const amph_scene *s) {
-    double ui = r->ui, asc, desc, lh;
+// A distance mark's number: "150 mm", "0", "−50 mm".
+static void mark_text(char *buf, size_t n, double x_m) {
+    char v[48];
+    double mm = round(x_m * 1e3);
+    if (mm == 0.0) snprintf(buf, n, "0");
+    else snprintf(buf, n, "%s mm", num(v, sizeof v, 0, 0, mm));
+}
+
+#define MARKS_FEET 8
+
+// The feet's boxes in px, a little larger (at most MARKS_FEET): the marks keep off them.
+static int feet_px(const amph_renderer *r, const amph_scene *s, box *out) {
+    int n = 0, nf = count_of(s->nfeet, s->caps.feet);
+    const double g = 3.0 * r->tu;
+    for (int i = 0; i < nf && n < MARKS_FEET; i++) {
+        p2 a = to_px(r, s->foot[i].lo), b = to_px(r, s->foot[i].hi);
+        if (isfinite(a.x) && isfinite(a.y) && isfinite(b.x) && isfinite(b.y))
+            out[n++] = (box){fmin(a.x, b.x) - g, fmin(a.y, b.y) - g, fmax(a.x, b.x) + g, fmax(a.y, b.y) + g};
+    }
+    return n;
+}
+
+// 1 when b meets something placed or one of the n boxes of feet.
+static int marks_blocked(const amph_renderer *r, box b, const box *feet, int n) {
+    for (int i = 0; i < n; i++)
+        if (b.x0 < feet[i].x1 && feet[i].x0 < b.x1 && b.y0 < feet[i].y1 && feet[i].y0 < b.y1) return 1;
+    return blocker(r, b) >= 0;
+}
+
+// Distance marks along the waterline, in world coordinates: a tick every
+// 10 mm (more apart when that is under 5 px), a longer one with its number
+// every 50 mm (more apart when the numbers would touch). Ticks and numbers
+// that would meet a foot or something placed are left out.
+static void draw_marks(amph_renderer *r, const amph_scene *s) {
+    double a, b, tu = r->tu, asc, desc, lh;
+    if (isnan(s->water_y) || !marks_span(r, s, &a, &b)) return;
+    const double y = px_y(r, s->water_y);
+    if (!(y > -20.0 && y < r->h + 20.0)) return;
+    amph_text_metrics(r->atlas, FONT_SMALL, &asc, &desc, &lh);
+    double tick = 0.010;
+    while (tick * r->s < 5.0 * tu) tick = nice_ceil(tick * 1.01);
+    char t[64];
+    double wide = 0.0;
+    for (int e = 0; e < 2; e++) mark_text(t, sizeof t, e ? b : a), wide = fmax(wide, text_width(r, FONT_SMALL, t));
+    wide = fmax(wide, text_width(r, FONT_SMALL, "\xE2\x88\x92" "0000 mm"));
+    double step = nice_ceil(5.0 * tick);
+    while (step * r->s < wide + 12.0 * tu) step = nice_ceil(step * 1.01);
+    const long k0 = lround(ceil(a / tick)), k1 = lround(floor(b / tick));
+    if (k1 - k0 > 4096) return;
+    c8 ink = rgba8(1, 1, 1, 0.85f), shadow = rgba8(0, 0, 0, 0.55f);
+    box feet[MARKS_FEET];
+    const int nfeet = feet_px(r, s, feet);
+    for (long k = k0; k <= k1; k++) {
+        const double xm = (double)k * tick, x = px_x(r, xm);
+        const int major = fabs(xm / step - round(xm / step)) < 1e-6;
+        const double len = (major ? 9.0 : 5.0) * tu;
+        if (marks_blocked(r, (box){x - tu, y, x + tu, y + len}, feet, nfeet)) continue;
+        line(r, x, y, x, y + len, (major ? 0.8 : 0.6) * tu, ink);
+        if (!major) continue;
+        mark_text(t, sizeof t, xm);
+        double w = text_width(r, FONT_SMALL, t), ty = y + len + 2.0 * tu + asc;
+        box lb = {x - 0.5 * w, ty - asc, x + 0.5 * w + 1, ty + desc + 1};
+        if (marks_blocked(r, lb, feet, nfeet) || claim(r, AMPH_BOX_MARK_LABEL, lb) < 0) continue;
+        text(r, FONT_SMALL, t, x - 0.5 * w + 1, ty + 1, shadow);
+        text(r, FONT_SMALL, t, x - 0.5 * w, ty, ink);
+    }
+}
+
+/* ---------------------------------------------------------------- panels */
+
+// Each panel function measures its panel into *pw x *ph px and, when `at` is
+// the index of its box (-1: measure only), draws it there.
+
+static const float kPanel[4] = {0.02f, 0.03f, 0.06f, 0.62f}; // the dark panels' colour
+static c8 panel_color(void) { return rgba8(kPanel[0], kPanel[1], kPanel[2], kPanel[3]); }
+
+// The scale bar's text: its length, and the forces (and velocity) that length stands for.
+static void scale_text(const amph_renderer *r, double len_m, char *buf, size_t n) {
+    char a[32], b[32], c[32], v[48] = "";
+    double mm = len_m * 1e3;
+    snprintf(a, sizeof a, mm >= 1 ? "%.0f mm" : "%.2g mm", mm);
+    snprintf(b, sizeof b, "%.3g", len_m / r->cfg.force_scale);
+    snprintf(c, sizeof c, "%.3g", len_m / (r->cfg.force_scale * r->cfg.force_gain_x));
+    if (r->cfg.show_rel_velocity) snprintf(v, sizeof v, ", velocity %.3g m/s", len_m / AMPH_RENDER_VELOCITY_SPAN);
+    if (r->cfg.show_forces && r->cfg.force_gain_x != 1.0)
+        snprintf(buf, n, "%s = %s N (horizontal %s N)%s", a, b, c, v);
+    else if (r->cfg.show_forces)
+        snprintf(buf, n, "%s = %s N%s", a, b, v);
+    else
+        snprintf(buf, n, "%s%s", a, v);
+}
+
+static void scale_panel(amph_renderer *r, int at, double *pw, double *ph) {
+    double tu = r->tu, asc, desc, lh;
+    amph_text_metrics(r->atlas, FONT_SMALL, &asc, &desc, &lh);
+    double len_m = nice_floor(0.18 * r->w / r->s); // about a fifth of the view
+    double len = len_m * r->s;
+    char full[160], buf[160];
+    scale_text(r, len_m, full, sizeof full);
+    fit_text(r, FONT_SMALL, full, r->w - 2 * margin(r) - 12 * tu, buf, sizeof buf);
+    *pw = fmax(len, text_width(r, FONT_SMALL, buf)) + 12 * tu;
+    *ph = 25 * tu + asc;
+    if (at < 0) return;
+    box bx = box_at(r, at);
+    c8 ink = rgba8(0.05f, 0.05f, 0.08f, 1), halo = rgba8(1, 1, 1, 0.75f);
+    double x0 = bx.x0 + 6 * tu, ty = bx.y0 + 6 * tu + asc, y = ty + 11 * tu;
+    fill_rect(r, bx.x0, bx.y0, bx.x1, bx.y1, halo);
+    fill_rect(r, x0, y - 2 * tu, x0 + len, y + 2 * tu, ink);
+    fill_rect(r, x0, y - 7 * tu, x0 + 1.5 * tu, y + 2 * tu, ink);
+    fill_rect(r, x0 + len - 1.5 * tu, y - 7 * tu, x0 + len, y + 2 * tu, ink);
+    panel_text(r, at, FONT_SMALL, buf, x0, ty, ink);
+}
+
+static void hud_panel(amph_renderer *r, const amph_scene *s, int at, double *pw, double *ph) {
+    double tu = r->tu, asc, desc, lh;
     amph_text_metrics(r->atlas, FONT_HUD, &asc, &desc, &lh);
     const char *names[3] = {"t", "\xCF\x89", "v"}; // t, omega, v
     const char *units[3] = {"s", "rad/s", "BL/s"};
@@ -748,17 +1033,19 @@ static void draw_hud(amph_renderer *r, const amph_scene *s) {
         wunit = fmax(wunit, text_width(r, FONT_HUD, units[i]));
     }
     wval = fmax(wval, text_width(r, FONT_HUD, "\xE2\x88\x92" "000.000"));
-    double pad = 9 * ui, gap = 8 * ui;
-    double x0 = 12 * ui, y0 = 12 * ui;
-    double w = pad * 2 + wname + gap + wval + gap * 0.6 + wunit, h = pad * 2 + lh * 3 - (lh - asc - desc);
-    fill_rect(r, x0, y0, x0 + w, y0 + h, rgba8(0.02f, 0.03f, 0.06f, 0.62f));
+    double pad = 9 * tu, gap = 8 * tu;
+    *pw = pad * 2 + wname + gap + wval + gap * 0.6 + wunit;
+    *ph = pad * 2 + lh * 3 - (lh - asc - desc);
+    if (at < 0) return;
+    box b = box_at(r, at);
+    fill_rect(r, b.x0, b.y0, b.x1, b.y1, panel_color());
     c8 ink = rgba8(1, 1, 1, 1), dim = rgba8(0.75f, 0.82f, 0.90f, 1);
     for (int i = 0; i < 3; i++) {
-        double by = y0 + pad + asc + lh * i;
-        text(r, FONT_HUD, names[i], x0 + pad, by, dim);
-        double vx = x0 + pad + wname + gap + wval - text_width(r, FONT_HUD, vals[i]);
-        text(r, FONT_HUD, vals[i], vx, by, ink);
-        text(r, FONT_HUD, units[i], x0 + pad + wname + gap + wval + gap * 0.6, by, dim);
+        double by = b.y0 + pad + asc + lh * i;
+        panel_text(r, at, FONT_HUD, names[i], b.x0 + pad, by, dim);
+        double vx = b.x0 + pad + wname + gap + wval - text_width(r, FONT_HUD, vals[i]);
+        panel_text(r, at, FONT_HUD, vals[i], vx, by, ink);
+        panel_text(r, at, FONT_HUD, units[i], b.x0 + pad + wname + gap + wval + gap * 0.6, by, dim);
     }
 }
 
@@ -776,14 +1063,18 @@ static void legend_name(const amph_scene *s, int k, char *buf, size_t n) {
         snprintf(buf, n, "%s", name);
 }
 
-static void draw_chart(amph_renderer *r, const amph_scene *s) {
-    int ns = s->nseries < 0 ? 0 : s->nseries > s->caps.series ? s->caps.series : s->nseries;
-    double ui = r->ui;
-    double w = fmin(fmax(0.30 * r->w, 200.0), 520.0), h = fmin(fmax(0.22 * r->h, 90.0), 220.0);
-    double x0 = r->w - 12 * ui - w, y0 = 12 * ui;
-    double asc, desc, lh;
-    amph_text_metrics(r->atlas, FONT_SMALL, &asc, &desc, &lh);
-    // the title, then the legend entries, wrapped onto more lines as they fill the width
+/// What the chart shows, worked out once a frame: its header, its time
+/// window [t1 - span, t1] and its value range +-vmax with their labels.
+typedef struct chart_plan {
+    int ns;
+    double t1, span, vmax, wlab;
+    char head[192];
+    char lab_hi[72], lab_lo[72];
+} chart_plan;
+
+static void chart_prepare(amph_renderer *r, const amph_scene *s, chart_plan *c) {
+    c->ns = count_of(s->nseries, s->caps.series);
+    // the title ("foot Fx (N), last 0.37 s")
     char title[128], t_s[sizeof s->chart_title + 1], u_s[sizeof s->chart_unit + 1];
     memcpy(t_s, s->chart_title, sizeof s->chart_title), t_s[sizeof s->chart_title] = '\0';
     memcpy(u_s, s->chart_unit, sizeof s->chart_unit), u_s[sizeof s->chart_unit] = '\0';
@@ -794,80 +1085,301 @@ static void draw_chart(amph_renderer *r, const amph_scene *s) {
     else
         title[0] = '\0';
     // time window [t1 - span, t1]; with no span, the data's own range
-    double t1 = s->time, span = s->chart_span;
-    if (!(span > 0)) {
+    c->t1 = s->time, c->span = s->chart_span;
+    if (!(c->span > 0)) {
         double lo = 1e300, hi = -1e300;
-        for (int k = 0; k < ns; k++)
+        for (int k = 0; k < c->ns; k++)
             for (int i = 0; i < s->series[k].n && i < s->series[k].cap; i++)
                 lo = fmin(lo, s->series[k].t[i]), hi = fmax(hi, s->series[k].t[i]);
-        span = hi > lo ? hi - lo : 1.0;
-        t1 = hi > lo ? hi : t1;
+        c->span = hi > lo ? hi - lo : 1.0;
+        c->t1 = hi > lo ? hi : c->t1;
     }
-    char buf[192];
-    snprintf(buf, sizeof buf, "%slast %.3g s", title, span);
-    int lines = 1;
-    {
-        char name[64];
-        double x = x0 + 8 * ui + text_width(r, FONT_SMALL, buf) + 10 * ui;
-        for (int k = 0; k < ns; k++) {
-            legend_name(s, k, name, sizeof name);
-            double item = 16 * ui + text_width(r, FONT_SMALL, name) + 10 * ui;
-            if (x + item > x0 + w && x > x0 + 8 * ui) lines++, x = x0 + 8 * ui;
-            x += item;
-        }
-    }
-    h += (lines - 1) * lh;
-    fill_rect(r, x0, y0, x0 + w, y0 + h, rgba8(0.02f, 0.03f, 0.06f, 0.62f));
-    double px0 = x0 + 8 * ui, px1 = x0 + w - 48 * ui, py0 = y0 + 10 * ui + lh * lines, py1 = y0 + h - 8 * ui;
-    if (px1 <= px0 + 10 || py1 <= py0 + 10) return; /* px1 is set again once the labels are known */
-    double t0 = t1 - span, vmax = 0;
-    for (int k = 0; k < ns; k++)
+    snprintf(c->head, sizeof c->head, "%slast %.3g s", title, c->span);
+    double t0 = c->t1 - c->span, vmax = 0;
+    for (int k = 0; k < c->ns; k++)
         for (int i = 0; i < s->series[k].n && i < s->series[k].cap; i++)
-            if (s->series[k].t[i] >= t0 && s->series[k].t[i] <= t1 && isfinite(s->series[k].v[i]))
+            if (s->series[k].t[i] >= t0 && s->series[k].t[i] <= c->t1 && isfinite(s->series[k].v[i]))
                 vmax = fmax(vmax, fabs(s->series[k].v[i]));
-    vmax = nice_ceil(vmax > 0 ? vmax : 1e-3);
-    char lab_hi[72], lab_lo[72], v[64];
-    snprintf(lab_hi, sizeof lab_hi, "+%s", num(v, sizeof v, 1, 3, vmax));
-    snprintf(lab_lo, sizeof lab_lo, "%s", num(v, sizeof v, 1, 3, -vmax));
-    /* room on the right for the longer value label */
-    px1 = x0 + w - fmax(text_width(r, FONT_SMALL, lab_hi), text_width(r, FONT_SMALL, lab_lo)) - 12 * ui;
-    if (px1 <= px0 + 10) return;
+    c->vmax = nice_ceil(vmax > 0 ? vmax : 1e-3);
+    char v[64];
+    snprintf(c->lab_hi, sizeof c->lab_hi, "+%s", num(v, sizeof v, 1, 3, c->vmax));
+    snprintf(c->lab_lo, sizeof c->lab_lo, "%s", num(v, sizeof v, 1, 3, -c->vmax));
+    c->wlab = fmax(text_width(r, FONT_SMALL, c->lab_hi), text_width(r, FONT_SMALL, c->lab_lo));
+}
+
+// The chart's header in a panel w px wide at (x0, y0): the title, then each
+// series' entry, wrapped onto more lines as they fill the width (each cut to
+// fit a line). Returns its lines; draws it too when `at` is the panel's box.
+static int chart_header(amph_renderer *r, const amph_scene *s, const chart_plan *c, double x0, double y0, double w,
+                        int at) {
+    double tu = r->tu, asc, desc, lh;
+    amph_text_metrics(r->atlas, FONT_SMALL, &asc, &desc, &lh);
+    c8 ink = rgba8(0.85f, 0.90f, 0.95f, 1);
+    // x from the panel's left edge, so that measuring and drawing wrap alike
+    const double left = 8 * tu, right = w - 8 * tu;
+    char name[64], fit[192];
+    fit_text(r, FONT_SMALL, c->head, right - left, fit, sizeof fit);
+    double x = left, by = y0 + 6 * tu + asc;
+    x += (at >= 0 ? panel_text(r, at, FONT_SMALL, fit, x0 + x, by, ink) : text_width(r, FONT_SMALL, fit)) + 10 * tu;
+    int lines = 1;
+    for (int k = 0; k < c->ns; k++) {
+        legend_name(s, k, name, sizeof name);
+        fit_text(r, FONT_SMALL, name, right - left - 16 * tu, fit, sizeof fit);
+        double tw = text_width(r, FONT_SMALL, fit);
+        if (x + 16 * tu + tw > right && x > left) x = left, by += lh, lines++;
+        if (at >= 0) {
+            line(r, x0 + x, by - asc * 0.35, x0 + x + 12 * tu, by - asc * 0.35, 1.0 * tu, col(s->series[k].color));
+            panel_text(r, at, FONT_SMALL, fit, x0 + x + 16 * tu, by, ink);
+        }
+        x += 16 * tu + tw + 10 * tu;
+    }
+    return lines;
+}
+
+// The chart's size: 30 % of the frame's width (at most 400 text units),
+// widened for its longest header entry and room to plot, narrowed to `side`
+// px (the room beside the HUD) when that is enough, never wider than the
+// frame; 22 % of its height within 6 lines and 220 text units, plus a line
+// for each more the header takes.
+static void chart_size(amph_renderer *r, const amph_scene *s, const chart_plan *c, double side, double *pw,
+                       double *ph) {
+    double tu = r->tu, asc, desc, lh;
+    amph_text_metrics(r->atlas, FONT_SMALL, &asc, &desc, &lh);
+    char name[64];
+    double need = 16 * tu + text_width(r, FONT_SMALL, c->head);
+    for (int k = 0; k < c->ns; k++) {
+        legend_name(s, k, name, sizeof name);
+        need = fmax(need, 32 * tu + text_width(r, FONT_SMALL, name));
+    }
+    need = fmax(need, 8 * lh + c->wlab + 20 * tu);
+    const double most = r->w - 2 * margin(r);
+    double w = fmin(fmax(fmin(0.30 * r->w, 400 * tu), need), most);
+    if (w > side && side >= fmin(need, most)) w = side;
+    int lines = chart_header(r, s, c, 0, 0, w, -1);
+    *pw = w;
+    *ph = fmin(fmax(0.22 * r->h, 6 * lh), 220 * tu) + (lines - 1) * lh;
+}
+
+static void chart_panel(amph_renderer *r, const amph_scene *s, const chart_plan *c, int at) {
+    double tu = r->tu, asc, desc, lh;
+    amph_text_metrics(r->atlas, FONT_SMALL, &asc, &desc, &lh);
+    box b = box_at(r, at);
+    fill_rect(r, b.x0, b.y0, b.x1, b.y1, panel_color());
+    int lines = chart_header(r, s, c, b.x0, b.y0, b.x1 - b.x0, at);
+    // the plot, with room on the right for the longer value label and below for the lower one
+    double px0 = b.x0 + 8 * tu, px1 = b.x1 - c->wlab - 12 * tu;
+    double py0 = b.y0 + 10 * tu + lh * lines, py1 = b.y1 - fmax(8 * tu, 0.45 * asc + desc + 4 * tu);
+    if (px1 <= px0 + 10 || py1 <= py0 + 10) return;
+    const double t0 = c->t1 - c->span, vmax = c->vmax;
     double mid = 0.5 * (py0 + py1), half = 0.5 * (py1 - py0);
     c8 grid = rgba8(1, 1, 1, 0.22f), axis = rgba8(1, 1, 1, 0.55f), ink = rgba8(0.85f, 0.90f, 0.95f, 1);
-    line(r, px0, py0, px1, py0, 0.5 * ui, grid);
-    line(r, px0, py1, px1, py1, 0.5 * ui, grid);
-    line(r, px0, mid, px1, mid, 0.6 * ui, axis);
-    for (int k = 0; k < ns; k++) {
+    line(r, px0, py0, px1, py0, 0.5 * tu, grid);
+    line(r, px0, py1, px1, py1, 0.5 * tu, grid);
+    line(r, px0, mid, px1, mid, 0.6 * tu, axis);
+    for (int k = 0; k < c->ns; k++) {
         const amph_scene_series *se = &s->series[k];
-        int n = se->n < 0 ? 0 : se->n > se->cap ? se->cap : se->n, m = 0;
+        int n = count_of(se->n, se->cap), m = 0;
         if (ensure_work(r, (size_t)n, 0) != 0) {
             r->oom = 1;
             return;
         }
         for (int i = 0; i < n; i++) {
-            if (!(se->t[i] >= t0 && se->t[i] <= t1) || !isfinite(se->v[i])) continue;
-            p2 q = {px0 + (se->t[i] - t0) / span * (px1 - px0), mid - se->v[i] / vmax * half};
+            if (!(se->t[i] >= t0 && se->t[i] <= c->t1) || !isfinite(se->v[i])) continue;
+            p2 q = {px0 + (se->t[i] - t0) / c->span * (px1 - px0), mid - se->v[i] / vmax * half};
             if (m > 0 && i < n - 1 && fabs(q.x - r->scratch[m - 1].x) < 0.5 && fabs(q.y - r->scratch[m - 1].y) < 0.5)
                 continue;
             r->scratch[m++] = q;
         }
-        polyline(r, r->scratch, m, 0, 0.8 * ui, col(se->color), NULL);
+        polyline(r, r->scratch, m, 0, 0.8 * tu, col(se->color), NULL);
     }
-    double tx = px1 + 5 * ui;
-    text(r, FONT_SMALL, lab_hi, tx, py0 + asc * 0.45, ink);
-    text(r, FONT_SMALL, "0", tx, mid + asc * 0.45, ink);
-    text(r, FONT_SMALL, lab_lo, tx, py1 + asc * 0.45, ink);
-    double x = x0 + 8 * ui, by = y0 + 6 * ui + asc;
-    x += text(r, FONT_SMALL, buf, x, by, ink) + 10 * ui;
-    for (int k = 0; k < ns; k++) {
-        char name[64];
-        legend_name(s, k, name, sizeof name);
-        double item = 16 * ui + text_width(r, FONT_SMALL, name) + 10 * ui;
-        if (x + item > x0 + w && x > x0 + 8 * ui) x = x0 + 8 * ui, by += lh;
-        line(r, x, by - asc * 0.35, x + 12 * ui, by - asc * 0.35, 1.0 * ui, col(s->series[k].color));
-        x += 16 * ui;
-        x += text(r, FONT_SMALL, name, x, by, ink) + 10 * ui;
+    double tx = px1 + 5 * tu;
+    panel_text(r, at, FONT_SMALL, c->lab_hi, tx, py0 + asc * 0.45, ink);
+    panel_text(r, at, FONT_SMALL, "0", tx, mid + asc * 0.45, ink);
+    panel_text(r, at, FONT_SMALL, c->lab_lo, tx, py1 + asc * 0.45, ink);
+}
+
+/// One line of the arrows' legend.
+typedef struct legend_item {
+    c8 color;
+    int velocity; ///< 1: the feet's velocity arrow; 0: a force
+    char name[64];
+} legend_item;
+
+#define LEGEND_MAX (AMPH_ARROW_KINDS + 2)
+
+// The legend's lines: each kind of force the scene has arrows of (drawn in
+// the first such arrow's colour), then the feet's velocity when it is drawn.
+static int legend_items(const amph_renderer *r, const amph_scene *s, legend_item *it) {
+    int n = 0, na = count_of(s->narrows, s->caps.arrows), nf = count_of(s->nfeet, s->caps.feet);
+    for (int kind = 0; kind <= AMPH_ARROW_KINDS && r->cfg.show_forces; kind++) {
+        int first = -1; // kind AMPH_ARROW_KINDS: any other
+        for (int i = 0; i < na && first < 0; i++) {
+            const int k = s->arrow[i].kind;
+            if (k == kind || (kind == AMPH_ARROW_KINDS && (k < 0 || k >= kind))) first = i;
+        }
+        if (first < 0) continue;
+        const amph_scene_arrow *a = &s->arrow[first];
+        it[n].color = col(a->color.a > 0 ? a->color : amph_arrow_color(a->kind));
+        it[n].velocity = 0;
+        if (gained(kind) && r->cfg.force_gain_x != 1.0)
+            snprintf(it[n].name, sizeof it[n].name, "%s (drawn \xC3\x97%.3g)", amph_arrow_name(kind),
+                     r->cfg.force_gain_x);
+        else
+            snprintf(it[n].name, sizeof it[n].name, "%s", amph_arrow_name(kind));
+        n++;
     }
+    int moving = 0;
+    for (int i = 0; i < nf; i++) moving |= foot_moves_in_water(&s->foot[i]);
+    if (r->cfg.show_rel_velocity && moving) {
+        it[n] = (legend_item){col(kVelocity), 1, ""};
+        snprintf(it[n].name, sizeof it[n].name, "foot velocity in the water");
+        n++;
+    }
+    return n;
+}
+
+static void legend_panel(amph_renderer *r, const legend_item *it, int n, int at, double *pw, double *ph) {
+    double tu = r->tu, asc, desc, lh;
+    amph_text_metrics(r->atlas, FONT_SMALL, &asc, &desc, &lh);
+    const char *title = "arrows on the feet";
+    const double pad = 8 * tu, sw = 24 * tu, indent = sw + 8 * tu, most = r->w - 2 * margin(r) - 2 * pad;
+    char fit[64];
+    double w = text_width(r, FONT_SMALL, title);
+    for (int i = 0; i < n; i++) w = fmax(w, indent + text_width(r, FONT_SMALL, it[i].name));
+    *pw = 2 * pad + fmin(w, most);
+    *ph = 2 * pad + lh * (n + 1) - (lh - asc - desc);
+    if (at < 0) return;
+    box b = box_at(r, at);
+    fill_rect(r, b.x0, b.y0, b.x1, b.y1, panel_color());
+    double x = b.x0 + pad, by = b.y0 + pad + asc;
+    panel_text(r, at, FONT_SMALL, title, x, by, rgba8(0.75f, 0.82f, 0.90f, 1));
+    for (int i = 0; i < n; i++) {
+        by += lh;
+        double ay = by - 0.35 * asc;
+        if (it[i].velocity)
+            velocity_arrow(r, x, ay, sw, 0);
+        else
+            arrow_px(r, x, ay, sw, 0, 1.1 * tu, 9 * tu, it[i].color);
+        fit_text(r, FONT_SMALL, it[i].name, most - indent, fit, sizeof fit);
+        panel_text(r, at, FONT_SMALL, fit, x + indent, by, rgba8(0.85f, 0.90f, 0.95f, 1));
+    }
+}
+
+// 1 when the frame is of a clip played at a speed other than real time and says so.
+static int speed_shown(const amph_renderer *r) {
+    double v = r->cfg.clip_speed;
+    return r->cfg.show_speed && isfinite(v) && v > 0.0 && fabs(v - 1.0) > 1e-9;
+}
+
+// "×0.25 slow motion", "×4 fast motion".
+static void speed_text(const amph_renderer *r, char *buf, size_t n) {
+    double v = r->cfg.clip_speed;
+    snprintf(buf, n, "\xC3\x97%.3g %s", v, v < 1.0 ? "slow motion" : "fast motion");
+}
+
+// A one-line panel: text in the HUD's font, dark or light behind it.
+static void line_panel(amph_renderer *r, const char *s, int light, c8 ink, int at, double *pw, double *ph) {
+    double tu = r->tu, asc, desc, lh;
+    amph_text_metrics(r->atlas, FONT_HUD, &asc, &desc, &lh);
+    const double px = 10 * tu, py = 6 * tu;
+    char fit[320];
+    fit_text(r, FONT_HUD, s, r->w - 2 * margin(r) - 2 * px, fit, sizeof fit);
+    *pw = 2 * px + text_width(r, FONT_HUD, fit);
+    *ph = 2 * py + asc + desc;
+    if (at < 0) return;
+    box b = box_at(r, at);
+    fill_rect(r, b.x0, b.y0, b.x1, b.y1, light ? rgba8(1, 1, 1, 0.75f) : panel_color());
+    panel_text(r, at, FONT_HUD, fit, b.x0 + px, b.y0 + py + asc, ink);
+}
+
+// "forward" and an arrow along +x, on a light panel.
+static void forward_panel(amph_renderer *r, int at, double *pw, double *ph) {
+    double tu = r->tu, asc, desc, lh;
+    amph_text_metrics(r->atlas, FONT_HUD, &asc, &desc, &lh);
+    const char *word = "forward";
+    const double px = 10 * tu, py = 5 * tu, gap = 8 * tu, len = 44 * tu, tw = text_width(r, FONT_HUD, word);
+    *pw = 2 * px + tw + gap + len;
+    *ph = 2 * py + asc + desc;
+    if (at < 0) return;
+    box b = box_at(r, at);
+    c8 ink = rgba8(0.05f, 0.05f, 0.08f, 1);
+    fill_rect(r, b.x0, b.y0, b.x1, b.y1, rgba8(1, 1, 1, 0.75f));
+    double by = b.y0 + py + asc;
+    panel_text(r, at, FONT_HUD, word, b.x0 + px, by, ink);
+    arrow_px(r, b.x0 + px + tw + gap, by - 0.35 * asc, len, 0, 1.6 * tu, 12 * tu, ink);
+}
+
+/// Where each panel of a frame goes: an index into the frame's boxes, or -1.
+typedef struct panels {
+    int hud, scale, chart, speed, caption, legend, forward;
+} panels;
+
+// Places the caption at the bottom, centred; beside the scale bar when it
+// is in the way and there is room, else above what is in the way.
+static int place_caption(amph_renderer *r, double w, double h) {
+    const double m = margin(r), y = r->h - m - h;
+    box b = {0.5 * (r->w - w), y, 0.5 * (r->w + w), y + h};
+    int k = blocker(r, b);
+    if (k >= 0 && box_inside(r, b)) {
+        double x = r->boxes[k].x1 + spacing(r);
+        box side = {x, y, x + w, y + h};
+        if (side.x1 <= r->w - m && blocker(r, side) < 0) return add_box(r, AMPH_BOX_CAPTION, -1, side);
+    }
+    return place(r, AMPH_BOX_CAPTION, b.x0, y, w, h, -1);
+}
+
+// Measures and places every panel the frame shows, most important first.
+static void place_panels(amph_renderer *r, const amph_scene *s, const chart_plan *cp, const legend_item *it, int nit,
+                         panels *p) {
+    const double m = margin(r), W = r->w, H = r->h;
+    double w, h;
+    char buf[64];
+    *p = (panels){-1, -1, -1, -1, -1, -1, -1};
+    if (r->cfg.show_hud) {
+        hud_panel(r, s, -1, &w, &h);
+        p->hud = place(r, AMPH_BOX_HUD, m, m, w, h, 1);
+        scale_panel(r, -1, &w, &h);
+        p->scale = place(r, AMPH_BOX_SCALE, m, H - m - h, w, h, -1);
+    }
+    if (cp) {
+        double side = W - 2 * m - (p->hud >= 0 ? r->boxes[p->hud].x1 - m + spacing(r) : 0.0);
+        chart_size(r, s, cp, side, &w, &h);
+        p->chart = place(r, AMPH_BOX_CHART, W - m - w, m, w, h, 1);
+    }
+    if (speed_shown(r)) {
+        speed_text(r, buf, sizeof buf);
+        line_panel(r, buf, 0, rgba8(1, 0.82f, 0.25f, 1), -1, &w, &h);
+        p->speed = place(r, AMPH_BOX_SPEED, m, m, w, h, 1);
+    }
+    if (r->caption[0]) {
+        line_panel(r, r->caption, 0, rgba8(1, 1, 1, 1), -1, &w, &h);
+        p->caption = place_caption(r, w, h);
+    }
+    if (r->cfg.show_legend && nit > 0) {
+        legend_panel(r, it, nit, -1, &w, &h);
+        p->legend = place(r, AMPH_BOX_LEGEND, W - m - w, m, w, h, 1);
+    }
+    if (r->cfg.show_forward) {
+        forward_panel(r, -1, &w, &h);
+        p->forward = place(r, AMPH_BOX_FORWARD, 0.5 * (W - w), m, w, h, 1);
+    }
+}
+
+// Draws the panels placed (the frame's second layer).
+static void draw_panels(amph_renderer *r, const amph_scene *s, const chart_plan *cp, const legend_item *it, int nit,
+                        const panels *p) {
+    double w, h;
+    char buf[64];
+    if (p->hud >= 0) hud_panel(r, s, p->hud, &w, &h);
+    if (p->scale >= 0) scale_panel(r, p->scale, &w, &h);
+    if (p->chart >= 0) chart_panel(r, s, cp, p->chart);
+    if (p->speed >= 0) {
+        speed_text(r, buf, sizeof buf);
+        line_panel(r, buf, 0, rgba8(1, 0.82f, 0.25f, 1), p->speed, &w, &h);
+    }
+    if (p->caption >= 0) line_panel(r, r->caption, 0, rgba8(1, 1, 1, 1), p->caption, &w, &h);
+    if (p->legend >= 0) legend_panel(r, it, nit, p->legend, &w, &h);
+    if (p->forward >= 0) forward_panel(r, p->forward, &w, &h);
 }
 
 /* ---------------------------------------------------------------- GL objects */
@@ -999,6 +1511,24 @@ void amph_renderer_close(amph_renderer *r) {
     free(r);
 }
 
+// Pixel sizes of the HUD's and the small text for a w x h frame: 17 and 13 px
+// at 720 px on the smaller side, in proportion above that, and never under
+// 14 and 11 px from 360 px up (in proportion below: a tiny frame keeps tiny
+// text).
+static void font_sizes(int w, int h, int sizes[2]) {
+    const double side = w < h ? w : h, ui = side / 720.0, low = fmin(1.0, side / 360.0);
+    sizes[0] = (int)lround(fmin(fmax(fmax(17.0 * ui, 14.0 * low), 5.0), 96.0));
+    sizes[1] = (int)lround(fmin(fmax(fmax(13.0 * ui, 11.0 * low), 4.0), 72.0));
+}
+
+// The stroke scale (the smaller side / 720) and the text unit (small text / 13 px).
+static void set_text_scale(amph_renderer *r) {
+    int sizes[2];
+    font_sizes(r->w, r->h, sizes);
+    r->ui = (r->w < r->h ? r->w : r->h) / 720.0;
+    r->tu = sizes[1] / 13.0;
+}
+
 int amph_renderer_open(amph_renderer **out, amph_gl *gl, const amph_render_config *cfg, amph_err *err) {
     *out = NULL;
     if (amph_render_config_check(cfg, err)) return -1;
@@ -1014,13 +1544,16 @@ int amph_renderer_open(amph_renderer **out, amph_gl *gl, const amph_render_confi
     r->h = cfg->height;
     r->samples = samples;
     r->edge_aa = cfg->aa == 1;
-    r->ui = cfg->height / 720.0;
+    set_text_scale(r);
+    snprintf(r->caption, sizeof r->caption, "%s", cfg->caption ? cfg->caption : "");
+    r->cfg.caption = r->caption;
     if (amph_gl_ensure_current(gl, err)) {
         free(r);
         return -1;
     }
     glGetError(); // start clean: errors from before are not ours
-    int sizes[2] = {(int)lround(fmin(fmax(17.0 * r->ui, 8.0), 96.0)), (int)lround(fmin(fmax(13.0 * r->ui, 7.0), 72.0))};
+    int sizes[2];
+    font_sizes(cfg->width, cfg->height, sizes);
     if (amph_text_atlas_open(&r->atlas, r->font_path, sizes, 2, err)) goto fail;
     if (!(r->prog_shape = link("shape.vert", "shape.frag", err))) goto fail;
     if (!(r->prog_text = link("text.vert", "text.frag", err))) goto fail;
@@ -1073,6 +1606,8 @@ int amph_renderer_configure(amph_renderer *r, const amph_render_config *cfg, amp
                          cfg->width, cfg->height, cfg->aa);
     r->cfg = *cfg;
     r->cfg.font_path = r->font_path;
+    snprintf(r->caption, sizeof r->caption, "%s", cfg->caption ? cfg->caption : "");
+    r->cfg.caption = r->caption;
     return 0;
 }
 
@@ -1115,8 +1650,18 @@ int amph_renderer_draw(amph_renderer *r, const amph_scene *s, amph_err *err) {
     camera_of(&r->cfg, s, &r->cx, &r->cy, &r->s);
     r->wy = px_y(r, s->water_y);
     r->sub[0] = r->sub[1] = 1e300, r->sub[2] = r->sub[3] = -1e300;
+    // The panels are measured and placed first, so that the scene's texts
+    // can keep clear of them.
+    r->nboxes = 0;
+    chart_plan cp;
+    const int chart = r->cfg.show_chart && r->cfg.show_hud && s->nseries > 0;
+    if (chart) chart_prepare(r, s, &cp);
+    legend_item items[LEGEND_MAX];
+    const int nit = r->cfg.show_legend ? legend_items(r, s, items) : 0;
+    panels pl;
+    place_panels(r, s, chart ? &cp : NULL, items, nit, &pl);
     // An opaque background without blending, then two layers, each shapes then
-    // text: the scene with its labels, then the HUD.
+    // text: the scene with its labels, then the panels.
     draw_background(r, s);
     size_t s_bg = r->sn;
     draw_water_back(r, s);
@@ -1124,13 +1669,12 @@ int amph_renderer_draw(amph_renderer *r, const amph_scene *s, amph_err *err) {
     draw_bodies(r, s);
     draw_water_front(r, s);
     if (r->cfg.show_forces) draw_arrows(r, s);
+    if (r->cfg.show_rel_velocity) draw_velocities(r, s);
+    if (r->cfg.show_labels) draw_foot_labels(r, s);
     draw_labels(r, s);
+    if (r->cfg.show_marks) draw_marks(r, s);
     size_t s_scene = r->sn, t_scene = r->tn;
-    if (r->cfg.show_hud) {
-        draw_scale_bar(r);
-        draw_hud(r, s);
-    }
-    if (r->cfg.show_chart && r->cfg.show_hud && s->nseries > 0) draw_chart(r, s);
+    draw_panels(r, s, chart ? &cp : NULL, items, nit, &pl);
     if (r->oom) return amph_errf(err, "renderer: out of memory for %zu vertices", r->sn + r->tn);
     r->last_vertices = r->sn + r->tn;
 

@@ -88,7 +88,7 @@ typedef struct amph_render_config {
 } amph_render_config;
 
 /// s of motion a foot's velocity arrow shows: its length is |v| times this.
-#define AMPH_RENDER_VELOCITY_SPAN 0.2
+#define AMPH_RENDER_VELOCITY_SPAN 0.1
 
 /// 1280x720 px, 60 fps, aa 1, platform auto, arrows, trails, HUD and chart on,
 /// camera following with a 0.30 m wide view, 0.5 m/N, record_speed 1,
@@ -121,8 +121,8 @@ int amph_renderer_open(amph_renderer **out, amph_gl *gl, const amph_render_confi
 void amph_renderer_close(amph_renderer *r);
 
 /// Changes what can change between frames (camera, show_*, force_scale,
-/// record_speed, water_overlay, fps); a different size, aa, platform or font
-/// is refused: open a new renderer for those.
+/// record_speed, clip_speed, caption, water_overlay, fps); a different size,
+/// aa, platform or font is refused: open a new renderer for those.
 int amph_renderer_configure(amph_renderer *r, const amph_render_config *cfg, amph_err *err);
 
 /// The renderer's configuration.

@@ -546,6 +546,52 @@ AMPH_TEST(outputs, encoder_settings_reach_the_clip) {
     remove_tree(dir);
 }
 
+/* The text after "-c \"" up to the closing quote in bytes (a PNG's tEXt
+   chunk or an MP4's comment atom), into cmd; 0 when found. */
+static int reproduce_command(const char *bytes, size_t n, char *cmd, size_t cap) {
+    const char *key = "; reproduce: amphibox -c \"";
+    for (size_t i = 0; i + strlen(key) < n; i++)
+        if (!memcmp(bytes + i, key, strlen(key))) {
+            const char *a = bytes + i + strlen(key), *b = memchr(a, '"', (size_t)(bytes + n - a));
+            if (!b || (size_t)(b - a) >= cap) return -1;
+            memcpy(cmd, a, (size_t)(b - a));
+            cmd[b - a] = '\0';
+            return 0;
+        }
+    return -1;
+}
+
+AMPH_TEST(outputs, pictures_and_clips_say_how_to_make_them_again) {
+    /* a snapshot's PNG carries the commands that made it (the world's sets
+       and runs, the view's sets, the snapshot): run in a fresh folder they
+       make the same file, byte for byte; a clip's MP4 carries its own, with
+       the record start where the clip began */
+    char a[] = "/tmp/amph_out_XXXXXX", b[] = "/tmp/amph_out_XXXXXX";
+    ENSURE(mkdtemp(a) != NULL && mkdtemp(b) != NULL);
+    ENSURE(run_c_in(a, "set foot.r2 6mm; set motor.omega 30; run 0.5; set motor.omega 34; set render.width 320; "
+                       "set render.height 180; snapshot p.png; run 0.2; record start c.mp4; run 0.3; "
+                       "set record.speed 0.5; run 0.2; record stop") == 0);
+    static char png[1 << 20], png2[1 << 20], mp4[1 << 20];
+    char path[128], cmd[4096];
+    snprintf(path, sizeof path, "%s/p.png", a);
+    size_t n = read_file(path, png, sizeof png);
+    ENSURE(n > 100 && reproduce_command(png, n, cmd, sizeof cmd) == 0);
+    ENSURE(!strcmp(cmd, "set motor.omega 30; set foot.r2 0.006; run 0.5; set motor.omega 34; set render.width 320; "
+                        "set render.height 180; snapshot p.png"));
+    ENSURE(run_c_in(b, cmd) == 0);
+    snprintf(path, sizeof path, "%s/p.png", b);
+    size_t n2 = read_file(path, png2, sizeof png2);
+    ENSURE(n2 == n && !memcmp(png, png2, n));
+    snprintf(path, sizeof path, "%s/c.mp4", a);
+    size_t m = read_file(path, mp4, sizeof mp4);
+    ENSURE(m > 1000 && reproduce_command(mp4, m, cmd, sizeof cmd) == 0);
+    ENSURE(!strcmp(cmd, "set motor.omega 30; set foot.r2 0.006; run 0.5; set motor.omega 34; set render.width 320; "
+                        "set render.height 180; run 0.2; record start c.mp4; run 0.3; set record.speed 0.5; run 0.2; "
+                        "record stop"));
+    remove_tree(a);
+    remove_tree(b);
+}
+
 AMPH_TEST(outputs, clip_is_kept_when_a_later_command_fails) {
     char dir[] = "/tmp/amph_out_XXXXXX";
     ENSURE(mkdtemp(dir) != NULL);

@@ -215,6 +215,17 @@ void amph_param_format_number(const amph_param *p, double v, char *buf, size_t n
     format_number(v, buf, n);
 }
 
+void amph_param_format_exact(const amph_param *p, double v, char *buf, size_t n) {
+    if (p->kind != AMPH_REAL) {
+        amph_param_format_number(p, v, buf, n);
+        return;
+    }
+    for (int digits = 9; digits <= 17; digits++) {
+        snprintf(buf, n, "%.*g", digits, v);
+        if (strtod(buf, NULL) == v) return;
+    }
+}
+
 void amph_param_defaults(void *base, const amph_param *rows, size_t n) {
     for (size_t i = 0; i < n; i++) {
         const amph_param *p = &rows[i];

@@ -38,6 +38,13 @@ struct amph_console {
     int rebuild;          ///< 1: rebuild the world before its next use
     char rebuild_why[160];///< what marked it, for the "world rebuilt" line
     double max_sim_seconds;
+    /* how the world got where it is: the sets and runs since it was built,
+       replayable (amph_console_provenance) */
+    char recipe[8192];
+    size_t recipe_len;
+    int recipe_ok;         ///< 0: too long to keep
+    amph_model recipe_model; ///< the spec as of the recipe's last set
+    amph_view recipe_view;   ///< the view as of the recipe's last set
     int writes_allowed;   ///< 1: commands may write files
     int quit;
     volatile sig_atomic_t *interrupt; ///< set by a signal handler: stop at the next step
@@ -273,6 +280,8 @@ void amph_console_reset(amph_console *c, const amph_param *p) {
     }
 }
 
+static void recipe_reset(amph_console *c, const amph_compiled *cm);
+
 amph_sim *amph_console_world(amph_console *c, amph_err *err) {
     const amph_compiled *cm = amph_console_compiled(c, err);
     if (!cm) return NULL;
@@ -296,7 +305,88 @@ amph_sim *amph_console_world(amph_console *c, amph_err *err) {
         if (c->mods[i].world_changed) c->mods[i].world_changed(c->mods[i].ctx);
     amph_meter_begin(c->meter, 0.0);
     c->have_run = 0;
+    recipe_reset(c, cm);
     return c->sim;
+}
+
+/* ---------------------------------------------------------------- provenance */
+
+static void recipe_add(amph_console *c, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void recipe_add(amph_console *c, const char *fmt, ...) {
+    if (!c->recipe_ok) return;
+    va_list ap;
+    va_start(ap, fmt);
+    int w = vsnprintf(c->recipe + c->recipe_len, sizeof c->recipe - c->recipe_len, fmt, ap);
+    va_end(ap);
+    if (w < 0 || (size_t)w >= sizeof c->recipe - c->recipe_len) c->recipe_ok = 0;
+    else c->recipe_len += (size_t)w;
+}
+
+/* "set NAME VALUE; " into out for each row of rows[0..n) whose value in
+   `now` differs from its value in `from`. */
+static int diff_sets(char *out, size_t cap, size_t *len, const void *now, const void *from, const amph_param *rows,
+                     size_t n) {
+    char v[64];
+    for (size_t i = 0; i < n; i++) {
+        const amph_param *p = &rows[i];
+        double x = amph_param_value(now, p);
+        if (x == amph_param_value(from, p)) continue;
+        amph_param_format_exact(p, x, v, sizeof v);
+        int w = snprintf(out + *len, cap - *len, "set %s %s; ", p->name, v);
+        if (w < 0 || (size_t)w >= cap - *len) return -1;
+        *len += (size_t)w;
+    }
+    return 0;
+}
+
+/* The sets that bring the recipe's spec and view to the console's. */
+static void recipe_sync(amph_console *c) {
+    if (!c->recipe_ok) return;
+    if (diff_sets(c->recipe, sizeof c->recipe, &c->recipe_len, &c->model, &c->recipe_model, amph_param_at(0),
+                  amph_param_count()) != 0 ||
+        diff_sets(c->recipe, sizeof c->recipe, &c->recipe_len, &c->view, &c->recipe_view, amph_view_params(),
+                  amph_view_param_count()) != 0)
+        c->recipe_ok = 0;
+    c->recipe_model = c->model;
+    c->recipe_view = c->view;
+}
+
+/* A new world: its recipe is the spec it was built from. */
+static void recipe_reset(amph_console *c, const amph_compiled *cm) {
+    (void)cm;
+    c->recipe_len = 0;
+    c->recipe[0] = '\0';
+    c->recipe_ok = 1;
+    amph_model_default(&c->recipe_model);
+    amph_view_default(&c->recipe_view);
+    recipe_sync(c);
+}
+
+size_t amph_console_recipe_mark(const amph_console *c) { return c->recipe_ok ? c->recipe_len : (size_t)-1; }
+
+int amph_console_provenance_at(amph_console *c, size_t mark, const char *insert, const char *then, char *buf,
+                               size_t cap) {
+    if (!c->recipe_ok || !c->sim || (mark != (size_t)-1 && mark > c->recipe_len)) {
+        snprintf(buf, cap, "amphibox %s; made after more commands than its record keeps", amph_version());
+        return 0;
+    }
+    /* what changed since the last run, then the command that wrote the file */
+    char tail[4096];
+    size_t len = 0;
+    amph_model d = c->recipe_model;
+    amph_view dv = c->recipe_view;
+    if (diff_sets(tail, sizeof tail, &len, &c->model, &d, amph_param_at(0), amph_param_count()) != 0 ||
+        diff_sets(tail, sizeof tail, &len, &c->view, &dv, amph_view_params(), amph_view_param_count()) != 0)
+        return -1;
+    tail[len] = '\0';
+    size_t m = mark == (size_t)-1 ? c->recipe_len : mark;
+    int w = snprintf(buf, cap, "amphibox %s; reproduce: amphibox -c \"%.*s%s%s%s%s\"", amph_version(), (int)m,
+                     c->recipe, insert ? insert : "", c->recipe + m, tail, then);
+    return w >= 0 && (size_t)w < cap ? 0 : -1;
+}
+
+int amph_console_provenance(amph_console *c, const char *then, char *buf, size_t cap) {
+    return amph_console_provenance_at(c, (size_t)-1, NULL, then, buf, cap);
 }
 
 /* After every step: each module's observer, in the order registered. */
@@ -334,6 +424,8 @@ int amph_console_run(amph_console *c, double seconds, amph_err *err) {
                          seconds, c->model.dt, steps, AMPH_CONSOLE_MAX_RUN_STEPS);
     amph_sim *s = amph_console_world(c, err);
     if (!s) return -1;
+    /* the record: what changed since the last run, then this run */
+    recipe_sync(c);
     c->run_t0 = amph_sim_time(s);
     c->run_settle = c->model.settle;
     /* measured from the start plus metrics.settle; the starting state is
@@ -355,6 +447,13 @@ int amph_console_run(amph_console *c, double seconds, amph_err *err) {
     if (rc == 0) rc = amph_sim_run_observed(s, amph_sim_model(s), seconds, NULL, observe_all, c, err);
     for (size_t i = 0; i < begun; i++)
         if (c->mods[i].run_end) c->mods[i].run_end(c->mods[i].ctx, c, s);
+    {
+        /* the time actually run: all of it, or up to an interruption */
+        /* as whole steps of this run's sim.dt, which `run` rounds to */
+        const double dt = amph_sim_model(s)->opt.dt;
+        const double nsteps = floor((amph_sim_time(s) - c->run_t0) / dt + 0.5);
+        recipe_add(c, "run %.9g; ", nsteps * dt);
+    }
     if (c->run_progress.shown) { /* the terminal's line made clean again */
         fputs("\r\033[K", c->errout);
         fflush(c->errout);

@@ -152,6 +152,21 @@ amph_sim *amph_console_world(amph_console *c, amph_err *err);
 /// after each step, run_end). A failed run marks the world for rebuilding.
 int amph_console_run(amph_console *c, double seconds, amph_err *err);
 
+/// How to make the world and the view as they are now, then run `then`:
+/// "amphibox VERSION; reproduce: amphibox -c \"set ...; run T; ...; set
+/// render.width 640; THEN\"": the physics parameters that differ from
+/// their defaults when the world was built, each later change before the run
+/// it came before, every run with its exact length, and the view settings
+/// that differ. Into buf; 0, or negative when it does not fit.
+int amph_console_provenance(amph_console *c, const char *then, char *buf, size_t cap);
+/// Where the record stands now, for amph_console_provenance_at ((size_t)-1
+/// when it is too long to keep).
+size_t amph_console_recipe_mark(const amph_console *c);
+/// The same with `insert` put in at an earlier mark (a clip's `record start
+/// FILE; ` where it began).
+int amph_console_provenance_at(amph_console *c, size_t mark, const char *insert, const char *then, char *buf,
+                               size_t cap);
+
 /// The meter of the last run (amph_metrics.h): its sample count, first and
 /// last samples (empty before the first run).
 const amph_meter *amph_console_meter(const amph_console *c);

@@ -159,7 +159,7 @@ static void run_point(const pool *pl, size_t i) {
     if (rc == 0) rc = amph_experiment_point(&cm, pl->def->settle, pl->def->measure, &r->m[i], &err);
     if (rc != 0) {
         r->status[i] = classify(err.msg);
-        snprintf(r->why[i], sizeof r->why[i], "%s", err.msg);
+        snprintf(r->why[i], sizeof r->why[i], "%.159s", err.msg);
         amph_metrics nan_m;
         for (size_t k = 0; k < amph_metric_count(); k++)
             *(double *)((char *)&nan_m + amph_metric_at(k)->offset) = NAN;
@@ -386,18 +386,7 @@ int amph_sweep_write_csv(const amph_sweep_result *r, const char *comment, const 
     return 0;
 }
 
-/* A parameter's value as the console reads it back exactly: enum names,
-   integers, reals with the digits that round-trip. */
-static void exact_value(const amph_param *p, double v, char *buf, size_t n) {
-    if (p->kind != AMPH_REAL) {
-        amph_param_format_number(p, v, buf, n);
-        return;
-    }
-    for (int digits = 9; digits <= 17; digits++) {
-        snprintf(buf, n, "%.*g", digits, v);
-        if (strtod(buf, NULL) == v) return;
-    }
-}
+static void exact_value(const amph_param *p, double v, char *buf, size_t n) { amph_param_format_exact(p, v, buf, n); }
 
 static int append(char *buf, size_t cap, size_t *len, const char *fmt, ...) __attribute__((format(printf, 4, 5)));
 static int append(char *buf, size_t cap, size_t *len, const char *fmt, ...) {

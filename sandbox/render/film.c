@@ -30,6 +30,7 @@ struct amph_film {
     long frame;              /* next frame index */
     char path[4096];         /* the open clip's */
     char preset[16];         /* x264 preset of the clip recording */
+    size_t mark;             /* the console's record where the clip began */
     char caption[AMPH_FILM_CAPTION_MAX + 1]; /* shown on the frames that follow ("" none) */
     amph_film_tap_fn tap;    /* sees each frame, may be NULL */
     void *tap_ctx;
@@ -204,6 +205,13 @@ int amph_film_start(amph_film *f, const amph_view *m, const char *path, amph_err
     f->vt_end = 0.0;
     f->have_prev = 0;
     return 0;
+}
+
+void amph_film_set_mark(amph_film *f, size_t mark) { f->mark = mark; }
+size_t amph_film_mark(const amph_film *f) { return f->mark; }
+
+void amph_film_set_comment(amph_film *f, const char *text) {
+    if (f->rec) amph_recorder_set_comment(f->rec, text);
 }
 
 int amph_film_stop(amph_film *f, amph_err *err) {

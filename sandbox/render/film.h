@@ -60,6 +60,11 @@ int amph_film_start(amph_film *f, const amph_view *v, const char *path, amph_err
 /// Finalises the clip (renames it onto its path). Refused when none is open;
 /// a clip of no frames is dropped, leaving no file, and reported as an error.
 int amph_film_stop(amph_film *f, amph_err *err);
+/// Where the console's record stood when the clip began (kept for its
+/// provenance), and the clip's comment tag (set before amph_film_stop).
+void amph_film_set_mark(amph_film *f, size_t mark);
+size_t amph_film_mark(const amph_film *f);
+void amph_film_set_comment(amph_film *f, const char *text);
 /// Drops the clip being recorded, leaving no file.
 void amph_film_abort(amph_film *f);
 /// 1 while a clip is open.

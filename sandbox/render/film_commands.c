@@ -7,6 +7,7 @@
 #include "console.h"
 #include "file_sink.h"
 #include "film.h"
+#include "png_write.h"
 #include "units.h"
 
 static amph_film *film_of(amph_console *c) { return amph_console_module_ctx(c, "film"); }
@@ -21,7 +22,13 @@ static int cmd_snapshot(amph_console *c, int argc, char **argv, amph_err *err) {
     amph_sim *s = amph_console_world(c, err);
     if (!s) return -1;
     int w, h;
-    if (amph_film_snapshot(film_of(c), s, amph_console_view(c), argv[1], &w, &h, err) != 0) return -1;
+    /* the PNG says how to make it again */
+    char prov[12288], then[4200];
+    snprintf(then, sizeof then, "snapshot %s", argv[1]);
+    if (amph_console_provenance(c, then, prov, sizeof prov) == 0) amph_png_set_comment(prov);
+    int rc = amph_film_snapshot(film_of(c), s, amph_console_view(c), argv[1], &w, &h, err);
+    amph_png_set_comment(NULL);
+    if (rc != 0) return -1;
     /* the PNG itself went to standard output for '-': the note goes beside it */
     FILE *note = strcmp(argv[1], "-") ? amph_console_out(c) : amph_console_errout(c);
     fprintf(note, "snapshot: wrote %s (%dx%d, t = %.3f s)\n", argv[1], w, h, amph_sim_time(s));
@@ -31,7 +38,18 @@ static int cmd_snapshot(amph_console *c, int argc, char **argv, amph_err *err) {
 static int record_start(amph_console *c, const char *path, amph_err *err) {
     if (refuse_writes(c, err) != 0) return -1;
     if (amph_output_check_extension(path, ".mp4", "a clip is written as an H.264 MP4 video", err) != 0) return -1;
-    return amph_film_start(film_of(c), amph_console_view(c), path, err);
+    if (amph_film_start(film_of(c), amph_console_view(c), path, err) != 0) return -1;
+    amph_film_set_mark(film_of(c), amph_console_recipe_mark(c));
+    return 0;
+}
+
+/* The clip's provenance tag: the console's record with `record start FILE;`
+   where the clip began, then `record stop`. */
+static void tag_clip(amph_console *c, amph_film *f) {
+    char prov[12288], start[4200];
+    snprintf(start, sizeof start, "record start %s; ", amph_film_path(f));
+    if (amph_console_provenance_at(c, amph_film_mark(f), start, "record stop", prov, sizeof prov) == 0)
+        amph_film_set_comment(f, prov);
 }
 
 static int record_stop(amph_console *c, amph_err *err) {
@@ -40,6 +58,7 @@ static int record_stop(amph_console *c, amph_err *err) {
     snprintf(path, sizeof path, "%s", amph_film_path(f));
     long frames = amph_film_frames(f);
     int fps = amph_film_fps(f);
+    tag_clip(c, f);
     if (amph_film_stop(f, err) != 0) return -1;
     fprintf(amph_console_out(c), "record: wrote %s (%ld frames, %.2f s at %d fps)\n", path, frames,
             (double)frames / fps, fps);
@@ -80,6 +99,7 @@ static int cmd_record(amph_console *c, int argc, char **argv, amph_err *err) {
             snprintf(why, sizeof why, "%s", err->msg);
             char kept[4200];
             amph_err e2;
+            tag_clip(c, film_of(c));
             if (keep_clip(film_of(c), kept, sizeof kept, &e2) != 0) return amph_errf(err, "%s; %s", why, e2.msg);
             return amph_errf(err, "%s; %s", why, kept);
         }
@@ -133,6 +153,7 @@ static int hook_finish(void *ctx, amph_console *c, amph_err *err) {
     amph_film *f = ctx;
     if (!amph_film_recording(f)) return 0;
     char note[4200];
+    tag_clip(c, f);
     if (keep_clip(f, note, sizeof note, err) != 0) return -1;
     fprintf(amph_console_errout(c), "%s\n", note);
     fflush(amph_console_errout(c));

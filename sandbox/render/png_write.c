@@ -31,6 +31,11 @@ static void on_png_write(png_structp png, png_bytep data, size_t n) {
 
 static void on_png_flush(png_structp png) { (void)png; }
 
+/* The text the next PNG written on this thread carries (amph_png_set_comment). */
+static _Thread_local char t_comment[8192];
+
+void amph_png_set_comment(const char *text) { snprintf(t_comment, sizeof t_comment, "%s", text ? text : ""); }
+
 int amph_png_write_sink(const amph_sink *sink, const uint8_t *rgba, int width, int height, size_t stride,
                         amph_err *err) {
     if (width < 1 || height < 1) return amph_errf(err, "PNG size %dx%d: must be at least 1x1 px", width, height);
@@ -57,6 +62,12 @@ int amph_png_write_sink(const amph_sink *sink, const uint8_t *rgba, int width, i
     // 6, all filters; 13 ms against 21 ms) for 1 % more bytes.
     png_set_compression_level(png, 4);
     png_set_filter(png, 0, PNG_FILTER_SUB | PNG_FILTER_UP);
+    png_text text[2];
+    int ntext = 0;
+    text[ntext++] = (png_text){.compression = PNG_TEXT_COMPRESSION_NONE, .key = "Software", .text = "amphibox"};
+    if (t_comment[0])
+        text[ntext++] = (png_text){.compression = PNG_TEXT_COMPRESSION_NONE, .key = "Comment", .text = t_comment};
+    png_set_text(png, info, text, ntext);
     png_write_info(png, info);
     png_set_filler(png, 0, PNG_FILLER_AFTER); // drops the 4th byte of each pixel
     for (int y = 0; y < height; y++) png_write_row(png, (png_const_bytep)(rgba + (size_t)y * stride));

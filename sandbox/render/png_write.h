@@ -21,6 +21,11 @@ extern "C" {
 /// Writes a width x height px RGBA8 image, rows top first, `stride` bytes
 /// apart (>= 4 * width), to `path`: a temporary file beside it, renamed onto
 /// `path` only when every byte was written.
+/// Sets the text (provenance: how to make the picture again) that the PNGs
+/// written next on this thread carry in a tEXt "Comment" chunk; NULL or ""
+/// for none.
+void amph_png_set_comment(const char *text);
+
 int amph_png_write(const char *path, const uint8_t *rgba, int width, int height, size_t stride, amph_err *err);
 
 /// The same image to a sink (its write callback; seek is not used). Does not

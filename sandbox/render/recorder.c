@@ -233,6 +233,11 @@ void amph_recorder_abort(amph_recorder *rec) {
 
 int64_t amph_recorder_frames(const amph_recorder *rec) { return rec->frames; }
 
+void amph_recorder_set_comment(amph_recorder *rec, const char *text) {
+    /* the encoder thread never touches the metadata: no lock needed */
+    amph_mp4_set_comment(rec->mp4, text);
+}
+
 double amph_recorder_encode_seconds(amph_recorder *rec) {
     pthread_mutex_lock(&rec->lock);
     double s = rec->encode_s;

@@ -66,6 +66,9 @@ void amph_recorder_abort(amph_recorder *rec);
 /// Frames queued so far.
 int64_t amph_recorder_frames(const amph_recorder *rec);
 
+/// The clip's "comment" metadata tag (amph_mp4_set_comment).
+void amph_recorder_set_comment(amph_recorder *rec, const char *text);
+
 /// Seconds the encoder thread has spent encoding (x264) so far.
 double amph_recorder_encode_seconds(amph_recorder *rec);
 

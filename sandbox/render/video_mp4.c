@@ -392,3 +392,8 @@ void amph_mp4_abort(amph_mp4 *v) {
 }
 
 int64_t amph_mp4_frames(const amph_mp4 *v) { return v->frames; }
+
+void amph_mp4_set_comment(amph_mp4 *v, const char *text) {
+    /* the mp4 muxer writes the metadata into the index, at the end */
+    if (v && v->oc) av_dict_set(&v->oc->metadata, "comment", text && text[0] ? text : NULL, 0);
+}

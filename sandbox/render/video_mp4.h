@@ -101,6 +101,10 @@ void amph_mp4_abort(amph_mp4 *v);
 /// Frames pushed so far.
 int64_t amph_mp4_frames(const amph_mp4 *v);
 
+/// Sets the clip's "comment" metadata tag (provenance: how to make it
+/// again); takes effect when the clip is closed. NULL or "" removes it.
+void amph_mp4_set_comment(amph_mp4 *v, const char *text);
+
 #ifdef __cplusplus
 }
 #endif

@@ -165,6 +165,9 @@ AMPH_API int amph_param_store(void *base, const amph_param *p, double v, amph_er
 AMPH_API void amph_param_format_value(const void *base, const amph_param *p, char *buf, size_t n);
 /// Formats the value v as row p shows it (enums by name, ints, reals %.6g).
 AMPH_API void amph_param_format_number(const amph_param *p, double v, char *buf, size_t n);
+/// Formats v so that reading it back gives v exactly: enum names, ints, and
+/// reals with the fewest digits (9 to 17) that round-trip.
+AMPH_API void amph_param_format_exact(const amph_param *p, double v, char *buf, size_t n);
 /// Fills the struct at base with the defaults of rows[0..n).
 AMPH_API void amph_param_defaults(void *base, const amph_param *rows, size_t n);
 /// Checks that every row of rows[0..n) holds a value in its range.

@@ -141,6 +141,26 @@ if(AMPHIBOX_RENDER)
   add_library(amph_film STATIC sandbox/render/film.c sandbox/render/film_commands.c sandbox/render/montage.c)
   target_compile_options(amph_film PRIVATE ${AMPH_WARNINGS})
   target_link_libraries(amph_film PUBLIC amph_render amph_console)
+
+  # ---------------------------------------------------------------- live mode
+  # The world in real time on its own thread, and a web page that shows and
+  # steers it: libmicrohttpd serves it, libturbojpeg compresses the frames.
+  # The page (assets/live/index.html) is embedded like the shaders.
+  pkg_check_modules(AMPH_LIVE_DEPS REQUIRED IMPORTED_TARGET libmicrohttpd libturbojpeg)
+  set(AMPH_LIVE_PAGE ${PROJECT_SOURCE_DIR}/assets/live/index.html)
+  set(AMPH_LIVE_PAGE_C ${PROJECT_BINARY_DIR}/generated/amph_live_page.c)
+  add_custom_command(OUTPUT ${AMPH_LIVE_PAGE_C}
+    COMMAND ${CMAKE_COMMAND} -DIN=${AMPH_LIVE_PAGE} -DOUT=${AMPH_LIVE_PAGE_C}
+            -P ${PROJECT_SOURCE_DIR}/assets/live/embed_page.cmake
+    DEPENDS ${AMPH_LIVE_PAGE} ${PROJECT_SOURCE_DIR}/assets/live/embed_page.cmake
+    COMMENT "Embedding the live page from assets/live"
+    VERBATIM)
+  add_library(amph_live STATIC
+    sandbox/live/live.c sandbox/live/live_frames.c sandbox/live/live_http.c sandbox/live/live_text.c
+    ${AMPH_LIVE_PAGE_C})
+  target_include_directories(amph_live PUBLIC sandbox/live)
+  target_compile_options(amph_live PRIVATE ${AMPH_WARNINGS})
+  target_link_libraries(amph_live PUBLIC amph_film PRIVATE PkgConfig::AMPH_LIVE_DEPS Threads::Threads m)
 endif()
 
 # ---------------------------------------------------------------- program
@@ -148,7 +168,7 @@ endif()
 # the program: main and the REPL.
 if(AMPHIBOX_RENDER)
   add_library(amph_app STATIC sandbox/app/app.c sandbox/app/with_render.c)
-  target_link_libraries(amph_app PUBLIC amph_console amph_plots amph_studies amph_film)
+  target_link_libraries(amph_app PUBLIC amph_console amph_plots amph_studies amph_film amph_live)
 else()
   add_library(amph_app STATIC sandbox/app/app.c sandbox/app/no_render.c)
   target_link_libraries(amph_app PUBLIC amph_console amph_plots amph_studies)

@@ -10,7 +10,9 @@ set -eu
 # fuzzer: clang with libFuzzer and the sanitizer runtimes (libclang-rt-14-dev);
 # charts: PLplot with its cairo drivers (PNG, SVG) and zlib (the CRC of the
 # provenance chunk put into their PNGs); sharded sweeps: GNU parallel;
-# optimisation and fitting: NLopt; a single-node Slurm for the job-array test
+# optimisation and fitting: NLopt; a single-node Slurm for the job-array test;
+# live mode: libmicrohttpd (its server) and libturbojpeg (its frames), and for
+# its test headless Chromium driven by Selenium
 PACKAGES="
 cmake make gcc g++ pkg-config
 libbox2d-dev
@@ -24,6 +26,8 @@ libplplot-dev plplot-driver-cairo zlib1g-dev
 parallel
 libnlopt-dev
 slurmctld slurmd slurm-client munge
+libmicrohttpd-dev libturbojpeg0-dev
+chromium chromium-driver python3-selenium
 "
 
 missing=""

@@ -370,7 +370,7 @@ static int same_value(const amph_model *a, const amph_model *b, const amph_param
 }
 
 int amph_model_write_sets(const amph_model *now, const amph_model *from, char *out, size_t cap, size_t *len) {
-    char v[300];
+    char v[2 * AMPH_FOOT_FILE_MAX + 8];
     for (size_t i = 0; i < NPARAMS; i++) {
         const amph_param *p = &k_params[i];
         if (p->offset2) {
@@ -383,9 +383,20 @@ int amph_model_write_sets(const amph_model *now, const amph_model *from, char *o
             continue;
         }
         const char *file = foot_file_of(now, p);
-        if (file)
+        if (file && !strpbrk(file, " \t;#\"")) {
             snprintf(v, sizeof v, "%s", file);
-        else
+        } else if (file) {
+            /* in the console's quotes, with \" and \\ (an inline outline has blanks) */
+            size_t k = 0;
+            v[k++] = '"';
+            for (const char *q = file; *q && k + 3 < sizeof v; q++) {
+                if (*q == '"' || *q == '\\') v[k++] = '\\';
+                v[k++] = *q;
+            }
+            v[k++] = '"';
+            v[k] = '\0';
+        } else
+
             amph_param_format_exact(p, amph_param_value(now, p), v, sizeof v);
         int w = snprintf(out + *len, cap - *len, "set %s %s; ", p->name, v);
         if (w < 0 || (size_t)w >= cap - *len) return -1;

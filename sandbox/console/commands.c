@@ -160,6 +160,17 @@ static int cmd_run(amph_console *c, int argc, char **argv, amph_err *err) {
     return amph_console_run(c, seconds, err);
 }
 
+static int cmd_step(amph_console *c, int argc, char **argv, amph_err *err) {
+    char *end;
+    errno = 0;
+    double n = strtod(argv[1], &end);
+    if (end == argv[1] || *end || errno || !(n >= 1.0) || n != floor(n) || n > AMPH_CONSOLE_MAX_RUN_STEPS)
+        return amph_errf(err, "N must be a whole number of steps from 1 to %.0f, got '%s'", AMPH_CONSOLE_MAX_RUN_STEPS,
+                         argv[1]);
+    /* N steps of the step the world will take (a rebuild first may change it) */
+    return amph_console_run(c, n * amph_console_model(c)->dt, err);
+}
+
 static int cmd_metrics(amph_console *c, int argc, char **argv, amph_err *err) {
     amph_metrics m;
     if (amph_console_metrics(c, &m, err) != 0) return -1;
@@ -349,6 +360,8 @@ static const amph_command k_commands[] = {
      cmd_reset},
     {"run", "SECONDS", "simulate for SECONDS (the world is built or rebuilt first if needed)", 1, 1, AMPH_ARG_NONE,
      cmd_run},
+    {"step", "N", "simulate N steps of sim.dt (a run of N steps; in live mode also while paused)", 1, 1, AMPH_ARG_NONE,
+     cmd_step},
     {"metrics", "", "measure the last run from its start + metrics.settle: speed, pitch, power, cot", 0, 0,
      AMPH_ARG_NONE, cmd_metrics},
     {"modes", "", "natural frequencies of Section 3 and of the simulated model, rad/s", 0, 0, AMPH_ARG_NONE,

@@ -64,6 +64,17 @@ struct amph_console {
     size_t ncmds;
     amph_console_module mods[AMPH_CONSOLE_MAX_MODULES];
     size_t nmods;
+    /* live mode: commands from other threads, a guard and a log of commands */
+    amph_forward_fn forward;
+    void *forward_ctx;
+    amph_command_guard_fn guard;
+    amph_command_done_fn done;
+    void *hook_ctx;
+    char out_root[1024];  ///< "" none: outputs anywhere; else relative paths under it only
+    /* the run in progress (amph_console_run_open .. _close) */
+    int run_open;
+    size_t run_begun;     ///< modules whose run_begin ran
+    int run_planned;      ///< 1: of a known length (progress, Ctrl-C); 0: open-ended
 };
 
 /* ---------------------------------------------------------------- life */
@@ -97,6 +108,49 @@ void amph_console_destroy(amph_console *c) {
 }
 
 FILE *amph_console_out(const amph_console *c) { return c->out; }
+
+void amph_console_set_streams(amph_console *c, FILE *out, FILE *errout) {
+    c->out = out ? out : stdout;
+    c->errout = errout ? errout : stderr;
+}
+
+void amph_console_set_forward(amph_console *c, amph_forward_fn fn, void *ctx) {
+    c->forward = fn;
+    c->forward_ctx = ctx;
+}
+
+void amph_console_set_command_hooks(amph_console *c, amph_command_guard_fn guard, amph_command_done_fn done,
+                                    void *ctx) {
+    c->guard = guard;
+    c->done = done;
+    c->hook_ctx = ctx;
+}
+
+void amph_console_set_output_root(amph_console *c, const char *dir) {
+    snprintf(c->out_root, sizeof c->out_root, "%s", dir ? dir : "");
+}
+
+int amph_console_output_path(amph_console *c, const char *path, char *buf, size_t cap, amph_err *err) {
+    if (!c->writes_allowed) return amph_errf(err, "writing files is turned off in this console");
+    if (!c->out_root[0] || strcmp(path, "-") == 0) {
+        if (snprintf(buf, cap, "%s", path) >= (int)cap) return amph_errf(err, "the file name is too long");
+        return 0;
+    }
+    /* under the root only: relative, no ".." component */
+    if (path[0] == '/' || path[0] == '\0')
+        return amph_errf(err, "'%s': files go under %s/ here: give a relative name", path, c->out_root);
+    for (const char *q = path; *q;) {
+        size_t n = strcspn(q, "/");
+        if (n == 2 && q[0] == '.' && q[1] == '.')
+            return amph_errf(err, "'%s': files go under %s/ here: '..' is not allowed", path, c->out_root);
+        q += n;
+        while (*q == '/') q++;
+    }
+    if (mkdir(c->out_root, 0777) != 0 && errno != EEXIST)
+        return amph_errf(err, "cannot make the output folder '%s': %s", c->out_root, strerror(errno));
+    if (snprintf(buf, cap, "%s/%s", c->out_root, path) >= (int)cap) return amph_errf(err, "the file name is too long");
+    return 0;
+}
 FILE *amph_console_errout(const amph_console *c) { return c->errout; }
 
 void amph_console_set_max_sim_seconds(amph_console *c, double seconds) { c->max_sim_seconds = seconds; }
@@ -282,9 +336,45 @@ int amph_console_set_param(amph_console *c, const amph_param *p, double value, a
     return 0;
 }
 
+int amph_console_inline_outline(const char *text) {
+    while (*text == ' ' || *text == '\t') text++;
+    return strchr("+-.0123456789", *text) && *text && strchr(text, ',') && !strpbrk(text, "/\n");
+}
+
+/* An outline written inline, "x y, x y, ..." (mm, closed or not), as a
+   .foot file's text: a vertex a line, the first repeated at the end. */
+static int inline_outline(const amph_param *p, const char *text, amph_outline *o, amph_err *err) {
+    char buf[AMPH_FOOT_FILE_MAX + 64];
+    size_t len = 0, n = strlen(text);
+    if (n >= AMPH_FOOT_FILE_MAX)
+        return amph_errf(err, "%s: an outline written inline is at most %d characters (use a .foot file)", p->name,
+                         AMPH_FOOT_FILE_MAX - 1);
+    const char *first_end = strchr(text, ',');
+    for (const char *q = text; *q; q++) buf[len++] = *q == ',' ? '\n' : *q;
+    buf[len] = '\0';
+    /* closed unless the last vertex already repeats the first */
+    double x0, y0, x1, y1;
+    const char *last = strrchr(text, ',');
+    int closed = sscanf(text, "%lf %lf", &x0, &y0) == 2 && last && sscanf(last + 1, "%lf %lf", &x1, &y1) == 2 &&
+                 x0 == x1 && y0 == y1;
+    if (!closed) {
+        buf[len++] = '\n';
+        memcpy(buf + len, text, (size_t)(first_end - text));
+        len += (size_t)(first_end - text);
+        buf[len] = '\0';
+    }
+    /* messages name the row and the vertex ("foot.front.shape:3: ...") */
+    return amph_outline_parse(buf, p->name, o, err);
+}
+
 int amph_console_load_foot_file(amph_console *c, const amph_param *p, const char *path, amph_model *into,
                                 amph_err *err) {
     const int foot = amph_param_foot_of(p); /* -1: both */
+    if (amph_console_inline_outline(path)) {
+        amph_outline o;
+        if (inline_outline(p, path, &o, err) != 0) return -1;
+        return amph_model_set_foot_outline(into, foot, &o, path, err);
+    }
     /* a relative path from the script that names it, else from here */
     const char *dir = NULL;
     for (int i = c->depth - 1; i >= 0 && !dir; i--) dir = c->frames[i].dir;
@@ -332,6 +422,8 @@ void amph_console_reset(amph_console *c, const amph_param *p) {
 }
 
 static void recipe_reset(amph_console *c, const amph_compiled *cm);
+
+const amph_sim *amph_console_sim(const amph_console *c) { return c->sim; }
 
 amph_sim *amph_console_world(amph_console *c, amph_err *err) {
     const amph_compiled *cm = amph_console_compiled(c, err);
@@ -441,7 +533,7 @@ int amph_console_provenance_at(amph_console *c, size_t mark, const char *insert,
         return 0;
     }
     /* what changed since the last run, then the command that wrote the file */
-    char tail[4096];
+    char tail[3 * AMPH_FOOT_FILE_MAX];
     size_t len = 0;
     amph_model d = c->recipe_model;
     amph_view dv = c->recipe_view;
@@ -450,9 +542,34 @@ int amph_console_provenance_at(amph_console *c, size_t mark, const char *insert,
         return -1;
     tail[len] = '\0';
     size_t m = mark == (size_t)-1 ? c->recipe_len : mark;
-    int w = snprintf(buf, cap, "amphibox %s; reproduce: amphibox -c \"%.*s%s%s%s%s\"", amph_version(), (int)m,
-                     c->recipe, insert ? insert : "", c->recipe + m, tail, then);
-    return w >= 0 && (size_t)w < cap ? 0 : -1;
+    /* the record is console text; in the shell's double quotes a " or \ of
+       it takes a backslash (insert and then come escaped already) */
+    size_t at = 0;
+    int w = snprintf(buf, cap, "amphibox %s; reproduce: amphibox -c \"", amph_version());
+    if (w < 0 || (size_t)w >= cap) return -1;
+    at = (size_t)w;
+    const struct {
+        const char *s;
+        size_t n;
+        int esc;
+    } parts[] = {{c->recipe, m, 1},
+                 {insert ? insert : "", insert ? strlen(insert) : 0, 0},
+                 {c->recipe + m, c->recipe_len - m, 1},
+                 {tail, strlen(tail), 1},
+                 {then, strlen(then), 0},
+                 {"\"", 1, 0}};
+    for (size_t k = 0; k < sizeof parts / sizeof parts[0]; k++)
+        for (size_t j = 0; j < parts[k].n; j++) {
+            const char ch = parts[k].s[j];
+            if (parts[k].esc && (ch == '"' || ch == '\\')) {
+                if (at + 1 >= cap) return -1;
+                buf[at++] = '\\';
+            }
+            if (at + 1 >= cap) return -1;
+            buf[at++] = ch;
+        }
+    buf[at] = '\0';
+    return 0;
 }
 
 int amph_console_command_text(int argc, char *const *argv, char *buf, size_t cap) {
@@ -490,6 +607,46 @@ int amph_console_command_text(int argc, char *const *argv, char *buf, size_t cap
     return 0;
 }
 
+int amph_console_recipe_text(amph_console *c, char *buf, size_t cap) {
+    amph_err e;
+    if (!c->sim) (void)amph_console_world(c, &e);
+    if (!c->recipe_ok || !c->sim) return -1;
+    size_t len = 0;
+    amph_model d = c->recipe_model;
+    amph_view dv = c->recipe_view;
+    if (c->recipe_len >= cap) return -1;
+    memcpy(buf, c->recipe, c->recipe_len);
+    len = c->recipe_len;
+    if (diff_sets(buf, cap, &len, &c->model, &d, amph_param_at(0), amph_param_count(), 1) != 0 ||
+        diff_sets(buf, cap, &len, &c->view, &dv, amph_view_params(), amph_view_param_count(), 0) != 0)
+        return -1;
+    buf[len] = '\0';
+    return 0;
+}
+
+int amph_console_words_text(int argc, char *const *argv, char *buf, size_t cap) {
+    size_t len = 0;
+#define PUT(ch)                        \
+    do {                               \
+        if (len + 1 >= cap) return -1; \
+        buf[len++] = (ch);             \
+    } while (0)
+    for (int k = 0; k < argc; k++) {
+        if (strpbrk(argv[k], "\n\r")) return -1; /* no word of a command holds a line break */
+        if (k) PUT(' ');
+        const int quote = argv[k][0] == '\0' || strpbrk(argv[k], " \t;#\"") != NULL;
+        if (quote) PUT('"');
+        for (const char *ch = argv[k]; *ch; ch++) {
+            if (quote && (*ch == '"' || *ch == '\\')) PUT('\\');
+            PUT(*ch);
+        }
+        if (quote) PUT('"');
+    }
+#undef PUT
+    buf[len] = '\0';
+    return 0;
+}
+
 int amph_console_provenance(amph_console *c, const char *then, char *buf, size_t cap) {
     return amph_console_provenance_at(c, (size_t)-1, NULL, then, buf, cap);
 }
@@ -500,9 +657,10 @@ static int observe_all(void *ctx, const amph_sim *s, amph_err *err) {
     amph_sample smp;
     amph_sim_sample(s, &smp);
     if (amph_meter_add(c->meter, &smp, err) < 0) return -1;
-    if (c->interrupt && *c->interrupt)
+    /* an open-ended run (live mode) is stopped by its owner, not by Ctrl-C */
+    if (c->run_planned && c->interrupt && *c->interrupt)
         return amph_errf(err, "interrupted at t = %.3f s (the world and every setting are kept)", amph_sim_time(s));
-    if (c->progress && (++c->run_progress.steps & 1023u) == 0) {
+    if (c->progress && c->run_planned && (++c->run_progress.steps & 1023u) == 0) {
         double now = amph_clock_seconds();
         if (now - c->run_progress.last >= c->progress_every) {
             c->run_progress.last = now;
@@ -513,6 +671,83 @@ static int observe_all(void *ctx, const amph_sim *s, amph_err *err) {
         if (c->mods[i].step && c->mods[i].step(c->mods[i].ctx, s, err) < 0) return -1;
     return 0;
 }
+
+int amph_console_run_open(amph_console *c, double planned, amph_err *err) {
+    if (c->run_open) return amph_errf(err, "a run is already in progress");
+    amph_sim *s = amph_console_world(c, err);
+    if (!s) return -1;
+    /* the record: what changed since the last run, then this run */
+    recipe_sync(c);
+    c->run_t0 = amph_sim_time(s);
+    c->run_settle = c->model.settle;
+    /* measured from the start plus metrics.settle; the starting state is
+       the first sample */
+    amph_meter_begin(c->meter, c->run_t0 + c->run_settle);
+    amph_sample start;
+    amph_sim_sample(s, &start);
+    if (amph_meter_add(c->meter, &start, err) < 0) return -1;
+    c->have_run = 1;
+    c->run_open = 1;
+    c->run_planned = planned > 0.0;
+    int rc = 0;
+    for (c->run_begun = 0; c->run_begun < c->nmods && rc == 0; c->run_begun++)
+        if (c->mods[c->run_begun].run_begin)
+            rc = c->mods[c->run_begun].run_begin(c->mods[c->run_begun].ctx, c, s, err);
+    c->run_progress.wall0 = c->run_progress.last = amph_clock_seconds();
+    c->run_progress.sim0 = amph_sim_time(s);
+    c->run_progress.total = planned;
+    c->run_progress.steps = 0;
+    c->run_progress.shown = 0;
+    if (rc != 0) {
+        amph_console_run_close(c, rc);
+        return -1;
+    }
+    return 0;
+}
+
+int amph_console_run_steps(amph_console *c, long n, amph_err *err) {
+    if (!c->run_open || !c->sim) return amph_errf(err, "no run is open");
+    const amph_compiled *cm = amph_sim_model(c->sim);
+    for (long k = 0; k < n; k++) {
+        if (amph_sim_step(c->sim, cm, err) < 0) return -1;
+        if (observe_all(c, c->sim, err) < 0) return -1;
+    }
+    return 0;
+}
+
+int amph_console_run_close(amph_console *c, int rc) {
+    if (!c->run_open) return rc;
+    c->run_open = 0;
+    amph_sim *s = c->sim;
+    for (size_t i = 0; i < c->run_begun; i++)
+        if (c->mods[i].run_end) c->mods[i].run_end(c->mods[i].ctx, c, s);
+    c->run_begun = 0;
+    {
+        /* the time actually run: all of it, or up to an interruption */
+        /* as whole steps of this run's sim.dt, which `run` rounds to */
+        const double dt = amph_sim_model(s)->opt.dt;
+        const double nsteps = floor((amph_sim_time(s) - c->run_t0) / dt + 0.5);
+        if (nsteps > 0) recipe_add(c, "run %.9g; ", nsteps * dt);
+    }
+    if (c->run_progress.shown) { /* the terminal's line made clean again */
+        fputs("\r\033[K", c->errout);
+        fflush(c->errout);
+        c->run_progress.shown = 0;
+    }
+    if (rc != 0 && amph_console_interrupted(c)) {
+        /* stopped between two steps: the world is whole, and the samples
+           so far are the last run's */
+        return -1;
+    }
+    if (rc != 0) {
+        mark_rebuild(c, "the last run failed");
+        c->have_run = 0; /* `metrics` must not report on a run that failed */
+        return -1;
+    }
+    return 0;
+}
+
+int amph_console_run_is_open(const amph_console *c) { return c->run_open; }
 
 int amph_console_run(amph_console *c, double seconds, amph_err *err) {
     if (!isfinite(seconds) || seconds <= 0.0)
@@ -527,53 +762,11 @@ int amph_console_run(amph_console *c, double seconds, amph_err *err) {
     if (steps > AMPH_CONSOLE_MAX_RUN_STEPS)
         return amph_errf(err, "%g s at sim.dt %g s is %.3g steps, more than one run may take (%.3g); split it",
                          seconds, c->model.dt, steps, AMPH_CONSOLE_MAX_RUN_STEPS);
-    amph_sim *s = amph_console_world(c, err);
-    if (!s) return -1;
-    /* the record: what changed since the last run, then this run */
-    recipe_sync(c);
-    c->run_t0 = amph_sim_time(s);
-    c->run_settle = c->model.settle;
-    /* measured from the start plus metrics.settle; the starting state is
-       the first sample */
-    amph_meter_begin(c->meter, c->run_t0 + c->run_settle);
-    amph_sample start;
-    amph_sim_sample(s, &start);
-    if (amph_meter_add(c->meter, &start, err) < 0) return -1;
-    c->have_run = 1;
-    size_t begun = 0;
-    int rc = 0;
-    for (; begun < c->nmods && rc == 0; begun++)
-        if (c->mods[begun].run_begin) rc = c->mods[begun].run_begin(c->mods[begun].ctx, c, s, err);
-    c->run_progress.wall0 = c->run_progress.last = amph_clock_seconds();
-    c->run_progress.sim0 = amph_sim_time(s);
-    c->run_progress.total = seconds;
-    c->run_progress.steps = 0;
-    c->run_progress.shown = 0;
-    if (rc == 0) rc = amph_sim_run_observed(s, amph_sim_model(s), seconds, NULL, observe_all, c, err);
-    for (size_t i = 0; i < begun; i++)
-        if (c->mods[i].run_end) c->mods[i].run_end(c->mods[i].ctx, c, s);
-    {
-        /* the time actually run: all of it, or up to an interruption */
-        /* as whole steps of this run's sim.dt, which `run` rounds to */
-        const double dt = amph_sim_model(s)->opt.dt;
-        const double nsteps = floor((amph_sim_time(s) - c->run_t0) / dt + 0.5);
-        recipe_add(c, "run %.9g; ", nsteps * dt);
-    }
-    if (c->run_progress.shown) { /* the terminal's line made clean again */
-        fputs("\r\033[K", c->errout);
-        fflush(c->errout);
-    }
-    if (rc != 0 && amph_console_interrupted(c)) {
-        /* stopped between two steps: the world is whole, and the samples
-           so far are the last run's */
-        return -1;
-    }
-    if (rc != 0) {
-        mark_rebuild(c, "the last run failed");
-        c->have_run = 0; /* `metrics` must not report on a run that failed */
-        return -1;
-    }
-    return 0;
+    if (amph_console_run_open(c, seconds, err) != 0) return -1;
+    /* the world's own step, which a rebuild may have changed */
+    const double n = floor(seconds / amph_sim_model(c->sim)->opt.dt + 0.5);
+    int rc = amph_console_run_steps(c, (long)n, err);
+    return amph_console_run_close(c, rc);
 }
 
 int amph_console_finish(amph_console *c, amph_err *err) {
@@ -683,6 +876,9 @@ static int check_output(amph_console *c, const frame *f, int line, int saved_err
     return -1;
 }
 
+static int run_command(amph_console *c, const frame *f, const amph_words *w, const amph_command *cmd, int argc,
+                       char **argv, int nargs);
+
 /// Runs one command (a command row, or a parameter read or set).
 static int dispatch(amph_console *c, const frame *f, const amph_words *w) {
     amph_err err = {{0}};
@@ -727,6 +923,24 @@ static int dispatch(amph_console *c, const frame *f, const amph_words *w) {
         argc++;
     }
     int nargs = argc - 1;
+    /* live mode: a command given on another thread runs on the world's */
+    if (c->forward && c->depth == 1) {
+        int frc = 0;
+        if (c->forward(c->forward_ctx, argc, argv, &frc)) return frc < 0 ? AMPH_CONSOLE_REPORTED : 0;
+    }
+    if (c->guard && c->guard(c->hook_ctx, argc, argv, &err) < 0) {
+        report(c, f, w->line, "%s: %s", cmd->name, err.msg);
+        return -1;
+    }
+    int rc = run_command(c, f, w, cmd, argc, argv, nargs);
+    if (c->done && c->depth == 1) c->done(c->hook_ctx, argc, argv, rc);
+    return rc;
+}
+
+/// Runs one command row with its arguments counted.
+static int run_command(amph_console *c, const frame *f, const amph_words *w, const amph_command *cmd, int argc,
+                       char **argv, int nargs) {
+    amph_err err = {{0}};
     if (nargs < cmd->min_args || (cmd->max_args >= 0 && nargs > cmd->max_args)) {
         report(c, f, w->line, "%s: %s (usage: %s%s%s)", cmd->name,
                nargs < cmd->min_args ? "missing argument" : "too many arguments", cmd->name,
@@ -799,7 +1013,7 @@ static void pop_frame(amph_console *c) {
 }
 
 int amph_console_exec(amph_console *c, const char *text, const char *where) {
-    int file_like = strcmp(where, "-c") != 0 && strcmp(where, "repl") != 0;
+    int file_like = strcmp(where, "-c") != 0 && strcmp(where, "repl") != 0 && strcmp(where, "page") != 0;
     const char *nl = strchr(text, '\n');
     int one_line = !nl || nl[1] == '\0';
     amph_err err = {{0}};

@@ -68,7 +68,7 @@ void amph_console_destroy(amph_console *c);
 /* ---------------------------------------------------------------- running text */
 
 /// Runs every command of text. where names the source in error lines: "-c",
-/// "repl" or a file name (then lines count from 1, "FILE:LINE: ..."; for
+/// "repl", "page" (live mode's web page) or a file name (then lines count from 1, "FILE:LINE: ..."; for
 /// one-line "-c" and "repl" text the line is left out). Stops at the first
 /// error (printed) and returns negative; stops early, returning 0, at `quit`.
 int amph_console_exec(amph_console *c, const char *text, const char *where);
@@ -157,6 +157,11 @@ int amph_console_set_param(amph_console *c, const amph_param *p, double value, a
 /// running (else from the current directory). Bad outlines are refused with
 /// the file and line. 0 or negative.
 int amph_console_set_foot_file(amph_console *c, const amph_param *p, const char *path, amph_err *err);
+/// 1 when a shape row's value is an outline written inline rather than a
+/// file: "x y, x y, ..." in mm (the page's foot editor sends these), the
+/// first vertex repeated at the end or not. `set foot.front.shape "0 -10, 6
+/// -10, 6 10, 0 10"` sets one; `get` and the record show it as written.
+int amph_console_inline_outline(const char *text);
 /// As amph_console_set_foot_file, into the spec `into` (a copy the caller
 /// keeps) instead of the console's.
 int amph_console_load_foot_file(amph_console *c, const amph_param *p, const char *path, amph_model *into,
@@ -174,6 +179,9 @@ void amph_console_reset(amph_console *c, const amph_param *p);
 /// The world, created from the compiled model on first use and rebuilt when
 /// marked (printing "world rebuilt (NAME changed): t = 0"). NULL on error.
 amph_sim *amph_console_world(amph_console *c, amph_err *err);
+
+/// The world as it is, or NULL before the first is built; never builds one.
+const amph_sim *amph_console_sim(const amph_console *c);
 
 /// Steps the world for `seconds` (s, > 0, within the run limit), keeping the
 /// samples of this run only, calling every module's hooks (run_begin, step
@@ -195,10 +203,33 @@ size_t amph_console_recipe_mark(const amph_console *c);
 /// the shell line the record is (amphibox -c "..."). 0, or negative when
 /// buf is too small.
 int amph_console_command_text(int argc, char *const *argv, char *buf, size_t cap);
+/// The record itself, as console text: "set ...; run T; ...; set ...; " (the
+/// sets and exact runs that make the world and the view as they are now,
+/// from a fresh console). 0, or negative when it is too long to have been
+/// kept or does not fit in buf.
+int amph_console_recipe_text(amph_console *c, char *buf, size_t cap);
+/// Writes the command argv[0..argc) into buf as console text that reads
+/// back to the same words (double quotes, \" and \\ where needed). 0, or
+/// negative when buf is too small or a word holds a line break.
+int amph_console_words_text(int argc, char *const *argv, char *buf, size_t cap);
 /// The same with `insert` put in at an earlier mark (a clip's `record start
 /// FILE; ` where it began).
 int amph_console_provenance_at(amph_console *c, size_t mark, const char *insert, const char *then, char *buf,
                                size_t cap);
+
+/// A run in pieces, for a world stepped as time goes by (live mode):
+/// amph_console_run_open begins a run as `run` does (builds the world if
+/// needed, starts its metrics, calls each module's run_begin; planned is
+/// the length in s that progress reports count against, 0 when unknown),
+/// amph_console_run_steps takes n more steps of it, and
+/// amph_console_run_close ends it (run_end hooks, the run's exact length
+/// into the record; a failed rc marks the world for rebuilding) and returns
+/// 0 when rc was 0, else -1. amph_console_run is the three in one.
+int amph_console_run_open(amph_console *c, double planned, amph_err *err);
+int amph_console_run_steps(amph_console *c, long n, amph_err *err);
+int amph_console_run_close(amph_console *c, int rc);
+/// 1 between amph_console_run_open and amph_console_run_close.
+int amph_console_run_is_open(const amph_console *c);
 
 /// The meter of the last run (amph_metrics.h): its sample count, first and
 /// last samples (empty before the first run).
@@ -220,6 +251,19 @@ FILE *amph_console_errout(const amph_console *c);
 void amph_console_set_max_sim_seconds(amph_console *c, double seconds);
 /// The limit set by amph_console_set_max_sim_seconds, s.
 double amph_console_max_sim_seconds(const amph_console *c);
+
+/// Sets the output streams (NULL: stdout, stderr), e.g. to capture what one
+/// command prints.
+void amph_console_set_streams(amph_console *c, FILE *out, FILE *errout);
+
+/// Where a command may write the file it was given: "-" and, with no output
+/// root, any path pass as they are; under a root (amph_console_set_output_root)
+/// a relative path without ".." is put under it (the root folder is made
+/// when missing) and any other is refused. Refused too while writes are off.
+/// Every command that writes a file asks this first. 0 or negative.
+int amph_console_output_path(amph_console *c, const char *path, char *buf, size_t cap, amph_err *err);
+/// Keeps outputs under dir (NULL or "": anywhere).
+void amph_console_set_output_root(amph_console *c, const char *dir);
 
 /// Allows (1, the default) or forbids (0) commands that write files, such as
 /// `sweep ... out FILE`; a fuzzing harness forbids them.
@@ -294,6 +338,25 @@ typedef struct amph_console_module {
 int amph_console_add_module(amph_console *c, const amph_console_module *m, amph_err *err);
 /// The ctx of the module registered under name, or NULL.
 void *amph_console_module_ctx(const amph_console *c, const char *name);
+
+/* ---------------------------------------------------------------- live mode */
+
+/// Offered each command given at the top of a text (not those inside a
+/// sourced file): returns 1 when it took the command (run elsewhere, its
+/// result in *rc, negative when that failed and was reported), 0 to run it
+/// here. Live mode hands the commands typed on the REPL's thread to the
+/// thread that steps the world.
+typedef int (*amph_forward_fn)(void *ctx, int argc, char **argv, int *rc);
+/// Sets (fn NULL: clears) the forwarder.
+void amph_console_set_forward(amph_console *c, amph_forward_fn fn, void *ctx);
+/// Asked before every command runs, sourced ones too: negative (with *err)
+/// refuses it.
+typedef int (*amph_command_guard_fn)(void *ctx, int argc, char **argv, amph_err *err);
+/// Told after each command given at the top of a text ran, with its result.
+typedef void (*amph_command_done_fn)(void *ctx, int argc, char **argv, int rc);
+/// Sets (NULL: clears) the guard and the observer of commands.
+void amph_console_set_command_hooks(amph_console *c, amph_command_guard_fn guard, amph_command_done_fn done,
+                                    void *ctx);
 
 /// Parses VALUE for parameter p: a choice name for enums, 0/1/on/off/true/false
 /// for bools, otherwise a number with an optional unit of p's dimension

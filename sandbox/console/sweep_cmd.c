@@ -158,8 +158,9 @@ static int cmd_sweep(amph_console *c, int argc, char **argv, amph_err *err) {
                          n, def.settle + def.measure, sim_s, limit);
 
     if (out_path && !strcmp(out_path, "-")) out_path = NULL; /* out -: standard output, as without out */
-    if (out_path && !amph_console_writes_allowed(c))
-        return amph_errf(err, "cannot write %s: writing files is off in this console", out_path);
+    char where[4096];
+    if (out_path && amph_console_output_path(c, out_path, where, sizeof where, err) != 0) return -1;
+    if (out_path) out_path = where;
     if (out_path && amph_output_check_extension(out_path, ".csv", "a sweep is written as CSV", err) != 0) return -1;
     char prov[8192];
     if (amph_sweep_provenance(amph_console_model(c), &def, prov, sizeof prov) != 0)
@@ -298,7 +299,9 @@ static int shard_read(shard_file *f, const char *path, amph_err *err) {
 }
 
 static int cmd_merge(amph_console *c, int argc, char **argv, amph_err *err) {
-    const char *out_path = argv[1];
+    char where[4096];
+    if (amph_console_output_path(c, argv[1], where, sizeof where, err) != 0) return -1;
+    const char *out_path = where;
     const int ns = argc - 2;
     if (amph_output_check_extension(out_path, ".csv", "a sweep is written as CSV", err) != 0) return -1;
     shard_file *sh = calloc((size_t)ns, sizeof *sh);

@@ -204,7 +204,9 @@ static int trace_start(amph_console *c, const char *path, double rate, const cha
                        amph_err *err) {
     tracer *tr = tracer_of(c);
     if (tr->on) return amph_errf(err, "a trace is already being written to %s (trace stop first)", tr->path);
-    if (!amph_console_writes_allowed(c)) return amph_errf(err, "writing files is turned off in this console");
+    char where[4096];
+    if (amph_console_output_path(c, path, where, sizeof where, err) != 0) return -1;
+    path = where;
     if (amph_output_check_extension(path, ".csv", "a trace is written as CSV", err) != 0) return -1;
     if (strlen(path) >= sizeof tr->path) return amph_errf(err, "the path is too long");
     if (!strcmp(path, "-")) {

@@ -38,6 +38,10 @@ typedef struct amph_view {
     double record_speed;             ///< video plays simulated time at this rate
     int record_preset;               ///< x264 preset, an index into AMPH_VIEW_PRESETS
     int record_crf;                  ///< x264 constant rate factor, 0..51
+    double live_rate;                ///< live mode: simulated seconds per wall second
+    int live_fps;                    ///< live mode: frames per second sent to the page
+    int live_quality;                ///< live mode: JPEG quality, 1..100
+    int live_allow_files;            ///< live mode: 1 lets the page's commands write files (under one folder)
 } amph_view;
 
 /// The x264 presets record.preset names, fastest first.

@@ -72,7 +72,9 @@ static int cmd_plot(amph_console *c, int argc, char **argv, amph_err *err) {
     if (strcmp(out, "-") && amph_output_check_extension(out, !strcmp(format, "svg") ? ".svg" : ".png",
                                                          "a chart is written as PNG or SVG", err) != 0)
         return -1;
-    if (!amph_console_writes_allowed(c)) return amph_errf(err, "writing files is turned off in this console");
+    char where[sizeof out];
+    if (amph_console_output_path(c, out, where, sizeof where, err) != 0) return -1;
+    memcpy(out, where, sizeof out);
     amph_chart ch;
     if (amph_chart_from_csv_by(&ch, csv, cols[0], cols + 1, ncols - 1, by, from, to, err) != 0) return -1;
     if (title[0]) {

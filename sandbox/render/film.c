@@ -160,6 +160,16 @@ static void fill(amph_film *f, const amph_sim *s, const amph_view *m, amph_scene
     amph_scene_fill(s, f->hist, &o, out);
 }
 
+void amph_film_fill(amph_film *f, const amph_sim *s, const amph_view *m, amph_scene *out) {
+    if (f->hist->n == 0) amph_scene_history_push(f->hist, s);
+    fill(f, s, m, out);
+}
+
+int amph_film_release_gl(amph_film *f, amph_err *err) {
+    if (!f->gl || !amph_gl_is_current(f->gl)) return 0;
+    return amph_gl_release(f->gl, err);
+}
+
 int amph_film_snapshot(amph_film *f, const amph_sim *s, const amph_view *m, const char *path, int *w, int *h,
                        amph_err *err) {
     if (ensure_renderer(f, m, 1.0, err) < 0) return -1;

@@ -95,6 +95,15 @@ typedef void (*amph_film_tap_fn)(void *ctx, long frame, const amph_scene *shown)
 /// shows, a live view could show it.
 void amph_film_set_tap(amph_film *f, amph_film_tap_fn fn, void *ctx);
 
+/// Fills out with the world as it is now and the recent past the film keeps
+/// (trails, the force chart), as a still would show it: what a live view
+/// draws elsewhere.
+void amph_film_fill(amph_film *f, const amph_sim *s, const amph_view *v, amph_scene *out);
+/// Lets go of the film's EGL context on the calling thread, so that another
+/// thread may film (live mode steps the world on its own thread). 0 or
+/// negative.
+int amph_film_release_gl(amph_film *f, amph_err *err);
+
 /// The renderer's configuration from the view's render.*, camera.* and
 /// record.speed.
 amph_render_config amph_film_render_config(const amph_view *v);

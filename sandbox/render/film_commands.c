@@ -14,12 +14,17 @@
 
 static amph_film *film_of(amph_console *c) { return amph_console_module_ctx(c, "film"); }
 
-static int refuse_writes(amph_console *c, amph_err *err) {
-    return amph_console_writes_allowed(c) ? 0 : amph_errf(err, "writing files is turned off in this console");
+/* Where the command may write *path (amph_console_output_path), into buf;
+   *path then points at it. */
+static int output_path(amph_console *c, char **path, char *buf, size_t cap, amph_err *err) {
+    if (amph_console_output_path(c, *path, buf, cap, err) != 0) return -1;
+    *path = buf;
+    return 0;
 }
 
 static int cmd_snapshot(amph_console *c, int argc, char **argv, amph_err *err) {
-    if (refuse_writes(c, err) != 0) return -1;
+    char where[4096];
+    if (output_path(c, &argv[1], where, sizeof where, err) != 0) return -1;
     if (amph_output_check_extension(argv[1], ".png", "a snapshot is written as a PNG image", err) != 0) return -1;
     amph_sim *s = amph_console_world(c, err);
     if (!s) return -1;
@@ -37,8 +42,9 @@ static int cmd_snapshot(amph_console *c, int argc, char **argv, amph_err *err) {
     return 0;
 }
 
-static int record_start(amph_console *c, const char *path, amph_err *err) {
-    if (refuse_writes(c, err) != 0) return -1;
+static int record_start(amph_console *c, char *path, amph_err *err) {
+    char where[4096];
+    if (output_path(c, &path, where, sizeof where, err) != 0) return -1;
     if (amph_output_check_extension(path, ".mp4", "a clip is written as an H.264 MP4 video", err) != 0) return -1;
     if (amph_film_start(film_of(c), amph_console_view(c), path, err) != 0) return -1;
     amph_film_set_mark(film_of(c), amph_console_recipe_mark(c));
@@ -178,7 +184,8 @@ static int parse_case(amph_console *c, const char *text, amph_montage_case *out,
 static int cmd_side(amph_console *c, int argc, char **argv, amph_err *err) {
     static const char usage[] = "usage: side FILE.mp4 SECONDS [settle S] [stack|grid] \"LABEL: NAME VALUE; ...\" "
                                 "(2 to 4 cases)";
-    if (refuse_writes(c, err) != 0) return -1;
+    char where[4096];
+    if (output_path(c, &argv[1], where, sizeof where, err) != 0) return -1;
     if (argc < 5) return amph_errf(err, "%s", usage);
     const size_t pl = strlen(argv[1]);
     const int still = pl > 4 && !strcmp(argv[1] + pl - 4, ".png");

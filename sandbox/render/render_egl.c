@@ -404,6 +404,8 @@ void amph_gl_close(amph_gl *gl) {
     free(gl);
 }
 
+int amph_gl_is_current(const amph_gl *gl) { return eglGetCurrentContext() == gl->ctx; }
+
 int amph_gl_ensure_current(amph_gl *gl, amph_err *err) {
     if (eglGetCurrentContext() == gl->ctx) return 0;
     return amph_gl_make_current(gl, err);

@@ -77,6 +77,8 @@ int amph_gl_ensure_current(amph_gl *gl, amph_err *err);
 
 /// Makes no context current on the calling thread.
 int amph_gl_release(amph_gl *gl, amph_err *err);
+/// 1 when gl's context is current on the calling thread.
+int amph_gl_is_current(const amph_gl *gl);
 
 /// Checks a width x height (px) framebuffer against the context's
 /// GL_MAX_RENDERBUFFER_SIZE and GL_MAX_VIEWPORT_DIMS, and `samples` (0: none)

@@ -93,8 +93,8 @@ static int parse_evals(const char *v, int *n, amph_err *err) {
 
 /* The options that follow a study from argv[i]: settle S, measure S,
    evals N, out FILE.csv (`what` says what the CSV holds). 0 or negative. */
-static int parse_options(int argc, char **argv, int i, double *settle, double *measure, int *evals, const char **out,
-                         const char *what, amph_err *err) {
+static int parse_options(amph_console *c, int argc, char **argv, int i, double *settle, double *measure, int *evals,
+                         const char **out, char *outbuf, size_t outcap, const char *what, amph_err *err) {
     for (; i < argc; i += 2) {
         if (i + 1 >= argc) return amph_errf(err, "option '%s' needs a value", argv[i]);
         if (!strcmp(argv[i], "settle") || !strcmp(argv[i], "measure")) {
@@ -102,7 +102,9 @@ static int parse_options(int argc, char **argv, int i, double *settle, double *m
         } else if (!strcmp(argv[i], "evals")) {
             if (parse_evals(argv[i + 1], evals, err)) return -1;
         } else if (!strcmp(argv[i], "out")) {
-            *out = argv[i + 1];
+            /* where the console lets it go */
+            if (amph_console_output_path(c, argv[i + 1], outbuf, outcap, err) != 0) return -1;
+            *out = outbuf;
             if (amph_output_check_extension(*out, ".csv", what, err) != 0) return -1;
         } else {
             return amph_errf(err, "unknown option '%s' (settle S, measure S, evals N, out FILE.csv)", argv[i]);
@@ -233,7 +235,9 @@ static int cmd_optimize(amph_console *c, int argc, char **argv, amph_err *err) {
         amph_errf(err, "no parameter to optimise over");
         goto done;
     }
-    if (parse_options(argc, argv, i, &o->settle, &o->measure, &evals, &out, "the evaluations are written as CSV", err))
+    char outbuf[4096];
+    if (parse_options(c, argc, argv, i, &o->settle, &o->measure, &evals, &out, outbuf, sizeof outbuf,
+                      "the evaluations are written as CSV", err))
         goto done;
     o->lg.r.naxes = o->n;
     for (int k = 0; k < o->n; k++) o->lg.r.param[k] = o->p[k];
@@ -428,7 +432,9 @@ static int cmd_fit(amph_console *c, int argc, char **argv, amph_err *err) {
         goto done;
     }
     data = argv[i + 1];
-    if (parse_options(argc, argv, i + 2, &f->settle, &f->measure, &evals, &out, "the fitted curve is written as CSV",
+    char outbuf[4096];
+    if (parse_options(c, argc, argv, i + 2, &f->settle, &f->measure, &evals, &out, outbuf, sizeof outbuf,
+                      "the fitted curve is written as CSV",
                       err))
         goto done;
     if (read_measurements(f, data, err) != 0) goto done;

@@ -48,6 +48,10 @@ enum { AMPH_FOOT_FRONT = 0, AMPH_FOOT_HIND = 1 };
 
 /// One foot's spec, SI. `foot.X` sets both feet, `foot.front.X` and
 /// `foot.hind.X` one of them.
+/// Longest foot file name, or inline outline ("x y, x y, ..." in mm), kept
+/// for a foot read from one, bytes with the NUL.
+#define AMPH_FOOT_FILE_MAX 2048
+
 typedef struct amph_foot_spec {
     int shape;       ///< amph_foot_shape (amph_outline.h)
     double m;        ///< kg
@@ -102,7 +106,7 @@ typedef struct amph_model {
     /// The outline of a foot whose shape is AMPH_SHAPE_FILE (m, foot frame),
     /// and the file it came from (set with amph_model_set_foot_outline).
     amph_outline foot_outline[2];
-    char foot_file[2][256];
+    char foot_file[2][AMPH_FOOT_FILE_MAX];
     /* water */
     double water_rho;  ///< kg/m^3
     int water_model;   ///< amph_water_model

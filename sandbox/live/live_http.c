@@ -1,0 +1,360 @@
+// SPDX-License-Identifier: MIT
+// amphibox — live mode's HTTP server (libmicrohttpd, a thread per
+// connection): the page, the MJPEG stream and the JSON API (see live.h and
+// the README). Every request must carry the token and name this server in
+// its Host header (and in Origin, when it sends one); bodies are at most
+// 64 KiB; what the page asks of the world runs on the world's thread.
+#include <arpa/inet.h>
+#include <errno.h>
+#include <netinet/in.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+#include <microhttpd.h>
+
+#include "live_internal.h"
+
+/// Largest request body (a command line, a foot outline), bytes.
+#define MAX_BODY (64u << 10)
+/// Most connections at once, and from one address.
+#define MAX_CONNECTIONS 64
+#define MAX_PER_IP 24
+
+/// The page (assets/live/index.html, embedded at build time).
+extern const char amph_live_page[];
+
+struct live_http {
+    struct MHD_Daemon *d;
+    struct amph_live *L;
+    int port;
+    char addr[64];
+    volatile int stopping;
+};
+
+typedef struct request {
+    live_buf body;
+    int too_big;
+} request;
+
+typedef struct stream {
+    live_http *H;
+    live_blob *b;
+    size_t off;
+    char head[128];
+    size_t head_n;
+    unsigned long seq;
+} stream;
+
+static void quiet_log(void *cls, const char *fmt, va_list ap) {
+    (void)cls;
+    (void)fmt;
+    (void)ap;
+}
+
+static enum MHD_Result send_body(struct MHD_Connection *conn, unsigned status, char *body, const char *type) {
+    struct MHD_Response *r = MHD_create_response_from_buffer(strlen(body), body, MHD_RESPMEM_MUST_FREE);
+    if (!r) {
+        free(body);
+        return MHD_NO;
+    }
+    MHD_add_response_header(r, "Content-Type", type);
+    MHD_add_response_header(r, "Cache-Control", "no-store");
+    MHD_add_response_header(r, "X-Content-Type-Options", "nosniff");
+    enum MHD_Result ok = MHD_queue_response(conn, status, r);
+    MHD_destroy_response(r);
+    return ok;
+}
+
+static enum MHD_Result send_error(struct MHD_Connection *conn, unsigned status, const char *msg) {
+    live_buf b;
+    live_buf_init(&b, 4096);
+    live_buf_puts(&b, "{\"ok\":false,\"err\":");
+    live_buf_json(&b, msg);
+    live_buf_puts(&b, "}");
+    return send_body(conn, status, live_buf_take(&b), "application/json");
+}
+
+/* Constant-time comparison of the token. */
+static int token_ok(const char *given, const char *want) {
+    if (!given) return 0;
+    size_t n = strlen(want);
+    if (strlen(given) != n) return 0;
+    unsigned char diff = 0;
+    for (size_t i = 0; i < n; i++) diff |= (unsigned char)(given[i] ^ want[i]);
+    return diff == 0;
+}
+
+/* The Host header names this server: a loopback name, or the address it was
+   bound to (any host when bound to every address). */
+static int host_ok(const live_http *H, const char *host) {
+    if (!host) return 0;
+    char want[96];
+    const char *names[] = {"127.0.0.1", "localhost", "[::1]", H->addr};
+    if (!strcmp(H->addr, "0.0.0.0")) return strchr(host, ':') != NULL;
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
+        snprintf(want, sizeof want, "%s:%d", names[i], H->port);
+        if (!strcasecmp(host, want)) return 1;
+    }
+    return 0;
+}
+
+/* 0 when the request may go on, else an HTTP status and why. */
+static unsigned check(live_http *H, struct MHD_Connection *conn, const char **why) {
+    const char *host = MHD_lookup_connection_value(conn, MHD_HEADER_KIND, "Host");
+    if (!host_ok(H, host)) {
+        *why = "wrong Host header: this server answers to 127.0.0.1 or localhost with its port";
+        return MHD_HTTP_MISDIRECTED_REQUEST;
+    }
+    const char *origin = MHD_lookup_connection_value(conn, MHD_HEADER_KIND, "Origin");
+    if (origin) {
+        char want[160];
+        snprintf(want, sizeof want, "http://%s", host);
+        if (strcasecmp(origin, want) != 0) {
+            *why = "a page from another origin may not use this server";
+            return MHD_HTTP_FORBIDDEN;
+        }
+    }
+    const char *tok = MHD_lookup_connection_value(conn, MHD_GET_ARGUMENT_KIND, "token");
+    if (!tok) tok = MHD_lookup_connection_value(conn, MHD_HEADER_KIND, "X-Amph-Token");
+    if (!token_ok(tok, live_token(H->L))) {
+        *why = tok ? "wrong token: use the URL that live start printed" : "no token: use the URL that live start printed";
+        return MHD_HTTP_FORBIDDEN;
+    }
+    return 0;
+}
+
+/* ---------------------------------------------------------------- stream */
+
+static ssize_t stream_read(void *cls, uint64_t pos, char *buf, size_t max) {
+    (void)pos;
+    stream *st = cls;
+    live_frames *F = live_frames_of(st->H->L);
+    for (;;) {
+        if (st->b) {
+            const size_t total = st->head_n + st->b->n + 2;
+            if (st->off < total) {
+                size_t n = 0;
+                while (n < max && st->off < total) {
+                    size_t k;
+                    if (st->off < st->head_n) {
+                        k = st->head_n - st->off;
+                        if (k > max - n) k = max - n;
+                        memcpy(buf + n, st->head + st->off, k);
+                    } else if (st->off < st->head_n + st->b->n) {
+                        k = st->head_n + st->b->n - st->off;
+                        if (k > max - n) k = max - n;
+                        memcpy(buf + n, st->b->data + (st->off - st->head_n), k);
+                    } else {
+                        k = total - st->off;
+                        if (k > max - n) k = max - n;
+                        memcpy(buf + n, "\r\n" + (st->off - st->head_n - st->b->n), k);
+                    }
+                    n += k;
+                    st->off += k;
+                }
+                return (ssize_t)n;
+            }
+            live_frames_release(F, st->b);
+            st->b = NULL;
+        }
+        if (st->H->stopping) return MHD_CONTENT_READER_END_OF_STREAM;
+        /* the newest frame only: a slow client skips the ones it missed */
+        live_blob *b = live_frames_newest(F, st->seq, 1.0);
+        if (!b) {
+            if (st->H->stopping || F->stop) return MHD_CONTENT_READER_END_OF_STREAM;
+            continue;
+        }
+        st->b = b;
+        st->seq = b->seq;
+        st->off = 0;
+        st->head_n = (size_t)snprintf(st->head, sizeof st->head,
+                                      "--amphframe\r\nContent-Type: image/jpeg\r\nContent-Length: %zu\r\n\r\n", b->n);
+    }
+}
+
+static void stream_free(void *cls) {
+    stream *st = cls;
+    live_frames_release(live_frames_of(st->H->L), st->b);
+    live_clients_add(st->H->L, -1);
+    free(st);
+}
+
+static enum MHD_Result send_stream(live_http *H, struct MHD_Connection *conn) {
+    stream *st = calloc(1, sizeof *st);
+    if (!st) return send_error(conn, MHD_HTTP_INTERNAL_SERVER_ERROR, "out of memory");
+    st->H = H;
+    struct MHD_Response *r = MHD_create_response_from_callback(MHD_SIZE_UNKNOWN, 32 * 1024, stream_read, st, stream_free);
+    if (!r) {
+        free(st);
+        return MHD_NO;
+    }
+    live_clients_add(H->L, +1);
+    MHD_add_response_header(r, "Content-Type", "multipart/x-mixed-replace; boundary=amphframe");
+    MHD_add_response_header(r, "Cache-Control", "no-store");
+    enum MHD_Result ok = MHD_queue_response(conn, MHD_HTTP_OK, r);
+    MHD_destroy_response(r);
+    return ok;
+}
+
+static enum MHD_Result send_frame(live_http *H, struct MHD_Connection *conn) {
+    live_frames *F = live_frames_of(H->L);
+    live_blob *b = live_frames_newest(F, 0, 2.0);
+    if (!b) return send_error(conn, MHD_HTTP_SERVICE_UNAVAILABLE, "no frame yet");
+    struct MHD_Response *r = MHD_create_response_from_buffer(b->n, b->data, MHD_RESPMEM_MUST_COPY);
+    live_frames_release(F, b);
+    if (!r) return MHD_NO;
+    MHD_add_response_header(r, "Content-Type", "image/jpeg");
+    MHD_add_response_header(r, "Cache-Control", "no-store");
+    enum MHD_Result ok = MHD_queue_response(conn, MHD_HTTP_OK, r);
+    MHD_destroy_response(r);
+    return ok;
+}
+
+/* ---------------------------------------------------------------- routes */
+
+static int foot_arg(struct MHD_Connection *conn, int both_ok) {
+    const char *f = MHD_lookup_connection_value(conn, MHD_GET_ARGUMENT_KIND, "foot");
+    if (!f || !strcmp(f, "front")) return 0;
+    if (!strcmp(f, "hind")) return 1;
+    if (both_ok && !strcmp(f, "both")) return -1;
+    return -2;
+}
+
+static enum MHD_Result job(live_http *H, struct MHD_Connection *conn, live_job_kind kind, const char *text, int foot,
+                           const char *type) {
+    char *body = NULL;
+    int status = live_run_job(H->L, kind, text, foot, &body);
+    return send_body(conn, (unsigned)status, body, status == 200 ? type : "application/json");
+}
+
+static enum MHD_Result route(live_http *H, struct MHD_Connection *conn, const char *url, int post, request *rq) {
+    const char *json = "application/json";
+    if (!strcmp(url, "/") || !strcmp(url, "/index.html")) {
+        if (post) return send_error(conn, MHD_HTTP_METHOD_NOT_ALLOWED, "GET only");
+        struct MHD_Response *r =
+            MHD_create_response_from_buffer(strlen(amph_live_page), (void *)amph_live_page, MHD_RESPMEM_PERSISTENT);
+        if (!r) return MHD_NO;
+        MHD_add_response_header(r, "Content-Type", "text/html; charset=utf-8");
+        MHD_add_response_header(r, "Cache-Control", "no-store");
+        MHD_add_response_header(r, "Referrer-Policy", "no-referrer");
+        MHD_add_response_header(r, "X-Frame-Options", "DENY");
+        MHD_add_response_header(r, "Content-Security-Policy",
+                                "default-src 'self'; img-src 'self' blob: data:; style-src 'unsafe-inline'; "
+                                "script-src 'unsafe-inline'; connect-src 'self'; frame-ancestors 'none'");
+        enum MHD_Result ok = MHD_queue_response(conn, MHD_HTTP_OK, r);
+        MHD_destroy_response(r);
+        return ok;
+    }
+    if (!strcmp(url, "/stream.mjpg") || !strcmp(url, "/frame.jpg") || !strcmp(url, "/api/state") ||
+        !strcmp(url, "/api/params") || !strcmp(url, "/api/script")) {
+        if (post) return send_error(conn, MHD_HTTP_METHOD_NOT_ALLOWED, "GET only");
+        if (!strcmp(url, "/stream.mjpg")) return send_stream(H, conn);
+        if (!strcmp(url, "/frame.jpg")) return send_frame(H, conn);
+        if (!strcmp(url, "/api/params")) return job(H, conn, LIVE_JOB_PARAMS, NULL, 0, json);
+        if (!strcmp(url, "/api/script")) return job(H, conn, LIVE_JOB_SCRIPT, NULL, 0, "text/plain; charset=utf-8");
+        live_buf b;
+        live_buf_init(&b, 1u << 16);
+        live_state_json(H->L, &b);
+        return send_body(conn, MHD_HTTP_OK, live_buf_take(&b), json);
+    }
+    if (!strcmp(url, "/api/cmd")) {
+        if (!post) return send_error(conn, MHD_HTTP_METHOD_NOT_ALLOWED, "POST a line of commands");
+        const char *text = rq->body.s ? rq->body.s : "";
+        if (strlen(text) != rq->body.n) return send_error(conn, MHD_HTTP_BAD_REQUEST, "the body holds a NUL byte");
+        return job(H, conn, LIVE_JOB_CMD, text, 0, json);
+    }
+    if (!strcmp(url, "/api/foot")) {
+        int foot = foot_arg(conn, post);
+        if (foot == -2) return send_error(conn, MHD_HTTP_BAD_REQUEST, post ? "foot= front, hind or both" : "foot= front or hind");
+        if (!post) return job(H, conn, LIVE_JOB_FOOT_GET, NULL, foot, json);
+        const char *text = rq->body.s ? rq->body.s : "";
+        if (strlen(text) != rq->body.n) return send_error(conn, MHD_HTTP_BAD_REQUEST, "the body holds a NUL byte");
+        return job(H, conn, LIVE_JOB_FOOT_SET, text, foot, json);
+    }
+    return send_error(conn, MHD_HTTP_NOT_FOUND, "no such page");
+}
+
+static enum MHD_Result handler(void *cls, struct MHD_Connection *conn, const char *url, const char *method,
+                               const char *version, const char *upload, size_t *upload_size, void **con_cls) {
+    (void)version;
+    live_http *H = cls;
+    request *rq = *con_cls;
+    const int post = !strcmp(method, "POST");
+    if (!rq) {
+        if (!post && strcmp(method, "GET") && strcmp(method, "HEAD"))
+            return send_error(conn, MHD_HTTP_METHOD_NOT_ALLOWED, "GET or POST only");
+        const char *why = "";
+        unsigned st = check(H, conn, &why);
+        if (st) return send_error(conn, st, why);
+        rq = calloc(1, sizeof *rq);
+        if (!rq) return MHD_NO;
+        live_buf_init(&rq->body, MAX_BODY + 1);
+        *con_cls = rq;
+        if (post) return MHD_YES; /* the body comes next */
+    }
+    if (post && *upload_size) {
+        if (!rq->too_big) {
+            live_buf_add(&rq->body, upload, *upload_size);
+            if (rq->body.failed) rq->too_big = 1;
+        }
+        *upload_size = 0;
+        return MHD_YES;
+    }
+    if (rq->too_big) return send_error(conn, MHD_HTTP_CONTENT_TOO_LARGE, "the body is larger than 64 KiB");
+    if (H->stopping) return send_error(conn, MHD_HTTP_SERVICE_UNAVAILABLE, "live mode is stopping");
+    return route(H, conn, url, post, rq);
+}
+
+static void completed(void *cls, struct MHD_Connection *conn, void **con_cls, enum MHD_RequestTerminationCode toe) {
+    (void)cls;
+    (void)conn;
+    (void)toe;
+    request *rq = *con_cls;
+    if (!rq) return;
+    live_buf_free(&rq->body);
+    free(rq);
+    *con_cls = NULL;
+}
+
+int live_http_start(live_http **out, struct amph_live *L, const char *addr, int port, amph_err *err) {
+    *out = NULL;
+    struct sockaddr_in sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sin_family = AF_INET;
+    sa.sin_port = htons((uint16_t)port);
+    if (inet_pton(AF_INET, addr, &sa.sin_addr) != 1)
+        return amph_errf(err, "bind: '%s' is not an IPv4 address (for example 127.0.0.1, or 0.0.0.0 for every one)",
+                         addr);
+    live_http *H = calloc(1, sizeof *H);
+    if (!H) return amph_errf(err, "out of memory");
+    H->L = L;
+    snprintf(H->addr, sizeof H->addr, "%s", addr);
+    errno = 0;
+    H->d = MHD_start_daemon(MHD_USE_THREAD_PER_CONNECTION | MHD_USE_INTERNAL_POLLING_THREAD | MHD_USE_ERROR_LOG,
+                            (uint16_t)port, NULL, NULL, handler, H, MHD_OPTION_SOCK_ADDR, (struct sockaddr *)&sa,
+                            MHD_OPTION_CONNECTION_LIMIT, (unsigned)MAX_CONNECTIONS, MHD_OPTION_PER_IP_CONNECTION_LIMIT,
+                            (unsigned)MAX_PER_IP, MHD_OPTION_CONNECTION_TIMEOUT, (unsigned)60,
+                            MHD_OPTION_NOTIFY_COMPLETED, completed, NULL, MHD_OPTION_EXTERNAL_LOGGER, quiet_log, NULL,
+                            MHD_OPTION_END);
+    if (!H->d) {
+        int e = errno;
+        free(H);
+        return amph_errf(err, "cannot listen on %s:%d: %s", addr, port, e ? strerror(e) : "refused");
+    }
+    const union MHD_DaemonInfo *info = MHD_get_daemon_info(H->d, MHD_DAEMON_INFO_BIND_PORT);
+    H->port = info ? info->port : port;
+    *out = H;
+    return 0;
+}
+
+int live_http_port(const live_http *h) { return h ? h->port : 0; }
+
+void live_http_stop(live_http *h) {
+    if (!h) return;
+    h->stopping = 1;
+    MHD_stop_daemon(h->d);
+    free(h);
+}

@@ -96,6 +96,14 @@ if(AMPHIBOX_RENDER)
   set_tests_properties(render film PROPERTIES TIMEOUT 300
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
 
+  # live mode in process: the server, its refusals, the replayed log
+  add_executable(amph_live_tests runner.c test_live.c)
+  target_compile_options(amph_live_tests PRIVATE ${AMPH_WARNINGS})
+  target_link_libraries(amph_live_tests PRIVATE amph_app)
+  add_test(NAME live COMMAND amph_live_tests live.)
+  set_tests_properties(live PROPERTIES TIMEOUT 300
+    ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+
   add_executable(amph_bench_render bench_render.c)
   target_compile_options(amph_bench_render PRIVATE ${AMPH_WARNINGS})
   target_link_libraries(amph_bench_render PRIVATE amph_film)

@@ -75,6 +75,7 @@ struct amph_console {
     int run_open;
     size_t run_begun;     ///< modules whose run_begin ran
     int run_planned;      ///< 1: of a known length (progress, Ctrl-C); 0: open-ended
+    int top_depth;        ///< the depth of commands given at the top (1; deeper for forwarded ones)
 };
 
 /* ---------------------------------------------------------------- life */
@@ -89,6 +90,7 @@ amph_console *amph_console_create(FILE *out, FILE *errout) {
     c->cm_stale = 1;
     c->max_sim_seconds = INFINITY;
     c->writes_allowed = 1;
+    c->top_depth = 1;
     amph_err err;
     if (!(c->meter = amph_meter_create(&err)) || amph_console_core_register(c, &err) != 0 || amph_sweep_register(c, &err) != 0 ||
         amph_trace_cmd_register(c, &err) != 0) {
@@ -814,12 +816,20 @@ static int edit_distance(const char *a, const char *b) {
     return row[lb];
 }
 
+static size_t common_start(const char *a, const char *b) {
+    size_t n = 0;
+    while (a[n] && a[n] == b[n]) n++;
+    return n;
+}
+
 static void consider(const char *word, const char *name, const char **best, int *best_d) {
     size_t wl = strlen(word);
     int d = edit_distance(word, name);
     /* A name that word begins (motor.om -> motor.omega) is as near as one edit. */
     if (wl >= 3 && strncmp(name, word, wl) == 0 && d > 1) d = 1;
-    if (d < *best_d) {
+    /* a tie goes to the name that shares the longer start with word
+       (swep: sweep before step) */
+    if (d < *best_d || (d == *best_d && *best && common_start(word, name) > common_start(word, *best))) {
         *best_d = d;
         *best = name;
     }
@@ -924,7 +934,7 @@ static int dispatch(amph_console *c, const frame *f, const amph_words *w) {
     }
     int nargs = argc - 1;
     /* live mode: a command given on another thread runs on the world's */
-    if (c->forward && c->depth == 1) {
+    if (c->forward && c->depth == c->top_depth) {
         int frc = 0;
         if (c->forward(c->forward_ctx, argc, argv, &frc)) return frc < 0 ? AMPH_CONSOLE_REPORTED : 0;
     }
@@ -933,7 +943,7 @@ static int dispatch(amph_console *c, const frame *f, const amph_words *w) {
         return -1;
     }
     int rc = run_command(c, f, w, cmd, argc, argv, nargs);
-    if (c->done && c->depth == 1) c->done(c->hook_ctx, argc, argv, rc);
+    if (c->done && c->depth == c->top_depth) c->done(c->hook_ctx, argc, argv, rc);
     return rc;
 }
 
@@ -1025,6 +1035,16 @@ int amph_console_exec(amph_console *c, const char *text, const char *where) {
     int rc = exec_frame(c, &c->frames[c->depth - 1], text);
     pop_frame(c);
     return rc < 0 ? -1 : 0;
+}
+
+int amph_console_exec_forwarded(amph_console *c, const char *text, const char *where) {
+    /* the thread that forwarded it waits inside its own text: this one's
+       commands are the top ones now */
+    const int saved = c->top_depth;
+    c->top_depth = c->depth + 1;
+    int rc = amph_console_exec(c, text, where);
+    c->top_depth = saved;
+    return rc;
 }
 
 /// Reads a whole script (regular file or pipe, without NUL bytes). *missing is

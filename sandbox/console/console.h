@@ -341,6 +341,10 @@ void *amph_console_module_ctx(const amph_console *c, const char *name);
 
 /* ---------------------------------------------------------------- live mode */
 
+/// Runs text handed over by a forwarder (below) as commands given at the top,
+/// while the thread that gave them waits inside its own text.
+int amph_console_exec_forwarded(amph_console *c, const char *text, const char *where);
+
 /// Offered each command given at the top of a text (not those inside a
 /// sourced file): returns 1 when it took the command (run elsewhere, its
 /// result in *rc, negative when that failed and was reported), 0 to run it

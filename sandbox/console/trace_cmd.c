@@ -33,6 +33,7 @@ typedef struct tracer {
     int oneshot;         /* `trace FILE SECONDS`: its provenance is its first line */
     size_t mark;         /* the console's record where `trace start` came */
     char args[64];       /* " rate HZ" as given, or "" */
+    char given[4096];    /* the path as the command gave it (its provenance names it so) */
     char buf[TRACE_BUF];
 } tracer;
 
@@ -149,7 +150,7 @@ static int finish_trace(amph_console *c, tracer *tr, char *note, size_t cap, amp
     }
     if (!tr->oneshot) {
         char start[4200], prov[12288];
-        snprintf(start, sizeof start, "trace start %s%s; ", tr->path, tr->args);
+        snprintf(start, sizeof start, "trace start %s%s; ", tr->given, tr->args);
         if (amph_console_provenance_at(c, tr->mark, start, "trace stop", prov, sizeof prov) == 0 &&
             (put(tr, "# ", 2, err) != 0 || put(tr, prov, strlen(prov), err) != 0 || put(tr, "\n", 1, err) != 0)) {
             discard(tr);
@@ -205,6 +206,8 @@ static int trace_start(amph_console *c, const char *path, double rate, const cha
     tracer *tr = tracer_of(c);
     if (tr->on) return amph_errf(err, "a trace is already being written to %s (trace stop first)", tr->path);
     char where[4096];
+    if (strlen(path) >= sizeof tr->given) return amph_errf(err, "the path is too long");
+    snprintf(tr->given, sizeof tr->given, "%s", path);
     if (amph_console_output_path(c, path, where, sizeof where, err) != 0) return -1;
     path = where;
     if (amph_output_check_extension(path, ".csv", "a trace is written as CSV", err) != 0) return -1;

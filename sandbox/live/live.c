@@ -382,7 +382,7 @@ static void run_job(amph_live *L, live_job *j) {
     int ok = 0;
     switch (j->kind) {
     case JOB_FORWARD:
-        j->rc = amph_console_exec(L->c, j->text, "repl");
+        j->rc = amph_console_exec_forwarded(L->c, j->text, "repl");
         break;
     case LIVE_JOB_CMD: j->body = page_exec(L, j->text, &ok); break;
     case LIVE_JOB_PARAMS: j->body = params_json(L); break;

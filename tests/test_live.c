@@ -1,0 +1,266 @@
+// SPDX-License-Identifier: MIT
+// Live mode, in process: a console with the film and live mode serves on a
+// free loopback port; a plain-socket HTTP client checks the token, Host and
+// Origin rules, bad requests and a client that leaves mid-frame (the world
+// goes on stepping and the console goes on answering), and that the log of
+// a session, replayed as a script in a fresh console, writes the same trace
+// byte for byte.
+#include <arpa/inet.h>
+#include <errno.h>
+#include <netinet/in.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "app.h"
+#include "console.h"
+#include "ensure.h"
+
+typedef struct server {
+    amph_console *c;
+    FILE *out;
+    char *outbuf;
+    size_t outn;
+    int port;
+    char token[64];
+} server;
+
+static void nap(double s) {
+    struct timespec ts = {(time_t)s, (long)((s - (double)(time_t)s) * 1e9)};
+    nanosleep(&ts, NULL);
+}
+
+static int start(server *sv) {
+    memset(sv, 0, sizeof *sv);
+    sv->out = open_memstream(&sv->outbuf, &sv->outn);
+    amph_err err = {{0}};
+    sv->c = amph_app_console_create(sv->out, stderr, &err);
+    if (!sv->c) return -1;
+    if (amph_console_exec(sv->c, "live start 0", "-c") != 0) return -1;
+    fflush(sv->out);
+    const char *u = strstr(sv->outbuf, "http://127.0.0.1:");
+    if (!u || sscanf(u, "http://127.0.0.1:%d/?token=%63s", &sv->port, sv->token) != 2) return -1;
+    return 0;
+}
+
+static void stop(server *sv) {
+    if (sv->c) {
+        amph_err e;
+        (void)amph_console_finish(sv->c, &e);
+        amph_console_destroy(sv->c);
+    }
+    if (sv->out) fclose(sv->out);
+    free(sv->outbuf);
+}
+
+/* Sends raw bytes; returns the whole answer (malloc'd) or NULL. */
+static char *raw(int port, const char *req, size_t reqlen, size_t *got) {
+    int fd = socket(AF_INET, SOCK_STREAM, 0);
+    struct sockaddr_in sa = {0};
+    sa.sin_family = AF_INET;
+    sa.sin_port = htons((uint16_t)port);
+    sa.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    if (fd < 0 || connect(fd, (struct sockaddr *)&sa, sizeof sa) != 0) {
+        if (fd >= 0) close(fd);
+        return NULL;
+    }
+    struct timeval tv = {10, 0};
+    setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+    size_t off = 0;
+    while (off < reqlen) {
+        ssize_t n = send(fd, req + off, reqlen - off, MSG_NOSIGNAL);
+        if (n <= 0) break;
+        off += (size_t)n;
+    }
+    shutdown(fd, SHUT_WR);
+    size_t cap = 1 << 16, n = 0;
+    char *buf = malloc(cap);
+    for (;;) {
+        if (n + 1 >= cap) buf = realloc(buf, cap *= 2);
+        ssize_t k = recv(fd, buf + n, cap - 1 - n, 0);
+        if (k <= 0) break;
+        n += (size_t)k;
+    }
+    buf[n] = '\0';
+    close(fd);
+    if (got) *got = n;
+    return buf;
+}
+
+/* One request; the status, and the body into *body (malloc'd, may be NULL). */
+static int request(const server *sv, const char *method, const char *path, const char *host, const char *origin,
+                   int with_token, const char *body, char **answer) {
+    char req[1 << 17];
+    char hostbuf[64];
+    if (!host) {
+        snprintf(hostbuf, sizeof hostbuf, "127.0.0.1:%d", sv->port);
+        host = hostbuf;
+    }
+    const size_t blen = body ? strlen(body) : 0;
+    int w = snprintf(req, sizeof req, "%s %s%s%s HTTP/1.1\r\nHost: %s\r\n%s%s%sConnection: close\r\nContent-Length: %zu\r\n\r\n%s",
+                     method, path, with_token ? (strchr(path, '?') ? "&token=" : "?token=") : "",
+                     with_token ? sv->token : "", host, origin ? "Origin: " : "", origin ? origin : "", origin ? "\r\n" : "",
+                     blen, body ? body : "");
+    char *r = raw(sv->port, req, (size_t)w, NULL);
+    int status = -1;
+    if (r) sscanf(r, "HTTP/1.%*d %d", &status);
+    if (answer) {
+        char *b = r ? strstr(r, "\r\n\r\n") : NULL;
+        *answer = b ? strdup(b + 4) : NULL;
+    }
+    free(r);
+    return status;
+}
+
+static double sim_time(const server *sv) {
+    char *b = NULL;
+    double t = -1.0;
+    if (request(sv, "GET", "/api/state", NULL, NULL, 1, NULL, &b) == 200 && b) sscanf(b, "{\"t\":%lf", &t);
+    free(b);
+    return t;
+}
+
+AMPH_TEST(live, refuses_what_it_must_and_keeps_running) {
+    server sv;
+    ENSURE(start(&sv) == 0);
+    char *b = NULL;
+    char origin[64];
+    snprintf(origin, sizeof origin, "http://127.0.0.1:%d", sv.port);
+    /* the page with the token; refused without it, with a wrong one, from another host or origin */
+    ENSURE(request(&sv, "GET", "/", NULL, NULL, 1, NULL, &b) == 200);
+    ENSURE(b && strstr(b, "<html") != NULL);
+    free(b);
+    ENSURE(request(&sv, "GET", "/", NULL, NULL, 0, NULL, NULL) == 403);
+    ENSURE(request(&sv, "GET", "/api/state?token=0123456789abcdef0123456789abcdef", NULL, NULL, 0, NULL, NULL) == 403);
+    ENSURE(request(&sv, "GET", "/api/state", "evil.example:80", NULL, 1, NULL, NULL) == 421);
+    ENSURE(request(&sv, "POST", "/api/cmd", NULL, "http://evil.example", 1, "set motor.omega 5", NULL) == 403);
+    ENSURE(request(&sv, "POST", "/api/cmd", NULL, origin, 1, "set motor.omega 20", &b) == 200);
+    ENSURE(b && strstr(b, "\"ok\":true"));
+    free(b);
+    /* the page may not quit, change live.* or read files */
+    ENSURE(request(&sv, "POST", "/api/cmd", NULL, NULL, 1, "quit", &b) == 200);
+    ENSURE(b && strstr(b, "\"ok\":false") && strstr(b, "not from the page"));
+    free(b);
+    ENSURE(request(&sv, "POST", "/api/cmd", NULL, NULL, 1, "set live.allow_files 1", &b) == 200);
+    ENSURE(b && strstr(b, "\"ok\":false") && strstr(b, "at the console"));
+    free(b);
+    ENSURE(request(&sv, "POST", "/api/cmd", NULL, NULL, 1, "snapshot x.png", &b) == 200);
+    ENSURE(b && strstr(b, "\"ok\":false") && strstr(b, "live.allow_files"));
+    free(b);
+    ENSURE(request(&sv, "POST", "/api/cmd", NULL, NULL, 1, "source /etc/passwd", &b) == 200);
+    ENSURE(b && strstr(b, "\"ok\":false") && !strstr(b, "root:"));
+    free(b);
+    /* bad requests: unknown path, wrong method, a body over 64 KiB, bytes that are not HTTP */
+    ENSURE(request(&sv, "GET", "/nothing", NULL, NULL, 1, NULL, NULL) == 404);
+    ENSURE(request(&sv, "GET", "/api/cmd", NULL, NULL, 1, NULL, NULL) == 405);
+    char *big = malloc(70000);
+    memset(big, 'x', 69999);
+    big[69999] = '\0';
+    ENSURE(request(&sv, "POST", "/api/cmd", NULL, NULL, 1, big, NULL) == 413);
+    free(big);
+    size_t n;
+    char *junk = raw(sv.port, "\x01\x02 garbage\r\n\r\n", 14, &n);
+    ENSURE(junk == NULL || strncmp(junk, "HTTP/1.1 200", 12) != 0);
+    free(junk);
+    /* a client that reads half a frame and leaves */
+    {
+        char req[256];
+        int w = snprintf(req, sizeof req, "GET /stream.mjpg?token=%s HTTP/1.1\r\nHost: 127.0.0.1:%d\r\n\r\n", sv.token,
+                         sv.port);
+        int fd = socket(AF_INET, SOCK_STREAM, 0);
+        struct sockaddr_in sa = {0};
+        sa.sin_family = AF_INET;
+        sa.sin_port = htons((uint16_t)sv.port);
+        sa.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+        ENSURE(connect(fd, (struct sockaddr *)&sa, sizeof sa) == 0);
+        ENSURE(send(fd, req, (size_t)w, MSG_NOSIGNAL) == w);
+        char part[2000];
+        ssize_t k = recv(fd, part, sizeof part - 1, MSG_WAITALL);
+        ENSURE(k > 200);
+        part[k] = '\0';
+        ENSURE(strstr(part, "multipart/x-mixed-replace") && strstr(part, "--amphframe"));
+        close(fd);
+    }
+    /* the world still steps in about real time, and the console still answers */
+    double t0 = sim_time(&sv);
+    nap(0.6);
+    double t1 = sim_time(&sv);
+    ENSURE(t0 >= 0.0 && t1 - t0 > 0.3 && t1 - t0 < 1.5);
+    fflush(sv.out);
+    size_t before = sv.outn;
+    ENSURE(amph_console_exec(sv.c, "get motor.omega", "repl") == 0);
+    fflush(sv.out);
+    ENSURE(strstr(sv.outbuf + before, "motor.omega 20 rad/s") != NULL);
+    ENSURE(amph_console_exec(sv.c, "live stop", "repl") == 0);
+    stop(&sv);
+}
+
+static char *slurp(const char *path, size_t *n) {
+    FILE *f = fopen(path, "rb");
+    if (!f) return NULL;
+    fseek(f, 0, SEEK_END);
+    long len = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    char *s = malloc((size_t)len + 1);
+    *n = fread(s, 1, (size_t)len, f);
+    s[*n] = '\0';
+    fclose(f);
+    return s;
+}
+
+AMPH_TEST(live, log_replayed_makes_the_same_trace) {
+    char dir[] = "/tmp/amph-live-XXXXXX";
+    ENSURE(mkdtemp(dir) != NULL);
+    char cwd[4096];
+    ENSURE(getcwd(cwd, sizeof cwd) != NULL);
+    ENSURE(chdir(dir) == 0);
+    server sv;
+    ENSURE(start(&sv) == 0);
+    char *b = NULL;
+    /* files from the page only once the console allows them, under live-out/ */
+    ENSURE(amph_console_exec(sv.c, "set live.allow_files 1", "repl") == 0);
+    /* a foot drawn on the page rebuilds the world (t = 0 again) */
+    ENSURE(request(&sv, "POST", "/api/foot?foot=hind", NULL, NULL, 1, "0 -10\n6 -10\n6 10\n0 10\n0 -10\n", &b) == 200);
+    ENSURE(b && strstr(b, "\"ok\":true") && strstr(b, "world rebuilt"));
+    free(b);
+    nap(0.2);
+    ENSURE(request(&sv, "POST", "/api/cmd", NULL, NULL, 1, "trace start t.csv", &b) == 200);
+    ENSURE(b && strstr(b, "\"ok\":true"));
+    free(b);
+    nap(0.4);
+    ENSURE(request(&sv, "POST", "/api/cmd", NULL, NULL, 1, "set motor.omega 20", NULL) == 200);
+    nap(0.4);
+    ENSURE(amph_console_exec(sv.c, "set motor.omega 30", "repl") == 0);
+    nap(0.3);
+    ENSURE(request(&sv, "POST", "/api/cmd", NULL, NULL, 1, "trace stop", NULL) == 200);
+    char *script = NULL;
+    ENSURE(request(&sv, "GET", "/api/script", NULL, NULL, 1, NULL, &script) == 200);
+    ENSURE(script && strstr(script, "trace start t.csv") && strstr(script, "foot.hind.shape"));
+    ENSURE(amph_console_exec(sv.c, "get foot.hind.shape", "repl") == 0);
+    fflush(sv.out);
+    ENSURE(strstr(sv.outbuf, "0 -10, 6 -10, 6 10, 0 10") != NULL);
+    ENSURE(amph_console_exec(sv.c, "live stop", "repl") == 0);
+    stop(&sv);
+    /* the same commands at the same steps, as a script in a fresh console */
+    amph_err err = {{0}};
+    amph_console *c = amph_app_console_create(NULL, NULL, &err);
+    ENSURE(c != NULL);
+    ENSURE(amph_console_exec(c, script, "live.amph") == 0);
+    amph_console_destroy(c);
+    size_t na = 0, nb = 0;
+    char *a = slurp("live-out/t.csv", &na), *r = slurp("t.csv", &nb);
+    ENSURE(a && r && na > 1000);
+    ENSURE(na == nb && memcmp(a, r, na) == 0);
+    free(a);
+    free(r);
+    free(script);
+    unlink("live-out/t.csv");
+    rmdir("live-out");
+    unlink("t.csv");
+    ENSURE(chdir(cwd) == 0);
+    ENSURE(rmdir(dir) == 0);
+}

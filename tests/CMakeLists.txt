@@ -104,6 +104,16 @@ if(AMPHIBOX_RENDER)
   set_tests_properties(live PROPERTIES TIMEOUT 300
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
 
+  # live mode through headless Chromium (Selenium): Debian's own python3,
+  # which has python3-selenium; skipped (77) where no browser is installed
+  find_program(AMPH_SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  if(AMPH_SYSTEM_PYTHON3)
+    add_test(NAME live_browser COMMAND ${AMPH_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/live_browser_test.py
+      $<TARGET_FILE:amphibox> ${PROJECT_BINARY_DIR}/live_page.png)
+    set_tests_properties(live_browser PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
+      ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+  endif()
+
   add_executable(amph_bench_render bench_render.c)
   target_compile_options(amph_bench_render PRIVATE ${AMPH_WARNINGS})
   target_link_libraries(amph_bench_render PRIVATE amph_film)

@@ -77,7 +77,7 @@ static const amph_param k_params[] = {
     /* feet: each row three times, both feet (foot.X), front, hind */
     FOOT_ENUM(shape, AMPH_SHAPE_D, AMPH_FOOT_SHAPE_CHOICES, AMPH_SHAPE_COUNT, 1,
               "outline: d (the paper's D, flat face backward), d_reversed, rect, wedge_fwd, wedge_back, ellipse, plate, "
-              "or a .foot file"),
+              "a .foot file, or an outline \"x y, x y, ...\" in mm"),
     FOOT_REAL(m, "kg", 0.4e-3, 1e-7, 1.0, 1, "mass m_f = m_h (Table 1)"),
     FOOT_REAL(r1, "m", 0.010, 1e-4, 0.02, 1, "half-height of a built-in outline: the D's flat face is 2 r1 (Table 1)"),
     FOOT_REAL(r2, "m", 0.007, 1e-4, 0.02, 1, "bulge of the D forward of its flat face; width of the other built-ins (Table 1)"),

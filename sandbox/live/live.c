@@ -227,7 +227,8 @@ static char *page_exec(amph_live *L, const char *text, int *ok) {
     if (me) fclose(me);
     live_buf b;
     live_buf_init(&b, 1u << 20);
-    live_buf_printf(&b, "{\"ok\":%s,\"out\":", rc == 0 ? "true" : "false");
+    const amph_sim *now = amph_console_sim(L->c);
+    live_buf_printf(&b, "{\"ok\":%s,\"t\":%.6f,\"out\":", rc == 0 ? "true" : "false", now ? amph_sim_time(now) : 0.0);
     live_buf_json(&b, obuf ? obuf : "");
     live_buf_puts(&b, ",\"err\":");
     if (rc != 0 && ebuf && strstr(ebuf, "writing files is turned off")) {

@@ -47,11 +47,12 @@ static int ensure_renderer(amph_renderer **r, amph_gl *gl, const amph_view *v, c
     return amph_renderer_configure(*r, &cfg, err);
 }
 
-static void publish(live_frames *F, unsigned char *jpg, unsigned long n) {
+static void publish(live_frames *F, unsigned char *jpg, unsigned long n, double t) {
     live_blob *b = malloc(sizeof *b + n);
     if (!b) return;
     b->refs = 1; /* the slot's */
     b->n = n;
+    b->t = t;
     memcpy(b->data, jpg, n);
     pthread_mutex_lock(&F->mu);
     b->seq = F->jpg ? F->jpg->seq + 1 : 1;
@@ -142,7 +143,7 @@ static void *draw_main(void *arg) {
             break;
         }
         if (size > jpg_cap) jpg_cap = size;
-        publish(F, jpg, size);
+        publish(F, jpg, size, mine->time);
         window_frames++;
         const double now = amph_clock_seconds();
         pthread_mutex_lock(&F->mu);

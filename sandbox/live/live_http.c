@@ -43,7 +43,7 @@ typedef struct stream {
     live_http *H;
     live_blob *b;
     size_t off;
-    char head[128];
+    char head[192];
     size_t head_n;
     unsigned long seq;
 } stream;
@@ -171,7 +171,9 @@ static ssize_t stream_read(void *cls, uint64_t pos, char *buf, size_t max) {
         st->seq = b->seq;
         st->off = 0;
         st->head_n = (size_t)snprintf(st->head, sizeof st->head,
-                                      "--amphframe\r\nContent-Type: image/jpeg\r\nContent-Length: %zu\r\n\r\n", b->n);
+                                      "--amphframe\r\nContent-Type: image/jpeg\r\nContent-Length: %zu\r\n"
+                                      "X-Sim-Time: %.6f\r\n\r\n",
+                                      b->n, b->t);
     }
 }
 

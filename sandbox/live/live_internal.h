@@ -41,6 +41,7 @@ char *live_buf_take(live_buf *b);
 typedef struct live_blob {
     int refs;            ///< under the frames' lock
     unsigned long seq;   ///< frame number, from 1
+    double t;            ///< s, the simulated time the frame shows
     size_t n;            ///< bytes of JPEG
     unsigned char data[];
 } live_blob;

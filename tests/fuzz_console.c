@@ -8,8 +8,8 @@
 // folder (chdir in, then back: libFuzzer reads its corpus, dictionary and
 // artifact paths relative to where it started, and a crash or timeout
 // artifact goes to an absolute -artifact_prefix, the starting folder unless
-// given), an input whose paths could leave the folder is skipped (see
-// confined()), the folder is emptied after each input and removed at exit.
+// given), an input whose paths could leave the folder, or that names live
+// mode, is skipped (see confined()), the folder is emptied after each input and removed at exit.
 // Standard output (`out -`, `snapshot -`) goes to /dev/null.
 // Build it with -DAMPH_FUZZ=ON and clang (tests/CMakeLists.txt), then e.g.
 //
@@ -47,6 +47,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 /// with '/' ("a/b.csv", and units such as rad/s) are kept. The folder holds
 /// only what the inputs wrote: no symbolic links lead out of it.
 static int confined(const char *text, size_t size) {
+    /* live mode serves on a port and `live wait` waits for Ctrl-C: it has
+       tests of its own (test_live.c, live_browser_test.py) */
+    for (size_t i = 0; i + 4 <= size; i++)
+        if (!memcmp(text + i, "live", 4)) return 0;
     for (size_t i = 0; i < size; i++) {
         if (text[i] == '.' && i + 1 < size && text[i + 1] == '.') return 0;
         if (text[i] == '/') {

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // amphibox — the film's commands in a build without a renderer
-// (AMPHIBOX_RENDER=OFF): `snapshot`, `record`, `caption`, `live`, `pause` and `resume` exist, so that help lists
+// (AMPHIBOX_RENDER=OFF): `snapshot`, `record`, `caption`, `side`, `live`, `pause` and `resume` exist, so that help lists
 // them and a script that films stops with a message saying why, instead of
 // "unknown command".
 #include "app.h"
@@ -20,6 +20,8 @@ static const amph_command k_no_film[] = {
      cmd_no_renderer},
     {"caption", "[TEXT...]", "show TEXT on the stills and clips that follow (not in this build: no renderer)", 0, -1,
      AMPH_ARG_NONE, cmd_no_renderer},
+    {"side", "FILE.mp4|FILE.png SECONDS [settle S] [stack|grid] CASE...",
+     "film two to four worlds side by side (not in this build: no renderer)", 2, -1, AMPH_ARG_FILE, cmd_no_renderer},
     {"live", "start [PORT] [bind ADDR] [dir DIR] | stop | status | wait",
      "run the world in real time behind a web page (not in this build: no renderer)", 1, 6, AMPH_ARG_NONE,
      cmd_no_renderer},

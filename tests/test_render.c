@@ -501,6 +501,61 @@ static int64_t ns_seek_cb(void *ctx, int64_t off, int whence) {
     return ns->pos;
 }
 
+AMPH_TEST(render, yuv420_in_c_matches_libswscale) {
+    /* The converter clips use on a CPU (amph_rgba_to_yuv420) against
+       libswscale's conversion of the same drawn frame (BT.709, limited
+       range): every luma byte within 1 level (rounding), chroma (a 2 x 2 mean
+       against swscale's bilinear filter) within 1 level on average; the
+       flat sky gives the formula's values. */
+    amph_scene *s = known_scene();
+    amph_render_config c = fixed_camera(640, 360);
+    amph_err err = {{0}};
+    amph_gl *gl = NULL;
+    amph_renderer *r = NULL;
+    ENSURE(gl_open(&gl, c.platform, &err) == 0 && amph_renderer_open(&r, gl, &c, &err) == 0);
+    ENSURE(amph_renderer_draw(r, s, &err) == 0);
+    const size_t npx = 640 * 360;
+    uint8_t *rgba = malloc(npx * 4);
+    ENSURE(rgba != NULL);
+    ENSURE(amph_renderer_read_rgba(r, rgba, 640 * 4, &err) == 0);
+    amph_mp4 *v = NULL;
+    amph_mp4_config mc = amph_mp4_config_default(640, 360, 30);
+    null_sink_ctx ns = {0};
+    ENSURE(amph_mp4_open_sink(&v, (amph_sink){ns_write_cb, ns_seek_cb, NULL, NULL, &ns}, &mc, &err) == 0);
+    amph_yuv_frame ref, mine;
+    ENSURE(amph_yuv_frame_alloc(&ref, 640, 360, &err) == 0 && amph_yuv_frame_alloc(&mine, 640, 360, &err) == 0);
+    ENSURE(amph_mp4_convert(v, rgba, 640 * 4, &ref, &err) == 0);
+    amph_rgba_to_yuv420(rgba, 640 * 4, 640, 360, mine.plane, mine.stride);
+    int ymax = 0;
+    for (int y = 0; y < 360; y++)
+        for (int x = 0; x < 640; x++) {
+            int d = abs((int)mine.plane[0][(size_t)y * mine.stride[0] + (size_t)x] -
+                        (int)ref.plane[0][(size_t)y * ref.stride[0] + (size_t)x]);
+            if (d > ymax) ymax = d;
+        }
+    double csum = 0.0;
+    for (int p = 1; p <= 2; p++)
+        for (int y = 0; y < 180; y++)
+            for (int x = 0; x < 320; x++)
+                csum += abs((int)mine.plane[p][(size_t)y * mine.stride[p] + (size_t)x] -
+                            (int)ref.plane[p][(size_t)y * ref.stride[p] + (size_t)x]);
+    const double cmean = csum / (2.0 * 320 * 180);
+    fprintf(stderr, "  C converter against libswscale: luma max diff %d, chroma mean diff %.3f\n", ymax, cmean);
+    ENSURE(ymax <= 1);
+    ENSURE(cmean <= 1.0);
+    const double R = 204 / 255.0, G = 230 / 255.0, B = 1.0, Yp = 0.2126 * R + 0.7152 * G + 0.0722 * B;
+    ENSURE_NEAR(mine.plane[0][0], 16.0 + 219.0 * Yp, 0.5 + 1e-9);
+    ENSURE_NEAR(mine.plane[1][0], 128.0 + 224.0 * (B - Yp) / 1.8556, 0.5 + 1e-9);
+    ENSURE_NEAR(mine.plane[2][0], 128.0 + 224.0 * (R - Yp) / 1.5748, 0.5 + 1e-9);
+    amph_yuv_frame_free(&ref);
+    amph_yuv_frame_free(&mine);
+    amph_mp4_abort(v);
+    free(rgba);
+    amph_renderer_close(r);
+    amph_gl_close(gl);
+    amph_scene_destroy(s);
+}
+
 AMPH_TEST(render, yuv420_on_the_gpu_matches_libswscale) {
     /* The shader pass that converts a frame to yuv420p on a GPU, checked
        against libswscale's conversion of the same frame read back as RGBA

@@ -86,6 +86,15 @@ void amph_yuv_frame_free(amph_yuv_frame *f);
 /// threads must not convert at once.
 int amph_mp4_convert(amph_mp4 *v, const uint8_t *rgba, size_t stride, amph_yuv_frame *f, amph_err *err);
 
+/// Converts an RGBA8 frame (full range) to yuv420p planes (BT.709, limited
+/// range) in plain C: luma per pixel, chroma from the mean of each 2 x 2
+/// block, 16-bit fixed point rounded to nearest. Within one level of
+/// libswscale's luma everywhere and of its chroma on average (its bilinear
+/// filter differs at edges), for a third of its time; amph_mp4_push_rgba
+/// uses it. width and height even.
+void amph_rgba_to_yuv420(const uint8_t *rgba, size_t stride, int width, int height, uint8_t *const plane[3],
+                         const int plane_stride[3]);
+
 /// Encodes a picture made by amph_mp4_convert (copied: f may be reused at
 /// once); pts and failures as amph_mp4_push_rgba.
 int amph_mp4_push_yuv(amph_mp4 *v, const amph_yuv_frame *f, amph_err *err);

@@ -8,6 +8,7 @@
 #include <arpa/inet.h>
 #include <errno.h>
 #include <netinet/in.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -195,6 +196,49 @@ AMPH_TEST(live, refuses_what_it_must_and_keeps_running) {
     ENSURE(amph_console_exec(sv.c, "get motor.omega", "repl") == 0);
     fflush(sv.out);
     ENSURE(strstr(sv.outbuf + before, "motor.omega 20 rad/s") != NULL);
+    ENSURE(amph_console_exec(sv.c, "live stop", "repl") == 0);
+    stop(&sv);
+}
+
+typedef struct flood_arg {
+    const server *sv;
+    int status;
+} flood_arg;
+
+static void *flood_one(void *p) {
+    flood_arg *a = p;
+    a->status = request(a->sv, "POST", "/api/cmd", NULL, NULL, 1, "step 100000", NULL);
+    return NULL;
+}
+
+AMPH_TEST(live, a_flood_of_commands_is_refused_in_part) {
+    /* 38 slow commands at once (fewer than the 40 connections one address may
+       hold), each 100 s of simulation: 32 wait (one more may be running),
+       the rest get 429, and the world and the console come through */
+    server sv;
+    ENSURE(start(&sv) == 0);
+    enum { N = 38 };
+    pthread_t th[N];
+    flood_arg args[N];
+    for (int i = 0; i < N; i++) {
+        args[i].sv = &sv;
+        args[i].status = 0;
+        ENSURE(pthread_create(&th[i], NULL, flood_one, &args[i]) == 0);
+    }
+    int ok = 0, refused = 0, late = 0;
+    for (int i = 0; i < N; i++) {
+        pthread_join(th[i], NULL);
+        ok += args[i].status == 200;
+        refused += args[i].status == 429;
+        late += args[i].status == 504; /* still running after 30 s (a slow sanitizer build) */
+    }
+    fprintf(stderr, "  flood: %d answered, %d refused (429), %d late (504)\n", ok, refused, late);
+    ENSURE(ok + refused + late == N);
+    ENSURE(refused >= 1 && ok + late >= 32);
+    const double t0 = sim_time(&sv);
+    nap(0.3);
+    ENSURE(sim_time(&sv) > t0);
+    ENSURE(amph_console_exec(sv.c, "get motor.omega", "repl") == 0);
     ENSURE(amph_console_exec(sv.c, "live stop", "repl") == 0);
     stop(&sv);
 }

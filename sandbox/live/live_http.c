@@ -21,7 +21,7 @@
 #define MAX_BODY (64u << 10)
 /// Most connections at once, and from one address.
 #define MAX_CONNECTIONS 64
-#define MAX_PER_IP 24
+#define MAX_PER_IP 40
 
 /// The page (assets/live/index.html, embedded at build time).
 extern const char amph_live_page[];

@@ -69,7 +69,7 @@ static char *raw(int port, const char *req, size_t reqlen, size_t *got) {
         if (fd >= 0) close(fd);
         return NULL;
     }
-    struct timeval tv = {10, 0};
+    struct timeval tv = {60, 0}; /* past the server's 30 s wait for a command */
     setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
     size_t off = 0;
     while (off < reqlen) {
@@ -207,13 +207,13 @@ typedef struct flood_arg {
 
 static void *flood_one(void *p) {
     flood_arg *a = p;
-    a->status = request(a->sv, "POST", "/api/cmd", NULL, NULL, 1, "step 100000", NULL);
+    a->status = request(a->sv, "POST", "/api/cmd", NULL, NULL, 1, "step 30000", NULL);
     return NULL;
 }
 
 AMPH_TEST(live, a_flood_of_commands_is_refused_in_part) {
     /* 38 slow commands at once (fewer than the 40 connections one address may
-       hold), each 100 s of simulation: 32 wait (one more may be running),
+       hold), each 30 s of simulation: 32 wait (one more may be running),
        the rest get 429, and the world and the console come through */
     server sv;
     ENSURE(start(&sv) == 0);

@@ -574,39 +574,48 @@ int amph_console_provenance_at(amph_console *c, size_t mark, const char *insert,
     return 0;
 }
 
-int amph_console_command_text(int argc, char *const *argv, char *buf, size_t cap) {
+/* The words of a command as console text: a word holding blanks, ';', '#'
+   or '"' (or none) in double quotes, with \" and \\ inside them; for the
+   shell (shell 1) each of those quotes and backslashes takes one more
+   backslash, as in amphibox -c "...". Console text cannot hold a line
+   break. */
+static int quote_words(int argc, char *const *argv, int shell, char *buf, size_t cap) {
     size_t len = 0;
-#define PUT(ch)                       \
-    do {                              \
+#define PUT(ch)                        \
+    do {                               \
         if (len + 1 >= cap) return -1; \
-        buf[len++] = (ch);            \
+        buf[len++] = (ch);             \
     } while (0)
     for (int k = 0; k < argc; k++) {
+        if (!shell && strpbrk(argv[k], "\n\r")) return -1;
         if (k) PUT(' ');
         const int quote = argv[k][0] == '\0' || strpbrk(argv[k], " \t;#\"") != NULL;
-        /* the console's quote, escaped for the shell: \" */
         if (quote) {
-            PUT('\\');
+            if (shell) PUT('\\');
             PUT('"');
         }
         for (const char *ch = argv[k]; *ch; ch++) {
-            /* inside the console's quotes " and \ take a backslash, and each
-               of the two a shell backslash */
             if (quote && (*ch == '"' || *ch == '\\')) {
-                PUT('\\');
-                PUT('\\');
+                if (shell) {
+                    PUT('\\');
+                    PUT('\\');
+                }
                 PUT('\\');
             }
             PUT(*ch);
         }
         if (quote) {
-            PUT('\\');
+            if (shell) PUT('\\');
             PUT('"');
         }
     }
 #undef PUT
     buf[len] = '\0';
     return 0;
+}
+
+int amph_console_command_text(int argc, char *const *argv, char *buf, size_t cap) {
+    return quote_words(argc, argv, 1, buf, cap);
 }
 
 int amph_console_recipe_text(amph_console *c, char *buf, size_t cap) {
@@ -627,26 +636,7 @@ int amph_console_recipe_text(amph_console *c, char *buf, size_t cap) {
 }
 
 int amph_console_words_text(int argc, char *const *argv, char *buf, size_t cap) {
-    size_t len = 0;
-#define PUT(ch)                        \
-    do {                               \
-        if (len + 1 >= cap) return -1; \
-        buf[len++] = (ch);             \
-    } while (0)
-    for (int k = 0; k < argc; k++) {
-        if (strpbrk(argv[k], "\n\r")) return -1; /* no word of a command holds a line break */
-        if (k) PUT(' ');
-        const int quote = argv[k][0] == '\0' || strpbrk(argv[k], " \t;#\"") != NULL;
-        if (quote) PUT('"');
-        for (const char *ch = argv[k]; *ch; ch++) {
-            if (quote && (*ch == '"' || *ch == '\\')) PUT('\\');
-            PUT(*ch);
-        }
-        if (quote) PUT('"');
-    }
-#undef PUT
-    buf[len] = '\0';
-    return 0;
+    return quote_words(argc, argv, 0, buf, cap);
 }
 
 int amph_console_provenance(amph_console *c, const char *then, char *buf, size_t cap) {

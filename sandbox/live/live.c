@@ -120,14 +120,10 @@ void live_state_json(amph_live *L, live_buf *b) {
 
 static void log_line(amph_live *L, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 static void log_line(amph_live *L, const char *fmt, ...) {
-    char line[8192];
     va_list ap;
     va_start(ap, fmt);
-    int w = vsnprintf(line, sizeof line, fmt, ap);
+    live_buf_vprintf(&L->log, fmt, ap);
     va_end(ap);
-    if (w < 0) return;
-    if ((size_t)w >= sizeof line) w = (int)sizeof line - 1;
-    live_buf_add(&L->log, line, (size_t)w);
     live_buf_add(&L->log, "\n", 1);
     pthread_mutex_lock(&L->mu);
     L->log_lines++;

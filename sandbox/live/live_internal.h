@@ -7,6 +7,7 @@
 #define AMPH_LIVE_INTERNAL_H
 
 #include <pthread.h>
+#include <stdarg.h>
 #include <stddef.h>
 
 #include "amph_error.h"
@@ -28,6 +29,7 @@ void live_buf_free(live_buf *b);
 void live_buf_add(live_buf *b, const char *s, size_t n);
 void live_buf_puts(live_buf *b, const char *s);
 void live_buf_printf(live_buf *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+void live_buf_vprintf(live_buf *b, const char *fmt, va_list ap);
 /// s as a JSON string, quotes included (bytes below 0x20 escaped, UTF-8 kept).
 void live_buf_json(live_buf *b, const char *s);
 /// A number as JSON (null when not finite).

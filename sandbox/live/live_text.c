@@ -47,22 +47,25 @@ void live_buf_add(live_buf *b, const char *s, size_t n) {
 
 void live_buf_puts(live_buf *b, const char *s) { live_buf_add(b, s, strlen(s)); }
 
-void live_buf_printf(live_buf *b, const char *fmt, ...) {
+void live_buf_vprintf(live_buf *b, const char *fmt, va_list ap) {
     char small[512];
+    va_list again;
+    va_copy(again, ap);
+    int w = vsnprintf(small, sizeof small, fmt, ap);
+    if (w >= 0 && (size_t)w < sizeof small)
+        live_buf_add(b, small, (size_t)w);
+    else if (w >= 0 && grow(b, (size_t)w) == 0) {
+        vsnprintf(b->s + b->n, (size_t)w + 1, fmt, again);
+        b->n += (size_t)w;
+    }
+    va_end(again);
+}
+
+void live_buf_printf(live_buf *b, const char *fmt, ...) {
     va_list ap;
     va_start(ap, fmt);
-    int w = vsnprintf(small, sizeof small, fmt, ap);
+    live_buf_vprintf(b, fmt, ap);
     va_end(ap);
-    if (w < 0) return;
-    if ((size_t)w < sizeof small) {
-        live_buf_add(b, small, (size_t)w);
-        return;
-    }
-    if (grow(b, (size_t)w) != 0) return;
-    va_start(ap, fmt);
-    vsnprintf(b->s + b->n, (size_t)w + 1, fmt, ap);
-    va_end(ap);
-    b->n += (size_t)w;
 }
 
 void live_buf_json(live_buf *b, const char *s) {

@@ -306,3 +306,41 @@ AMPH_TEST(trace, tether_thrust_balances_the_water) {
     ENSURE(strstr(take(f.out), "thrust") == NULL);
     tfx_close(&f);
 }
+
+/* The last line of a file (its provenance for `trace start ... stop`). */
+static int last_line(const char *path, char *buf, size_t cap) {
+    FILE *fp = fopen(path, "r");
+    if (!fp) return -1;
+    char line[16384];
+    buf[0] = '\0';
+    while (fgets(line, sizeof line, fp)) snprintf(buf, cap, "%s", line);
+    fclose(fp);
+    return 0;
+}
+
+AMPH_TEST(trace, provenance_across_a_rebuild_says_so) {
+    /* A trace begun before a change that rebuilds the world (t back to 0)
+       cannot be made again by one reproduce line: its last line says so,
+       where it once named a garbled line (the record begins again at a
+       rebuild, and the trace's place in it was lost). Without a rebuild the
+       line is the commands, in order. */
+    tfx f;
+    ENSURE(tfx_open(&f) == 0);
+    char cmd[512], path[128], last[16384];
+    snprintf(path, sizeof path, "%s/a.csv", f.dir);
+    snprintf(cmd, sizeof cmd, "set motor.omega 30; run 0.01; trace start %s; set motor.omega 31; run 0.01; trace stop",
+             path);
+    ENSURE(amph_console_exec(f.c, cmd, "-c") == 0);
+    ENSURE(last_line(path, last, sizeof last) == 0);
+    char want[1024];
+    snprintf(want, sizeof want,
+             "reproduce: amphibox -c \"set motor.omega 30; run 0.01; trace start %s; set motor.omega 31; run 0.01; "
+             "trace stop\"",
+             path);
+    ENSURE(strstr(last, want) != NULL);
+    snprintf(cmd, sizeof cmd, "run 0.01; trace start %s; set foot.r1 9mm; run 0.01; trace stop", path);
+    ENSURE(amph_console_exec(f.c, cmd, "-c") == 0);
+    ENSURE(last_line(path, last, sizeof last) == 0);
+    ENSURE(strstr(last, "made across a rebuild of the world") != NULL && strstr(last, "reproduce") == NULL);
+    tfx_close(&f);
+}

@@ -46,6 +46,7 @@ struct amph_console {
     char recipe[8192];
     size_t recipe_len;
     int recipe_ok;         ///< 0: too long to keep
+    unsigned recipe_epoch; ///< how many times the record began again (a world built)
     amph_model recipe_model; ///< the spec as of the recipe's last set
     amph_view recipe_view;   ///< the view as of the recipe's last set
     int writes_allowed;   ///< 1: commands may write files
@@ -515,6 +516,7 @@ static void recipe_sync(amph_console *c) {
 /* A new world: its recipe is the spec it was built from. */
 static void recipe_reset(amph_console *c, const amph_compiled *cm) {
     (void)cm;
+    c->recipe_epoch++; /* marks taken before it no longer point into the record */
     c->recipe_len = 0;
     c->recipe[0] = '\0';
     c->recipe_ok = 1;
@@ -523,13 +525,27 @@ static void recipe_reset(amph_console *c, const amph_compiled *cm) {
     recipe_sync(c);
 }
 
-size_t amph_console_recipe_mark(const amph_console *c) { return c->recipe_ok ? c->recipe_len : (size_t)-1; }
+/* A mark: the record's length, with the record's epoch above bit 16 (the
+   record is under 64 KiB), so that a mark from before a rebuild is known. */
+#define MARK_POS(m) ((m) & 0xffffu)
+#define MARK_EPOCH(m) ((m) >> 16)
+
+size_t amph_console_recipe_mark(const amph_console *c) {
+    return c->recipe_ok ? ((size_t)(c->recipe_epoch & 0xffffffu) << 16) | c->recipe_len : (size_t)-1;
+}
 
 int amph_console_provenance_at(amph_console *c, size_t mark, const char *insert, const char *then, char *buf,
                                size_t cap) {
     /* a record starts with a world: build it if nothing ran yet */
     amph_err e;
     if (!c->sim) (void)amph_console_world(c, &e);
+    if (mark != (size_t)-1 && MARK_EPOCH(mark) != (c->recipe_epoch & 0xffffffu)) {
+        /* begun before the world was built again: the record began again there */
+        snprintf(buf, cap, "amphibox %s; made across a rebuild of the world, which its record cannot replay in one line",
+                 amph_version());
+        return 0;
+    }
+    if (mark != (size_t)-1) mark = MARK_POS(mark);
     if (!c->recipe_ok || !c->sim || (mark != (size_t)-1 && mark > c->recipe_len)) {
         snprintf(buf, cap, "amphibox %s; made after more commands than its record keeps", amph_version());
         return 0;

@@ -195,8 +195,11 @@ int amph_console_run(amph_console *c, double seconds, amph_err *err);
 /// it came before, every run with its exact length, and the view settings
 /// that differ. Into buf; 0, or negative when it does not fit.
 int amph_console_provenance(amph_console *c, const char *then, char *buf, size_t cap);
-/// Where the record stands now, for amph_console_provenance_at ((size_t)-1
-/// when it is too long to keep).
+/// Where the record stands now, for amph_console_provenance_at: an opaque
+/// mark ((size_t)-1 when the record is too long to keep). A mark taken
+/// before the world was built again no longer points into the record, which
+/// began again there; amph_console_provenance_at then says so instead of a
+/// reproduce line.
 size_t amph_console_recipe_mark(const amph_console *c);
 /// Writes the command argv[0..argc) into buf as a provenance records it: a
 /// word holding blanks, ';', '#' or '"' in double quotes, and escaped for

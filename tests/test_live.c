@@ -243,6 +243,34 @@ AMPH_TEST(live, a_flood_of_commands_is_refused_in_part) {
     stop(&sv);
 }
 
+AMPH_TEST(live, a_world_that_cannot_be_built_pauses_and_says_why) {
+    /* A change from the page that leaves no robot that floats: the answer
+       fails and names the reason, the world pauses, /api/state carries the
+       reason, frames go on (the last picture); undone and resumed, it runs. */
+    server sv;
+    ENSURE(start(&sv) == 0);
+    char *b = NULL;
+    ENSURE(request(&sv, "POST", "/api/cmd", NULL, NULL, 1, "set foot.m 50g", &b) == 200);
+    ENSURE(b && strstr(b, "\"ok\":false") && strstr(b, "the robot sinks"));
+    free(b);
+    nap(0.2);
+    ENSURE(request(&sv, "GET", "/api/state", NULL, NULL, 1, NULL, &b) == 200);
+    ENSURE(b && strstr(b, "\"paused\":true") && strstr(b, "the robot sinks"));
+    free(b);
+    ENSURE(request(&sv, "GET", "/frame.jpg", NULL, NULL, 1, NULL, NULL) == 200);
+    ENSURE(request(&sv, "POST", "/api/cmd", NULL, NULL, 1, "set foot.m 0.4g; resume", &b) == 200);
+    ENSURE(b && strstr(b, "\"ok\":true"));
+    free(b);
+    const double t0 = sim_time(&sv);
+    nap(0.4);
+    ENSURE(sim_time(&sv) > t0 + 0.1);
+    ENSURE(request(&sv, "GET", "/api/state", NULL, NULL, 1, NULL, &b) == 200);
+    ENSURE(b && strstr(b, "\"error\":\"\""));
+    free(b);
+    ENSURE(amph_console_exec(sv.c, "live stop", "repl") == 0);
+    stop(&sv);
+}
+
 static char *slurp(const char *path, size_t *n) {
     FILE *f = fopen(path, "rb");
     if (!f) return NULL;

@@ -214,7 +214,10 @@ static char *page_exec(amph_live *L, const char *text, int *ok) {
         L->page_cmd = 0;
         /* a change that rebuilds the world does it now, and says so here */
         amph_err e;
-        if (!amph_console_world(L->c, &e) && rc == 0) fprintf(me, "page: %s\n", e.msg);
+        if (!amph_console_world(L->c, &e) && rc == 0) {
+            fprintf(me, "page: %s\n", e.msg);
+            rc = -1; /* the change stands, but the world cannot be built from it */
+        }
         amph_console_allow_writes(L->c, 1);
         amph_console_set_output_root(L->c, NULL);
         amph_console_set_streams(L->c, out, errout);
@@ -512,17 +515,20 @@ static void *world_main(void *arg) {
         }
         /* a frame for the page at live.fps of wall time */
         if (now >= next_frame) {
-            s = amph_console_world(L->c, &err);
+            /* the world as it is, or, while a change keeps it from being
+               built, the last one: the page keeps its picture and shows why */
+            const amph_sim *fs = amph_console_world(L->c, &err);
+            if (!fs) fs = amph_console_sim(L->c);
             double sim_rate = -1.0;
-            if (s) {
-                if (film) amph_film_fill(film, s, v, L->frames.back);
+            if (fs) {
+                if (film) amph_film_fill(film, fs, v, L->frames.back);
                 if (rate_sim < 0.0) {
-                    rate_sim = amph_sim_time(s);
+                    rate_sim = amph_sim_time(fs);
                     rate_wall = now;
                 } else if (now - rate_wall >= 1.0) {
-                    sim_rate = (amph_sim_time(s) - rate_sim) / (now - rate_wall);
+                    sim_rate = (amph_sim_time(fs) - rate_sim) / (now - rate_wall);
                     if (sim_rate < 0.0) sim_rate = 0.0; /* rebuilt: time began again */
-                    rate_sim = amph_sim_time(s);
+                    rate_sim = amph_sim_time(fs);
                     rate_wall = now;
                 }
                 publish_state(L, L->frames.back, sim_rate);

@@ -501,6 +501,35 @@ static int64_t ns_seek_cb(void *ctx, int64_t off, int whence) {
     return ns->pos;
 }
 
+/* Two yuv420p pictures of w x h px, by their planes: the largest luma
+   difference and the mean chroma difference, in levels. */
+static void yuv_diff(uint8_t *const a[3], const int sa[3], uint8_t *const b[3], const int sb[3], int w, int h, int *ymax,
+                     double *cmean) {
+    *ymax = 0;
+    for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++) {
+            int d = abs((int)a[0][(size_t)y * (size_t)sa[0] + (size_t)x] - (int)b[0][(size_t)y * (size_t)sb[0] + (size_t)x]);
+            if (d > *ymax) *ymax = d;
+        }
+    double csum = 0.0;
+    for (int p = 1; p <= 2; p++)
+        for (int y = 0; y < h / 2; y++)
+            for (int x = 0; x < w / 2; x++)
+                csum += abs((int)a[p][(size_t)y * (size_t)sa[p] + (size_t)x] - (int)b[p][(size_t)y * (size_t)sb[p] + (size_t)x]);
+    *cmean = csum / (2.0 * (w / 2) * (h / 2));
+}
+
+/* The sky (0.80, 0.90, 1.00) of the known scene in BT.709 limited range, by
+   the formula: Y' = 0.2126 R + 0.7152 G + 0.0722 B = 0.8866, Y = 16 + 219 Y'
+   = 210.2; Cb = 128 + 224 (B - Y') / 1.8556 = 141.7; Cr = 128 + 224 (R - Y')
+   / 1.5748 = 115.7, from the 8-bit sky (204, 230, 255). */
+static void sky_yuv(double out[3]) {
+    const double R = 204 / 255.0, G = 230 / 255.0, B = 1.0, Yp = 0.2126 * R + 0.7152 * G + 0.0722 * B;
+    out[0] = 16.0 + 219.0 * Yp;
+    out[1] = 128.0 + 224.0 * (B - Yp) / 1.8556;
+    out[2] = 128.0 + 224.0 * (R - Yp) / 1.5748;
+}
+
 AMPH_TEST(render, yuv420_in_c_matches_libswscale) {
     /* The converter clips use on a CPU (amph_rgba_to_yuv420) against
        libswscale's conversion of the same drawn frame (BT.709, limited
@@ -526,27 +555,14 @@ AMPH_TEST(render, yuv420_in_c_matches_libswscale) {
     ENSURE(amph_yuv_frame_alloc(&ref, 640, 360, &err) == 0 && amph_yuv_frame_alloc(&mine, 640, 360, &err) == 0);
     ENSURE(amph_mp4_convert(v, rgba, 640 * 4, &ref, &err) == 0);
     amph_rgba_to_yuv420(rgba, 640 * 4, 640, 360, mine.plane, mine.stride);
-    int ymax = 0;
-    for (int y = 0; y < 360; y++)
-        for (int x = 0; x < 640; x++) {
-            int d = abs((int)mine.plane[0][(size_t)y * mine.stride[0] + (size_t)x] -
-                        (int)ref.plane[0][(size_t)y * ref.stride[0] + (size_t)x]);
-            if (d > ymax) ymax = d;
-        }
-    double csum = 0.0;
-    for (int p = 1; p <= 2; p++)
-        for (int y = 0; y < 180; y++)
-            for (int x = 0; x < 320; x++)
-                csum += abs((int)mine.plane[p][(size_t)y * mine.stride[p] + (size_t)x] -
-                            (int)ref.plane[p][(size_t)y * ref.stride[p] + (size_t)x]);
-    const double cmean = csum / (2.0 * 320 * 180);
+    int ymax;
+    double cmean, sky[3];
+    yuv_diff(mine.plane, mine.stride, ref.plane, ref.stride, 640, 360, &ymax, &cmean);
     fprintf(stderr, "  C converter against libswscale: luma max diff %d, chroma mean diff %.3f\n", ymax, cmean);
     ENSURE(ymax <= 1);
     ENSURE(cmean <= 1.0);
-    const double R = 204 / 255.0, G = 230 / 255.0, B = 1.0, Yp = 0.2126 * R + 0.7152 * G + 0.0722 * B;
-    ENSURE_NEAR(mine.plane[0][0], 16.0 + 219.0 * Yp, 0.5 + 1e-9);
-    ENSURE_NEAR(mine.plane[1][0], 128.0 + 224.0 * (B - Yp) / 1.8556, 0.5 + 1e-9);
-    ENSURE_NEAR(mine.plane[2][0], 128.0 + 224.0 * (R - Yp) / 1.5748, 0.5 + 1e-9);
+    sky_yuv(sky);
+    for (int p = 0; p < 3; p++) ENSURE_NEAR(mine.plane[p][0], sky[p], 0.5 + 1e-9);
     amph_yuv_frame_free(&ref);
     amph_yuv_frame_free(&mine);
     amph_mp4_abort(v);
@@ -583,31 +599,16 @@ AMPH_TEST(render, yuv420_on_the_gpu_matches_libswscale) {
     amph_yuv_frame f;
     ENSURE(amph_yuv_frame_alloc(&f, 640, 360, &err) == 0);
     ENSURE(amph_mp4_convert(v, rgba, 640 * 4, &f, &err) == 0);
-    int ymax = 0;
-    for (int y = 0; y < 360; y++)
-        for (int x = 0; x < 640; x++) {
-            int d = abs((int)gpu[(size_t)y * 640 + (size_t)x] - (int)f.plane[0][(size_t)y * f.stride[0] + (size_t)x]);
-            if (d > ymax) ymax = d;
-        }
-    double csum = 0.0;
-    for (int p = 1; p <= 2; p++)
-        for (int y = 0; y < 180; y++)
-            for (int x = 0; x < 320; x++) {
-                size_t off = npx + (size_t)(p - 1) * (npx / 4) + (size_t)y * 320 + (size_t)x;
-                csum += abs((int)gpu[off] - (int)f.plane[p][(size_t)y * f.stride[p] + (size_t)x]);
-            }
-    const double cmean = csum / (2.0 * 320 * 180);
+    uint8_t *const gp[3] = {gpu, gpu + npx, gpu + npx + npx / 4};
+    const int gs[3] = {640, 320, 320};
+    int ymax;
+    double cmean, sky[3];
+    yuv_diff(gp, gs, f.plane, f.stride, 640, 360, &ymax, &cmean);
     if (ymax > 1 || cmean > 1.0) fprintf(stderr, "  luma max diff %d, chroma mean diff %.3f\n", ymax, cmean);
     ENSURE(ymax <= 1);
     ENSURE(cmean <= 1.0);
-    /* the sky (0.80, 0.90, 1.00) at the top left: Y' = 0.2126 R + 0.7152 G +
-       0.0722 B = 0.8866, Y = 16 + 219 Y' = 210.2; Cb = 128 + 224 (B - Y') /
-       1.8556 = 141.7; Cr = 128 + 224 (R - Y') / 1.5748 = 115.7, from the
-       8-bit sky (204, 230, 255) */
-    const double R = 204 / 255.0, G = 230 / 255.0, B = 1.0, Yp = 0.2126 * R + 0.7152 * G + 0.0722 * B;
-    ENSURE_NEAR(gpu[0], 16.0 + 219.0 * Yp, 0.5 + 1e-9);
-    ENSURE_NEAR(gpu[npx], 128.0 + 224.0 * (B - Yp) / 1.8556, 0.5 + 1e-9);
-    ENSURE_NEAR(gpu[npx + npx / 4], 128.0 + 224.0 * (R - Yp) / 1.5748, 0.5 + 1e-9);
+    sky_yuv(sky);
+    for (int p = 0; p < 3; p++) ENSURE_NEAR(gp[p][0], sky[p], 0.5 + 1e-9);
     amph_yuv_frame_free(&f);
     amph_mp4_abort(v);
     free(rgba);

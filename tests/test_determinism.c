@@ -13,7 +13,11 @@
 // excerpt and tables, compared to their digits, did not move). Both changed
 // when the paper model's forces moved to the leg lines (the physics, on
 // purpose), and the state's once more when amph_foot_forces gained the
-// ground contact's fields (its bytes again: the sweep's hash stayed).
+// ground contact's fields (its bytes again: the sweep's hash stayed). Both
+// changed again when the eccentric's step lost two of its three sin/cos
+// calls and solved its push in closed form instead of six rounds (the
+// performance work): results moved in their last digits, the demo sweep's
+// columns by 5e-6 relative at most, and no other suite noticed.
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
@@ -50,8 +54,8 @@ static uint64_t state_hash(void) {
 
 AMPH_TEST(determinism, state_of_a_fixed_run) {
     uint64_t h = state_hash();
-    if (h != 0xed2386d03886fa46ull) fprintf(stderr, "  state hash 0x%016llx\n", (unsigned long long)h);
-    ENSURE(h == 0xed2386d03886fa46ull);
+    if (h != 0x24ac8e8ff4222857ull) fprintf(stderr, "  state hash 0x%016llx\n", (unsigned long long)h);
+    ENSURE(h == 0x24ac8e8ff4222857ull);
 }
 
 /* Collects written bytes into a hash. */
@@ -85,9 +89,9 @@ static uint64_t sweep_hash(int threads) {
 
 AMPH_TEST(determinism, sweep_csv_on_one_and_three_threads) {
     uint64_t one = sweep_hash(1), three = sweep_hash(3);
-    if (one != 0x3e8745141614541full || three != one)
+    if (one != 0xd02fc38f65bcf977ull || three != one)
         fprintf(stderr, "  sweep hash 0x%016llx (1 thread), 0x%016llx (3 threads)\n", (unsigned long long)one,
                 (unsigned long long)three);
     ENSURE(three == one);
-    ENSURE(one == 0x3e8745141614541full);
+    ENSURE(one == 0xd02fc38f65bcf977ull);
 }

@@ -62,8 +62,14 @@ typedef struct posed {
 static posed pose_of(const amph_sim *s, int body) {
     posed p;
     amph_bw_body(s->w, body, &p.b);
-    p.c = cos(p.b.angle);
-    p.sn = sin(p.b.angle);
+    if (body == s->top && p.b.angle == s->top_angle) {
+        /* the angle eccentric_step found after the last step: its cos and sin are known */
+        p.c = s->top_c;
+        p.sn = s->top_s;
+    } else {
+        p.c = cos(p.b.angle);
+        p.sn = sin(p.b.angle);
+    }
     return p;
 }
 
@@ -373,6 +379,20 @@ static void ecc_velocity(double a, double w, double theta, double theta_dot, dou
     *uy = r * (sin(ph + turn) - sin(ph)) / dt;
 }
 
+/* cos and sin of an angle x that is a step's turn of the eccentric:
+   Taylor series to x^10 for |x| < 0.3 (error below 5e-14 there; 34 rad/s at
+   1 ms turns 0.034 rad a step), libm beyond. */
+static inline void small_turn(double x, double *c, double *sn) {
+    if (!(fabs(x) < 0.3)) {
+        *c = cos(x);
+        *sn = sin(x);
+        return;
+    }
+    const double x2 = x * x;
+    *c = 1.0 + x2 * (-1.0 / 2 + x2 * (1.0 / 24 + x2 * (-1.0 / 720 + x2 * (1.0 / 40320 + x2 * (-1.0 / 3628800)))));
+    *sn = x * (1.0 + x2 * (-1.0 / 6 + x2 * (1.0 / 120 + x2 * (-1.0 / 5040 + x2 * (1.0 / 362880)))));
+}
+
 /* Velocity of the motor axis (the top body's origin), m/s, the top body's
    angle and angular velocity. */
 static void axis_motion(const amph_sim *s, double v[2], double *angle, double *w) {
@@ -387,10 +407,22 @@ static void axis_motion(const amph_sim *s, double v[2], double *angle, double *w
    motor torque, and the impulses on the frame. */
 static void eccentric_step(amph_sim *s, const amph_compiled *cm) {
     const double dt = cm->opt.dt, mp = s->cm.geom.m_rotor, rr = s->cm.geom.r_rotor;
-    /* the eccentric turned with the frame through the Box2D step just done */
+    /* the eccentric turned with the frame through the Box2D step just done;
+       the cos and sin of its angle turn with it (and are kept of length 1:
+       the rounding a step adds, 1e-16, does not build up) */
+    double ct, st;
     s->theta += s->theta_dot * dt;
+    small_turn(s->theta_dot * dt, &ct, &st);
+    const double c0 = s->ctheta * ct - s->stheta * st, s0 = s->stheta * ct + s->ctheta * st;
+    const double unit = 1.5 - 0.5 * (c0 * c0 + s0 * s0);
+    s->ctheta = c0 * unit;
+    s->stheta = s0 * unit;
     double v[2], a, w;
     axis_motion(s, v, &a, &w);
+    /* the frame's angle: its cos and sin serve the next step's water too (pose_of) */
+    s->top_angle = a;
+    s->top_c = cos(a);
+    s->top_s = sin(a);
     const double ax = (v[0] - s->axis_v[0]) / dt, ay = (v[1] - s->axis_v[1]) / dt;
     const double alpha = (w - s->body_w) / dt;
     /* r where the push that dominates a_A was worked out: one step back (the
@@ -398,7 +430,8 @@ static void eccentric_step(amph_sim *s, const amph_compiled *cm) {
        Taken anywhere else, the one-sided difference feeds energy in (or
        takes it out) at a rate growing as omega^3 dt; here the robot's energy
        in vacuum stays within 1 % of the motor's work. */
-    const double ph = a + s->theta, cph = cos(ph), sph = sin(ph);
+    const double cph = s->top_c * s->ctheta - s->top_s * s->stheta;
+    const double sph = s->top_s * s->ctheta + s->top_c * s->stheta;
     const double back = (w + s->theta_dot) * dt, b2 = back * back;
     const double cb = 1.0 - b2 / 2.0 + b2 * b2 / 24.0, sb = back * (1.0 - b2 / 6.0 + b2 * b2 / 120.0);
     const double rx = rr * (cph * cb + sph * sb), ry = rr * (sph * cb - cph * sb);
@@ -425,27 +458,26 @@ static void eccentric_step(amph_sim *s, const amph_compiled *cm) {
     const double M = s->top_mass, I = s->top_inertia;
     const double Px = M * b.vx + mp * s->u[0], Py = M * b.vy + mp * s->u[1];
     const double lx = b.x - b.cx, ly = b.y - b.cy; /* A - c */
-    double vx = b.vx, vy = b.vy, wf = b.w - torque * dt / I, Jx = 0.0, Jy = 0.0, ux, uy;
-    /* u at the frame's speed wf (the chord of ecc_velocity), and its slope in
-       wf (the rounds move wf by 1e-3 rad/s at most, so the linear form is
-       exact to 1e-12) */
-    const double end = ph + (wf + s->theta_dot) * dt, cend = cos(end), send = sin(end);
-    ux = rr * (cend - cph) / dt;
-    uy = rr * (send - sph) / dt;
+    const double w0 = b.w - torque * dt / I;
+    /* u at the frame's speed w0 (the chord of ecc_velocity), and its slope
+       in the frame's speed (the push moves it by 1e-3 rad/s at most, so the
+       linear form is exact to 1e-12); the chord's end from the angle sum,
+       its turn in one step being small */
+    double cd, sd;
+    small_turn((w0 + s->theta_dot) * dt, &cd, &sd);
+    const double cend = cph * cd - sph * sd, send = sph * cd + cph * sd;
+    const double ux = rr * (cend - cph) / dt, uy = rr * (send - sph) / dt;
     const double dux = -rr * send, duy = rr * cend;
-    const double w0 = wf;
-    for (int k = 0; k < 6; k++) {
-        double u_x = ux + dux * (wf - w0), u_y = uy + duy * (wf - w0);
-        double dx = Px - M * vx - mp * u_x, dy = Py - M * vy - mp * u_y;
-        vx += dx / M;
-        vy += dy / M;
-        wf += (lx * dy - ly * dx) / I;
-        Jx += dx;
-        Jy += dy;
-    }
+    /* The push J keeps the momentum P = M v + m_p u(w) of frame and
+       eccentric, and turns the frame by (A - c) x J / I, which changes u:
+       J = D0 - m_p u'(w) dw with D0 = P - M v0 - m_p u(w0), and
+       dw = (A - c) x J / I, solved for dw in closed form. */
+    const double D0x = Px - M * b.vx - mp * ux, D0y = Py - M * b.vy - mp * uy;
+    const double dw = (lx * D0y - ly * D0x) / (I + mp * (lx * duy - ly * dux));
+    const double Jx = D0x - mp * dux * dw, Jy = D0y - mp * duy * dw;
     amph_bw_apply_impulse(s->w, s->top, Jx, Jy, b.x, b.y, -torque * dt);
-    s->u[0] = ux + dux * (wf - w0);
-    s->u[1] = uy + duy * (wf - w0);
+    s->u[0] = ux + dux * dw;
+    s->u[1] = uy + duy * dw;
     /* a_A and alpha of the next step are taken from the motion before this
        push, so that their interval holds this push and the next Box2D step */
     s->axis_v[0] = v[0];
@@ -654,6 +686,9 @@ static int build_robot(amph_sim *s) {
     s->rotor_inertia = 0.5 * g->m_rotor * kRotorRadius * kRotorRadius + 1e-15;
     s->nbodies = fr->rigid ? 1 : 3;
     s->theta = cm->motor.angle0;
+    s->ctheta = cos(s->theta);
+    s->stheta = sin(s->theta);
+    s->top_angle = NAN; /* pose_of finds the angle's cos and sin itself until the first step */
     s->theta_dot = 0.0;
     s->u[0] = s->u[1] = 0.0;
     if (cm->motor.mode == AMPH_MOTOR_TORQUE && cm->motor.omega0 != 0.0) {

@@ -50,6 +50,8 @@ struct amph_sim {
     double t;
     /* the eccentric, integrated in double precision (see eccentric_step) */
     double theta, theta_dot;  /* rad, rad/s: angle and speed relative to the top body */
+    double ctheta, stheta;    /* cos and sin of theta, turned with it each step */
+    double top_angle, top_c, top_s; /* the top body's angle after the last step, its cos and sin */
     double u[2];              /* m/s: its velocity relative to the axis, world axes */
     double axis_v[2];         /* m/s: the axis's velocity before the last push */
     double body_w;            /* rad/s: the top body's angular velocity then */

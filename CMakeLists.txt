@@ -131,10 +131,13 @@ if(AMPHIBOX_RENDER)
     sandbox/render/render_draw.c
     sandbox/render/png_write.c
     sandbox/render/video_mp4.c
+    sandbox/render/yuv420.c
     sandbox/render/recorder.c
     ${AMPH_SHADERS_C}
   )
   target_include_directories(amph_render PUBLIC sandbox/render)
+  # the colour conversion's row loops vectorise at -O3 (see yuv420.c)
+  set_source_files_properties(sandbox/render/yuv420.c PROPERTIES COMPILE_OPTIONS "-O3")
   target_compile_options(amph_render PRIVATE ${AMPH_WARNINGS})
   target_link_libraries(amph_render PUBLIC amph_physics amph_io PkgConfig::AMPH_RENDER_DEPS Threads::Threads m)
 

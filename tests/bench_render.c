@@ -226,6 +226,14 @@ static void run_convert(bench *b) {
     free(yuv);
 }
 
+static void run_convert_c(bench *b) {
+    uint8_t *yuv = malloc((size_t)b->w * (size_t)b->h * 3 / 2 + 64);
+    uint8_t *const planes[3] = {yuv, yuv + (size_t)b->w * b->h, yuv + (size_t)b->w * b->h * 5 / 4};
+    const int pstride[3] = {b->w, b->w / 2, b->w / 2};
+    for (int i = 0; i < b->frames; i++) amph_rgba_to_yuv420(b->pix, b->stride, b->w, b->h, planes, pstride);
+    free(yuv);
+}
+
 static void run_encode(bench *b) {
     amph_err err = {{0}};
     null_sink ns = {0};
@@ -374,6 +382,8 @@ int main(int argc, char **argv) {
     }
     dt = measure(&b, run_convert, repeat, &cpu);
     row("RGBA -> yuv420p (libswscale, bilinear)", dt, cpu, "");
+    dt = measure(&b, run_convert_c, repeat, &cpu);
+    row("RGBA -> yuv420p (amphibox's C, the recorder's)", dt, cpu, "");
     if (amph_renderer_yuv420_ok(b.r)) {
         dt = measure(&b, run_read_yuv, repeat, &cpu);
         row("yuv420p read-back (shader pass + glReadPixels)", dt, cpu, "");

@@ -6,6 +6,7 @@
 
 #include <dlfcn.h>
 #include <link.h>
+#include <malloc.h>
 
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
@@ -355,12 +356,37 @@ static void choose_llvmpipe_threads(void) {
     setenv("LP_NUM_THREADS", v, 0);
 }
 
+/* llvmpipe mallocs about 1.3 MB for each frame it draws (its bins) and
+   frees it at the read-back; glibc then gives the top of the heap back to
+   the kernel (brk, its trim threshold) and the next frame faults the same
+   pages in again, zeroed: five brk calls and some 90 page faults a frame,
+   most of the drawing thread's kernel time. Keeping up to 64 MiB of freed
+   heap, and growing it 8 MiB at a time, took a 10 s clip's page faults from
+   70 000 to 16 000 and its brk calls from 2 800 to 11, and its time from
+   3.9-4.2 s to 3.3-3.4 s on 2 cores. Setting the trim threshold fixes the
+   mmap threshold too (glibc stops adapting it), so that is raised as well,
+   or blocks above 128 kB would be mapped and faulted in each frame instead.
+   Process-wide, as glibc's allocator is; set once, before the first context,
+   unless the user set glibc's malloc tunables. */
+static void keep_freed_heap(void) {
+#if defined(__GLIBC__) && defined(M_TRIM_THRESHOLD) && defined(M_TOP_PAD) && defined(M_MMAP_THRESHOLD)
+    const char *t = getenv("GLIBC_TUNABLES");
+    if (t && strstr(t, "glibc.malloc.")) return;
+    mallopt(M_TRIM_THRESHOLD, 64 << 20);
+    mallopt(M_TOP_PAD, 8 << 20);
+    mallopt(M_MMAP_THRESHOLD, 32 << 20); /* fixed once the trim threshold is set: frame buffers stay on the heap */
+#endif
+}
+
+static pthread_once_t g_heap_once = PTHREAD_ONCE_INIT;
+
 int amph_gl_open(amph_gl **out, int platform, amph_err *err) {
     *out = NULL;
     if (platform != AMPH_GL_AUTO && platform != AMPH_GL_SURFACELESS && platform != AMPH_GL_DEVICE)
         return amph_errf(err, "EGL platform %d is not auto, surfaceless or device", platform);
     pthread_once(&g_debug_once, install_debug);
     choose_llvmpipe_threads();
+    pthread_once(&g_heap_once, keep_freed_heap);
     const char *client_ext = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
     if (!client_ext) {
         EGLint code = eglGetError();

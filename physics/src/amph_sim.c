@@ -394,13 +394,17 @@ static inline void small_turn(double x, double *c, double *sn) {
 }
 
 /* Velocity of the motor axis (the top body's origin), m/s, the top body's
-   angle and angular velocity. */
-static void axis_motion(const amph_sim *s, double v[2], double *angle, double *w) {
+   angle and angular velocity, and its state into *b (NULL: not wanted).
+   The axis's velocity is the bridge's point velocity, worked out from the
+   same numbers in the same order. */
+static void axis_motion(const amph_sim *s, double v[2], double *angle, double *w, amph_body_state *out) {
     amph_body_state b;
     amph_bw_body(s->w, s->top, &b);
-    amph_bw_point_velocity(s->w, s->top, b.x, b.y, &v[0], &v[1]);
+    v[0] = b.vx - b.w * (b.y - b.cy);
+    v[1] = b.vy + b.w * (b.x - b.cx);
     *angle = b.angle;
     *w = b.w;
+    if (out) *out = b;
 }
 
 /* One step of the eccentric after Box2D's step: its new speed and angle, the
@@ -418,7 +422,8 @@ static void eccentric_step(amph_sim *s, const amph_compiled *cm) {
     s->ctheta = c0 * unit;
     s->stheta = s0 * unit;
     double v[2], a, w;
-    axis_motion(s, v, &a, &w);
+    amph_body_state b;
+    axis_motion(s, v, &a, &w, &b);
     /* the frame's angle: its cos and sin serve the next step's water too (pose_of) */
     s->top_angle = a;
     s->top_c = cos(a);
@@ -453,9 +458,7 @@ static void eccentric_step(amph_sim *s, const amph_compiled *cm) {
        frame a little, which changes u, so it is found by a few rounds on the
        frame's velocities in double precision (each round shrinks the rest by
        m_p r |A - c| / I, about 0.02), then applied once. */
-    amph_body_state b;
-    amph_bw_body(s->w, s->top, &b);
-    const double M = s->top_mass, I = s->top_inertia;
+    const double M = s->top_mass, I = s->top_inertia; /* b: the frame as the Box2D step left it */
     const double Px = M * b.vx + mp * s->u[0], Py = M * b.vy + mp * s->u[1];
     const double lx = b.x - b.cx, ly = b.y - b.cy; /* A - c */
     const double w0 = b.w - torque * dt / I;
@@ -706,7 +709,7 @@ static int build_robot(amph_sim *s) {
         s->u[1] = uy;
     }
     double ang;
-    axis_motion(s, s->axis_v, &ang, &s->body_w);
+    axis_motion(s, s->axis_v, &ang, &s->body_w, NULL);
     return 0;
 }
 

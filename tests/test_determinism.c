@@ -17,7 +17,9 @@
 // changed again when the eccentric's step lost two of its three sin/cos
 // calls and solved its push in closed form instead of six rounds (the
 // performance work): results moved in their last digits, the demo sweep's
-// columns by 5e-6 relative at most, and no other suite noticed.
+// columns by 5e-6 relative at most, and no other suite noticed; the
+// state's once more when the frame's angle's cos and sin were turned from
+// the last step's instead of taken afresh (the sweep's printed digits stayed).
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
@@ -54,8 +56,8 @@ static uint64_t state_hash(void) {
 
 AMPH_TEST(determinism, state_of_a_fixed_run) {
     uint64_t h = state_hash();
-    if (h != 0x24ac8e8ff4222857ull) fprintf(stderr, "  state hash 0x%016llx\n", (unsigned long long)h);
-    ENSURE(h == 0x24ac8e8ff4222857ull);
+    if (h != 0x45c99e8e9c26dc9eull) fprintf(stderr, "  state hash 0x%016llx\n", (unsigned long long)h);
+    ENSURE(h == 0x45c99e8e9c26dc9eull);
 }
 
 /* Collects written bytes into a hash. */

@@ -424,10 +424,22 @@ static void eccentric_step(amph_sim *s, const amph_compiled *cm) {
     double v[2], a, w;
     amph_body_state b;
     axis_motion(s, v, &a, &w, &b);
-    /* the frame's angle: its cos and sin serve the next step's water too (pose_of) */
+    /* the frame's angle: its cos and sin, turned from the last step's by
+       the exact difference of the two angles (Box2D's floats) and kept of
+       length 1; they serve the next step's water too (pose_of) */
+    const double turn = a - s->top_angle;
+    if (fabs(turn) < 0.3) {
+        double tc, ts;
+        small_turn(turn, &tc, &ts);
+        const double c1 = s->top_c * tc - s->top_s * ts, s1 = s->top_s * tc + s->top_c * ts;
+        const double k = 1.5 - 0.5 * (c1 * c1 + s1 * s1);
+        s->top_c = c1 * k;
+        s->top_s = s1 * k;
+    } else { /* the first step (top_angle NaN), or a turn too large for the series */
+        s->top_c = cos(a);
+        s->top_s = sin(a);
+    }
     s->top_angle = a;
-    s->top_c = cos(a);
-    s->top_s = sin(a);
     const double ax = (v[0] - s->axis_v[0]) / dt, ay = (v[1] - s->axis_v[1]) / dt;
     const double alpha = (w - s->body_w) / dt;
     /* r where the push that dominates a_A was worked out: one step back (the

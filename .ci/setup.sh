@@ -12,7 +12,8 @@ set -eu
 # provenance chunk put into their PNGs); sharded sweeps: GNU parallel;
 # optimisation and fitting: NLopt; a single-node Slurm for the job-array test;
 # live mode: libmicrohttpd (its server) and libturbojpeg (its frames), and for
-# its test headless Chromium driven by Selenium
+# its test headless Chromium driven by Selenium; the benchmark beside
+# another engine: Chipmunk2D
 PACKAGES="
 cmake make gcc g++ pkg-config
 libbox2d-dev
@@ -28,6 +29,7 @@ libnlopt-dev
 slurmctld slurmd slurm-client munge
 libmicrohttpd-dev libturbojpeg0-dev
 chromium chromium-driver python3-selenium
+libchipmunk-dev
 "
 
 missing=""

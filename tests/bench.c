@@ -43,14 +43,10 @@ int main(void) {
     /* 2. full step against a bare Box2D step of the same bodies and joints:
        the bare world is the same robot built with no gravity, no water and no
        ground (so that it has no contacts either, as the floating robot). */
-    amph_model bare_m = m;
-    bare_m.g = 0.0;
-    bare_m.water_model = AMPH_WATER_NONE;
-    bare_m.ground = 0;
     amph_compiled bare_cm;
-    amph_sim *bare = sim_from(&bare_m, &bare_cm, &e);
+    amph_sim *bare = bare_sim_from(&m, &bare_cm, &e);
     if (!bare) return fail("create bare", &e);
-    if (amph_sim_step(bare, &bare_cm, &e) < 0) return fail("step bare", &e); /* motor on */
+    const amph_option *bare_m = &bare_cm.opt;
     struct amph_bw *bw = amph_sim_bridge(bare);
     const int block = 20000, rounds = 7;
     double best_full = 1e9, best_bare = 1e9;
@@ -59,7 +55,7 @@ int main(void) {
         for (int k = 0; k < block; k++)
             if (amph_sim_step(s, &s_cm, &e) < 0) return fail("step", &e);
         double b = amph_clock_seconds();
-        for (int k = 0; k < block; k++) amph_bw_step(bw, bare_m.dt, bare_m.vel_iters, bare_m.pos_iters);
+        for (int k = 0; k < block; k++) amph_bw_step(bw, bare_m->dt, bare_m->vel_iters, bare_m->pos_iters);
         double c = amph_clock_seconds();
         if ((b - a) / block < best_full) best_full = (b - a) / block;
         if ((c - b) / block < best_bare) best_bare = (c - b) / block;

@@ -38,14 +38,10 @@ int main(void) {
     amph_sim *s = sim_from(&m, &cm, &e);
     if (!s) return fail("create", &e);
     /* Box2D: the bare world of amph_bench (no gravity, water or ground), one step with the motor on */
-    amph_model bm = m;
-    bm.g = 0.0;
-    bm.water_model = AMPH_WATER_NONE;
-    bm.ground = 0;
     amph_compiled bcm;
-    amph_sim *bare = sim_from(&bm, &bcm, &e);
+    amph_sim *bare = bare_sim_from(&m, &bcm, &e);
     if (!bare) return fail("create bare", &e);
-    if (amph_sim_step(bare, &bcm, &e) < 0) return fail("step bare", &e);
+    const amph_option *bm = &bcm.opt;
     struct amph_bw *bw = amph_sim_bridge(bare);
     amph_body_state st;
     amph_bw_body(bw, 0, &st);
@@ -58,7 +54,7 @@ int main(void) {
                      g->m_rotor * (cx * cx + cy * cy);
     cpSpace *sp = cpSpaceNew();
     cpSpaceSetGravity(sp, cpvzero);
-    cpSpaceSetIterations(sp, bm.vel_iters);
+    cpSpaceSetIterations(sp, bm->vel_iters);
     cpSpaceSetSleepTimeThreshold(sp, INFINITY);
     cpBody *b = cpSpaceAddBody(sp, cpBodyNew(M, I));
     cpBodySetCenterOfGravity(b, cpv(cx, cy));
@@ -84,14 +80,14 @@ int main(void) {
     cpBodySetAngularVelocity(b, st.w);
 
     const int block = 20000, rounds = 7;
-    const double dt = bm.dt;
+    const double dt = bm->dt;
     double best_full = 1e9, best_b2 = 1e9, best_cp = 1e9;
     for (int r = 0; r < rounds; r++) {
         double t0 = amph_clock_seconds();
         for (int k = 0; k < block; k++)
             if (amph_sim_step(s, &cm, &e) < 0) return fail("step", &e);
         double t1 = amph_clock_seconds();
-        for (int k = 0; k < block; k++) amph_bw_step(bw, dt, bm.vel_iters, bm.pos_iters);
+        for (int k = 0; k < block; k++) amph_bw_step(bw, dt, bm->vel_iters, bm->pos_iters);
         double t2 = amph_clock_seconds();
         for (int k = 0; k < block; k++) cpSpaceStep(sp, dt);
         double t3 = amph_clock_seconds();

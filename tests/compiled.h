@@ -17,6 +17,22 @@ static inline amph_sim *sim_from(const amph_model *m, amph_compiled *cm, amph_er
     return amph_sim_create(cm, e);
 }
 
+/* The benchmarks' bare world: m with no gravity, no water and no ground
+   (so no contacts, as the floating robot has none), compiled into *cm,
+   built, and stepped once so that the motor is on. NULL as sim_from. */
+static inline amph_sim *bare_sim_from(const amph_model *m, amph_compiled *cm, amph_err *e) {
+    amph_model bm = *m;
+    bm.g = 0.0;
+    bm.water_model = AMPH_WATER_NONE;
+    bm.ground = 0;
+    amph_sim *s = sim_from(&bm, cm, e);
+    if (s && amph_sim_step(s, cm, e) < 0) {
+        amph_sim_destroy(s);
+        return NULL;
+    }
+    return s;
+}
+
 /* amph_experiment_point on the compiled m. */
 static inline int experiment(const amph_model *m, double settle, double measure, amph_metrics *out, amph_err *e) {
     amph_compiled cm;

@@ -26,9 +26,7 @@ int main(void) {
     amph_sim_global_init();
     amph_err e;
     amph_model m;
-    amph_model_default(&m);
-    m.motor_omega = 34.0;
-    m.pool_length = 100.0; /* 60 s at 0.042 m/s: 2.5 m */
+    bench_model(&m);
 
     /* 1. one world */
     amph_compiled s_cm;

@@ -31,9 +31,7 @@ int main(void) {
     amph_sim_global_init();
     amph_err e;
     amph_model m;
-    amph_model_default(&m);
-    m.motor_omega = 34.0;
-    m.pool_length = 100.0;
+    bench_model(&m);
     amph_compiled cm;
     amph_sim *s = sim_from(&m, &cm, &e);
     if (!s) return fail("create", &e);

@@ -17,6 +17,14 @@ static inline amph_sim *sim_from(const amph_model *m, amph_compiled *cm, amph_er
     return amph_sim_create(cm, e);
 }
 
+/* The benchmarks' world: the default model at 34 rad/s in a 100 m pool
+   (60 s at 0.042 m/s: 2.5 m, far from its ends). */
+static inline void bench_model(amph_model *m) {
+    amph_model_default(m);
+    m->motor_omega = 34.0;
+    m->pool_length = 100.0;
+}
+
 /* The benchmarks' bare world: m with no gravity, no water and no ground
    (so no contacts, as the floating robot has none), compiled into *cm,
    built, and stepped once so that the motor is on. NULL as sim_from. */

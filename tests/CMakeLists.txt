@@ -8,6 +8,7 @@ add_executable(amph_tests
   test_model.c
   test_modes.c
   test_sim.c
+  test_ground.c
   test_terrain.c
   test_outline.c
   test_determinism.c
@@ -31,7 +32,7 @@ target_compile_definitions(amph_tests PRIVATE
   AMPH_HAS_RENDER=$<BOOL:${AMPHIBOX_RENDER}>)
 add_dependencies(amph_tests amphibox)
 
-foreach(suite hydro model modes sim terrain outline determinism metrics oscillation reference paper console readme interrupt progress outputs trace plot study)
+foreach(suite hydro model modes sim ground terrain outline determinism metrics oscillation reference paper console readme interrupt progress outputs trace plot study)
   add_test(NAME ${suite} COMMAND amph_tests ${suite}.)
 endforeach()
 # The console's tests run the program, which may open EGL: one-time leaks

@@ -375,8 +375,9 @@ AMPH_TEST(sim, bridge_checks_its_indices) {
     ENSURE(amph_bw_add_polygon(w, -1, sq, 4, 0.5, 0) < 0);
     ENSURE(amph_bw_add_polygon(w, 1, sq, 2, 0.5, 0) < 0);  /* too few points */
     ENSURE(amph_bw_add_circle(w, 1, 0, 0, 0.0, 0.5, 0) < 0); /* no radius */
-    ENSURE(amph_bw_add_weld(w, 1, 1, 0, 0, 0, 0) < 0);       /* a body to itself */
-    ENSURE(amph_bw_add_weld(w, 0, 1, 0, 0, 0, 0) == 0);
+    ENSURE(amph_bw_add_hinge(w, 1, 1, 0, 0) < 0);            /* a body to itself */
+    ENSURE(amph_bw_add_hinge(w, 0, 3, 0, 0) < 0);            /* no body 3 */
+    ENSURE(amph_bw_add_hinge(w, 0, 1, 0, 0) == 0);
     ENSURE(amph_bw_add_static_box(w, 0, -1, 0.0, 0.5, 0.5) < 0);
     amph_bw_destroy(w);
 }
@@ -684,7 +685,7 @@ AMPH_TEST(sim, twist_on_the_ground_matches_the_linear_model) {
        L = 85 mm below the top, the springs k_theta at the top, the
        eccentric riding on it) gives 92.1 rad/s; the simulation must sway
        at it within 5 % with either contact (the foam's stick springs add a
-       little give in series: measured 88.0 and 91.0 rad/s). Eq 16, with
+       little give in series: measured 87.9 and 92.1 rad/s). Eq 16, with
        the legs pivoting at their ends and half of each lumped into the top,
        gives 109.4 (ground.twist). */
     amph_model m = defaults();

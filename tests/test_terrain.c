@@ -124,3 +124,42 @@ AMPH_TEST(terrain, shores_slope_at_their_angle) {
     ENSURE(amph_terrain_pool(&t, 2.0, 10.0, 1.0, 0.10, 0.05, 0.5 * M_PI / 180.0, 0.6, 1, &e) < 0 &&
            strstr(e.msg, "do not fit"));
 }
+
+AMPH_TEST(terrain, the_robot_starts_where_its_medium_is) {
+    /* A 3 degree far shore (the water's edge at x = 10 m): at robot.x0
+       9.97 m the front foot (42.5 mm ahead) is on the bank and the hind
+       foot stands in 72.5 mm x tan 3 deg = 3.80 mm of water, less than the
+       7.58 mm draft. robot.start ground stands the robot there, the hind
+       foot partly borne by the water: rho g L_p r2,eq 3.80 mm = 18.4 mN
+       (eqs 42-43; within 10 %: the foot sinks into the foam and the robot
+       leans 2.6 degrees up the slope). Afloat it would touch the ground,
+       so robot.start water is refused; at x0 9.6 m (the feet in 18.7 and
+       23.2 mm) standing is refused, unless there is no water. */
+    amph_model m;
+    amph_model_default(&m);
+    m.shore_angle = 3.0 * M_PI / 180.0;
+    m.motor_omega = 0.0;
+    m.x0 = 9.97;
+    m.start = AMPH_START_GROUND;
+    amph_compiled cm;
+    amph_err e;
+    amph_sim *s = sim_from(&m, &cm, &e);
+    ENSURE(s != NULL);
+    ENSURE(amph_sim_run(s, &cm, 2.0, NULL, &e) == 0);
+    amph_state st;
+    amph_sim_state(s, &st);
+    amph_sim_destroy(s);
+    const double buoy = st.front.fy_buoy + st.hind.fy_buoy;
+    fprintf(stderr, "  standing in the shallows: the water bears %.1f of %.1f mN\n", 1e3 * buoy, 1e3 * 7.5e-3 * 9.81);
+    const double depth = (10.0 - (9.97 - 0.0425)) * tan(3.0 * M_PI / 180.0);
+    ENSURE_NEAR(buoy, 1000.0 * 9.81 * 0.09 * (M_PI * 0.007 / 4.0) * depth, 0.1 * 18.4e-3);
+    ENSURE(st.front.contact != AMPH_CONTACT_FLIGHT && st.hind.contact != AMPH_CONTACT_FLIGHT);
+    ENSURE_SMALL(st.com_vy, 1e-3);
+    m.start = AMPH_START_WATER;
+    ENSURE(amph_compile(&m, &cm, &e) < 0 && strstr(e.msg, "not float"));
+    m.start = AMPH_START_GROUND;
+    m.x0 = 9.6;
+    ENSURE(amph_compile(&m, &cm, &e) < 0 && strstr(e.msg, "deeper than its draft"));
+    m.water_model = AMPH_WATER_NONE;
+    ENSURE(amph_compile(&m, &cm, &e) == 0);
+}

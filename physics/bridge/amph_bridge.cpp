@@ -190,12 +190,10 @@ static int add_joint(amph_bw *w, b2Joint *j) {
     return w->njoint++;
 }
 
-int amph_bw_add_weld(amph_bw *w, int a, int b, double x, double y, double stiffness, double damping) {
+int amph_bw_add_hinge(amph_bw *w, int a, int b, double x, double y) {
     if (!body_ok(w, a) || !body_ok(w, b) || a == b) return -1;
-    b2WeldJointDef jd;
+    b2RevoluteJointDef jd;
     jd.Initialize(w->body[a], w->body[b], to_b2(w, x, y));
-    jd.stiffness = (float)(stiffness * T);
-    jd.damping = (float)(damping * T);
     jd.collideConnected = false;
     return add_joint(w, w->world.CreateJoint(&jd));
 }

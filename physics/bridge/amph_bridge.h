@@ -59,9 +59,9 @@ int amph_bw_add_polygon(amph_bw *w, int body, const double (*pts)[2], int n, dou
 /// Returns its shape index.
 int amph_bw_add_circle(amph_bw *w, int body, double cx, double cy, double r, double friction, int group);
 
-/// Adds a weld joint at a world point with angular stiffness (N*m/rad) and
-/// damping (N*m*s/rad); stiffness 0 makes it rigid. Returns its joint index.
-int amph_bw_add_weld(amph_bw *w, int a, int b, double x, double y, double stiffness, double damping);
+/// Adds a hinge (a revolute joint, free to turn: no motor, no limit) at a
+/// world point. Returns its joint index.
+int amph_bw_add_hinge(amph_bw *w, int a, int b, double x, double y);
 
 /// Sets a shape's Coulomb friction, and that of the contacts it has now
 /// (Box2D mixes two shapes' as the square root of their product).

@@ -105,9 +105,11 @@ int amph_compile(const amph_model *m, amph_compiled *c, amph_err *err) {
             h > t->water_y - c->draft - 1e-3)
             return amph_errf(err, "robot.x0 = %g m: the %s foot would stand on ground %.3g m high, not float; set "
                                   "robot.start ground, or x0 over deeper water", m->x0, i ? "hind" : "front", h);
-        if (m->start == AMPH_START_GROUND && m->ground && h < t->water_y)
-            return amph_errf(err, "robot.x0 = %g m: the %s foot would stand %.3g m under the waterline; set "
-                                  "robot.start water, or x0 on the ground (behind -2 m or beyond world.pool_length)",
+        if (m->start == AMPH_START_GROUND && m->ground && m->water_model != AMPH_WATER_NONE &&
+            h < t->water_y - c->draft)
+            return amph_errf(err, "robot.x0 = %g m: the %s foot would stand %.3g m under the waterline, deeper than "
+                                  "its draft (it floats there); set robot.start water, or x0 on the ground or on a "
+                                  "shore where the water is shallower",
                              m->x0, i ? "hind" : "front", t->water_y - h);
     }
     return 0;

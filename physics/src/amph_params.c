@@ -134,7 +134,7 @@ static const amph_param k_params[] = {
     REAL("sim.dt", "s", dt, 1e-3, 1e-5, 1e-2, 0, "time step"),
     INT("sim.vel_iters", vel_iters, 8, 1, 500, 0, "Box2D velocity iterations per step"),
     INT("sim.pos_iters", pos_iters, 3, 1, 500, 0, "Box2D position iterations per step"),
-    INT("sim.ground_substeps", ground_substeps, 4, 1, 64, 0,
+    INT("sim.ground_substeps", ground_substeps, 8, 1, 64, 0,
         "Box2D steps a step while a foot is near the ground (foam contact: sim.dt / this resolves it)"),
     /* metrics */
     REAL("metrics.settle", "s", settle, 5.0, 0.0, 1e5, 0, "time skipped at the start of a run by `metrics`"),

@@ -675,7 +675,8 @@ static int build_robot(amph_sim *s) {
         s->foot_dy = 0.0;
     } else {
         /* The top part (motor and spine), and each leg with its foot as a body
-           whose origin is the leg's upper end, welded with stiffness k_theta. */
+           whose origin is the leg's upper end, hinged there to the top and
+           held by the spring k_theta (leg_springs). */
         s->top = amph_bw_add_body(s->w, x0, y0, phi, g->m_top_part + g->m_rotor, 0.0, 0.0, g->I_top_part);
         s->top_mass = g->m_top_part + g->m_rotor;
         s->top_inertia = g->I_top_part;
@@ -690,7 +691,7 @@ static int build_robot(amph_sim *s) {
             s->foot_dx[i] = 0.0;
             r |= add_box_shape(s, b, -a, -fr->L_v, a, 0.0, mu);
             r |= add_foot_shape(s, i, b, 0.0, cm->grip.friction[i]);
-            if (amph_bw_add_weld(s->w, s->top, b, ox, oy, fr->k_theta, fr->c_theta) < 0) return -1;
+            if (amph_bw_add_hinge(s->w, s->top, b, ox, oy) < 0) return -1;
         }
         s->foot_dy = 0.0;
     }
@@ -790,6 +791,23 @@ void amph_sim_destroy(amph_sim *s) {
 
 static int check_state(amph_sim *s, const amph_compiled *cm, amph_err *err);
 
+/* Each leg's spring at its hinge, k_theta times the leg's turn relative to
+   the top (the two start at one angle) and c_theta times the difference of
+   their spins, applied before each Box2D step. Explicit, so that the
+   spring loses no energy to the integrator: Box2D's soft weld is implicit
+   Euler, which adds k_theta h to its damping (at the ground's 1/4 ms step,
+   twice c_theta), and the walking speed moved with the step because of it. */
+static void leg_springs(amph_sim *s, const amph_frame *fr) {
+    amph_body_state top, leg;
+    amph_bw_body(s->w, s->top, &top);
+    for (int i = 0; i < 2; i++) {
+        amph_bw_body(s->w, s->foot_body[i], &leg);
+        const double tau = -fr->k_theta * (leg.angle - top.angle) - fr->c_theta * (leg.w - top.w);
+        amph_bw_apply_torque(s->w, s->foot_body[i], tau);
+        amph_bw_apply_torque(s->w, s->top, -tau);
+    }
+}
+
 int amph_sim_step(amph_sim *s, const amph_compiled *cm, amph_err *err) {
     if (cm->build_key != s->cm.build_key)
         return amph_errf(err, "sim: the model handed to this step is of another build than the world "
@@ -833,6 +851,7 @@ int amph_sim_step(amph_sim *s, const amph_compiled *cm, amph_err *err) {
             foot_foam(s, cm, 0, &pose[0], sub == 0);
             foot_foam(s, cm, 1, &pose[1], sub == 0);
         }
+        if (!s->rigid) leg_springs(s, &cm->frame);
         if (s->profile) {
             double t0 = amph_clock_seconds();
             amph_bw_step(s->w, o->dt / n, o->vel_iters, o->pos_iters);

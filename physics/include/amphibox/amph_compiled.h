@@ -71,7 +71,7 @@ typedef struct amph_tether {
 
 /// The robot's frame as Box2D builds it.
 typedef struct amph_frame {
-    int rigid;          ///< 1: one rigid body; 0: legs on soft weld joints
+    int rigid;          ///< 1: one rigid body; 0: legs hinged to the top on springs k_theta
     double k_theta;     ///< N*m/rad, leg-spine stiffness (rigid 0)
     double c_theta;     ///< N*m*s/rad, leg-spine damping (rigid 0)
     double L_h, L_v;    ///< m, spine and leg length

@@ -96,7 +96,7 @@ typedef struct amph_model {
     double beam_a;    ///< m, beam section thickness (in the plane)
     double beam_b;    ///< m, beam section width (out of the plane)
     double beam_E;    ///< Pa, Young's modulus of the beam
-    int rigid;        ///< 1: one rigid body; 0: legs on soft weld joints
+    int rigid;        ///< 1: one rigid body; 0: legs hinged to the top on springs k_theta
     /* rotor (eccentric mass) */
     double rotor_m;      ///< kg
     double rotor_r;      ///< m, eccentricity r_p

@@ -1,0 +1,105 @@
+// SPDX-License-Identifier: MIT
+// Walking on flat ground, robot.rigid 0: the mean speed against the time
+// step and Box2D's velocity iterations.
+//
+// The hopping gait is chaotic: a start angle of the eccentric 1e-3 rad
+// apart changes a 20 s mean speed by about 10 %, at any step. So a single
+// run's speed is no figure to converge; the mean over start angles spread
+// round the turn is (an ensemble mean), and that is what is compared here.
+#include <math.h>
+#include <pthread.h>
+#include <stdio.h>
+
+#include "amph_metrics.h"
+#include "amph_sim.h"
+#include "compiled.h"
+#include "ensure.h"
+
+enum { kPhases = 16, kThreads = 2 };
+
+/* One ensemble: the runs on the bank (10 m of flat ground ahead) at omega,
+   the eccentric starting at kPhases angles spread evenly round the turn,
+   each measured over `measure` s after 5 s of settling. */
+typedef struct ensemble {
+    double omega, dt, measure;
+    int vel_iters;
+    double speed[kPhases]; /* m/s */
+    int failed;
+} ensemble;
+
+typedef struct worker {
+    ensemble *en;
+    int first; /* runs first, first + kThreads, ... */
+} worker;
+
+static void *run_phases(void *arg) {
+    const worker *w = arg;
+    ensemble *en = w->en;
+    for (int k = w->first; k < kPhases; k += kThreads) {
+        amph_model m;
+        amph_model_default(&m);
+        m.start = AMPH_START_GROUND;
+        m.rigid = 0;
+        m.bank = 10.0;
+        m.x0 = 10.5;
+        m.motor_omega = en->omega;
+        m.dt = en->dt;
+        m.vel_iters = en->vel_iters;
+        m.rotor_angle0 = 2.0 * M_PI * k / kPhases;
+        amph_compiled cm;
+        amph_err e;
+        amph_metrics out;
+        if (amph_compile(&m, &cm, &e) != 0 || amph_experiment_point(&cm, 5.0, en->measure, &out, &e) != 0) {
+            fprintf(stderr, "  %s\n", e.msg);
+            en->failed = 1;
+            continue;
+        }
+        en->speed[k] = out.speed;
+    }
+    return NULL;
+}
+
+/* The ensemble's mean speed (m/s) and its standard error. */
+static int ensemble_speed(double omega, double dt, int vel_iters, double measure, double *mean, double *se) {
+    ensemble en = {omega, dt, measure, vel_iters, {0}, 0};
+    worker w[kThreads];
+    pthread_t th[kThreads];
+    amph_sim_global_init(); /* Box2D's lazy globals, before the threads */
+    for (int i = 0; i < kThreads; i++) {
+        w[i] = (worker){&en, i};
+        if (pthread_create(&th[i], NULL, run_phases, &w[i]) != 0) return -1;
+    }
+    for (int i = 0; i < kThreads; i++) pthread_join(th[i], NULL);
+    if (en.failed) return -1;
+    double sum = 0.0, sum2 = 0.0;
+    for (int k = 0; k < kPhases; k++) sum += en.speed[k], sum2 += en.speed[k] * en.speed[k];
+    *mean = sum / kPhases;
+    const double var = (sum2 - sum * sum / kPhases) / (kPhases - 1);
+    *se = sqrt(fmax(var, 0.0) / kPhases);
+    return 0;
+}
+
+AMPH_TEST(ground, speed_converges_with_the_step_and_the_iterations) {
+    /* At three motor speeds across the walking range (nothing walks below
+       35 rad/s), the ensemble mean speed at the default step (1 ms, cut
+       into sim.ground_substeps 8 while a foot is near the ground) against
+       half of it, and against 30 velocity iterations instead of 8: each
+       within 5 %. Sixteen 30 s runs give each mean a standard error of
+       1-1.5 % at these speeds (printed); the difference of two is then
+       resolved to about 2 %. The speeds with a wider spread from run to
+       run (45-58 rad/s) need more runs: the README's sweep gives them. */
+    const double omegas[3] = {40.0, 43.0, 60.0};
+    for (int i = 0; i < 3; i++) {
+        double v1, e1, vh, eh, v30, e30;
+        ENSURE(ensemble_speed(omegas[i], 1e-3, 8, 30.0, &v1, &e1) == 0);
+        ENSURE(ensemble_speed(omegas[i], 5e-4, 8, 30.0, &vh, &eh) == 0);
+        ENSURE(ensemble_speed(omegas[i], 1e-3, 30, 30.0, &v30, &e30) == 0);
+        fprintf(stderr,
+                "  %.0f rad/s: %.5f m/s (se %.5f) at 1 ms; %.5f (se %.5f) at 0.5 ms, %+.1f %%; %.5f (se %.5f) "
+                "with 30 iterations, %+.1f %%\n",
+                omegas[i], v1, e1, vh, eh, 100.0 * (vh - v1) / v1, v30, e30, 100.0 * (v30 - v1) / v1);
+        ENSURE(v1 > 0.02); /* it walks: 0.025-0.034 m/s at these speeds */
+        ENSURE_NEAR(vh, v1, 0.05 * v1);
+        ENSURE_NEAR(v30, v1, 0.05 * v1);
+    }
+}

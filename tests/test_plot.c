@@ -131,6 +131,48 @@ AMPH_TEST(plot, by_splits_a_grid_sweep_into_curves) {
     tmp_clear();
 }
 
+AMPH_TEST(plot, mean_averages_an_ensemble) {
+    /* A grid over motor.omega and rotor.angle0 (three start angles), one
+       run failed (nan): mean rotor.angle0 gives one curve, each omega's
+       point the mean of its numbers, by hand; with by foot.shape, one such
+       curve per shape. A column that is not in the file is refused. */
+    const char *p = tmp_path("ens.csv");
+    ENSURE(p != NULL);
+    FILE *f = fopen(p, "w");
+    ENSURE(f != NULL);
+    fprintf(f, "motor.omega[rad/s],foot.shape[-],rotor.angle0[rad],speed[m/s],status\n");
+    for (int w = 40; w <= 50; w += 10)
+        for (int sh = 0; sh <= 2; sh += 2)
+            for (int k = 0; k < 3; k++) {
+                if (w == 50 && sh == 0 && k == 2) fprintf(f, "%d,%d,%d,nan,blew_up\n", w, sh, k);
+                else fprintf(f, "%d,%d,%d,%g,ok\n", w, sh, k, 0.001 * w + 0.01 * k + 0.1 * sh);
+            }
+    fclose(f);
+    char path[128];
+    snprintf(path, sizeof path, "%s", p);
+    amph_chart c;
+    amph_err e;
+    const char *ys[] = {"speed"};
+    ENSURE(amph_chart_from_csv_over(&c, path, "motor.omega", ys, 1, "foot.shape", "rotor.angle0", -INFINITY,
+                                    INFINITY, &e) == 0);
+    ENSURE(c.n == 2 && c.nseries == 2);
+    ENSURE(!strcmp(c.s[0].name, "d, mean of 3 rotor.angle0"));
+    ENSURE_NEAR(c.s[0].y[0], 0.040 + 0.01, 1e-15);  /* (0 + 0.01 + 0.02) / 3 on top */
+    ENSURE_NEAR(c.s[0].y[1], 0.050 + 0.005, 1e-15); /* the failed run left out */
+    ENSURE_NEAR(c.s[1].y[1], 0.050 + 0.01 + 0.2, 1e-15);
+    amph_chart_free(&c);
+    /* without by: the two shapes averaged too, six runs a point */
+    ENSURE(amph_chart_from_csv_over(&c, path, "motor.omega", ys, 1, NULL, "rotor.angle0", -INFINITY, INFINITY,
+                                    &e) == 0);
+    ENSURE(c.n == 2 && c.nseries == 1 && !strcmp(c.s[0].name, "speed, mean of 6 rotor.angle0"));
+    ENSURE_NEAR(c.s[0].y[0], 0.040 + 0.01 + 0.1, 1e-15);
+    ENSURE_NEAR(c.s[0].y[1], (5 * 0.050 + 0.01 + 0.0 + 0.01 + 0.02 + 3 * 0.2) / 5.0, 1e-15);
+    amph_chart_free(&c);
+    ENSURE(amph_chart_from_csv_over(&c, path, "motor.omega", ys, 1, NULL, "rotor.phase", -INFINITY, INFINITY,
+                                    &e) < 0 && strstr(e.msg, "rotor.phase"));
+    tmp_clear();
+}
+
 AMPH_TEST(plot, signed_areas_by_hand) {
     /* a line from +1 to -3 over 4 s: zero at 1 s; above 0.5 N*s, below -4.5 */
     const double x[2] = {0.0, 4.0}, y[2] = {1.0, -3.0};

@@ -135,8 +135,11 @@ static void value_label(char *buf, size_t n, const char *name, double v) {
    b-th `by` column) into one series per group and y column, against the
    distinct x values, sorted. A series equal to an earlier one in every
    point (a parameter that changes nothing for that group) is left out and
-   named in the earlier one's label. */
-static int regroup(amph_chart *c, int ny, const double *g, int nby, char byname[][64], amph_err *err) {
+   named in the earlier one's label. With mean, the rows of a group that
+   share an x are averaged (NaN left out), and the label says over how many
+   (`over`: the column they differ in); otherwise the last of them counts. */
+static int regroup(amph_chart *c, int ny, const double *g, int nby, char byname[][64], const char *over,
+                   amph_err *err) {
     size_t first[AMPH_CHART_MAX_SERIES]; /* a row of each group */
     int ng = 0;
     for (size_t i = 0; i < c->n; i++) {
@@ -149,7 +152,12 @@ static int regroup(amph_chart *c, int ny, const double *g, int nby, char byname[
         first[ng++] = i;
     }
     double *xs = malloc(c->n * sizeof *xs);
-    if (!xs) return amph_errf(err, "chart: out of memory");
+    size_t *cnt = over ? malloc(c->n * sizeof *cnt) : NULL, runs = 0;
+    if (!xs || (over && !cnt)) {
+        free(xs);
+        free(cnt);
+        return amph_errf(err, "chart: out of memory");
+    }
     memcpy(xs, c->x, c->n * sizeof *xs);
     qsort(xs, c->n, sizeof *xs, cmp_double);
     size_t nx = 0;
@@ -168,11 +176,21 @@ static int regroup(amph_chart *c, int ny, const double *g, int nby, char byname[
                 ok = 0;
                 break;
             }
-            for (size_t i = 0; i < nx; i++) o->y[i] = NAN;
+            for (size_t i = 0; i < nx; i++) o->y[i] = over ? 0.0 : NAN;
+            for (size_t i = 0; i < nx && over; i++) cnt[i] = 0;
             for (size_t i = 0; i < c->n; i++) {
                 if (memcmp(&g[first[k] * (size_t)nby], &g[i * (size_t)nby], (size_t)nby * sizeof *g) != 0) continue;
-                const double *at = bsearch(&c->x[i], xs, nx, sizeof *xs, cmp_double);
-                o->y[at - xs] = c->s[j].y[i];
+                const size_t at = (size_t)((const double *)bsearch(&c->x[i], xs, nx, sizeof *xs, cmp_double) - xs);
+                if (!over) {
+                    o->y[at] = c->s[j].y[i];
+                } else if (!isnan(c->s[j].y[i])) {
+                    o->y[at] += c->s[j].y[i];
+                    cnt[at]++;
+                }
+            }
+            for (size_t i = 0; i < nx && over; i++) {
+                o->y[i] = cnt[i] ? o->y[i] / (double)cnt[i] : NAN;
+                if (cnt[i] > runs) runs = cnt[i];
             }
             int same = -1;
             for (int e = 0; e < ns && same < 0; e++)
@@ -202,12 +220,19 @@ static int regroup(amph_chart *c, int ny, const double *g, int nby, char byname[
                 value_label(v, sizeof v, byname[b], g[first[group_of[e]] * (size_t)nby + (size_t)b]);
             len += (size_t)snprintf(label + len, sizeof label - len, "%s%s", b ? " " : "", v);
         }
-        if (ny == 1)
+        if (nby == 0)
+            snprintf(s[e].name, sizeof s[e].name, "%s", c->s[col_of[e]].name);
+        else if (ny == 1)
             snprintf(s[e].name, sizeof s[e].name, "%s", label);
         else
             snprintf(s[e].name, sizeof s[e].name, "%.30s, %.30s", c->s[col_of[e]].name, label);
+        if (over) {
+            const size_t at = strlen(s[e].name);
+            snprintf(s[e].name + at, sizeof s[e].name - at, "%smean of %zu %s", at ? ", " : "", runs, over);
+        }
     }
     if (ny == 1) snprintf(c->yname, sizeof c->yname, "%s", c->s[0].name);
+    free(cnt);
     for (int j = 0; j < c->nseries; j++) free(c->s[j].y);
     memcpy(c->s, s, sizeof s);
     c->nseries = ns;
@@ -225,6 +250,11 @@ int amph_chart_from_csv(amph_chart *out, const char *path, const char *x, const 
 
 int amph_chart_from_csv_by(amph_chart *out, const char *path, const char *x, const char *const *ys, int ny,
                            const char *by, double from, double to, amph_err *err) {
+    return amph_chart_from_csv_over(out, path, x, ys, ny, by, NULL, from, to, err);
+}
+
+int amph_chart_from_csv_over(amph_chart *out, const char *path, const char *x, const char *const *ys, int ny,
+                             const char *by, const char *over, double from, double to, amph_err *err) {
     memset(out, 0, sizeof *out);
     if (ny < 1 || ny > AMPH_CHART_MAX_SERIES)
         return amph_errf(err, "a chart takes 1 to %d columns to plot, got %d", AMPH_CHART_MAX_SERIES, ny);
@@ -274,6 +304,11 @@ int amph_chart_from_csv_by(amph_chart *out, const char *path, const char *x, con
         }
         kth = -1; /* no shading when split */
     }
+    if (over) {
+        /* the column the averaged rows differ in: it must be there */
+        if (find_column(cols, ncol, over, path, err) < 0) goto done;
+        kth = -1;
+    }
     snprintf(out->xname, sizeof out->xname, "%s", cols[kx].name);
     snprintf(out->xunit, sizeof out->xunit, "%s", cols[kx].unit);
     out->nseries = ny;
@@ -322,7 +357,7 @@ int amph_chart_from_csv_by(amph_chart *out, const char *path, const char *x, con
                 p = realloc(out->s[i].y, cap * sizeof *p);
                 if (p) out->s[i].y = p; else bad = 1;
             }
-            if (!bad && (kth >= 0 || nby > 0)) {
+            if (!bad && (kth >= 0 || nby > 0 || over)) {
                 p = realloc(theta, cap * (size_t)(nby > 0 ? nby : 1) * sizeof *p);
                 if (p) theta = p; else bad = 1;
             }
@@ -346,7 +381,10 @@ int amph_chart_from_csv_by(amph_chart *out, const char *path, const char *x, con
     if (nby > 0) {
         char byname[MAX_BY][64];
         for (int b = 0; b < nby; b++) snprintf(byname[b], sizeof byname[b], "%s", cols[kby[b]].name);
-        if (regroup(out, ny, theta, nby, byname, err) != 0) goto done;
+        if (regroup(out, ny, theta, nby, byname, over, err) != 0) goto done;
+        impulses(out, NULL);
+    } else if (over) {
+        if (regroup(out, ny, theta, 0, NULL, over, err) != 0) goto done;
         impulses(out, NULL);
     } else {
         impulses(out, theta);

@@ -71,6 +71,13 @@ int amph_chart_from_csv(amph_chart *out, const char *path, const char *x, const 
 int amph_chart_from_csv_by(amph_chart *out, const char *path, const char *x, const char *const *ys, int ny,
                            const char *by, double from, double to, amph_err *err);
 
+/// As amph_chart_from_csv_by, with the rows of each series that share an x
+/// averaged into one point (NaN left out): an ensemble, such as a grid
+/// sweep over rotor.angle0, whose column `over` names (it must be in the
+/// file; NULL: no averaging). The series' names say over how many.
+int amph_chart_from_csv_over(amph_chart *out, const char *path, const char *x, const char *const *ys, int ny,
+                             const char *by, const char *over, double from, double to, amph_err *err);
+
 /// Adds a vertical marker line. Fails when there are AMPH_CHART_MAX_LINES.
 int amph_chart_add_line(amph_chart *c, double x, const char *label, amph_err *err);
 

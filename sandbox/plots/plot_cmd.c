@@ -17,7 +17,7 @@
 
 static int is_option(const char *w) {
     return !strcmp(w, "from") || !strcmp(w, "to") || !strcmp(w, "out") || !strcmp(w, "title") ||
-           !strcmp(w, "size") || !strcmp(w, "by");
+           !strcmp(w, "size") || !strcmp(w, "by") || !strcmp(w, "mean");
 }
 
 /* The chart's default name: the CSV's with .png for .csv. */
@@ -37,15 +37,15 @@ static int cmd_plot(amph_console *c, int argc, char **argv, amph_err *err) {
             return amph_errf(err, "at most %d columns against X", AMPH_CHART_MAX_SERIES);
         cols[ncols++] = argv[i];
     }
-    if (ncols < 2) return amph_errf(err, "usage: plot FILE.csv X Y... [from X0] [to X1] [by COLUMN] [out FILE.png|svg] [title TEXT] [size WxH]");
+    if (ncols < 2) return amph_errf(err, "usage: plot FILE.csv X Y... [from X0] [to X1] [by COLUMN] [mean COLUMN] [out FILE.png|svg] [title TEXT] [size WxH]");
     double from = -INFINITY, to = INFINITY;
     char out[4096] = "", title[256] = "";
-    const char *by = NULL;
+    const char *by = NULL, *mean = NULL;
     int w = 1280, h = 720;
     for (; i < argc; i += 2) {
         const char *opt = argv[i];
         if (!is_option(opt))
-            return amph_errf(err, "unknown option '%s' (from X0, to X1, by COLUMN, out FILE.png|svg, title TEXT, size WxH)", opt);
+            return amph_errf(err, "unknown option '%s' (from X0, to X1, by COLUMN, mean COLUMN, out FILE.png|svg, title TEXT, size WxH)", opt);
         if (i + 1 >= argc) return amph_errf(err, "option '%s' needs a value", opt);
         const char *v = argv[i + 1];
         if (!strcmp(opt, "from") || !strcmp(opt, "to")) {
@@ -57,6 +57,8 @@ static int cmd_plot(amph_console *c, int argc, char **argv, amph_err *err) {
             snprintf(out, sizeof out, "%s", v);
         } else if (!strcmp(opt, "by")) {
             by = v;
+        } else if (!strcmp(opt, "mean")) {
+            mean = v;
         } else if (!strcmp(opt, "title")) {
             snprintf(title, sizeof title, "%s", v);
         } else {
@@ -76,7 +78,7 @@ static int cmd_plot(amph_console *c, int argc, char **argv, amph_err *err) {
     if (amph_console_output_path(c, out, where, sizeof where, err) != 0) return -1;
     memcpy(out, where, sizeof out);
     amph_chart ch;
-    if (amph_chart_from_csv_by(&ch, csv, cols[0], cols + 1, ncols - 1, by, from, to, err) != 0) return -1;
+    if (amph_chart_from_csv_over(&ch, csv, cols[0], cols + 1, ncols - 1, by, mean, from, to, err) != 0) return -1;
     if (title[0]) {
         snprintf(ch.title, sizeof ch.title, "%s", title);
     } else {
@@ -122,8 +124,9 @@ static int cmd_plot(amph_console *c, int argc, char **argv, amph_err *err) {
 }
 
 static const amph_command k_plot_commands[] = {
-    {"plot", "FILE.csv X Y... [from X0] [to X1] [by COLUMN] [out FILE.png|svg] [title TEXT] [size WxH]",
-     "chart columns of a sweep's or a trace's CSV with PLplot (PNG or SVG), a curve per value of COLUMN with by", 3, 24, AMPH_ARG_FILE, cmd_plot},
+    {"plot", "FILE.csv X Y... [from X0] [to X1] [by COLUMN] [mean COLUMN] [out FILE.png|svg] [title TEXT] [size WxH]",
+     "chart columns of a sweep's or a trace's CSV with PLplot (PNG or SVG), a curve per value of COLUMN with by, "
+     "the rows that differ only in COLUMN averaged with mean", 3, 24, AMPH_ARG_FILE, cmd_plot},
 };
 
 int amph_plot_register(amph_console *c, amph_err *err) {

@@ -773,6 +773,35 @@ AMPH_TEST(sim, walking_on_flat_ground) {
     ENSURE(worst_pitch < 30.0 * M_PI / 180.0);
 }
 
+AMPH_TEST(sim, swims_to_a_gentle_shore_and_walks_out) {
+    /* assets/scripts/to_ground.amph: afloat at x0 9 m over a far shore that
+       slopes up at 1 degree to the water's edge (the shore line) at 10 m,
+       at 45 rad/s: after 60 s the robot has swum into the shallows, run
+       aground and walked out, its hind foot past the shore line, both feet
+       out of the water and on the ground, and still wet (foot.dry_time 60 s:
+       they left the water less than a minute ago). Measured: the centre of
+       mass at 10.35 m. */
+    amph_model m = defaults();
+    m.rigid = 0;
+    m.x0 = 9.0;
+    m.shore_angle = 1.0 * M_PI / 180.0;
+    m.motor_omega = 45.0;
+    amph_compiled cm;
+    amph_err e;
+    amph_sim *s = sim_from(&m, &cm, &e);
+    ENSURE(s != NULL);
+    ENSURE(amph_sim_run(s, &cm, 60.0, NULL, &e) == 0);
+    amph_state st;
+    amph_sim_state(s, &st);
+    amph_sim_destroy(s);
+    fprintf(stderr, "  after 60 s: x %.3f m, feet %.2f and %.2f mm above the ground\n", st.com_x, 1e3 * st.front.y_low,
+            1e3 * st.hind.y_low);
+    ENSURE(st.hind.px > 10.0);                             /* the hind foot past the shore line */
+    ENSURE(st.front.fy_buoy == 0.0 && st.hind.fy_buoy == 0.0); /* out of the water */
+    ENSURE(st.front.y_low < 2e-3 && st.hind.y_low < 2e-3);  /* on the bank (at y 0), hopping at most */
+    ENSURE(st.front.wet == 1.0 && st.hind.wet == 1.0);
+}
+
 AMPH_TEST(sim, walks_down_the_shore_into_the_water) {
     /* assets/scripts/to_water.amph: from the bank behind the pool (x0 -2.4
        m), at 45 rad/s, down a 20 degree shore (the water's edge, the shore

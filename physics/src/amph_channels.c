@@ -8,7 +8,7 @@
 
 #define CH(name, unit, field, doc) {name, unit, doc, offsetof(amph_state, field)}
 #define FOOT(f, F)                                                                                            \
-    CH(f ".x", "m", F.px, "x of the point the " f " foot's water forces act at"),                               \
+    CH(f ".x", "m", F.px, "x of the point the " f " foot's water forces act at (out of it: its leg's end)"),      \
     CH(f ".y", "m", F.py, "height of that point"),                                                              \
     CH(f ".vx", "m/s", F.vx, "its horizontal velocity (the water is still)"),                                   \
     CH(f ".vy", "m/s", F.vy, "its vertical velocity"),                                                          \

@@ -92,7 +92,7 @@ static const amph_param k_params[] = {
     FOOT_REAL(friction, "-", 0.6, 0.0, 10.0, 1,
               "Coulomb friction of the dry foot; a contact's is sqrt(foot's x ground's), Box2D's rule"),
     FOOT_REAL(wet_friction, "-", 0.3, 0.0, 10.0, 0, "friction of the foot while wet (in the water, and after)"),
-    FOOT_REAL(dry_time, "s", 5.0, 0.0, 1e4, 0, "how long a foot stays wet after leaving the water"),
+    FOOT_REAL(dry_time, "s", 60.0, 0.0, 1e4, 0, "how long a foot stays wet after leaving the water (the foam holds water)"),
     /* water */
     REAL("water.rho", "kg/m^3", water_rho, 1000.0, 1.0, 2e4, 1, "water density"),
     ENUM("water.model", water_model, AMPH_WATER_PAPER, "paper|none|geometric", 3, 1,

@@ -163,6 +163,9 @@ static void water_on_foot(const amph_compiled *cm, int i, double dx, const posed
     }
     f->y_low = low - water_y;
     if (low_x_out) *low_x_out = low_x;
+    /* out of the water the point is the foot's bottom on its leg line, so
+       that a trace and `where` still say where the foot is */
+    point_of(p, dx, fg->bottom_y, &f->px, &f->py, &f->vx, &f->vy);
     amph_hydro_out o;
     if (cm->water.model == AMPH_WATER_NONE) return;
     /* no water where the ground stands at or above the waterline (a bank) */
@@ -189,8 +192,8 @@ static void water_on_foot(const amph_compiled *cm, int i, double dx, const posed
         *torque = o.torque;
     } else if (cm->water.force_point == AMPH_FORCE_LEG) {
         /* Sections 3.2 and 4: one point per foot, on its leg line at the
-           foot's bottom; its height is eqs 38-45's y, its velocity theirs */
-        point_of(p, dx, fg->bottom_y, &f->px, &f->py, &f->vx, &f->vy);
+           foot's bottom (set above); its height is eqs 38-45's y, its
+           velocity theirs */
         amph_hydro_paper(hc, f->py - water_y, f->vx, f->vy, &o);
     } else {
         /* at the centroid of the submerged part of the equivalent cuboid

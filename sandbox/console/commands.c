@@ -185,6 +185,35 @@ static int cmd_metrics(amph_console *c, int argc, char **argv, amph_err *err) {
     return 0;
 }
 
+/* One foot's line of `where`: where it is, on what, and whether wet. */
+static void where_foot(FILE *out, const char *name, const amph_foot_forces *f) {
+    static const char *contact[3] = {"in flight", "on the ground (sticking)", "on the ground (slipping)"};
+    const int k = f->contact >= 0.0 && f->contact <= 2.0 ? (int)f->contact : 0;
+    fprintf(out, "%s foot: x %.4f m, %s, %s, %s\n", name, f->px, contact[k],
+            f->fy_buoy > 0.0 ? "in the water" : "out of the water", f->wet > 0.0 ? "wet" : "dry");
+}
+
+static int cmd_where(amph_console *c, int argc, char **argv, amph_err *err) {
+    (void)argc, (void)argv;
+    const amph_sim *s = amph_console_world(c, err); /* built first if needed: where it starts */
+    if (!s) return -1;
+    amph_state st;
+    amph_sim_state(s, &st);
+    FILE *out = amph_console_out(c);
+    fprintf(out, "t %.4g s: centre of mass x %.4f m, y %.4f m, pitch %.2f deg\n", st.t, st.com_x, st.com_y,
+            st.pitch * 180.0 / M_PI);
+    where_foot(out, "front", &st.front);
+    where_foot(out, "hind", &st.hind);
+    /* the shore lines: where each body of water meets the ground */
+    const amph_terrain *t = &amph_sim_model(s)->terrain;
+    for (int i = 0; i < t->nwater; i++) {
+        double x0 = INFINITY, x1 = -INFINITY;
+        for (int k = 0; k < t->water[i].n; k++) x0 = fmin(x0, t->water[i].p[k][0]), x1 = fmax(x1, t->water[i].p[k][0]);
+        fprintf(out, "water: x %.4g m to %.4g m (its shore lines)\n", x0, x1);
+    }
+    return 0;
+}
+
 static int cmd_modes(amph_console *c, int argc, char **argv, amph_err *err) {
     amph_modes md;
     amph_modes_compute(amph_console_model(c), &md);
@@ -366,6 +395,8 @@ static const amph_command k_commands[] = {
      AMPH_ARG_NONE, cmd_metrics},
     {"modes", "", "natural frequencies of Section 3 and of the simulated model, rad/s", 0, 0, AMPH_ARG_NONE,
      cmd_modes},
+    {"where", "", "where the robot is now (or starts): its centre of mass, each foot on what and whether wet, the shore lines",
+     0, 0, AMPH_ARG_NONE, cmd_where},
     {"drag", "", "the geometric water model's drag and lift coefficients for each built-in foot (its calibration)", 0,
      0, AMPH_ARG_NONE, cmd_drag},
     {"source", "FILE", "run the commands of FILE, then go on (relative: here, then the script's directory)", 1, 1,

@@ -39,7 +39,7 @@ endforeach()
 # inside Mesa/LLVM are suppressed, the project's own are not.
 set_tests_properties(console readme outputs plot PROPERTIES
   ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
-set_tests_properties(paper reference readme PROPERTIES TIMEOUT 1800)
+set_tests_properties(paper reference readme ground PROPERTIES TIMEOUT 1800)
 
 # ---- install: this build into a temporary prefix, then a C program built
 # against it with pkg-config and with find_package(amphibox) (install_test.sh)

@@ -428,6 +428,43 @@ AMPH_TEST(sim, motor_reaction_keeps_angular_momentum) {
     ENSURE(worst < 0.005 * own);
 }
 
+AMPH_TEST(sim, jointed_legs_keep_angular_momentum) {
+    /* robot.rigid 0 in vacuum: each leg's spring at its hinge turns the leg
+       one way and the top the other, so the robot's angular momentum about
+       its centre of mass (the top's, as above, plus each leg body's) stays
+       at zero while the eccentric spins up and shakes the legs. Without the
+       reaction on the top the springs alone give the robot 2.9 times the
+       eccentric's own within 2 s; measured from step 1 on, it stays within
+       1.6 % of it (Box2D's joints work in floats), and 5 % is asked. */
+    amph_model m = vacuum();
+    m.rigid = 0;
+    m.motor_omega = 34.0;
+    amph_err e;
+    amph_compiled cm;
+    amph_sim *s = sim_from(&m, &cm, &e);
+    ENSURE(s != NULL);
+    ENSURE(s->nbodies == 3);
+    const double own = m.rotor_m * m.rotor_r * m.rotor_r * 34.0;
+    double worst = 0.0;
+    for (int k = 0; k < 2000; k++) {
+        ENSURE(amph_sim_step(s, &cm, &e) == 0);
+        if (k < 1) continue;
+        amph_state st;
+        amph_sim_state(s, &st);
+        double L = angular_momentum(s);
+        for (int i = 0; i < 2; i++) {
+            amph_body_state b;
+            amph_bw_body(s->w, s->foot_body[i], &b);
+            L += cm.geom.I_leg_part[i] * b.w +
+                 cm.geom.m_leg_part[i] * ((b.cx - st.com_x) * b.vy - (b.cy - st.com_y) * b.vx);
+        }
+        worst = fmax(worst, fabs(L));
+    }
+    amph_sim_destroy(s);
+    fprintf(stderr, "  angular momentum at most %.3g kg*m^2/s, %.3g of the eccentric's own\n", worst, worst / own);
+    ENSURE(worst < 0.05 * own);
+}
+
 /* The frame's pose before a step (the water forces of that step are worked
    out from it). */
 static amph_body_state top_pose(const amph_sim *s) {

@@ -346,11 +346,12 @@ AMPH_TEST(plot, lessons_run_and_say_what_their_readme_says) {
     snprintf(cmd, sizeof cmd, "ln -s '%s/assets' '%s/assets'", AMPH_SOURCE_DIR, dir);
     ENSURE(system(cmd) == 0);
     /* (lesson 4 last: its log is read below) */
-    static const char *const lessons[] = {"1_floating", "2_thrust", "3_resonance", "5_foot_shapes",
-                                          "4_what_drives_it"};
+    static const char *const lessons[] = {"1_floating", "2_thrust",       "3_resonance",
+                                          "5_foot_shapes", "6_ground_and_shore", "4_what_drives_it"};
     static const char *const made[] = {"l1_heave.png", "l2_forces.png", "l3_speed.png", "l3_pitch.png",
-                                       "l5_speed.png", "l5_feet.png", "l4_cases.png", "l4_four.png", "l4_four.mp4"};
-    for (size_t i = 0; i < 5; i++) {
+                                       "l5_speed.png", "l5_feet.png", "l4_cases.png", "l4_four.png", "l4_four.mp4",
+                                       "l6_speed.png", "l6_gait.png", "l6_walk.png", "l6_walk.mp4"};
+    for (size_t i = 0; i < sizeof lessons / sizeof lessons[0]; i++) {
         char script[128];
         snprintf(script, sizeof script, "assets/lessons/%s.amph", lessons[i]);
         int rc = run_script(dir, script);
@@ -364,7 +365,7 @@ AMPH_TEST(plot, lessons_run_and_say_what_their_readme_says) {
         char p[256];
         snprintf(p, sizeof p, "%s/out/%s", dir, made[i]);
 #if !AMPH_HAS_RENDER
-        if (i == 0 || i == 5 || i >= 7) continue; /* stills and clips need the renderer */
+        if (i == 0 || i == 5 || i >= 7) continue; /* stills and clips need the renderer (lesson 6 stops at one) */
 #endif
         ENSURE(access(p, F_OK) == 0);
     }

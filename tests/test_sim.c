@@ -778,8 +778,9 @@ AMPH_TEST(sim, standing_on_foam_feet) {
 
 AMPH_TEST(sim, walking_on_flat_ground) {
     /* robot.rigid 0 at 45 rad/s on the bank: it walks forward (measured
-       0.32 BL/s from 10 to 30 s; the floor here 0.2), hopping (each foot in
-       flight part of each turn, never the whole of it), never more than
+       0.348 BL/s from 10 to 30 s; over 16 start angles 0.357, each run
+       within about 0.06 of it: the floor here is 0.2), hopping (each foot
+       in flight part of each turn, never the whole of it), never more than
        1 mm into the ground, and stays upright. */
     amph_model m = on_bank(45.0);
     amph_compiled cm;

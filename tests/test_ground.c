@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Walking on flat ground, robot.rigid 0: the mean speed against the time
-// step and Box2D's velocity iterations.
+// step and Box2D's velocity iterations; and the two crossing scripts, run as
+// the README runs them.
 //
 // The hopping gait is chaotic: a start angle of the eccentric 1e-3 rad
 // apart changes a 20 s mean speed by about 10 %, at any step. So a single
@@ -9,6 +10,9 @@
 #include <math.h>
 #include <pthread.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
 
 #include "amph_metrics.h"
 #include "amph_sim.h"
@@ -102,4 +106,56 @@ AMPH_TEST(ground, speed_converges_with_the_step_and_the_iterations) {
         ENSURE_NEAR(vh, v1, 0.05 * v1);
         ENSURE_NEAR(v30, v1, 0.05 * v1);
     }
+}
+
+/* Runs assets/scripts/NAME.amph as the README does, from a scratch folder
+   holding a link to assets/, into its log; the hind foot's x from the
+   script's closing `where`, and whether it ends in the water. */
+static int run_crossing(const char *dir, const char *name, double *hind_x, int *in_water) {
+    char cmd[1024];
+    snprintf(cmd, sizeof cmd, "cd '%s' && ASAN_OPTIONS=detect_leaks=0 '%s' assets/scripts/%s.amph >%s.log 2>&1", dir,
+             AMPH_BINARY, name, name);
+    if (system(cmd) != 0) return -1;
+    char path[512], line[512];
+    snprintf(path, sizeof path, "%s/%s.log", dir, name);
+    FILE *f = fopen(path, "r");
+    if (!f) return -1;
+    int found = 0;
+    while (fgets(line, sizeof line, f))
+        if (sscanf(line, "hind foot: x %lf m", hind_x) == 1) {
+            found = 1;
+            *in_water = strstr(line, "in the water") != NULL;
+        }
+    fclose(f);
+    return found ? 0 : -1;
+}
+
+AMPH_TEST(ground, crossing_scripts_end_past_the_shore_line) {
+    /* assets/scripts/to_water.amph ends with the hind foot past the near
+       shore line (x = -2 m) and in the water; to_ground.amph with it past
+       the far one (x = 10 m) and out of it. Each films its crossing. */
+#if AMPH_HAS_RENDER
+    char dir[] = "/tmp/amph_crossing_XXXXXX";
+    ENSURE(mkdtemp(dir) != NULL);
+    char cmd[1024];
+    snprintf(cmd, sizeof cmd, "ln -s '%s/assets' '%s/assets'", AMPH_SOURCE_DIR, dir);
+    ENSURE(system(cmd) == 0);
+    double x;
+    int wet;
+    ENSURE(run_crossing(dir, "to_water", &x, &wet) == 0);
+    fprintf(stderr, "  to_water: the hind foot at x %.4f m, %s the water\n", x, wet ? "in" : "out of");
+    ENSURE(x > -2.0 && wet);
+    ENSURE(run_crossing(dir, "to_ground", &x, &wet) == 0);
+    fprintf(stderr, "  to_ground: the hind foot at x %.4f m, %s the water\n", x, wet ? "in" : "out of");
+    ENSURE(x > 10.0 && !wet);
+    char clip[512];
+    snprintf(clip, sizeof clip, "%s/out/to_water.mp4", dir);
+    ENSURE(access(clip, F_OK) == 0);
+    snprintf(clip, sizeof clip, "%s/out/to_ground.mp4", dir);
+    ENSURE(access(clip, F_OK) == 0);
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    ENSURE(system(cmd) == 0);
+#else
+    fprintf(stderr, "  (the crossing scripts film: this build has no renderer)\n");
+#endif
 }

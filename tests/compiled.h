@@ -17,6 +17,18 @@ static inline amph_sim *sim_from(const amph_model *m, amph_compiled *cm, amph_er
     return amph_sim_create(cm, e);
 }
 
+/* The state of a fresh world of m after `seconds`: 0, or -1 (the reason
+   in *e) when the model, the world or the run fails. */
+static inline int state_after(const amph_model *m, double seconds, amph_state *st, amph_err *e) {
+    amph_compiled cm;
+    amph_sim *s = sim_from(m, &cm, e);
+    if (!s) return -1;
+    const int rc = amph_sim_run(s, &cm, seconds, NULL, e);
+    amph_sim_state(s, st);
+    amph_sim_destroy(s);
+    return rc == 0 ? 0 : -1;
+}
+
 /* The benchmarks' world: the default model at 34 rad/s in a 100 m pool
    (60 s at 0.042 m/s: 2.5 m, far from its ends). */
 static inline void bench_model(amph_model *m) {

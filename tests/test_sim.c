@@ -824,14 +824,9 @@ AMPH_TEST(sim, swims_to_a_gentle_shore_and_walks_out) {
     m.x0 = 9.0;
     m.shore_angle = 1.0 * M_PI / 180.0;
     m.motor_omega = 45.0;
-    amph_compiled cm;
     amph_err e;
-    amph_sim *s = sim_from(&m, &cm, &e);
-    ENSURE(s != NULL);
-    ENSURE(amph_sim_run(s, &cm, 60.0, NULL, &e) == 0);
     amph_state st;
-    amph_sim_state(s, &st);
-    amph_sim_destroy(s);
+    ENSURE(state_after(&m, 60.0, &st, &e) == 0);
     fprintf(stderr, "  after 60 s: x %.3f m, feet %.2f and %.2f mm above the ground\n", st.com_x, 1e3 * st.front.y_low,
             1e3 * st.hind.y_low);
     ENSURE(st.hind.px > 10.0);                             /* the hind foot past the shore line */

@@ -5,7 +5,9 @@
 //     bodies and joints (no water forces, no probes), interleaved in one run;
 //  3. the cost of one amph_sim_step beside the floor: the same rigid robot in
 //     the same water stepped in plain C with no engine (ref_integrator.c);
-//  4. the wall time of the demo sweep (81 points x 30 s) on all cores and on one.
+//  4. the wall time of the demo sweep (81 points x 30 s) on all cores and on one;
+//  5. walking on the bank (robot.rigid 0, 43 rad/s): CPU per simulated second
+//     at sim.ground_substeps 4, 8 (the default) and 16, interleaved.
 // Targets: per-step cost <= 10x the floor (aim 6x); the demo sweep under 5 s on 2 cores.
 #include <stdio.h>
 #include <unistd.h>
@@ -121,5 +123,32 @@ int main(void) {
                pass == 0 ? " (target < 5 s on 2 cores)" : "");
         amph_sweep_result_free(&res);
     }
+
+    /* 5. walking: 20 s after 5 s of settling, each substep count in turn,
+       best of 3 */
+    const int subs[3] = {4, 8, 16};
+    double best_walk[3] = {1e9, 1e9, 1e9};
+    for (int r = 0; r < 3; r++)
+        for (int k = 0; k < 3; k++) {
+            amph_model w;
+            amph_model_default(&w);
+            w.start = AMPH_START_GROUND;
+            w.rigid = 0;
+            w.bank = 10.0;
+            w.x0 = 10.5;
+            w.motor_omega = 43.0;
+            w.ground_substeps = subs[k];
+            amph_compiled w_cm;
+            amph_sim *ws = sim_from(&w, &w_cm, &e);
+            if (!ws || amph_sim_run(ws, &w_cm, 5.0, NULL, &e) < 0) return fail("walk", &e);
+            const double t_a = amph_clock_seconds();
+            if (amph_sim_run(ws, &w_cm, 20.0, NULL, &e) < 0) return fail("walk", &e);
+            const double cost = (amph_clock_seconds() - t_a) / 20.0;
+            if (cost < best_walk[k]) best_walk[k] = cost;
+            amph_sim_destroy(ws);
+        }
+    printf("walking at 43 rad/s (best of 3 runs of 20 s): %.1f ms a simulated second at 4 ground substeps, "
+           "%.1f at 8 (the default), %.1f at 16\n",
+           1e3 * best_walk[0], 1e3 * best_walk[1], 1e3 * best_walk[2]);
     return 0;
 }

@@ -27,11 +27,11 @@ static int fail(const char *what, const amph_err *e) {
 int main(void) {
     amph_sim_global_init();
     amph_err e;
-    amph_model m;
+    amph_spec m;
     bench_model(&m);
 
     /* 1. one world */
-    amph_compiled s_cm;
+    amph_model s_cm;
     amph_sim *s = sim_from(&m, &s_cm, &e);
     if (!s) return fail("create", &e);
     double t0 = amph_clock_seconds();
@@ -43,7 +43,7 @@ int main(void) {
     /* 2. full step against a bare Box2D step of the same bodies and joints:
        the bare world is the same robot built with no gravity, no water and no
        ground (so that it has no contacts either, as the floating robot). */
-    amph_compiled bare_cm;
+    amph_model bare_cm;
     amph_sim *bare = bare_sim_from(&m, &bare_cm, &e);
     if (!bare) return fail("create bare", &e);
     const amph_option *bare_m = &bare_cm.opt;
@@ -106,8 +106,8 @@ int main(void) {
            1e6 * best_floor, 1e6 * best_sim, best_sim / best_floor, v_floor, v_sim);
 
     /* 4. the demo sweep */
-    amph_model d;
-    amph_model_default(&d);
+    amph_spec d;
+    amph_spec_default(&d);
     long cores = sysconf(_SC_NPROCESSORS_ONLN);
     for (int pass = 0; pass < 2; pass++) {
         amph_sweep_def def = amph_sweep_default_def();
@@ -130,15 +130,15 @@ int main(void) {
     double best_walk[3] = {1e9, 1e9, 1e9};
     for (int r = 0; r < 3; r++)
         for (int k = 0; k < 3; k++) {
-            amph_model w;
-            amph_model_default(&w);
+            amph_spec w;
+            amph_spec_default(&w);
             w.start = AMPH_START_GROUND;
             w.rigid = 0;
             w.bank = 10.0;
             w.x0 = 10.5;
             w.motor_omega = 43.0;
             w.ground_substeps = subs[k];
-            amph_compiled w_cm;
+            amph_model w_cm;
             amph_sim *ws = sim_from(&w, &w_cm, &e);
             if (!ws || amph_sim_run(ws, &w_cm, 5.0, NULL, &e) < 0) return fail("walk", &e);
             const double t_a = amph_clock_seconds();

@@ -30,13 +30,13 @@ static cpShape *box(cpBody *b, double x0, double y0, double x1, double y1) {
 int main(void) {
     amph_sim_global_init();
     amph_err e;
-    amph_model m;
+    amph_spec m;
     bench_model(&m);
-    amph_compiled cm;
+    amph_model cm;
     amph_sim *s = sim_from(&m, &cm, &e);
     if (!s) return fail("create", &e);
     /* Box2D: the bare world of amph_bench (no gravity, water or ground), one step with the motor on */
-    amph_compiled bcm;
+    amph_model bcm;
     amph_sim *bare = bare_sim_from(&m, &bcm, &e);
     if (!bare) return fail("create bare", &e);
     const amph_option *bm = &bcm.opt;

@@ -7,20 +7,20 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "amph_compiled.h"
+#include "amph_model.h"
 #include "amph_sim.h"
 
 /* Compiles m into *cm and builds a world from it; NULL (with the reason in
    *e) when either fails. */
-static inline amph_sim *sim_from(const amph_model *m, amph_compiled *cm, amph_err *e) {
+static inline amph_sim *sim_from(const amph_spec *m, amph_model *cm, amph_err *e) {
     if (amph_compile(m, cm, e) != 0) return NULL;
     return amph_sim_create(cm, e);
 }
 
 /* The state of a fresh world of m after `seconds`: 0, or -1 (the reason
    in *e) when the model, the world or the run fails. */
-static inline int state_after(const amph_model *m, double seconds, amph_state *st, amph_err *e) {
-    amph_compiled cm;
+static inline int state_after(const amph_spec *m, double seconds, amph_state *st, amph_err *e) {
+    amph_model cm;
     amph_sim *s = sim_from(m, &cm, e);
     if (!s) return -1;
     const int rc = amph_sim_run(s, &cm, seconds, NULL, e);
@@ -31,8 +31,8 @@ static inline int state_after(const amph_model *m, double seconds, amph_state *s
 
 /* The benchmarks' world: the default model at 34 rad/s in a 100 m pool
    (60 s at 0.042 m/s: 2.5 m, far from its ends). */
-static inline void bench_model(amph_model *m) {
-    amph_model_default(m);
+static inline void bench_model(amph_spec *m) {
+    amph_spec_default(m);
     m->motor_omega = 34.0;
     m->pool_length = 100.0;
 }
@@ -40,8 +40,8 @@ static inline void bench_model(amph_model *m) {
 /* The benchmarks' bare world: m with no gravity, no water and no ground
    (so no contacts, as the floating robot has none), compiled into *cm,
    built, and stepped once so that the motor is on. NULL as sim_from. */
-static inline amph_sim *bare_sim_from(const amph_model *m, amph_compiled *cm, amph_err *e) {
-    amph_model bm = *m;
+static inline amph_sim *bare_sim_from(const amph_spec *m, amph_model *cm, amph_err *e) {
+    amph_spec bm = *m;
     bm.g = 0.0;
     bm.water_model = AMPH_WATER_NONE;
     bm.ground = 0;
@@ -54,8 +54,8 @@ static inline amph_sim *bare_sim_from(const amph_model *m, amph_compiled *cm, am
 }
 
 /* amph_experiment_point on the compiled m. */
-static inline int experiment(const amph_model *m, double settle, double measure, amph_metrics *out, amph_err *e) {
-    amph_compiled cm;
+static inline int experiment(const amph_spec *m, double settle, double measure, amph_metrics *out, amph_err *e) {
+    amph_model cm;
     if (amph_compile(m, &cm, e) != 0) return -1;
     return amph_experiment_point(&cm, settle, measure, out, e);
 }

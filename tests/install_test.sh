@@ -61,7 +61,7 @@ fi
 # ---- the library, its headers, pkg-config and CMake files
 lib=$(find "$prefix" -name libamph_physics.a | head -n 1)
 [ -n "$lib" ] || fail "no libamph_physics.a"
-for h in amph_sim.h amph_model.h amph_compiled.h amph_metrics.h amph_export.h; do
+for h in amph_sim.h amph_spec.h amph_model.h amph_metrics.h amph_export.h; do
     [ -f "$prefix/include/amphibox/$h" ] || fail "no include/amphibox/$h"
 done
 ok "${lib#"$prefix"/} and $(ls "$prefix/include/amphibox" | wc -l) headers in include/amphibox"
@@ -115,8 +115,8 @@ cat >"$tmp/embed/speed.c" <<'EOF'
 #include <stdio.h>
 #include "amph_sim.h"
 int main(void) { /* the mean speed at 34 rad/s, settle 15 s, measure 15 s */
-    amph_model m; amph_compiled cm; amph_metrics out; amph_err err;
-    amph_model_default(&m);
+    amph_spec m; amph_model cm; amph_metrics out; amph_err err;
+    amph_spec_default(&m);
     m.motor_omega = 34;
     if (amph_compile(&m, &cm, &err) || amph_experiment_point(&cm, 15, 15, &out, &err))
         return fprintf(stderr, "%s\n", err.msg), 1;

@@ -21,7 +21,7 @@ typedef struct ref_model {
     } foot[2];
 } ref_model;
 
-static void model_of(const amph_compiled *cm, ref_model *m) {
+static void model_of(const amph_model *cm, ref_model *m) {
     const amph_robot_geom *g = &cm->geom;
     m->Mb = g->m_body;
     m->mp = g->m_rotor;
@@ -205,14 +205,14 @@ static void rest_residual(const ref_model *m, double y, double phi, double angle
 
 static int ref_integrate(const ref_model *m, double q[4], double v[4], double dt, long steps, long first,
                          double *sx, double *buf_th, double *buf_p, double *buf_pw);
-static int ref_window(const amph_compiled *cm, double dt, long n, const double *sx, const double *buf_th,
+static int ref_window(const amph_model *cm, double dt, long n, const double *sx, const double *buf_th,
                       const double *buf_p, const double *buf_pw, ref_result *out);
 
 static int floor_integrate(const ref_model *m, double q[4], double v[4], double dt, long steps, long first,
                            double *sx, double *buf_th, double *buf_p, double *buf_pw, double *wall);
 
 /* The state at rest with the motor just started, in (q, v). */
-static int start_state(const amph_compiled *cm, const ref_model *mp, double q[4], double v[4]) {
+static int start_state(const amph_model *cm, const ref_model *mp, double q[4], double v[4]) {
     const ref_model m = *mp;
     /* static equilibrium: Newton on (y, phi) from the formula's draft */
     double y = m.water_y - cm->geom.foot[0].bottom_y -
@@ -242,7 +242,7 @@ static int start_state(const amph_compiled *cm, const ref_model *mp, double q[4]
 }
 
 /* Runs with RK4 (floor 0) or the floor's semi-implicit Euler (floor 1). */
-static int run_with(const amph_compiled *cm, double settle, double measure, double dt, int floor_euler,
+static int run_with(const amph_model *cm, double settle, double measure, double dt, int floor_euler,
                     ref_result *out, double *wall) {
     if (cm->water.added_mass || !cm->frame.rigid) return -1;
     if (floor_euler && cm->motor.mode != AMPH_MOTOR_SPEED) return -1;
@@ -264,11 +264,11 @@ static int run_with(const amph_compiled *cm, double settle, double measure, doub
     return rc;
 }
 
-int ref_run(const amph_compiled *cm, double settle, double measure, double dt, ref_result *out) {
+int ref_run(const amph_model *cm, double settle, double measure, double dt, ref_result *out) {
     return run_with(cm, settle, measure, dt, 0, out, NULL);
 }
 
-int ref_floor_run(const amph_compiled *cm, double settle, double measure, double dt, ref_result *out,
+int ref_floor_run(const amph_model *cm, double settle, double measure, double dt, ref_result *out,
                   double *wall) {
     return run_with(cm, settle, measure, dt, 1, out, wall);
 }
@@ -349,7 +349,7 @@ static int ref_integrate(const ref_model *mp, double q[4], double v[4], double d
 }
 
 /* The metrics over the last whole turns of the n samples. */
-static int ref_window(const amph_compiled *cm, double dt, long n, const double *sx, const double *buf_th,
+static int ref_window(const amph_model *cm, double dt, long n, const double *sx, const double *buf_th,
                       const double *buf_p, const double *buf_pw, ref_result *out) {
     /* the window: whole turns of theta ending at the last sample */
     const long last = n - 1;

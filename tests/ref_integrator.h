@@ -17,7 +17,7 @@
 #ifndef AMPH_REF_INTEGRATOR_H
 #define AMPH_REF_INTEGRATOR_H
 
-#include "amph_compiled.h"
+#include "amph_model.h"
 
 /// The eccentric's own radius as a disc, m (its own inertia m r^2 / 2).
 #define REF_ECC_RADIUS 0.0025
@@ -37,14 +37,14 @@ typedef struct ref_result {
 /// keeps the robot's momentum). Returns 0, or -1 for a model it does not
 /// cover (added mass on, a robot that is not rigid) or a state that stops
 /// being finite.
-int ref_run(const amph_compiled *cm, double settle, double measure, double dt, ref_result *out);
+int ref_run(const amph_model *cm, double settle, double measure, double dt, ref_result *out);
 
 /// The benchmark's floor: the same robot in the same water, speed mode
 /// only, stepped by semi-implicit Euler at dt with one sine and cosine of
 /// each angle a step and no engine; what a step costs with nothing but the
 /// physics. Its figures as ref_run's (power not measured: 0); *wall (when
 /// not NULL) the seconds its stepping loop took. -1 in torque mode.
-int ref_floor_run(const amph_compiled *cm, double settle, double measure, double dt, ref_result *out,
+int ref_floor_run(const amph_model *cm, double settle, double measure, double dt, ref_result *out,
                   double *wall);
 
 #endif

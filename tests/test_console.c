@@ -234,7 +234,7 @@ AMPH_TEST(console, set_and_get_with_units) {
     ENSURE(fx_open(&fx) == 0);
     ENSURE(amph_console_exec(fx.c, "set foot.r1 10mm; get foot.r1", "-c") == 0);
     ENSURE(!strcmp(take(fx.out), "foot.r1 0.01 m\n"));
-    const amph_model *m = amph_console_model(fx.c);
+    const amph_spec *m = amph_console_spec(fx.c);
     ENSURE(amph_console_exec(fx.c,
                              "set rotor.m 0.7g; set robot.I_top 1114g*mm^2; set motor.omega 24rad/s\n"
                              "set robot.E 200GPa; set rotor.angle0 90deg; set motor.torque 5e-5N*m; set sim.dt 2ms",
@@ -267,7 +267,7 @@ AMPH_TEST(console, bare_name_prints_or_sets) {
 AMPH_TEST(console, enum_and_bool_values) {
     fixture fx;
     ENSURE(fx_open(&fx) == 0);
-    const amph_model *m = amph_console_model(fx.c);
+    const amph_spec *m = amph_console_spec(fx.c);
     ENSURE(amph_console_exec(fx.c, "set motor.mode torque; set water.model none; motor.mode; water.model", "-c") == 0);
     ENSURE(m->motor_mode == AMPH_MOTOR_TORQUE && m->water_model == AMPH_WATER_NONE);
     ENSURE(!strcmp(take(fx.out), "motor.mode torque -\nwater.model none -\n"));
@@ -334,19 +334,19 @@ AMPH_TEST(console, foot_shapes_from_names_and_files) {
     /* a built-in name sets both feet */
     ENSURE(amph_console_exec(fx.c, "set foot.shape wedge_fwd; get foot.shape", "-c") == 0);
     ENSURE(!strcmp(take(fx.out), "foot.shape wedge_fwd -\n"));
-    ENSURE(amph_console_model(fx.c)->foot[1].shape == AMPH_SHAPE_WEDGE_FWD);
+    ENSURE(amph_console_spec(fx.c)->foot[1].shape == AMPH_SHAPE_WEDGE_FWD);
     ENSURE(amph_console_exec(fx.c, "set foot.shape file", "-c") < 0 && strstr(take(fx.err), "give the outline's .foot file"));
     /* a file named by a script is found beside the script, wherever we are */
     snprintf(cmd, sizeof cmd, "source %s", script);
     ENSURE(amph_console_exec(fx.c, cmd, "-c") == 0);
-    const amph_model *m = amph_console_model(fx.c);
+    const amph_spec *m = amph_console_spec(fx.c);
     ENSURE(m->foot[0].shape == AMPH_SHAPE_FILE && m->foot[1].shape == AMPH_SHAPE_WEDGE_FWD);
     ENSURE(m->foot_outline[0].n == 4 && fabs(m->foot_outline[0].p[1][0] - 0.010) < 1e-15);
     ENSURE(amph_console_exec(fx.c, "get foot.shape", "-c") == 0);
     const char *out = take(fx.out);
     ENSURE(starts_with(out, "foot.front.shape /") && strstr(out, "/sub/feet/sq.foot -\nfoot.hind.shape wedge_fwd -\n"));
     /* mass and the world follow: 1 cm^2 of outline, 0.09 m long, holds 9 g */
-    const amph_compiled *cm = amph_console_compiled(fx.c, NULL);
+    const amph_model *cm = amph_console_model(fx.c, NULL);
     ENSURE(cm && fabs(cm->geom.foot[0].area - 1e-4) < 1e-15 && fabs(cm->geom.foot[0].cx - 0.005) < 1e-15);
     ENSURE(amph_console_exec(fx.c, "run 0.2", "-c") == 0);
     fx_close(&fx);
@@ -426,7 +426,7 @@ AMPH_TEST(console, compiled_model_follows_the_spec) {
     ENSURE(!strcmp(take(fx.out), ""));
     ENSURE(amph_console_exec(fx.c, "set foot.r2 6mm; run 0.1", "-c") == 0);
     ENSURE(!strcmp(take(fx.out), "world rebuilt (foot.r2 changed): t = 0\n"));
-    const amph_compiled *cm = amph_console_compiled(fx.c, NULL);
+    const amph_model *cm = amph_console_model(fx.c, NULL);
     ENSURE(cm != NULL);
     ENSURE_NEAR(cm->geom.foot[0].r2eq, M_PI * 0.006 / 4.0, 1e-15);
     ENSURE_NEAR(cm->water.foot[1].r2eq, M_PI * 0.006 / 4.0, 1e-15);
@@ -451,12 +451,12 @@ AMPH_TEST(console, modules_register_commands) {
 AMPH_TEST(console, reset_one_or_all) {
     fixture fx;
     ENSURE(fx_open(&fx) == 0);
-    const amph_model *m = amph_console_model(fx.c);
+    const amph_spec *m = amph_console_spec(fx.c);
     ENSURE(amph_console_exec(fx.c, "set foot.r1 12mm; set foot.r2 8mm; reset foot.r1", "-c") == 0);
     ENSURE(m->foot[0].r1 == 0.010 && fabs(m->foot[0].r2 - 0.008) < 1e-15);
     ENSURE(amph_console_exec(fx.c, "reset", "-c") == 0);
-    amph_model d;
-    amph_model_default(&d);
+    amph_spec d;
+    amph_spec_default(&d);
     ENSURE(memcmp(m, &d, sizeof d) == 0);
     ENSURE(amph_console_exec(fx.c, "reset foot.rr", "-c") < 0);
     ENSURE(!strcmp(take(fx.err), "-c: reset: unknown parameter 'foot.rr' (did you mean 'foot.r1'?)\n"));
@@ -613,7 +613,7 @@ AMPH_TEST(console, consoles_are_independent) {
     ENSURE(amph_console_exec(a.c, "set foot.r1 12mm", "-c") == 0);
     ENSURE(amph_console_exec(b.c, "get foot.r1", "-c") == 0);
     ENSURE(!strcmp(take(b.out), "foot.r1 0.01 m\n"));
-    ENSURE(fabs(amph_console_model(a.c)->foot[0].r1 - 0.012) < 1e-15);
+    ENSURE(fabs(amph_console_spec(a.c)->foot[0].r1 - 0.012) < 1e-15);
     fx_close(&a);
     fx_close(&b);
 }
@@ -650,7 +650,7 @@ AMPH_TEST(console, source_resolves_against_the_script) {
     amph_err err;
     ENSURE(amph_console_source(fx.c, a, &err) == 0);
     ENSURE(!strcmp(take(fx.out), "a1\nb1\na2\n"));
-    ENSURE(fabs(amph_console_model(fx.c)->foot[0].r2 - 0.006) < 1e-15);
+    ENSURE(fabs(amph_console_spec(fx.c)->foot[0].r2 - 0.006) < 1e-15);
     ENSURE(amph_console_source(fx.c, bad, &err) == AMPH_CONSOLE_REPORTED);
     ENSURE(!strcmp(take(fx.out), "bad1\nb1\n"));
     snprintf(cmd, sizeof cmd, "%s:2: set: foot.r1 wants m, got kg (mass)\n", bad);

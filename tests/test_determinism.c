@@ -32,10 +32,10 @@
 /* 10 s at 34 rad/s, default model: every sample of the trace and the final
    state. */
 static uint64_t state_hash(void) {
-    amph_model m;
-    amph_model_default(&m);
+    amph_spec m;
+    amph_spec_default(&m);
     m.motor_omega = 34.0;
-    amph_compiled cm;
+    amph_model cm;
     amph_err e;
     amph_sim *s = sim_from(&m, &cm, &e);
     if (!s) return 0;
@@ -72,8 +72,8 @@ static int hash_write(void *ctx, const void *data, size_t n) {
 }
 
 static uint64_t sweep_hash(int threads) {
-    amph_model m;
-    amph_model_default(&m);
+    amph_spec m;
+    amph_spec_default(&m);
     amph_sweep_def def = amph_sweep_default_def();
     def.param = amph_param_find("motor.omega");
     def.from = 30.0, def.to = 36.0, def.step = 0.5;

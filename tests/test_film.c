@@ -42,11 +42,11 @@ AMPH_TEST(film, frame_of_the_floating_robot) {
        the weight), drawn by the real renderer and read back: sky above the
        waterline, water below it, the motor's colour on the motor, the
        buoyancy arrow's colour on its shaft. */
-    amph_model m;
-    amph_model_default(&m);
+    amph_spec m;
+    amph_spec_default(&m);
     m.motor_omega = 0.0;
     amph_err e;
-    amph_compiled s_cm;
+    amph_model s_cm;
     amph_sim *s = sim_from(&m, &s_cm, &e);
     ENSURE(s != NULL);
     ENSURE(amph_sim_run(s, &s_cm, 2.0, NULL, &e) == 0);
@@ -208,10 +208,10 @@ AMPH_TEST(film, frames_between_steps_are_interpolated) {
        straight-line mix of its positions at those steps (found in a second,
        identical world), not either step's (they lie 0.85 mm apart at
        34 rad/s). */
-    amph_model m;
-    amph_model_default(&m);
+    amph_spec m;
+    amph_spec_default(&m);
     m.motor_omega = 34.0;
-    amph_compiled cm;
+    amph_model cm;
     amph_err e;
     amph_sim *twin = sim_from(&m, &cm, &e);
     ENSURE(twin != NULL);

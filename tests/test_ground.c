@@ -40,8 +40,8 @@ static void *run_phases(void *arg) {
     const worker *w = arg;
     ensemble *en = w->en;
     for (int k = w->first; k < kPhases; k += kThreads) {
-        amph_model m;
-        amph_model_default(&m);
+        amph_spec m;
+        amph_spec_default(&m);
         m.start = AMPH_START_GROUND;
         m.rigid = 0;
         m.bank = 10.0;
@@ -50,7 +50,7 @@ static void *run_phases(void *arg) {
         m.dt = en->dt;
         m.vel_iters = en->vel_iters;
         m.rotor_angle0 = 2.0 * M_PI * k / kPhases;
-        amph_compiled cm;
+        amph_model cm;
         amph_err e;
         amph_metrics out;
         if (amph_compile(&m, &cm, &e) != 0 || amph_experiment_point(&cm, 5.0, en->measure, &out, &e) != 0) {

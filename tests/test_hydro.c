@@ -8,8 +8,8 @@
 #include "ensure.h"
 
 static amph_hydro_coef coef(void) {
-    amph_model m;
-    amph_model_default(&m);
+    amph_spec m;
+    amph_spec_default(&m);
     amph_robot_geom g;
     amph_robot_geometry(&m, &g, NULL);
     amph_hydro_coef c;
@@ -68,8 +68,8 @@ AMPH_TEST(hydro, capped_at_full_submersion) {
 }
 
 AMPH_TEST(hydro, added_mass) {
-    amph_model m;
-    amph_model_default(&m);
+    amph_spec m;
+    amph_spec_default(&m);
     /* eq 22 times L_p, b_e = r2,eq/2: 1.4 * 0.5 * 1000 * pi * (2.7488936e-3)^2 * 0.09 */
     amph_hydro_coef c = coef(); /* added mass takes the foot's coefficients */
     ENSURE_NEAR(amph_hydro_added_mass(&c, m.water_cv), 1.4955684e-3, 1e-9);

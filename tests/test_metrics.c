@@ -35,17 +35,17 @@ static amph_trace synthetic(double lead, double v) {
     return tr;
 }
 
-static amph_compiled model(void) {
-    amph_model m;
-    amph_model_default(&m);
-    amph_compiled cm;
+static amph_model model(void) {
+    amph_spec m;
+    amph_spec_default(&m);
+    amph_model cm;
     amph_err e;
     amph_compile(&m, &cm, &e);
     return cm;
 }
 
 AMPH_TEST(metrics, figures_of_a_known_trace) {
-    const amph_compiled cm = model();
+    const amph_model cm = model();
     amph_trace tr = synthetic(0.5, 0.02);
     ENSURE(tr.n == 10001);
     amph_metrics r;
@@ -90,7 +90,7 @@ AMPH_TEST(metrics, figures_of_a_known_trace) {
 }
 
 AMPH_TEST(metrics, undefined_and_refused) {
-    const amph_compiled cm = model();
+    const amph_model cm = model();
     amph_metrics r;
     amph_err e;
     /* going backward: the cost of transport is not defined */
@@ -101,7 +101,7 @@ AMPH_TEST(metrics, undefined_and_refused) {
     /* no whole turn after t = 9.5 s (5 rad): in torque mode (a stalling or
        rocking eccentric) the whole span, no phase; in speed mode a run too
        short to measure */
-    amph_compiled torque = cm;
+    amph_model torque = cm;
     torque.motor.mode = AMPH_MOTOR_TORQUE;
     ENSURE(amph_metrics_compute(&tr, 9.5, &torque, &r, &e) == 0);
     ENSURE(r.periods == 0 && isnan(r.phase_fy));
@@ -115,10 +115,10 @@ AMPH_TEST(metrics, undefined_and_refused) {
 AMPH_TEST(metrics, speed_mode_needs_a_whole_turn) {
     /* At 34 rad/s a turn takes 0.185 s: 0.1 s of run cannot be measured, a
        motor at rest can (no turn is expected). */
-    amph_model m;
-    amph_model_default(&m);
+    amph_spec m;
+    amph_spec_default(&m);
     m.motor_omega = 34.0;
-    amph_compiled cm;
+    amph_model cm;
     amph_err e;
     amph_sim *s = sim_from(&m, &cm, &e);
     ENSURE(s != NULL);
@@ -237,7 +237,7 @@ AMPH_TEST(metrics, meter_agrees_with_the_definition) {
        sums less the sums before the window, 1e-12 is a thousand times the
        rounding error measured) and keeps every sample's neighbourhood exact
        (amph_meter_coarse() == 1). */
-    amph_compiled cm = model();
+    amph_model cm = model();
     cm.motor.mode = AMPH_MOTOR_TORQUE; /* the rocking one has no whole turn */
     double (*const shapes[])(double) = {steady, reversing, backward, rocking};
     const double begins[] = {0.0, 1.234, 7.0};
@@ -277,7 +277,7 @@ AMPH_TEST(metrics, meter_memory_does_not_grow_with_the_run) {
     }
     ENSURE(amph_meter_count(m) == 1000001);
     ENSURE(amph_meter_kept(m) <= 316 && amph_meter_coarse(m) == 1);
-    amph_compiled cm = model();
+    amph_model cm = model();
     amph_metrics r;
     ENSURE(amph_meter_read(m, &cm, &r, NULL) == 0);
     /* 998 s at 20 rad/s: floor(19960 / 2 pi) = 3176 whole turns */
@@ -298,7 +298,7 @@ AMPH_TEST(metrics, meter_thins_a_first_turn_too_long_to_keep) {
        steps, 1 ms each). Its angle moves 3e-5 rad a step while creeping, so
        the start's time may be off by coarse ms; the figures over the 200+ s
        window move by a like fraction. */
-    amph_compiled cm = model();
+    amph_model cm = model();
     cm.motor.mode = AMPH_MOTOR_TORQUE;
     amph_trace tr = shaped(260001, stalled);
     ENSURE(tr.n == 260001);

@@ -3,13 +3,13 @@
 #include <math.h>
 #include <string.h>
 
-#include "amph_model.h"
+#include "amph_spec.h"
 #include "amph_robot.h"
 #include "ensure.h"
 
 AMPH_TEST(model, table1_defaults) {
-    amph_model m;
-    amph_model_default(&m);
+    amph_spec m;
+    amph_spec_default(&m);
     amph_robot_geom g;
     ENSURE(amph_robot_geometry(&m, &g, NULL) == 0);
     ENSURE_NEAR(g.m_tot, 7.5e-3, 1e-12); /* Table 1: m_tot = 7.5 g */
@@ -19,7 +19,7 @@ AMPH_TEST(model, table1_defaults) {
     ENSURE_NEAR(m.k_L, 4.3e6, 1e-6);
     ENSURE(m.rigid == 1 && m.motor_mode == AMPH_MOTOR_SPEED && m.water_model == AMPH_WATER_PAPER);
     ENSURE(m.added_mass == 0);
-    ENSURE(amph_model_check(&m, NULL) == 0);
+    ENSURE(amph_spec_check(&m, NULL) == 0);
 }
 
 AMPH_TEST(model, every_required_name) {
@@ -39,8 +39,8 @@ AMPH_TEST(model, every_required_name) {
 }
 
 AMPH_TEST(model, out_of_range_message) {
-    amph_model m;
-    amph_model_default(&m);
+    amph_spec m;
+    amph_spec_default(&m);
     amph_err e;
     const amph_param *p = amph_param_find("foot.r1");
     ENSURE(amph_param_set(&m, p, -0.01, &e) < 0);
@@ -61,8 +61,8 @@ AMPH_TEST(model, enums_and_format) {
     ENSURE(amph_param_choice(p, "torque") == AMPH_MOTOR_TORQUE);
     ENSURE(amph_param_choice(p, "speed") == AMPH_MOTOR_SPEED);
     ENSURE(amph_param_choice(p, "spee") < 0);
-    amph_model m;
-    amph_model_default(&m);
+    amph_spec m;
+    amph_spec_default(&m);
     char buf[64];
     amph_param_format(&m, p, buf, sizeof buf);
     ENSURE(strcmp(buf, "speed") == 0);
@@ -71,11 +71,11 @@ AMPH_TEST(model, enums_and_format) {
 }
 
 AMPH_TEST(model, sinking_robot_refused) {
-    amph_model m;
-    amph_model_default(&m);
+    amph_spec m;
+    amph_spec_default(&m);
     m.m_motor = 0.05; /* 50 g motor: the draft exceeds the 20 mm foot */
     amph_err e;
-    ENSURE(amph_model_check(&m, &e) < 0);
+    ENSURE(amph_spec_check(&m, &e) < 0);
     ENSURE(strstr(e.msg, "sinks") != NULL);
 }
 
@@ -88,8 +88,8 @@ AMPH_TEST(model, lumped_geometry_by_hand) {
        centre at 2 * 1.4 * 0.848826 / 6.8 = 0.349517 mm; the leg+foot's
        height: (1 g * -37.5 mm + 0.4 g * -75 mm) / 1.4 g = -48.2143 mm (the
        foot's centre at the middle of its face, 75 mm down). */
-    amph_model m;
-    amph_model_default(&m);
+    amph_spec m;
+    amph_spec_default(&m);
     amph_robot_geom g;
     ENSURE(amph_robot_geometry(&m, &g, NULL) == 0);
     /* the outline is a 64-segment polygon stretched to the D's exact area:

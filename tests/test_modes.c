@@ -22,8 +22,8 @@
 #include "ensure.h"
 
 static amph_modes modes(void) {
-    amph_model m;
-    amph_model_default(&m);
+    amph_spec m;
+    amph_spec_default(&m);
     amph_modes o;
     amph_modes_compute(&m, &o);
     return o;
@@ -65,12 +65,12 @@ AMPH_TEST(modes, simulated_model) {
     amph_modes o = modes();
     ENSURE_NEAR(o.sim_heave, 35.978, 0.005);
     ENSURE_NEAR(o.sim_pitch, 31.811, 0.01);
-    amph_model m;
-    amph_model_default(&m);
+    amph_spec m;
+    amph_spec_default(&m);
     m.force_point = AMPH_FORCE_CENTROID;
     amph_modes_compute(&m, &o);
     ENSURE_NEAR(o.sim_pitch, 32.231, 0.01);
-    amph_model_default(&m);
+    amph_spec_default(&m);
     m.added_mass = 1;
     amph_modes_compute(&m, &o);
     /* with the added mass the heave is eq 36 with r2,eq for r2:

@@ -36,14 +36,14 @@ static double crossing_frequency(const double *x, int n, double dt) {
 /* Heave: the frame set moving up at 5 mm/s from its equilibrium at rest (a
    heave of about 0.14 mm). */
 static double heave(int added_mass, double *expect) {
-    amph_model m;
-    amph_model_default(&m);
+    amph_spec m;
+    amph_spec_default(&m);
     m.motor_omega = 0.0;
     m.added_mass = added_mass;
     amph_modes md;
     amph_modes_compute(&m, &md);
     *expect = md.sim_heave;
-    amph_compiled cm;
+    amph_model cm;
     amph_err e;
     amph_sim *s = sim_from(&m, &cm, &e);
     if (!s) return NAN;
@@ -86,13 +86,13 @@ AMPH_TEST(oscillation, pitch_at_sim_pitch) {
     /* The eccentric taken out (rotor.m 0), so that its place on the crank
        does not matter, and the frame set turning at 0.05 rad/s about its
        centre of mass from its equilibrium: a pitch of about 1.5 mrad. */
-    amph_model m;
-    amph_model_default(&m);
+    amph_spec m;
+    amph_spec_default(&m);
     m.motor_omega = 0.0;
     m.rotor_m = 0.0;
     amph_modes md;
     amph_modes_compute(&m, &md);
-    amph_compiled cm;
+    amph_model cm;
     amph_err e;
     amph_sim *s = sim_from(&m, &cm, &e);
     ENSURE(s != NULL);

@@ -11,8 +11,8 @@
 #include "ref_integrator.h"
 
 static int point(double omega, double dt, amph_metrics *r) {
-    amph_model m;
-    amph_model_default(&m);
+    amph_spec m;
+    amph_spec_default(&m);
     m.motor_omega = omega;
     m.dt = dt;
     amph_err e;
@@ -40,10 +40,10 @@ AMPH_TEST(paper, figure9_peak) {
     ENSURE_RANGE(at, 32.0, 36.0);
     /* and how high: the independent reference integrator's speed there
        (measured at 34.5 rad/s: 0.0425 m/s, 0.500 BL/s, against 0.0425) */
-    amph_model m;
-    amph_model_default(&m);
+    amph_spec m;
+    amph_spec_default(&m);
     m.motor_omega = at;
-    amph_compiled cm;
+    amph_model cm;
     amph_err e;
     ref_result ref;
     ENSURE(amph_compile(&m, &cm, &e) == 0 && ref_run(&cm, 15.0, 15.0, 2.5e-4, &ref) == 0);

@@ -1034,8 +1034,8 @@ static void torque_text(double v, char *out, size_t n) {
 
 /* Runs torque.amph's sweep from motor.omega0 = w0 (5e-6 N*m steps, 0.25 ms). */
 static int torque_sweep(double w0, amph_sweep_result *res) {
-    amph_model m;
-    amph_model_default(&m);
+    amph_spec m;
+    amph_spec_default(&m);
     m.motor_mode = AMPH_MOTOR_TORQUE;
     m.dt = 2.5e-4;
     m.motor_omega0 = w0;

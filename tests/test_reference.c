@@ -15,16 +15,16 @@
    moves the speed at 34 rad/s by less than 1e-5, see convergence). */
 #define REF_DT 2.5e-4
 
-static int compile(amph_model *m, amph_compiled *cm) {
+static int compile(amph_spec *m, amph_model *cm) {
     amph_err e;
     return amph_compile(m, cm, &e);
 }
 
 AMPH_TEST(reference, converges) {
-    amph_model m;
-    amph_model_default(&m);
+    amph_spec m;
+    amph_spec_default(&m);
     m.motor_omega = 34.0;
-    amph_compiled cm;
+    amph_model cm;
     ENSURE(compile(&m, &cm) == 0);
     ref_result a, b;
     ENSURE(ref_run(&cm, 5.0, 5.0, REF_DT, &a) == 0);
@@ -71,7 +71,7 @@ static int parallel_for(int n, int (*fn)(void *ctx, int i), void *ctx) {
 
 /* One Figure 9 point in the reference, and in the sim (what a sweep runs). */
 typedef struct fig9 {
-    const amph_compiled *cm;
+    const amph_model *cm;
     ref_result *ref;
     amph_metrics *sim;
 } fig9;
@@ -93,13 +93,13 @@ static int agrees(double sim, double ref) { return fabs(sim - ref) <= fmax(0.06 
 AMPH_TEST(reference, figure9_sweep) {
     /* The demo's sweep: 10 to 50 rad/s by 0.5, settle 15 s, measure 15 s. */
     enum { N = 81 };
-    amph_compiled *cm = malloc(N * sizeof *cm);
+    amph_model *cm = malloc(N * sizeof *cm);
     ref_result *ref = malloc(N * sizeof *ref);
     amph_metrics *sim = malloc(N * sizeof *sim);
     ENSURE(cm && ref && sim);
     for (int i = 0; i < N; i++) {
-        amph_model m;
-        amph_model_default(&m);
+        amph_spec m;
+        amph_spec_default(&m);
         m.motor_omega = 10.0 + 0.5 * i;
         ENSURE(compile(&m, &cm[i]) == 0);
     }
@@ -133,8 +133,8 @@ AMPH_TEST(reference, figure9_sweep) {
 }
 
 /* One point in both: settle 15 s, measure 15 s. */
-static int both(amph_model *m, ref_result *r, amph_metrics *s) {
-    amph_compiled cm;
+static int both(amph_spec *m, ref_result *r, amph_metrics *s) {
+    amph_model cm;
     amph_err e;
     if (compile(m, &cm) != 0 || ref_run(&cm, 15.0, 15.0, REF_DT, r) != 0) return -1;
     return amph_experiment_point(&cm, 15.0, 15.0, s, &e);
@@ -144,8 +144,8 @@ AMPH_TEST(reference, drive_cases) {
     /* The README's table: +-34 rad/s with the paper's drag and a symmetric one. */
     static const double cases[4][3] = {{34, 1.15, 2.15}, {34, 1.65, 1.65}, {-34, 1.15, 2.15}, {-34, 1.65, 1.65}};
     for (int i = 0; i < 4; i++) {
-        amph_model m;
-        amph_model_default(&m);
+        amph_spec m;
+        amph_spec_default(&m);
         m.motor_omega = cases[i][0];
         m.foot[0].cx_fwd = m.foot[1].cx_fwd = cases[i][1];
         m.foot[0].cx_back = m.foot[1].cx_back = cases[i][2];
@@ -161,8 +161,8 @@ AMPH_TEST(reference, drive_cases) {
 }
 
 AMPH_TEST(reference, pitch_at_24) {
-    amph_model m;
-    amph_model_default(&m);
+    amph_spec m;
+    amph_spec_default(&m);
     m.motor_omega = 24.0;
     ref_result r;
     amph_metrics s;
@@ -180,8 +180,8 @@ AMPH_TEST(reference, torque_capture) {
        near 34 rad/s, 7.5e-5 N*m breaks free and runs away. */
     static const double taus[2] = {7e-5, 7.5e-5};
     for (int i = 0; i < 2; i++) {
-        amph_model m;
-        amph_model_default(&m);
+        amph_spec m;
+        amph_spec_default(&m);
         m.motor_mode = AMPH_MOTOR_TORQUE;
         m.motor_torque = taus[i];
         m.motor_omega0 = 30.0;

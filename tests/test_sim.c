@@ -13,15 +13,15 @@
 #include "compiled.h"
 #include "ensure.h"
 
-static amph_model defaults(void) {
-    amph_model m;
-    amph_model_default(&m);
+static amph_spec defaults(void) {
+    amph_spec m;
+    amph_spec_default(&m);
     return m;
 }
 
 /* The robot in vacuum: no gravity, no water, no ground. */
-static amph_model vacuum(void) {
-    amph_model m = defaults();
+static amph_spec vacuum(void) {
+    amph_spec m = defaults();
     m.g = 0.0;
     m.water_model = AMPH_WATER_NONE;
     m.ground = 0;
@@ -31,10 +31,10 @@ static amph_model vacuum(void) {
 AMPH_TEST(sim, static_draft) {
     /* Motor still: the mean draft of the two feet is m_tot / (2 rho L_p r2,eq)
        = 0.0075 / (2*1000*0.09*5.49779e-3) = 7.5788 mm (eqs 19, 42-43). */
-    amph_model m = defaults();
+    amph_spec m = defaults();
     m.motor_omega = 0.0;
     amph_err e;
-    amph_compiled s_cm;
+    amph_model s_cm;
     amph_sim *s = sim_from(&m, &s_cm, &e);
     ENSURE(s != NULL);
     ENSURE(amph_sim_run(s, &s_cm, 3.0, NULL, &e) == 0);
@@ -53,12 +53,12 @@ AMPH_TEST(sim, rectangular_feet_float_at_their_closed_form_draft) {
        7.5788 mm, the paper's cuboid draft (the rect is that cuboid); the
        mean of the two feet (the robot tilts a little: its centre of mass is
        forward of the middle) to 0.1 %. */
-    amph_model m = defaults();
+    amph_spec m = defaults();
     m.motor_omega = 0.0;
     m.water_model = AMPH_WATER_GEOMETRIC;
     m.foot[0].shape = m.foot[1].shape = AMPH_SHAPE_RECT;
     amph_err e;
-    amph_compiled cm;
+    amph_model cm;
     amph_sim *s = sim_from(&m, &cm, &e);
     ENSURE(s != NULL);
     ENSURE(amph_sim_run(s, &cm, 3.0, NULL, &e) == 0);
@@ -71,11 +71,11 @@ AMPH_TEST(sim, rectangular_feet_float_at_their_closed_form_draft) {
 }
 
 static double static_pitch(int force_point) {
-    amph_model m = defaults();
+    amph_spec m = defaults();
     m.motor_omega = 0.0;
     m.force_point = force_point;
     amph_err e;
-    amph_compiled cm;
+    amph_model cm;
     amph_sim *s = sim_from(&m, &cm, &e);
     if (!s || amph_sim_run(s, &cm, 3.0, NULL, &e) != 0) return NAN;
     amph_state st;
@@ -106,10 +106,10 @@ AMPH_TEST(sim, centre_of_mass_kept_without_forces) {
        system's centre of mass stays put while the eccentric spins. The motor
        axis itself swings: the eccentric alone would move it by
        m_p r_p / m_tot = 0.7*25/7.5 = 2.33 mm, more as the frame turns. */
-    amph_model m = vacuum();
+    amph_spec m = vacuum();
     m.motor_omega = 34.0;
     amph_err e;
-    amph_compiled s_cm;
+    amph_model s_cm;
     amph_sim *s = sim_from(&m, &s_cm, &e);
     ENSURE(s != NULL);
     amph_state st;
@@ -134,12 +134,12 @@ AMPH_TEST(sim, centre_of_mass_kept_without_forces) {
 
 /* Largest eccentric angle reached (relative to its start) from rest. */
 static double torque_swing(double tau, double seconds, int *err) {
-    amph_model m = defaults();
+    amph_spec m = defaults();
     m.motor_mode = AMPH_MOTOR_TORQUE;
     m.motor_torque = tau;
     m.motor_omega0 = 0.0;
     amph_err e;
-    amph_compiled s_cm;
+    amph_model s_cm;
     amph_sim *s = sim_from(&m, &s_cm, &e);
     if (!s) {
         *err = 1;
@@ -178,10 +178,10 @@ AMPH_TEST(sim, torque_over_the_top) {
 }
 
 static uint64_t run_hash(void) {
-    amph_model m = defaults();
+    amph_spec m = defaults();
     m.motor_omega = 30.0;
     amph_err e;
-    amph_compiled s_cm;
+    amph_model s_cm;
     amph_sim *s = sim_from(&m, &s_cm, &e);
     if (!s) return 0;
     amph_trace tr = {0};
@@ -201,11 +201,11 @@ AMPH_TEST(sim, blow_up_is_an_error) {
     /* An explicit added mass ten times the foot's share of the robot makes
        the step unstable (eq 22 with c_V = 10 gives 10.7 g per foot against
        3.75 g): the run must stop with a message, not produce numbers. */
-    amph_model m = defaults();
+    amph_spec m = defaults();
     m.added_mass = 1;
     m.water_cv = 10.0;
     amph_err e;
-    amph_compiled s_cm;
+    amph_model s_cm;
     amph_sim *s = sim_from(&m, &s_cm, &e);
     ENSURE(s != NULL);
     int rc = amph_sim_run(s, &s_cm, 5.0, NULL, &e);
@@ -216,7 +216,7 @@ AMPH_TEST(sim, blow_up_is_an_error) {
 
 AMPH_TEST(sim, metrics_whole_periods) {
     /* At 20 rad/s a 10 s window holds floor(10*20/(2 pi)) = 31 whole turns. */
-    amph_model m = defaults();
+    amph_spec m = defaults();
     m.motor_omega = 20.0;
     amph_metrics r;
     amph_err e;
@@ -252,11 +252,11 @@ AMPH_TEST(sim, motor_work_becomes_kinetic_energy) {
        every joule the motor puts in must show as kinetic energy of frame and
        eccentric. Box2D's own joint would lose (omega dt)^2 of the eccentric's
        energy every step (88 % of the work here); the tolerance is 2 %. */
-    amph_model m = vacuum();
+    amph_spec m = vacuum();
     m.motor_mode = AMPH_MOTOR_TORQUE;
     m.motor_torque = 5e-5;
     amph_err e;
-    amph_compiled s_cm;
+    amph_model s_cm;
     amph_sim *s = sim_from(&m, &s_cm, &e);
     ENSURE(s != NULL);
     double work = 0.0;
@@ -278,8 +278,8 @@ AMPH_TEST(sim, step_refuses_a_model_of_another_build) {
     /* The world remembers the build key of its compiled model: a model whose
        motor speed differs steps it (an option, not a build), one whose foot
        differs is refused with a message saying to rebuild. */
-    amph_model m = defaults();
-    amph_compiled a, b, c;
+    amph_spec m = defaults();
+    amph_model a, b, c;
     amph_err e;
     amph_sim *s = sim_from(&m, &a, &e);
     ENSURE(s != NULL);
@@ -297,9 +297,9 @@ AMPH_TEST(sim, scene_lerp_copies_deeply) {
     /* Two scenes of one world a step apart: the frame between them lies
        halfway for every point, in memory of its own (writing it leaves b as
        it was), and a scene too small for b takes what fits. */
-    amph_model m = defaults();
+    amph_spec m = defaults();
     m.motor_omega = 34.0;
-    amph_compiled cm;
+    amph_model cm;
     amph_err e;
     amph_sim *s = sim_from(&m, &cm, &e);
     ENSURE(s != NULL);
@@ -338,12 +338,12 @@ AMPH_TEST(sim, scene_lerp_copies_deeply) {
 AMPH_TEST(sim, chart_span_follows_the_eccentric_in_torque_mode) {
     /* Torque mode with motor.omega 0 (unused there): the strip chart spans
        two turns of the eccentric at its real speed, 4 pi / |theta'|. */
-    amph_model m = defaults();
+    amph_spec m = defaults();
     m.motor_mode = AMPH_MOTOR_TORQUE;
     m.motor_omega = 0.0;
     m.motor_omega0 = 30.0;
     m.motor_torque = 7e-5;
-    amph_compiled cm;
+    amph_model cm;
     amph_err e;
     amph_sim *s = sim_from(&m, &cm, &e);
     ENSURE(s != NULL);
@@ -411,10 +411,10 @@ AMPH_TEST(sim, motor_reaction_keeps_angular_momentum) {
        eccentric jumping from rest to 34 rad/s) settles its books in the
        step after: measured from step 1 on, at most 0.12 % of the
        eccentric's own over 2 s. */
-    amph_model m = vacuum();
+    amph_spec m = vacuum();
     m.motor_omega = 34.0;
     amph_err e;
-    amph_compiled cm;
+    amph_model cm;
     amph_sim *s = sim_from(&m, &cm, &e);
     ENSURE(s != NULL);
     const double own = m.rotor_m * m.rotor_r * m.rotor_r * 34.0;
@@ -436,11 +436,11 @@ AMPH_TEST(sim, jointed_legs_keep_angular_momentum) {
        reaction on the top the springs alone give the robot 2.9 times the
        eccentric's own within 2 s; measured from step 1 on, it stays within
        1.6 % of it (Box2D's joints work in floats), and 5 % is asked. */
-    amph_model m = vacuum();
+    amph_spec m = vacuum();
     m.rigid = 0;
     m.motor_omega = 34.0;
     amph_err e;
-    amph_compiled cm;
+    amph_model cm;
     amph_sim *s = sim_from(&m, &cm, &e);
     ENSURE(s != NULL);
     ENSURE(s->nbodies == 3);
@@ -484,9 +484,9 @@ AMPH_TEST(sim, lowest_point_of_the_d_is_close_to_the_ellipse) {
        0.04 % stretch that gives it the D's exact area (2.8 um). */
     double worst = 0.0, worst_arc = 0.0;
     for (int dir = -1; dir <= 1; dir += 2) {
-        amph_model m = vacuum();
+        amph_spec m = vacuum();
         m.motor_omega = 0.0;
-        amph_compiled cm;
+        amph_model cm;
         amph_err e;
         amph_sim *s = sim_from(&m, &cm, &e);
         ENSURE(s != NULL);
@@ -527,10 +527,10 @@ AMPH_TEST(sim, forces_act_where_the_force_point_says) {
        centroid: on the cuboid's mid-line, r2,eq / 2 ahead of the flat face,
        at half the submerged height, never above the top of the foot. */
     for (int mode = 0; mode < 2; mode++) {
-        amph_model m = defaults();
+        amph_spec m = defaults();
         m.motor_omega = 0.0;
         m.force_point = mode == 0 ? AMPH_FORCE_LEG : AMPH_FORCE_CENTROID;
-        amph_compiled cm;
+        amph_model cm;
         amph_err e;
         amph_sim *s = sim_from(&m, &cm, &e);
         ENSURE(s != NULL);
@@ -565,11 +565,11 @@ AMPH_TEST(sim, free_fall_is_not_a_blow_up) {
        y = y0 - g t^2 / 2, is not called a blow-up when it passes 2 m/s, and
        stops with a message saying why once it falls faster than Box2D can
        move a body (half of 2 cm a step: 10 m/s at 1 ms, after 1.02 s). */
-    amph_model m = defaults();
+    amph_spec m = defaults();
     m.water_model = AMPH_WATER_NONE;
     m.ground = 0;
     m.motor_omega = 0.0;
-    amph_compiled cm;
+    amph_model cm;
     amph_err e;
     amph_sim *s = sim_from(&m, &cm, &e);
     ENSURE(s != NULL);
@@ -590,10 +590,10 @@ AMPH_TEST(sim, run_stops_at_the_end_of_the_pool) {
     /* A pool 0.5 m long ahead of the start: at 0.041 m/s (0.49 BL/s at
        34 rad/s) the front foot (49.5 mm
        ahead of the axis) reaches it after about 11 s, the start-up included. */
-    amph_model m = defaults();
+    amph_spec m = defaults();
     m.motor_omega = 34.0;
     m.pool_length = 0.5;
-    amph_compiled cm;
+    amph_model cm;
     amph_err e;
     amph_sim *s = sim_from(&m, &cm, &e);
     ENSURE(s != NULL);
@@ -625,10 +625,10 @@ AMPH_TEST(sim, history_is_bounded_by_time_not_steps) {
     /* At sim.dt 1e-5 s (150,000 steps in 1.5 s) the pictures' history still
        spans the whole run, so a still has its 1 s trail and the HUD's speed
        is the mean over the last second: (x(1.5) - x(0.5)) / 1 s. */
-    amph_model m = defaults();
+    amph_spec m = defaults();
     m.motor_omega = 34.0;
     m.dt = 1e-5;
-    amph_compiled cm;
+    amph_model cm;
     amph_err e;
     amph_sim *s = sim_from(&m, &cm, &e);
     ENSURE(s != NULL);
@@ -659,9 +659,9 @@ AMPH_TEST(sim, box2d_profile_timers_are_off) {
        its time in them): the world's profile of a step then reads zero.
        With the library's own timer, 2000 steps of this world add up to
        some milliseconds (about 0.8 us a step). */
-    amph_model m;
-    amph_model_default(&m);
-    amph_compiled cm;
+    amph_spec m;
+    amph_spec_default(&m);
+    amph_model cm;
     amph_err e;
     amph_sim *s = sim_from(&m, &cm, &e);
     ENSURE(s != NULL);
@@ -678,7 +678,7 @@ AMPH_TEST(sim, box2d_profile_timers_are_off) {
    its frequency from the motion of the top after a small push (zero
    crossings of its x about its mean over 4 s), rad/s. */
 static double twist_frequency(int contact) {
-    amph_model m = defaults();
+    amph_spec m = defaults();
     m.water_model = AMPH_WATER_NONE;
     m.start = AMPH_START_GROUND;
     m.x0 = -2.5;
@@ -686,7 +686,7 @@ static double twist_frequency(int contact) {
     m.rigid = 0;
     m.c_theta = 0.0;
     m.contact = contact;
-    amph_compiled cm;
+    amph_model cm;
     amph_err e;
     amph_sim *s = sim_from(&m, &cm, &e);
     if (!s) return NAN;
@@ -725,7 +725,7 @@ AMPH_TEST(sim, twist_on_the_ground_matches_the_linear_model) {
        little give in series: measured 87.9 and 92.1 rad/s). Eq 16, with
        the legs pivoting at their ends and half of each lumped into the top,
        gives 109.4 (ground.twist). */
-    amph_model m = defaults();
+    amph_spec m = defaults();
     amph_modes md;
     amph_modes_compute(&m, &md);
     ENSURE_NEAR(md.sim_twist, 92.1, 0.1);
@@ -738,8 +738,8 @@ AMPH_TEST(sim, twist_on_the_ground_matches_the_linear_model) {
 
 /* ---------------------------------------------------------------- ground */
 
-static amph_model on_bank(double omega) {
-    amph_model m = defaults();
+static amph_spec on_bank(double omega) {
+    amph_spec m = defaults();
     m.start = AMPH_START_GROUND;
     m.rigid = 0;
     m.bank = 10.0;
@@ -754,8 +754,8 @@ AMPH_TEST(sim, standing_on_foam_feet) {
        = 4.9 mm, the D's radius of curvature at its bottom): d = 0.051 mm
        (to 10 %); it sticks, does not creep (under 0.01 mm in 2 s), and is
        dry. */
-    amph_model m = on_bank(0.0);
-    amph_compiled cm;
+    amph_spec m = on_bank(0.0);
+    amph_model cm;
     amph_err e;
     amph_sim *s = sim_from(&m, &cm, &e);
     ENSURE(s != NULL);
@@ -782,8 +782,8 @@ AMPH_TEST(sim, walking_on_flat_ground) {
        within about 0.06 of it: the floor here is 0.2), hopping (each foot
        in flight part of each turn, never the whole of it), never more than
        1 mm into the ground, and stays upright. */
-    amph_model m = on_bank(45.0);
-    amph_compiled cm;
+    amph_spec m = on_bank(45.0);
+    amph_model cm;
     amph_err e;
     amph_sim *s = sim_from(&m, &cm, &e);
     ENSURE(s != NULL);
@@ -819,7 +819,7 @@ AMPH_TEST(sim, swims_to_a_gentle_shore_and_walks_out) {
        out of the water and on the ground, and still wet (foot.dry_time 60 s:
        they left the water less than a minute ago). Measured: the centre of
        mass at 10.35 m. */
-    amph_model m = defaults();
+    amph_spec m = defaults();
     m.rigid = 0;
     m.x0 = 9.0;
     m.shore_angle = 1.0 * M_PI / 180.0;
@@ -840,13 +840,13 @@ AMPH_TEST(sim, walks_down_the_shore_into_the_water) {
        m), at 45 rad/s, down a 20 degree shore (the water's edge, the shore
        line, at -2 m): after 24 s both feet are past the shore line, the
        robot afloat, its feet wet. */
-    amph_model m = defaults();
+    amph_spec m = defaults();
     m.start = AMPH_START_GROUND;
     m.rigid = 0;
     m.x0 = -2.4;
     m.shore_angle = 20.0 * M_PI / 180.0;
     m.motor_omega = 45.0;
-    amph_compiled cm;
+    amph_model cm;
     amph_err e;
     amph_sim *s = sim_from(&m, &cm, &e);
     ENSURE(s != NULL);
@@ -878,14 +878,14 @@ AMPH_TEST(sim, geometric_pressure_moment_reaches_the_frame) {
        (a d / (3 r1), 2 d / 3), and the couple about it q d^2 L_p / 6
        [C_w cos^6 (a^2 / r1^2 - 1) - C_b] = -1.00342e-6 N*m. The moment about
        the frame's centre of mass of both feet: -1.850491e-4 N*m (0.1 %). */
-    amph_model m = defaults();
+    amph_spec m = defaults();
     m.g = 0.0;
     m.rotor_m = 0.0;
     m.motor_omega = 0.0;
     m.ground = 0;
     m.water_model = AMPH_WATER_GEOMETRIC;
     m.foot[0].shape = m.foot[1].shape = AMPH_SHAPE_WEDGE_FWD;
-    amph_compiled cm;
+    amph_model cm;
     amph_err e;
     amph_sim *s = sim_from(&m, &cm, &e);
     ENSURE(s != NULL);

@@ -81,12 +81,12 @@ AMPH_TEST(terrain, robot_stands_on_the_floor) {
        from the terrain's pieces, and comes to rest with its feet on it:
        the feet's lowest points within 0.3 mm of y = -pool_depth (Box2D's
        polygon skin is 2 x 0.05 mm at 1 unit = 1 cm). */
-    amph_model m;
-    amph_model_default(&m);
+    amph_spec m;
+    amph_spec_default(&m);
     m.water_model = AMPH_WATER_NONE;
     m.pool_depth = 0.04;
     m.motor_omega = 0.0;
-    amph_compiled cm;
+    amph_model cm;
     amph_err e;
     amph_sim *s = sim_from(&m, &cm, &e);
     ENSURE(s != NULL);
@@ -135,8 +135,8 @@ AMPH_TEST(terrain, the_robot_starts_where_its_medium_is) {
        leans 2.6 degrees up the slope). Afloat it would touch the ground,
        so robot.start water is refused; at x0 9.6 m (the feet in 18.7 and
        23.2 mm) standing is refused, unless there is no water. */
-    amph_model m;
-    amph_model_default(&m);
+    amph_spec m;
+    amph_spec_default(&m);
     m.shore_angle = 3.0 * M_PI / 180.0;
     m.motor_omega = 0.0;
     m.x0 = 9.97;
@@ -150,7 +150,7 @@ AMPH_TEST(terrain, the_robot_starts_where_its_medium_is) {
     ENSURE_NEAR(buoy, 1000.0 * 9.81 * 0.09 * (M_PI * 0.007 / 4.0) * depth, 0.1 * 18.4e-3);
     ENSURE(st.front.contact != AMPH_CONTACT_FLIGHT && st.hind.contact != AMPH_CONTACT_FLIGHT);
     ENSURE_SMALL(st.com_vy, 1e-3);
-    amph_compiled cm;
+    amph_model cm;
     m.start = AMPH_START_WATER;
     ENSURE(amph_compile(&m, &cm, &e) < 0 && strstr(e.msg, "not float"));
     m.start = AMPH_START_GROUND;

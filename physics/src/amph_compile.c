@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
 // amphibox — the compile step: the spec (parameter table) into the const
-// model that building and stepping use (amph_compiled.h).
-#include "amph_compiled.h"
+// model that building and stepping use (amph_model.h).
+#include "amph_model.h"
 
 #include <string.h>
 
 /* A copy with the parts that the modes in force leave unused cleared. */
-static void effective(const amph_compiled *in, amph_compiled *out) {
+static void effective(const amph_model *in, amph_model *out) {
     *out = *in;
     out->build_key = 0;   /* it hashes parameters that may not matter */
     out->opt.settle = 0.0; /* read by the console's `metrics`, not by a world */
@@ -30,17 +30,17 @@ static void effective(const amph_compiled *in, amph_compiled *out) {
     if (!out->terrain.ground) memset(&out->grip, 0, sizeof out->grip);
 }
 
-int amph_compiled_same_simulation(const amph_compiled *a, const amph_compiled *b) {
+int amph_model_same_simulation(const amph_model *a, const amph_model *b) {
     /* compiled structs are zeroed before they are filled, so that their
        padding compares equal too */
-    amph_compiled ea, eb;
+    amph_model ea, eb;
     effective(a, &ea);
     effective(b, &eb);
     return memcmp(&ea, &eb, sizeof ea) == 0;
 }
 
-int amph_compile(const amph_model *m, amph_compiled *c, amph_err *err) {
-    if (amph_model_check(m, err) < 0) return -1;
+int amph_compile(const amph_spec *m, amph_model *c, amph_err *err) {
+    if (amph_spec_check(m, err) < 0) return -1;
     memset(c, 0, sizeof *c);
     c->build_key = amph_build_key(m);
 

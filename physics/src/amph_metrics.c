@@ -189,7 +189,7 @@ int amph_meter_add(amph_meter *m, const amph_sample *s, amph_err *err) {
     return 0;
 }
 
-int amph_meter_read(const amph_meter *m, const amph_compiled *cm, amph_metrics *out, amph_err *err) {
+int amph_meter_read(const amph_meter *m, const amph_model *cm, amph_metrics *out, amph_err *err) {
     if (m->n < 2)
         return amph_errf(err, "metrics: no samples after t = %.3f s (run longer than metrics.settle?)",
                          m->t_begin > 0.0 ? m->t_begin : 0.0);
@@ -269,7 +269,7 @@ int amph_meter_read(const amph_meter *m, const amph_compiled *cm, amph_metrics *
     return 0;
 }
 
-int amph_metrics_compute(const amph_trace *tr, double t_begin, const amph_compiled *cm, amph_metrics *out,
+int amph_metrics_compute(const amph_trace *tr, double t_begin, const amph_model *cm, amph_metrics *out,
                          amph_err *err) {
     amph_meter *m = amph_meter_create(err);
     if (!m) return -1;

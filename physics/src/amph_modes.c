@@ -20,7 +20,7 @@
 
 static double root_or_nan(double num, double den) { return num > 0.0 && den > 0.0 ? sqrt(num / den) : NAN; }
 
-void amph_modes_compute(const amph_model *m, amph_modes *o) {
+void amph_modes_compute(const amph_spec *m, amph_modes *o) {
     amph_robot_geom g;
     if (amph_robot_geometry(m, &g, NULL) != 0) {
         const double nan = NAN;

@@ -9,8 +9,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "amph_compiled.h"
 #include "amph_model.h"
+#include "amph_spec.h"
 #include "amph_robot.h"
 
 const char *amph_version(void) { return AMPH_VERSION_STRING; }
@@ -25,19 +25,19 @@ int amph_errf(amph_err *err, const char *fmt, ...) {
     return -1;
 }
 
-#define REAL(...) AMPH_ROW_REAL(amph_model, __VA_ARGS__)
-#define INT(...) AMPH_ROW_INT(amph_model, __VA_ARGS__)
-#define BOOL(...) AMPH_ROW_BOOL(amph_model, __VA_ARGS__)
-#define ENUM(...) AMPH_ROW_ENUM(amph_model, __VA_ARGS__)
+#define REAL(...) AMPH_ROW_REAL(amph_spec, __VA_ARGS__)
+#define INT(...) AMPH_ROW_INT(amph_spec, __VA_ARGS__)
+#define BOOL(...) AMPH_ROW_BOOL(amph_spec, __VA_ARGS__)
+#define ENUM(...) AMPH_ROW_ENUM(amph_spec, __VA_ARGS__)
 
 /* A foot row three times: foot.X sets both feet (and reads the front one),
    foot.front.X and foot.hind.X one each. */
 #define FOOT_ROWS(fld, unit, kind, def, lo, hi, rb, choices, doc)                                                 \
-    {"foot." #fld, unit, kind, offsetof(amph_model, foot[0].fld), def, lo, hi, rb, choices, doc " (both feet)",    \
-     offsetof(amph_model, foot[1].fld)},                                                                          \
-        {"foot.front." #fld, unit, kind, offsetof(amph_model, foot[0].fld), def, lo, hi, rb, choices,              \
+    {"foot." #fld, unit, kind, offsetof(amph_spec, foot[0].fld), def, lo, hi, rb, choices, doc " (both feet)",    \
+     offsetof(amph_spec, foot[1].fld)},                                                                          \
+        {"foot.front." #fld, unit, kind, offsetof(amph_spec, foot[0].fld), def, lo, hi, rb, choices,              \
          doc " (front foot)", 0},                                                                                  \
-        {"foot.hind." #fld, unit, kind, offsetof(amph_model, foot[1].fld), def, lo, hi, rb, choices,               \
+        {"foot.hind." #fld, unit, kind, offsetof(amph_spec, foot[1].fld), def, lo, hi, rb, choices,               \
          doc " (hind foot)", 0}
 #define FOOT_REAL(fld, unit, def, lo, hi, rb, doc) FOOT_ROWS(fld, unit, AMPH_REAL, def, lo, hi, rb, NULL, doc)
 #define FOOT_ENUM(fld, def, choices, n, rb, doc) FOOT_ROWS(fld, "-", AMPH_ENUM, def, 0, (n) - 1, rb, choices, doc)
@@ -152,7 +152,7 @@ const amph_param *amph_param_find(const char *name) {
     return NULL;
 }
 
-int amph_param_feet_differ(const amph_model *m, const amph_param *p) {
+int amph_param_feet_differ(const amph_spec *m, const amph_param *p) {
     if (!p->offset2) return 0;
     const char *a = (const char *)m + p->offset, *b = (const char *)m + p->offset2;
     if (p->kind == AMPH_REAL) return *(const double *)a != *(const double *)b;
@@ -179,7 +179,7 @@ double amph_param_value(const void *base, const amph_param *p) {
     return (double)*(const int *)at;
 }
 
-double amph_param_get(const amph_model *m, const amph_param *p) { return amph_param_value(m, p); }
+double amph_param_get(const amph_spec *m, const amph_param *p) { return amph_param_value(m, p); }
 
 static void format_number(double v, char *buf, size_t n) { snprintf(buf, n, "%.6g", v); }
 
@@ -204,7 +204,7 @@ void amph_param_format_range(const amph_param *p, char *buf, size_t n) {
     snprintf(buf, n, "[%s, %s]", lo, hi);
 }
 
-int amph_param_set(amph_model *m, const amph_param *p, double v, amph_err *err) {
+int amph_param_set(amph_spec *m, const amph_param *p, double v, amph_err *err) {
     return amph_param_store(m, p, v, err);
 }
 
@@ -249,7 +249,7 @@ int amph_param_choice(const amph_param *p, const char *word) {
     return -1;
 }
 
-void amph_param_format(const amph_model *m, const amph_param *p, char *buf, size_t n) {
+void amph_param_format(const amph_spec *m, const amph_param *p, char *buf, size_t n) {
     amph_param_format_value(m, p, buf, n);
 }
 
@@ -319,12 +319,12 @@ int amph_param_check_all(const void *base, const amph_param *rows, size_t n, amp
     return 0;
 }
 
-void amph_model_default(amph_model *m) {
+void amph_spec_default(amph_spec *m) {
     memset(m, 0, sizeof *m);
     amph_param_defaults(m, k_params, NPARAMS);
 }
 
-uint64_t amph_build_key(const amph_model *m) {
+uint64_t amph_build_key(const amph_spec *m) {
     /* FNV-1a over the name and value of every row that rebuilds the world */
     uint64_t h = 1469598103934665603ull;
     for (size_t i = 0; i < NPARAMS; i++) {
@@ -348,7 +348,7 @@ uint64_t amph_build_key(const amph_model *m) {
 }
 
 /* A shape row set to a file: the file's name. */
-static const char *foot_file_of(const amph_model *m, const amph_param *p) {
+static const char *foot_file_of(const amph_spec *m, const amph_param *p) {
     if (p->kind != AMPH_ENUM || (int)amph_param_value(m, p) != AMPH_SHAPE_FILE) return NULL;
     const char *dot = strrchr(p->name, '.');
     if (!dot || strcmp(dot, ".shape") != 0) return NULL;
@@ -356,11 +356,11 @@ static const char *foot_file_of(const amph_model *m, const amph_param *p) {
     return m->foot_file[foot < 0 ? AMPH_FOOT_FRONT : foot];
 }
 
-const char *amph_model_foot_file(const amph_model *m, const amph_param *p) { return foot_file_of(m, p); }
+const char *amph_spec_foot_file(const amph_spec *m, const amph_param *p) { return foot_file_of(m, p); }
 
 /* Whether row p holds the same value in a and b (a foot's file outline by
    its file and its points). */
-static int same_value(const amph_model *a, const amph_model *b, const amph_param *p) {
+static int same_value(const amph_spec *a, const amph_spec *b, const amph_param *p) {
     if (amph_param_value(a, p) != amph_param_value(b, p)) return 0;
     const char *fa = foot_file_of(a, p), *fb = foot_file_of(b, p);
     if (!fa || !fb) return 1;
@@ -369,7 +369,7 @@ static int same_value(const amph_model *a, const amph_model *b, const amph_param
     return strcmp(fa, fb) == 0 && oa->n == ob->n && memcmp(oa->p, ob->p, (size_t)oa->n * sizeof oa->p[0]) == 0;
 }
 
-int amph_model_write_sets(const amph_model *now, const amph_model *from, char *out, size_t cap, size_t *len) {
+int amph_spec_write_sets(const amph_spec *now, const amph_spec *from, char *out, size_t cap, size_t *len) {
     char v[2 * AMPH_FOOT_FILE_MAX + 8];
     for (size_t i = 0; i < NPARAMS; i++) {
         const amph_param *p = &k_params[i];
@@ -405,7 +405,7 @@ int amph_model_write_sets(const amph_model *now, const amph_model *from, char *o
     return 0;
 }
 
-int amph_model_set_foot_outline(amph_model *m, int foot, const amph_outline *o, const char *file, amph_err *err) {
+int amph_spec_set_foot_outline(amph_spec *m, int foot, const amph_outline *o, const char *file, amph_err *err) {
     if (foot < -1 || foot > 1) return amph_errf(err, "model: foot %d is neither front (0) nor hind (1)", foot);
     if (amph_outline_check(o, file, err) != 0) return -1;
     if (strlen(file) >= sizeof m->foot_file[0])
@@ -419,7 +419,7 @@ int amph_model_set_foot_outline(amph_model *m, int foot, const amph_outline *o, 
     return 0;
 }
 
-int amph_model_foot_outline(const amph_model *m, int i, amph_outline *out, amph_err *err) {
+int amph_spec_foot_outline(const amph_spec *m, int i, amph_outline *out, amph_err *err) {
     const amph_foot_spec *f = &m->foot[i];
     if (f->shape != AMPH_SHAPE_FILE) return amph_outline_builtin(f->shape, f->r1, f->r2, f->attach, out, err);
     if (m->foot_outline[i].n < 3)
@@ -429,7 +429,7 @@ int amph_model_foot_outline(const amph_model *m, int i, amph_outline *out, amph_
     return 0;
 }
 
-int amph_model_check(const amph_model *m, amph_err *err) {
+int amph_spec_check(const amph_spec *m, amph_err *err) {
     if (amph_param_check_all(m, k_params, NPARAMS, err) != 0) return -1;
     amph_robot_geom g;
     if (amph_robot_geometry(m, &g, err) != 0) return -1;

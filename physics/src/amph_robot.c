@@ -5,7 +5,7 @@
 #include <math.h>
 #include <string.h>
 
-double amph_robot_mass(const amph_model *m) {
+double amph_robot_mass(const amph_spec *m) {
     return m->m_motor + m->m_spine + 2.0 * m->m_leg + m->rotor_m + m->foot[0].m + m->foot[1].m;
 }
 
@@ -17,9 +17,9 @@ double amph_robot_static_draft(const amph_robot_geom *g, double rho) {
 
 /* Foot i on the leg at x: its outline moved into the body frame, and its
    area, centroid and inertia from that outline. */
-static int foot_shape(const amph_model *m, int i, double x, amph_foot_geom *f, amph_err *err) {
+static int foot_shape(const amph_spec *m, int i, double x, amph_foot_geom *f, amph_err *err) {
     amph_outline o;
-    if (amph_model_foot_outline(m, i, &o, err) != 0) return -1;
+    if (amph_spec_foot_outline(m, i, &o, err) != 0) return -1;
     amph_outline_props pr;
     amph_outline_props_of(&o, &pr);
     const amph_foot_spec *fs = &m->foot[i];
@@ -53,7 +53,7 @@ static int foot_shape(const amph_model *m, int i, double x, amph_foot_geom *f, a
     return 0;
 }
 
-int amph_robot_geometry(const amph_model *m, amph_robot_geom *g, amph_err *err) {
+int amph_robot_geometry(const amph_spec *m, amph_robot_geom *g, amph_err *err) {
     memset(g, 0, sizeof *g);
     if (foot_shape(m, AMPH_FOOT_FRONT, 0.5 * m->L_h, &g->foot[0], err) != 0 ||
         foot_shape(m, AMPH_FOOT_HIND, -0.5 * m->L_h, &g->foot[1], err) != 0)

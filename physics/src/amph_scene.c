@@ -325,7 +325,7 @@ static int thin_next(thinning *t, size_t *ring) {
 
 void amph_scene_fill(const amph_sim *s, const amph_scene_history *h, const amph_scene_opts *opts,
                      amph_scene *sc) {
-    const amph_compiled *m = &s->cm;
+    const amph_model *m = &s->cm;
     const amph_robot_geom *g = &m->geom;
     amph_state st;
     amph_sim_state(s, &st);

@@ -24,9 +24,9 @@ static pthread_once_t g_box2d_once = PTHREAD_ONCE_INIT;
 
 void amph_sim_global_init(void) { pthread_once(&g_box2d_once, amph_bw_global_init); }
 
-const amph_compiled *amph_sim_model(const amph_sim *s) { return &s->cm; }
+const amph_model *amph_sim_model(const amph_sim *s) { return &s->cm; }
 
-int amph_sim_update(amph_sim *s, const amph_compiled *cm, amph_err *err) {
+int amph_sim_update(amph_sim *s, const amph_model *cm, amph_err *err) {
     if (cm->build_key != s->cm.build_key)
         return amph_errf(err, "sim: the new model is of another build than the world: rebuild it instead");
     s->cm.opt = cm->opt;
@@ -142,7 +142,7 @@ static double hull_lowest(const posed *p, const double (*hull)[2], int n, int *k
    outline's lowest point comes from the hull given (its points already in
    the body's frame) with a starting guess *k, or, hull NULL, from the whole
    outline. Pure otherwise: the static pose calls it as the step does. */
-static void water_on_foot(const amph_compiled *cm, int i, double dx, const posed *p, const double (*hull)[2], int nh,
+static void water_on_foot(const amph_model *cm, int i, double dx, const posed *p, const double (*hull)[2], int nh,
                           int *k, amph_foot_forces *f, double *torque, double *low_x_out, int *seg) {
     const amph_foot_geom *fg = &cm->geom.foot[i];
     const amph_hydro_coef *hc = &cm->water.foot[i];
@@ -220,7 +220,7 @@ static void water_on_foot(const amph_compiled *cm, int i, double dx, const posed
    depth is linear along an edge: the force acts at the centroid of that
    trapezoid) and held there by its stick spring (amph_ground.h). The forces
    go to Box2D with the water's. */
-static void foot_foam(amph_sim *s, const amph_compiled *cm, int i, const posed *p, int fresh) {
+static void foot_foam(amph_sim *s, const amph_model *cm, int i, const posed *p, int fresh) {
     s->foam_touch[i] = s->foam_slip[i] = 0;
     s->foam_slide[i] = 0.0;
     const amph_terrain *t = &cm->terrain;
@@ -289,7 +289,7 @@ static void foot_foam(amph_sim *s, const amph_compiled *cm, int i, const posed *
 
 /* Foot i's ground contact (flight, stick, slip) and wetness after a step;
    its friction follows its wetness. */
-static void foot_ground(amph_sim *s, const amph_compiled *cm, int i) {
+static void foot_ground(amph_sim *s, const amph_model *cm, int i) {
     amph_foot_forces *f = &s->foot[i];
     double vt = 0.0, v;
     int touching = 0;
@@ -323,7 +323,7 @@ static void foot_ground(amph_sim *s, const amph_compiled *cm, int i) {
 static void apply_water(amph_sim *s, int i);
 
 /* Water forces on foot i from the current state; applies them when apply. */
-static void foot_forces(amph_sim *s, const amph_compiled *cm, int i, const posed *p, int apply) {
+static void foot_forces(amph_sim *s, const amph_model *cm, int i, const posed *p, int apply) {
     amph_foot_forces *f = &s->foot[i];
     double torque;
     water_on_foot(cm, i, s->foot_dx[i], p, (const double(*)[2])s->hull[i], s->nhull[i], &s->low_k[i], f, &torque,
@@ -412,7 +412,7 @@ static void axis_motion(const amph_sim *s, double v[2], double *angle, double *w
 
 /* One step of the eccentric after Box2D's step: its new speed and angle, the
    motor torque, and the impulses on the frame. */
-static void eccentric_step(amph_sim *s, const amph_compiled *cm) {
+static void eccentric_step(amph_sim *s, const amph_model *cm) {
     const double dt = cm->opt.dt, mp = s->cm.geom.m_rotor, rr = s->cm.geom.r_rotor;
     /* the eccentric turned with the frame through the Box2D step just done;
        the cos and sin of its angle turn with it (and are kept of length 1:
@@ -507,7 +507,7 @@ static void eccentric_step(amph_sim *s, const amph_compiled *cm) {
 
 /* Net vertical force (N) and torque about the system's centre of mass (N*m)
    of buoyancy and weight with the rigid frame's origin at (0, y0), angle phi. */
-static void pose_residual(const amph_compiled *cm, double y0, double phi, double *fy, double *tz) {
+static void pose_residual(const amph_model *cm, double y0, double phi, double *fy, double *tz) {
     const amph_robot_geom *g = &cm->geom;
     posed p;
     memset(&p, 0, sizeof p);
@@ -532,7 +532,7 @@ static void pose_residual(const amph_compiled *cm, double y0, double phi, double
 }
 
 /* Static equilibrium in the water: Newton on (heave, pitch), rigid frame. */
-static void static_pose(const amph_compiled *cm, double *y0, double *phi) {
+static void static_pose(const amph_model *cm, double *y0, double *phi) {
     *phi = 0.0;
     *y0 = cm->terrain.water_y - 0.5 * (cm->geom.foot[0].bottom_y + cm->geom.foot[1].bottom_y) - cm->draft;
     if (cm->water.model == AMPH_WATER_NONE || cm->opt.g <= 0.0) return;
@@ -603,7 +603,7 @@ static int add_foot_shape(amph_sim *s, int foot, int body, double dx, double fri
 /* Where the robot starts: afloat in its static equilibrium, or standing on
    the ground at x0 (level, or as the ground under its two feet slopes, its
    lowest points 0.1 mm above it: it settles in the first steps). */
-static void start_pose(const amph_compiled *cm, double *x0, double *y0, double *phi) {
+static void start_pose(const amph_model *cm, double *x0, double *y0, double *phi) {
     *x0 = cm->x0;
     if (cm->start != AMPH_START_GROUND || !cm->terrain.ground) {
         static_pose(cm, y0, phi);
@@ -651,7 +651,7 @@ static int build_terrain(amph_sim *s) {
 }
 
 static int build_robot(amph_sim *s) {
-    const amph_compiled *cm = &s->cm;
+    const amph_model *cm = &s->cm;
     const amph_robot_geom *g = &cm->geom;
     const amph_frame *fr = &cm->frame;
     const double mu = cm->terrain.friction, a = 0.5 * fr->beam_a;
@@ -729,7 +729,7 @@ static int build_robot(amph_sim *s) {
     return 0;
 }
 
-amph_sim *amph_sim_create(const amph_compiled *cm, amph_err *err) {
+amph_sim *amph_sim_create(const amph_model *cm, amph_err *err) {
     amph_sim_global_init();
     amph_sim *s = calloc(1, sizeof *s);
     if (!s) {
@@ -792,7 +792,7 @@ void amph_sim_destroy(amph_sim *s) {
 
 /* ---------------------------------------------------------------- step */
 
-static int check_state(amph_sim *s, const amph_compiled *cm, amph_err *err);
+static int check_state(amph_sim *s, const amph_model *cm, amph_err *err);
 
 /* Each leg's spring at its hinge, k_theta times the leg's turn relative to
    the top (the two start at one angle) and c_theta times the difference of
@@ -811,7 +811,7 @@ static void leg_springs(amph_sim *s, const amph_frame *fr) {
     }
 }
 
-int amph_sim_step(amph_sim *s, const amph_compiled *cm, amph_err *err) {
+int amph_sim_step(amph_sim *s, const amph_model *cm, amph_err *err) {
     if (cm->build_key != s->cm.build_key)
         return amph_errf(err, "sim: the model handed to this step is of another build than the world "
                               "(a parameter that rebuilds the world changed): rebuild it first");
@@ -880,7 +880,7 @@ int amph_sim_step(amph_sim *s, const amph_compiled *cm, amph_err *err) {
    fall could have given it, is a simulation that has blown up. A robot that
    is fast but within that budget is falling (nothing under it): it goes on
    until it moves faster than Box2D can follow, or leaves the scene. */
-static int check_state(amph_sim *s, const amph_compiled *cm, amph_err *err) {
+static int check_state(amph_sim *s, const amph_model *cm, amph_err *err) {
     const amph_option *o = &cm->opt;
     for (int k = 0; k < s->nbodies; k++) {
         amph_body_state b;
@@ -1017,7 +1017,7 @@ void amph_sim_sample(const amph_sim *s, amph_sample *p) {
 
 static void record(const amph_sim *s, amph_trace *tr) { amph_sim_sample(s, &tr->s[tr->n++]); }
 
-int amph_sim_run_observed(amph_sim *s, const amph_compiled *cm, double seconds, amph_trace *tr,
+int amph_sim_run_observed(amph_sim *s, const amph_model *cm, double seconds, amph_trace *tr,
                           amph_step_fn observe, void *ctx, amph_err *err) {
     if (!(seconds >= 0.0) || !isfinite(seconds)) return amph_errf(err, "run: time %g s is not >= 0", seconds);
     const double dt = cm->opt.dt;
@@ -1036,7 +1036,7 @@ int amph_sim_run_observed(amph_sim *s, const amph_compiled *cm, double seconds, 
     return 0;
 }
 
-int amph_sim_run(amph_sim *s, const amph_compiled *cm, double seconds, amph_trace *tr, amph_err *err) {
+int amph_sim_run(amph_sim *s, const amph_model *cm, double seconds, amph_trace *tr, amph_err *err) {
     return amph_sim_run_observed(s, cm, seconds, tr, NULL, NULL, err);
 }
 
@@ -1047,7 +1047,7 @@ static int feed_meter(void *ctx, const amph_sim *s, amph_err *err) {
     return amph_meter_add(ctx, &smp, err);
 }
 
-int amph_experiment_point(const amph_compiled *cm, double settle, double measure, amph_metrics *out,
+int amph_experiment_point(const amph_model *cm, double settle, double measure, amph_metrics *out,
                           amph_err *err) {
     amph_meter *m = amph_meter_create(err);
     if (!m) return -1;

@@ -5,7 +5,7 @@
 #define AMPH_SIM_INTERNAL_H
 
 #include "amph_bridge.h"
-#include "amph_compiled.h"
+#include "amph_model.h"
 #include "amph_ground.h"
 #include "amph_sim.h"
 
@@ -20,7 +20,7 @@ static const double kRotorRadius = 0.0025;
 
 struct amph_sim {
     amph_bw *w;
-    amph_compiled cm;      /* the compiled model the world was built from */
+    amph_model cm;      /* the compiled model the world was built from */
     int rigid;
     int top;               /* body holding the motor (the whole frame if rigid) */
     int foot_body[2];      /* body carrying each foot */

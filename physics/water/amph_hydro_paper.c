@@ -21,7 +21,7 @@
 
 double amph_hydro_equivalent_width(double r2) { return M_PI * r2 / 4.0; }
 
-void amph_hydro_coef_of_foot(const amph_model *m, int i, const amph_foot_geom *fg, amph_hydro_coef *c) {
+void amph_hydro_coef_of_foot(const amph_spec *m, int i, const amph_foot_geom *fg, amph_hydro_coef *c) {
     const amph_foot_spec *f = &m->foot[i];
     const int turned = fg->cx < -1e-9; /* the outline lies behind the leg */
     c->rho = m->water_rho;

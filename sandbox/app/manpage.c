@@ -7,7 +7,7 @@
 #include <string.h>
 
 #include "amph_export.h"
-#include "amph_model.h"
+#include "amph_spec.h"
 #include "app.h"
 #include "console.h"
 

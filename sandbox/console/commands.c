@@ -92,7 +92,7 @@ static int cmd_get(amph_console *c, int argc, char **argv, amph_err *err) {
     if (!p) return -1;
     char val[300];
     FILE *out = amph_console_out(c);
-    if (amph_console_param_is_physics(p) && amph_param_feet_differ(amph_console_model(c), p)) {
+    if (amph_console_param_is_physics(p) && amph_param_feet_differ(amph_console_spec(c), p)) {
         /* the feet differ: each one */
         for (int i = 0; i < 2; i++) {
             const amph_param *q = amph_param_foot_row(p, i);
@@ -128,7 +128,7 @@ static int cmd_list(amph_console *c, int argc, char **argv, amph_err *err) {
             const int one_foot = strncmp(prefix, "foot.front", 10) == 0 || strncmp(prefix, "foot.hind", 9) == 0;
             if (!one_foot) continue;
         } else if (amph_console_param_is_physics(p) && p->offset2 &&
-                   amph_param_feet_differ(amph_console_model(c), p)) {
+                   amph_param_feet_differ(amph_console_spec(c), p)) {
             list_row(c, amph_param_foot_row(p, AMPH_FOOT_FRONT), out);
             list_row(c, amph_param_foot_row(p, AMPH_FOOT_HIND), out);
             shown += 2;
@@ -168,7 +168,7 @@ static int cmd_step(amph_console *c, int argc, char **argv, amph_err *err) {
         return amph_errf(err, "N must be a whole number of steps from 1 to %.0f, got '%s'", AMPH_CONSOLE_MAX_RUN_STEPS,
                          argv[1]);
     /* N steps of the step the world will take (a rebuild first may change it) */
-    return amph_console_run(c, n * amph_console_model(c)->dt, err);
+    return amph_console_run(c, n * amph_console_spec(c)->dt, err);
 }
 
 static int cmd_metrics(amph_console *c, int argc, char **argv, amph_err *err) {
@@ -216,7 +216,7 @@ static int cmd_where(amph_console *c, int argc, char **argv, amph_err *err) {
 
 static int cmd_modes(amph_console *c, int argc, char **argv, amph_err *err) {
     amph_modes md;
-    amph_modes_compute(amph_console_model(c), &md);
+    amph_modes_compute(amph_console_spec(c), &md);
     const struct {
         const char *name;
         double v;
@@ -239,10 +239,10 @@ static int cmd_modes(amph_console *c, int argc, char **argv, amph_err *err) {
 /* One row of `drag`: the geometric model on outline o of a foot like foot
    0 of m, at the draft where it carries `weight` (or the whole outline
    under, weight < 0). */
-static void drag_row(FILE *out, const char *name, const amph_model *m, const amph_outline *o, double weight,
+static void drag_row(FILE *out, const char *name, const amph_spec *m, const amph_outline *o, double weight,
                      const char *published) {
-    amph_model mm = *m;
-    amph_model_set_foot_outline(&mm, -1, o, name, NULL);
+    amph_spec mm = *m;
+    amph_spec_set_foot_outline(&mm, -1, o, name, NULL);
     amph_robot_geom g;
     if (amph_robot_geometry(&mm, &g, NULL) != 0) return;
     amph_hydro_coef hc;
@@ -271,7 +271,7 @@ static void drag_row(FILE *out, const char *name, const amph_model *m, const amp
 }
 
 static int cmd_drag(amph_console *c, int argc, char **argv, amph_err *err) {
-    const amph_model *m = amph_console_model(c);
+    const amph_spec *m = amph_console_spec(c);
     FILE *out = amph_console_out(c);
     amph_robot_geom g;
     if (amph_robot_geometry(m, &g, err) != 0) return -1;

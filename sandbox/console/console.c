@@ -27,9 +27,9 @@ typedef struct frame {
 
 struct amph_console {
     FILE *out, *errout;
-    amph_model model;     ///< the spec
+    amph_spec spec;      ///< the spec
     amph_view view;       ///< view settings (never seen by the physics)
-    amph_compiled cm;     ///< compiled from model when cm_ok and !cm_stale
+    amph_model cm;        ///< compiled from the spec when cm_ok and !cm_stale
     int cm_ok, cm_stale;
     amph_sim *sim;
     amph_meter *meter;    ///< the last run's samples, measured as it goes
@@ -47,7 +47,7 @@ struct amph_console {
     size_t recipe_len;
     int recipe_ok;         ///< 0: too long to keep
     unsigned recipe_epoch; ///< how many times the record began again (a world built)
-    amph_model recipe_model; ///< the spec as of the recipe's last set
+    amph_spec recipe_spec; ///< the spec as of the recipe's last set
     amph_view recipe_view;   ///< the view as of the recipe's last set
     int writes_allowed;   ///< 1: commands may write files
     int quit;
@@ -86,7 +86,7 @@ amph_console *amph_console_create(FILE *out, FILE *errout) {
     if (!c) return NULL;
     c->out = out ? out : stdout;
     c->errout = errout ? errout : stderr;
-    amph_model_default(&c->model);
+    amph_spec_default(&c->spec);
     amph_view_default(&c->view);
     c->cm_stale = 1;
     c->max_sim_seconds = INFINITY;
@@ -282,7 +282,7 @@ int amph_console_param_is_physics(const amph_param *p) {
 
 /* The struct a row's offset points into. */
 static void *base_of(amph_console *c, const amph_param *p) {
-    return amph_console_param_is_physics(p) ? (void *)&c->model : (void *)&c->view;
+    return amph_console_param_is_physics(p) ? (void *)&c->spec : (void *)&c->view;
 }
 
 double amph_console_param_get(const amph_console *c, const amph_param *p) {
@@ -291,12 +291,12 @@ double amph_console_param_get(const amph_console *c, const amph_param *p) {
 
 /* ---------------------------------------------------------------- model and world */
 
-const amph_model *amph_console_model(const amph_console *c) { return &c->model; }
+const amph_spec *amph_console_spec(const amph_console *c) { return &c->spec; }
 const amph_view *amph_console_view(const amph_console *c) { return &c->view; }
 
-const amph_compiled *amph_console_compiled(amph_console *c, amph_err *err) {
+const amph_model *amph_console_model(amph_console *c, amph_err *err) {
     if (c->cm_stale) {
-        c->cm_ok = amph_compile(&c->model, &c->cm, err) == 0;
+        c->cm_ok = amph_compile(&c->spec, &c->cm, err) == 0;
         c->cm_stale = !c->cm_ok;
         if (!c->cm_ok) return NULL;
     }
@@ -370,13 +370,13 @@ static int inline_outline(const amph_param *p, const char *text, amph_outline *o
     return amph_outline_parse(buf, p->name, o, err);
 }
 
-int amph_console_load_foot_file(amph_console *c, const amph_param *p, const char *path, amph_model *into,
+int amph_console_load_foot_file(amph_console *c, const amph_param *p, const char *path, amph_spec *into,
                                 amph_err *err) {
     const int foot = amph_param_foot_of(p); /* -1: both */
     if (amph_console_inline_outline(path)) {
         amph_outline o;
         if (inline_outline(p, path, &o, err) != 0) return -1;
-        return amph_model_set_foot_outline(into, foot, &o, path, err);
+        return amph_spec_set_foot_outline(into, foot, &o, path, err);
     }
     /* a relative path from the script that names it, else from here */
     const char *dir = NULL;
@@ -403,11 +403,11 @@ int amph_console_load_foot_file(amph_console *c, const amph_param *p, const char
     /* kept by its full path, so that a record of the world replays anywhere */
     char full[PATH_MAX];
     if (!realpath(name, full)) snprintf(full, sizeof full, "%s", name);
-    return amph_model_set_foot_outline(into, foot, &o, full, err);
+    return amph_spec_set_foot_outline(into, foot, &o, full, err);
 }
 
 int amph_console_set_foot_file(amph_console *c, const amph_param *p, const char *path, amph_err *err) {
-    if (amph_console_load_foot_file(c, p, path, &c->model, err) != 0) return -1;
+    if (amph_console_load_foot_file(c, p, path, &c->spec, err) != 0) return -1;
     physics_changed(c, p, "changed");
     return 0;
 }
@@ -417,19 +417,19 @@ void amph_console_reset(amph_console *c, const amph_param *p) {
         amph_param_store(base_of(c, p), p, p->def, NULL);
         if (amph_console_param_is_physics(p)) physics_changed(c, p, "reset");
     } else {
-        amph_model_default(&c->model);
+        amph_spec_default(&c->spec);
         amph_view_default(&c->view);
         c->cm_stale = 1;
         mark_rebuild(c, "reset");
     }
 }
 
-static void recipe_reset(amph_console *c, const amph_compiled *cm);
+static void recipe_reset(amph_console *c, const amph_model *cm);
 
 const amph_sim *amph_console_sim(const amph_console *c) { return c->sim; }
 
 amph_sim *amph_console_world(amph_console *c, amph_err *err) {
-    const amph_compiled *cm = amph_console_compiled(c, err);
+    const amph_model *cm = amph_console_model(c, err);
     if (!cm) return NULL;
     if (c->sim && !c->rebuild && amph_sim_model(c->sim)->build_key == cm->build_key) {
         /* options, motor and water coefficients take effect from the next step */
@@ -469,8 +469,8 @@ static void recipe_add(amph_console *c, const char *fmt, ...) {
 }
 
 int amph_console_param_text(const amph_console *c, const amph_param *p, int exact, char *buf, size_t n) {
-    const void *base = amph_console_param_is_physics(p) ? (const void *)&c->model : (const void *)&c->view;
-    const char *file = amph_console_param_is_physics(p) ? amph_model_foot_file(&c->model, p) : NULL;
+    const void *base = amph_console_param_is_physics(p) ? (const void *)&c->spec : (const void *)&c->view;
+    const char *file = amph_console_param_is_physics(p) ? amph_spec_foot_file(&c->spec, p) : NULL;
     if (file) return snprintf(buf, n, "%s", file) < (int)n ? 0 : -1;
     double v = amph_param_value(base, p);
     if (exact)
@@ -484,10 +484,10 @@ int amph_console_param_text(const amph_console *c, const amph_param *p, int exac
 
 /* "set NAME VALUE; " into out for each row of rows[0..n) whose value in
    `now` differs from its value in `from` (physics: the spec's rows, as
-   amph_model_write_sets writes them). */
+   amph_spec_write_sets writes them). */
 static int diff_sets(char *out, size_t cap, size_t *len, const void *now, const void *from, const amph_param *rows,
                      size_t n, int physics) {
-    if (physics) return amph_model_write_sets(now, from, out, cap, len);
+    if (physics) return amph_spec_write_sets(now, from, out, cap, len);
     char v[64];
     for (size_t i = 0; i < n; i++) {
         const amph_param *p = &rows[i];
@@ -504,23 +504,23 @@ static int diff_sets(char *out, size_t cap, size_t *len, const void *now, const 
 /* The sets that bring the recipe's spec and view to the console's. */
 static void recipe_sync(amph_console *c) {
     if (!c->recipe_ok) return;
-    if (diff_sets(c->recipe, sizeof c->recipe, &c->recipe_len, &c->model, &c->recipe_model, amph_param_at(0),
+    if (diff_sets(c->recipe, sizeof c->recipe, &c->recipe_len, &c->spec, &c->recipe_spec, amph_param_at(0),
                   amph_param_count(), 1) != 0 ||
         diff_sets(c->recipe, sizeof c->recipe, &c->recipe_len, &c->view, &c->recipe_view, amph_view_params(),
                   amph_view_param_count(), 0) != 0)
         c->recipe_ok = 0;
-    c->recipe_model = c->model;
+    c->recipe_spec = c->spec;
     c->recipe_view = c->view;
 }
 
 /* A new world: its recipe is the spec it was built from. */
-static void recipe_reset(amph_console *c, const amph_compiled *cm) {
+static void recipe_reset(amph_console *c, const amph_model *cm) {
     (void)cm;
     c->recipe_epoch++; /* marks taken before it no longer point into the record */
     c->recipe_len = 0;
     c->recipe[0] = '\0';
     c->recipe_ok = 1;
-    amph_model_default(&c->recipe_model);
+    amph_spec_default(&c->recipe_spec);
     amph_view_default(&c->recipe_view);
     recipe_sync(c);
 }
@@ -553,9 +553,9 @@ int amph_console_provenance_at(amph_console *c, size_t mark, const char *insert,
     /* what changed since the last run, then the command that wrote the file */
     char tail[3 * AMPH_FOOT_FILE_MAX];
     size_t len = 0;
-    amph_model d = c->recipe_model;
+    amph_spec d = c->recipe_spec;
     amph_view dv = c->recipe_view;
-    if (diff_sets(tail, sizeof tail, &len, &c->model, &d, amph_param_at(0), amph_param_count(), 1) != 0 ||
+    if (diff_sets(tail, sizeof tail, &len, &c->spec, &d, amph_param_at(0), amph_param_count(), 1) != 0 ||
         diff_sets(tail, sizeof tail, &len, &c->view, &dv, amph_view_params(), amph_view_param_count(), 0) != 0)
         return -1;
     tail[len] = '\0';
@@ -639,12 +639,12 @@ int amph_console_recipe_text(amph_console *c, char *buf, size_t cap) {
     if (!c->sim) (void)amph_console_world(c, &e);
     if (!c->recipe_ok || !c->sim) return -1;
     size_t len = 0;
-    amph_model d = c->recipe_model;
+    amph_spec d = c->recipe_spec;
     amph_view dv = c->recipe_view;
     if (c->recipe_len >= cap) return -1;
     memcpy(buf, c->recipe, c->recipe_len);
     len = c->recipe_len;
-    if (diff_sets(buf, cap, &len, &c->model, &d, amph_param_at(0), amph_param_count(), 1) != 0 ||
+    if (diff_sets(buf, cap, &len, &c->spec, &d, amph_param_at(0), amph_param_count(), 1) != 0 ||
         diff_sets(buf, cap, &len, &c->view, &dv, amph_view_params(), amph_view_param_count(), 0) != 0)
         return -1;
     buf[len] = '\0';
@@ -687,7 +687,7 @@ int amph_console_run_open(amph_console *c, double planned, amph_err *err) {
     /* the record: what changed since the last run, then this run */
     recipe_sync(c);
     c->run_t0 = amph_sim_time(s);
-    c->run_settle = c->model.settle;
+    c->run_settle = c->spec.settle;
     /* measured from the start plus metrics.settle; the starting state is
        the first sample */
     amph_meter_begin(c->meter, c->run_t0 + c->run_settle);
@@ -715,7 +715,7 @@ int amph_console_run_open(amph_console *c, double planned, amph_err *err) {
 
 int amph_console_run_steps(amph_console *c, long n, amph_err *err) {
     if (!c->run_open || !c->sim) return amph_errf(err, "no run is open");
-    const amph_compiled *cm = amph_sim_model(c->sim);
+    const amph_model *cm = amph_sim_model(c->sim);
     for (long k = 0; k < n; k++) {
         if (amph_sim_step(c->sim, cm, err) < 0) return -1;
         if (observe_all(c, c->sim, err) < 0) return -1;
@@ -762,14 +762,14 @@ int amph_console_run(amph_console *c, double seconds, amph_err *err) {
         return amph_errf(err, "SECONDS must be a positive time, got %g s", seconds);
     if (seconds > c->max_sim_seconds)
         return amph_errf(err, "%g s is more than this console's limit of %g s", seconds, c->max_sim_seconds);
-    double steps = seconds / c->model.dt;
+    double steps = seconds / c->spec.dt;
     /* the world steps round(seconds / dt) times: refuse a run of none */
     if (floor(steps + 0.5) < 1.0)
         return amph_errf(err, "%g s is shorter than one step (sim.dt %g s): it would not move the world", seconds,
-                         c->model.dt);
+                         c->spec.dt);
     if (steps > AMPH_CONSOLE_MAX_RUN_STEPS)
         return amph_errf(err, "%g s at sim.dt %g s is %.3g steps, more than one run may take (%.3g); split it",
-                         seconds, c->model.dt, steps, AMPH_CONSOLE_MAX_RUN_STEPS);
+                         seconds, c->spec.dt, steps, AMPH_CONSOLE_MAX_RUN_STEPS);
     if (amph_console_run_open(c, seconds, err) != 0) return -1;
     /* the world's own step, which a rebuild may have changed */
     const double n = floor(seconds / amph_sim_model(c->sim)->opt.dt + 0.5);
@@ -788,11 +788,11 @@ const amph_meter *amph_console_meter(const amph_console *c) { return c->meter; }
 int amph_console_metrics(amph_console *c, amph_metrics *out, amph_err *err) {
     if (!c->have_run || !c->sim) return amph_errf(err, "no run yet (run SECONDS first)");
     /* the run is measured as it goes, from the settle time it started with */
-    if (c->model.settle != c->run_settle)
+    if (c->spec.settle != c->run_settle)
         return amph_errf(err,
                          "metrics.settle is %g s but the last run was measured from %g s after its start: run again "
                          "to measure with the new value",
-                         c->model.settle, c->run_settle);
+                         c->spec.settle, c->run_settle);
     /* the run's own model (its body length and weight) */
     return amph_meter_read(c->meter, amph_sim_model(c->sim), out, err);
 }

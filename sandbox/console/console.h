@@ -27,9 +27,9 @@
 #include <stddef.h>
 #include <stdio.h>
 
-#include "amph_compiled.h"
-#include "amph_error.h"
 #include "amph_model.h"
+#include "amph_error.h"
+#include "amph_spec.h"
 #include "amph_sim.h"
 #include "view.h"
 
@@ -124,14 +124,14 @@ void amph_console_request_quit(amph_console *c);
 /* ---------------------------------------------------------------- model and world */
 
 /// The current spec (read-only; change it with amph_console_set_param).
-const amph_model *amph_console_model(const amph_console *c);
+const amph_spec *amph_console_spec(const amph_console *c);
 /// The current view settings (read-only; change them with amph_console_set_param).
 const amph_view *amph_console_view(const amph_console *c);
 
 /// The model compiled from the current spec (compiled again when a
 /// parameter changed since). NULL, with the reason, when the spec does not
 /// compile (for example a robot that sinks).
-const amph_compiled *amph_console_compiled(amph_console *c, amph_err *err);
+const amph_model *amph_console_model(amph_console *c, amph_err *err);
 
 /// Any parameter, physics or view, by exact name; NULL if none.
 const amph_param *amph_console_param_find(const amph_console *c, const char *name);
@@ -164,7 +164,7 @@ int amph_console_set_foot_file(amph_console *c, const amph_param *p, const char 
 int amph_console_inline_outline(const char *text);
 /// As amph_console_set_foot_file, into the spec `into` (a copy the caller
 /// keeps) instead of the console's.
-int amph_console_load_foot_file(amph_console *c, const amph_param *p, const char *path, amph_model *into,
+int amph_console_load_foot_file(amph_console *c, const amph_param *p, const char *path, amph_spec *into,
                                 amph_err *err);
 /// Formats row p's value: a foot read from a file as its file, otherwise as
 /// the table does (exact: digits enough to read it back). 0, or negative

@@ -120,7 +120,7 @@ static int classify(const char *msg) {
     return AMPH_POINT_FAILED;
 }
 
-static void set_point(amph_model *m, const amph_sweep_result *r, size_t i) {
+static void set_point(amph_spec *m, const amph_sweep_result *r, size_t i) {
     for (int a = 0; a < r->naxes; a++) amph_param_set(m, r->param[a], r->x[i * (size_t)r->naxes + (size_t)a], NULL);
 }
 
@@ -141,7 +141,7 @@ void amph_sweep_describe_point(const amph_sweep_result *r, size_t i, char *buf, 
 }
 
 typedef struct pool {
-    const amph_model *base;
+    const amph_spec *base;
     const amph_sweep_def *def;
     amph_sweep_result *res;
     pthread_mutex_t lock;
@@ -151,9 +151,9 @@ typedef struct pool {
 
 static void run_point(const pool *pl, size_t i) {
     amph_sweep_result *r = pl->res;
-    amph_model m = *pl->base;
+    amph_spec m = *pl->base;
     set_point(&m, r, i);
-    amph_compiled cm;
+    amph_model cm;
     amph_err err = {{0}};
     int rc = amph_compile(&m, &cm, &err);
     if (rc == 0) rc = amph_experiment_point(&cm, pl->def->settle, pl->def->measure, &r->m[i], &err);
@@ -188,7 +188,7 @@ static void *worker(void *arg) {
     return NULL;
 }
 
-int amph_sweep_run(const amph_model *base, const amph_sweep_def *def, amph_sweep_result *out, amph_err *err) {
+int amph_sweep_run(const amph_spec *base, const amph_sweep_def *def, amph_sweep_result *out, amph_err *err) {
     memset(out, 0, sizeof *out);
     amph_sweep_axis axes[AMPH_SWEEP_MAX_AXES];
     size_t total;
@@ -229,12 +229,12 @@ int amph_sweep_run(const amph_model *base, const amph_sweep_def *def, amph_sweep
     char what[320];
     for (size_t i = 0; i < n; i++) {
         point_values(axes, na, k0 + i * N, out->x + i * (size_t)na);
-        amph_model m = *base;
+        amph_spec m = *base;
         amph_err e = {{0}};
         int bad = 0;
         for (int a = 0; a < na && !bad; a++)
             bad = amph_param_set(&m, axes[a].param, out->x[i * (size_t)na + (size_t)a], &e) != 0;
-        if (bad || amph_model_check(&m, &e) != 0) {
+        if (bad || amph_spec_check(&m, &e) != 0) {
             amph_sweep_describe_point(out, i, what, sizeof what);
             amph_errf(err, "%s: %s", what, e.msg);
             amph_sweep_result_free(out);
@@ -245,7 +245,7 @@ int amph_sweep_run(const amph_model *base, const amph_sweep_def *def, amph_sweep
        in speed mode) would give identical rows: its two ends, the other
        axes at their first values, compiled the same. */
     for (int a = 0; a < na; a++) {
-        amph_model lo = *base, hi = *base;
+        amph_spec lo = *base, hi = *base;
         double xa[AMPH_SWEEP_MAX_AXES], xb[AMPH_SWEEP_MAX_AXES];
         size_t stride = 1, ka;
         for (int b = na - 1; b > a; b--) {
@@ -263,9 +263,9 @@ int amph_sweep_run(const amph_model *base, const amph_sweep_def *def, amph_sweep
             amph_param_set(&lo, axes[b].param, xa[b], NULL);
             amph_param_set(&hi, axes[b].param, xb[b], NULL);
         }
-        amph_compiled ca, cb;
+        amph_model ca, cb;
         if (amph_compile(&lo, &ca, NULL) == 0 && amph_compile(&hi, &cb, NULL) == 0 &&
-            amph_compiled_same_simulation(&ca, &cb)) {
+            amph_model_same_simulation(&ca, &cb)) {
             amph_errf(err, "%s does not change the simulation as set up here (motor.mode %s, robot.rigid %d, "
                            "water.added_mass %d): every point would give the same numbers",
                       axes[a].param->name, base->motor_mode == AMPH_MOTOR_SPEED ? "speed" : "torque", base->rigid,
@@ -404,13 +404,13 @@ static int append(char *buf, size_t cap, size_t *len, const char *fmt, ...) {
     return 0;
 }
 
-int amph_sweep_provenance(const amph_model *base, const amph_sweep_def *def, char *buf, size_t cap) {
+int amph_sweep_provenance(const amph_spec *base, const amph_sweep_def *def, char *buf, size_t cap) {
     size_t len = 0;
     char v[64];
     if (append(buf, cap, &len, "amphibox %s; reproduce: amphibox -c \"", amph_version()) != 0) return -1;
-    amph_model d;
-    amph_model_default(&d);
-    if (amph_model_write_sets(base, &d, buf, cap, &len) != 0) return -1;
+    amph_spec d;
+    amph_spec_default(&d);
+    if (amph_spec_write_sets(base, &d, buf, cap, &len) != 0) return -1;
     amph_sweep_axis axes[AMPH_SWEEP_MAX_AXES];
     size_t total;
     int na = amph_sweep_axes(def, axes, &total, NULL);

@@ -14,7 +14,7 @@
 #include <stdio.h>
 
 #include "amph_error.h"
-#include "amph_model.h"
+#include "amph_spec.h"
 #include "amph_sim.h"
 #include "file_sink.h"
 
@@ -122,12 +122,12 @@ typedef struct amph_sweep_result {
     double first_s;    ///< s, wall time of the first point (run alone, for the estimate)
 } amph_sweep_result;
 
-/// Checks every point (range, amph_model_check: a bad one refuses the whole
+/// Checks every point (range, amph_spec_check: a bad one refuses the whole
 /// sweep), then runs them in fresh worlds on def->threads threads, the first
 /// one alone (its time is def->estimate's, when set). A point that fails
 /// (blows up, reaches the pool's end...) is kept with its status and NaN
 /// metrics, and the sweep goes on: 0 even then (see nfailed).
-int amph_sweep_run(const amph_model *base, const amph_sweep_def *def, amph_sweep_result *out,
+int amph_sweep_run(const amph_spec *base, const amph_sweep_def *def, amph_sweep_result *out,
                    amph_err *err);
 
 /// "motor.omega = 12.5 rad/s, foot.r2 = 0.006 m": point i of r.
@@ -153,7 +153,7 @@ int amph_sweep_write_csv(const amph_sweep_result *r, const char *comment, const 
 /// sweep in canonical form (settle and measure written out, no out or
 /// threads); a shard's ends with "; shard K/N". Into buf (cap bytes); 0, or
 /// negative when it does not fit.
-int amph_sweep_provenance(const amph_model *base, const amph_sweep_def *def, char *buf, size_t cap);
+int amph_sweep_provenance(const amph_spec *base, const amph_sweep_def *def, char *buf, size_t cap);
 
 #ifdef __cplusplus
 }

@@ -163,7 +163,7 @@ static int cmd_sweep(amph_console *c, int argc, char **argv, amph_err *err) {
     if (out_path) out_path = where;
     if (out_path && amph_output_check_extension(out_path, ".csv", "a sweep is written as CSV", err) != 0) return -1;
     char prov[8192];
-    if (amph_sweep_provenance(amph_console_model(c), &def, prov, sizeof prov) != 0)
+    if (amph_sweep_provenance(amph_console_spec(c), &def, prov, sizeof prov) != 0)
         return amph_errf(err, "the sweep is too long to record how to make it again");
     /* Open the output first, so that a bad path fails before the work. */
     amph_sink sink;
@@ -185,7 +185,7 @@ static int cmd_sweep(amph_console *c, int argc, char **argv, amph_err *err) {
     }
     def.cancel = amph_console_interrupt_flag(c);
     amph_sweep_result res;
-    if (amph_sweep_run(amph_console_model(c), &def, &res, err) != 0) {
+    if (amph_sweep_run(amph_console_spec(c), &def, &res, err) != 0) {
         if (out_path) sink.finish(sink.ctx, 0, NULL);
         return -1;
     }

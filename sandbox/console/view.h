@@ -9,7 +9,7 @@
 
 #include <stddef.h>
 
-#include "amph_model.h"
+#include "amph_spec.h"
 
 #ifdef __cplusplus
 extern "C" {

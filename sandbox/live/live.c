@@ -310,10 +310,10 @@ static char *error_json(const char *msg) {
 }
 
 static char *foot_json(amph_live *L, int foot) {
-    const amph_model *m = amph_console_model(L->c);
+    const amph_spec *m = amph_console_spec(L->c);
     amph_outline o;
     amph_err e = {{0}};
-    if (amph_model_foot_outline(m, foot, &o, &e) != 0) return error_json(e.msg);
+    if (amph_spec_foot_outline(m, foot, &o, &e) != 0) return error_json(e.msg);
     const amph_param *p = amph_console_param_find(L->c, foot ? "foot.hind.shape" : "foot.front.shape");
     char text[AMPH_FOOT_FILE_MAX + 16] = "";
     if (p) (void)amph_console_param_text(L->c, p, 0, text, sizeof text);

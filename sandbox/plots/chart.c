@@ -2,7 +2,7 @@
 // amphibox — chart data from a CSV (chart.h).
 #include "chart.h"
 
-#include "amph_model.h"
+#include "amph_spec.h"
 
 #include <errno.h>
 #include <math.h>

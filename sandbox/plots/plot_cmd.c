@@ -90,12 +90,12 @@ static int cmd_plot(amph_console *c, int argc, char **argv, amph_err *err) {
        as configured now) */
     if (!strcmp(ch.xname, "motor.omega")) {
         amph_modes md;
-        amph_modes_compute(amph_console_model(c), &md);
+        amph_modes_compute(amph_console_spec(c), &md);
         char label[64];
-        if (amph_console_model(c)->start == AMPH_START_GROUND) {
+        if (amph_console_spec(c)->start == AMPH_START_GROUND) {
             /* on the ground: the legs' twist (robot.rigid 0) */
             snprintf(label, sizeof label, "sim.twist %.1f", md.sim_twist);
-            if (isfinite(md.sim_twist) && !amph_console_model(c)->rigid && md.sim_twist >= ch.x[0] &&
+            if (isfinite(md.sim_twist) && !amph_console_spec(c)->rigid && md.sim_twist >= ch.x[0] &&
                 md.sim_twist <= ch.x[ch.n - 1])
                 amph_chart_add_line(&ch, md.sim_twist, label, NULL);
         } else {

@@ -138,7 +138,7 @@ static int cmd_caption(amph_console *c, int argc, char **argv, amph_err *err) {
 
 /* One case "LABEL: NAME VALUE; NAME VALUE ..." onto copies of the console's
    spec and view. */
-static int parse_case(amph_console *c, const char *text, amph_montage_case *out, amph_model *m, amph_err *err) {
+static int parse_case(amph_console *c, const char *text, amph_montage_case *out, amph_spec *m, amph_err *err) {
     const char *colon = strchr(text, ':');
     size_t ll = colon ? (size_t)(colon - text) : strlen(text);
     while (ll > 0 && text[ll - 1] == ' ') ll--;
@@ -146,7 +146,7 @@ static int parse_case(amph_console *c, const char *text, amph_montage_case *out,
     if (ll >= sizeof out->label) return amph_errf(err, "case label '%.*s' is longer than %zu bytes", (int)ll, text,
                                                   sizeof out->label - 1);
     snprintf(out->label, sizeof out->label, "%.*s", (int)ll, text);
-    *m = *amph_console_model(c);
+    *m = *amph_console_spec(c);
     out->view = *amph_console_view(c);
     char list[1024];
     snprintf(list, sizeof list, "%s", colon ? colon + 1 : "");
@@ -212,7 +212,7 @@ static int cmd_side(amph_console *c, int argc, char **argv, amph_err *err) {
     const int n = argc - i;
     if (n < 2 || n > AMPH_MONTAGE_MAX) return amph_errf(err, "%s; got %d", usage, n);
     amph_montage_case *cases = calloc((size_t)n, sizeof *cases);
-    amph_model *spec = malloc(sizeof *spec);
+    amph_spec *spec = malloc(sizeof *spec);
     if (!cases || !spec) {
         free(cases);
         free(spec);

@@ -12,7 +12,7 @@
 #ifndef AMPH_MONTAGE_H
 #define AMPH_MONTAGE_H
 
-#include "amph_compiled.h"
+#include "amph_model.h"
 #include "amph_error.h"
 #include "view.h"
 
@@ -33,7 +33,7 @@ typedef enum amph_montage_layout {
 /// One world of a montage.
 typedef struct amph_montage_case {
     char label[96];     ///< shown as its tile's caption
-    amph_compiled cm;   ///< what it is built and stepped from
+    amph_model cm;   ///< what it is built and stepped from
     amph_view view;     ///< how its tile is drawn (its size is the tile's)
 } amph_montage_case;
 

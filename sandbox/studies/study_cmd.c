@@ -129,7 +129,7 @@ static int write_log(amph_console *c, const eval_log *lg, const char *path, cons
 /* ---------------------------------------------------------------- optimize */
 
 typedef struct opt_ctx {
-    amph_model base;
+    amph_spec base;
     int n;
     const amph_param *p[MAX_VARS];
     double lo[MAX_VARS], hi[MAX_VARS];
@@ -149,16 +149,16 @@ static double opt_objective(unsigned n, const double *u, double *grad, void *dat
     (void)grad;
     opt_ctx *o = data;
     double x[MAX_VARS];
-    amph_model m = o->base;
+    amph_spec m = o->base;
     for (unsigned k = 0; k < n; k++) {
         x[k] = o->lo[k] + u[k] * (o->hi[k] - o->lo[k]);
         if (o->p[k]->kind != AMPH_REAL) x[k] = round(x[k]);
         amph_param_set(&m, o->p[k], x[k], NULL);
     }
-    amph_compiled cm;
+    amph_model cm;
     amph_metrics mt;
     amph_err e = {{0}};
-    int rc = amph_model_check(&m, &e);
+    int rc = amph_spec_check(&m, &e);
     if (rc == 0) rc = amph_compile(&m, &cm, &e);
     if (rc == 0) rc = amph_experiment_point(&cm, o->settle, o->measure, &mt, &e);
     double v = rc == 0 ? amph_metric_value(&mt, o->metric) : NAN;
@@ -193,7 +193,7 @@ static int cmd_optimize(amph_console *c, int argc, char **argv, amph_err *err) {
     if (!o) return amph_errf(err, "out of memory");
     int rc = -1, evals = 60;
     const char *out = NULL;
-    o->base = *amph_console_model(c);
+    o->base = *amph_console_spec(c);
     o->settle = 15.0, o->measure = 15.0;
     if (argc < 7 || (strcmp(argv[2], "max") && strcmp(argv[2], "min")) || strcmp(argv[3], "over")) {
         amph_errf(err, "usage: optimize METRIC max|min over NAME LO HI [NAME LO HI ...] [settle S] [measure S] "
@@ -300,7 +300,7 @@ done:
 /* ---------------------------------------------------------------- fit */
 
 typedef struct fit_ctx {
-    amph_model base;
+    amph_spec base;
     int n;
     const amph_param *p[MAX_VARS];
     double lo[MAX_VARS], hi[MAX_VARS];
@@ -319,7 +319,7 @@ typedef struct fit_ctx {
 static double fit_objective(unsigned n, const double *u, double *grad, void *data) {
     (void)grad;
     fit_ctx *f = data;
-    amph_model m = f->base;
+    amph_spec m = f->base;
     double x[MAX_VARS];
     for (unsigned k = 0; k < n; k++) {
         x[k] = f->lo[k] + u[k] * (f->hi[k] - f->lo[k]);
@@ -409,7 +409,7 @@ static int cmd_fit(amph_console *c, int argc, char **argv, amph_err *err) {
     if (!f) return amph_errf(err, "out of memory");
     int rc = -1, evals = 80, i = 1;
     const char *data = NULL, *out = NULL;
-    f->base = *amph_console_model(c);
+    f->base = *amph_console_spec(c);
     f->settle = 10.0, f->measure = 10.0;
     for (; i < argc && strcmp(argv[i], "to"); i++) {
         const amph_param *p = amph_param_find(argv[i]);

@@ -11,7 +11,7 @@
 #define AMPH_HYDRO_H
 
 #include "amph_export.h"
-#include "amph_model.h"
+#include "amph_spec.h"
 #include "amph_robot.h"
 
 #ifdef __cplusplus
@@ -54,7 +54,7 @@ AMPH_API double amph_hydro_equivalent_width(double r2);
 /// with its blunt face backward; a foot whose outline's centroid lies behind
 /// its leg (d_reversed, wedge_back) is that foot turned round: c_x,f and
 /// c_x,b swap and eq 40's lift points backward.
-AMPH_API void amph_hydro_coef_of_foot(const amph_model *m, int i, const amph_foot_geom *fg, amph_hydro_coef *c);
+AMPH_API void amph_hydro_coef_of_foot(const amph_spec *m, int i, const amph_foot_geom *fg, amph_hydro_coef *c);
 
 /// The paper's model. y: height of the foot's force point above the
 /// waterline (negative when submerged), m; vx, vy: its velocity, m/s.

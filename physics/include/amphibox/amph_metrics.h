@@ -10,7 +10,7 @@
 
 #include <stddef.h>
 
-#include "amph_compiled.h"
+#include "amph_model.h"
 #include "amph_error.h"
 #include "amph_export.h"
 
@@ -107,13 +107,13 @@ AMPH_API size_t amph_meter_coarse(const amph_meter *m);
 /// `periods` is 0. Fails when fewer than two samples lie after t_begin, and
 /// in speed mode with the eccentric turning when the window holds no whole
 /// turn (the run was too short).
-AMPH_API int amph_meter_read(const amph_meter *m, const amph_compiled *cm, amph_metrics *out, amph_err *err);
+AMPH_API int amph_meter_read(const amph_meter *m, const amph_model *cm, amph_metrics *out, amph_err *err);
 
 struct amph_trace;
 
 /// The same over a recorded trace: the samples with t >= t_begin, fed to a
 /// meter (so the two give the same figures).
-AMPH_API int amph_metrics_compute(const struct amph_trace *tr, double t_begin, const amph_compiled *cm,
+AMPH_API int amph_metrics_compute(const struct amph_trace *tr, double t_begin, const amph_model *cm,
                                   amph_metrics *out, amph_err *err);
 
 #ifdef __cplusplus

@@ -5,7 +5,7 @@
 #define AMPH_MODES_H
 
 #include "amph_export.h"
-#include "amph_model.h"
+#include "amph_spec.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -31,7 +31,7 @@ typedef struct amph_modes {
 } amph_modes;
 
 /// Computes all modes from the model. NaN where a stiffness is negative.
-AMPH_API void amph_modes_compute(const amph_model *m, amph_modes *out);
+AMPH_API void amph_modes_compute(const amph_spec *m, amph_modes *out);
 
 #ifdef __cplusplus
 }

@@ -14,7 +14,7 @@
 #define AMPH_ROBOT_H
 
 #include "amph_export.h"
-#include "amph_model.h"
+#include "amph_spec.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -62,10 +62,10 @@ typedef struct amph_robot_geom {
 
 /// Computes the geometry from the model. 0, or negative when a foot's
 /// outline cannot be made (an error the model check reports first).
-AMPH_API int amph_robot_geometry(const amph_model *m, amph_robot_geom *g, amph_err *err);
+AMPH_API int amph_robot_geometry(const amph_spec *m, amph_robot_geom *g, amph_err *err);
 
 /// Total mass of the robot, kg.
-AMPH_API double amph_robot_mass(const amph_model *m);
+AMPH_API double amph_robot_mass(const amph_spec *m);
 
 /// Static draft of the feet in the paper's water model, m, both feet sunk
 /// alike: m_tot / (rho (L_p,f r2,eq,f + L_p,h r2,eq,h)), for two equal feet

@@ -12,10 +12,10 @@
 #include <stddef.h>
 
 #include "amph_clock.h"
-#include "amph_compiled.h"
+#include "amph_model.h"
 #include "amph_error.h"
 #include "amph_export.h"
-#include "amph_model.h"
+#include "amph_spec.h"
 #include "amph_channels.h"
 #include "amph_metrics.h"
 #include "amph_scene.h"
@@ -74,7 +74,7 @@ enum { AMPH_FRONT = 0, AMPH_HIND = 1 };
 
 /// Creates one world from a compiled model; the robot starts at rest at its
 /// static equilibrium in the water. Thread-safe. Returns NULL on error.
-AMPH_API amph_sim *amph_sim_create(const amph_compiled *cm, amph_err *err);
+AMPH_API amph_sim *amph_sim_create(const amph_model *cm, amph_err *err);
 /// Frees the world. NULL is accepted.
 AMPH_API void amph_sim_destroy(amph_sim *s);
 
@@ -90,15 +90,15 @@ AMPH_API void amph_sim_global_init(void);
 /// console does), so that the two agree. Never allocates. Fails (negative)
 /// on a model of another build, and when the state stops being finite or
 /// leaves the scene.
-AMPH_API int amph_sim_step(amph_sim *s, const amph_compiled *cm, amph_err *err);
+AMPH_API int amph_sim_step(amph_sim *s, const amph_model *cm, amph_err *err);
 
 /// The compiled model the world was built from (with the options, motor and
 /// water of the last amph_sim_update).
-AMPH_API const amph_compiled *amph_sim_model(const amph_sim *s);
+AMPH_API const amph_model *amph_sim_model(const amph_sim *s);
 
 /// Takes the options, motor and water coefficients of cm (of the same build)
 /// as the world's own, between two steps. Refuses a model of another build.
-AMPH_API int amph_sim_update(amph_sim *s, const amph_compiled *cm, amph_err *err);
+AMPH_API int amph_sim_update(amph_sim *s, const amph_model *cm, amph_err *err);
 
 /// Reads the state after the last step.
 AMPH_API void amph_sim_state(const amph_sim *s, amph_state *out);
@@ -143,7 +143,7 @@ AMPH_API void amph_trace_free(amph_trace *tr);
 /// one sample per step to tr when tr is not NULL (its memory is reserved
 /// first, so the loop itself does not allocate). An empty trace first gets a
 /// sample of the starting state, so it holds steps + 1 samples.
-AMPH_API int amph_sim_run(amph_sim *s, const amph_compiled *cm, double seconds, amph_trace *tr,
+AMPH_API int amph_sim_run(amph_sim *s, const amph_model *cm, double seconds, amph_trace *tr,
                           amph_err *err);
 
 /// Called after every step of amph_sim_run_observed; a negative return stops
@@ -151,14 +151,14 @@ AMPH_API int amph_sim_run(amph_sim *s, const amph_compiled *cm, double seconds, 
 typedef int (*amph_step_fn)(void *ctx, const amph_sim *s, amph_err *err);
 
 /// amph_sim_run, calling `observe(ctx, s, err)` after each step (to film it).
-AMPH_API int amph_sim_run_observed(amph_sim *s, const amph_compiled *cm, double seconds, amph_trace *tr,
+AMPH_API int amph_sim_run_observed(amph_sim *s, const amph_model *cm, double seconds, amph_trace *tr,
                                    amph_step_fn observe, void *ctx, amph_err *err);
 
 /* ---------------------------------------------------------------- experiments */
 
 /// Runs one experiment point in a fresh world: settle, then measure, and fills
 /// out (amph_metrics.h). Thread-safe.
-AMPH_API int amph_experiment_point(const amph_compiled *cm, double settle, double measure,
+AMPH_API int amph_experiment_point(const amph_model *cm, double settle, double measure,
                                    amph_metrics *out, amph_err *err);
 
 /* ---------------------------------------------------------------- scene */

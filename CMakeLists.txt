@@ -65,8 +65,9 @@ add_library(amph_physics_private INTERFACE)
 target_include_directories(amph_physics_private INTERFACE physics/src physics/bridge)
 
 # ---------------------------------------------------------------- io
-# Where output bytes go: atomic files, standard output.
-add_library(amph_io STATIC sandbox/io/file_sink.c)
+# Where output bytes go: atomic files, standard output; CSV files and
+# provenance lines, read and written in one place.
+add_library(amph_io STATIC sandbox/io/file_sink.c sandbox/io/csv.c)
 target_include_directories(amph_io PUBLIC sandbox/io)
 target_compile_options(amph_io PRIVATE ${AMPH_WARNINGS})
 target_link_libraries(amph_io PUBLIC amph_physics)
@@ -170,10 +171,10 @@ endif()
 # The modules of this build (the film, or commands saying there is none), and
 # the program: main and the REPL.
 if(AMPHIBOX_RENDER)
-  add_library(amph_app STATIC sandbox/app/app.c sandbox/app/with_render.c)
+  add_library(amph_app STATIC sandbox/app/app.c sandbox/app/rerun.c sandbox/app/with_render.c)
   target_link_libraries(amph_app PUBLIC amph_console amph_plots amph_studies amph_film amph_live)
 else()
-  add_library(amph_app STATIC sandbox/app/app.c sandbox/app/no_render.c)
+  add_library(amph_app STATIC sandbox/app/app.c sandbox/app/rerun.c sandbox/app/no_render.c)
   target_link_libraries(amph_app PUBLIC amph_console amph_plots amph_studies)
 endif()
 target_include_directories(amph_app PUBLIC sandbox/app)

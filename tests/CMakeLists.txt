@@ -8,6 +8,7 @@ add_executable(amph_tests
   test_model.c
   test_modes.c
   test_sim.c
+  test_takeover.c
   test_ground.c
   test_terrain.c
   test_outline.c

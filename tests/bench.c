@@ -35,7 +35,7 @@ int main(void) {
     amph_sim *s = sim_from(&m, &s_cm, &e);
     if (!s) return fail("create", &e);
     double t0 = amph_clock_seconds();
-    if (amph_sim_run(s, &s_cm, 60.0, NULL, &e) < 0) return fail("run", &e);
+    if (amph_sim_run(s, 60.0, NULL, &e) < 0) return fail("run", &e);
     double wall = amph_clock_seconds() - t0;
     printf("one world: 60 s simulated in %.3f s wall: %.0f simulated s per wall s (%.2f us a step)\n", wall,
            60.0 / wall, 1e6 * wall / 60000.0);
@@ -53,7 +53,7 @@ int main(void) {
     for (int r = 0; r < rounds; r++) {
         double a = amph_clock_seconds();
         for (int k = 0; k < block; k++)
-            if (amph_sim_step(s, &s_cm, &e) < 0) return fail("step", &e);
+            if (amph_sim_step(s, &e) < 0) return fail("step", &e);
         double b = amph_clock_seconds();
         for (int k = 0; k < block; k++) amph_bw_step(bw, bare_m->dt, bare_m->vel_iters, bare_m->pos_iters);
         double c = amph_clock_seconds();
@@ -69,7 +69,7 @@ int main(void) {
     amph_sim_profile(s, 1);
     double a = amph_clock_seconds();
     for (int k = 0; k < 100000; k++)
-        if (amph_sim_step(s, &s_cm, &e) < 0) return fail("step", &e);
+        if (amph_sim_step(s, &e) < 0) return fail("step", &e);
     double total = amph_clock_seconds() - a, inside = amph_sim_box2d_seconds(s);
     printf("same world, 100000 steps: %.3f us a step, of which Box2D's step %.3f us: ratio %.2f "
            "(the clock calls count against amphibox)\n",
@@ -93,7 +93,7 @@ int main(void) {
         amph_sim *w = sim_from(&m, &s_cm, &e);
         if (!w) return fail("create", &e);
         double a0 = amph_clock_seconds();
-        if (amph_sim_run(w, &s_cm, 30.0, NULL, &e) < 0) return fail("run", &e);
+        if (amph_sim_run(w, 30.0, NULL, &e) < 0) return fail("run", &e);
         double sw = amph_clock_seconds() - a0;
         amph_sim_destroy(w);
         if (sw / 30000.0 < best_sim) best_sim = sw / 30000.0;
@@ -140,9 +140,9 @@ int main(void) {
             w.ground_substeps = subs[k];
             amph_model w_cm;
             amph_sim *ws = sim_from(&w, &w_cm, &e);
-            if (!ws || amph_sim_run(ws, &w_cm, 5.0, NULL, &e) < 0) return fail("walk", &e);
+            if (!ws || amph_sim_run(ws, 5.0, NULL, &e) < 0) return fail("walk", &e);
             const double t_a = amph_clock_seconds();
-            if (amph_sim_run(ws, &w_cm, 20.0, NULL, &e) < 0) return fail("walk", &e);
+            if (amph_sim_run(ws, 20.0, NULL, &e) < 0) return fail("walk", &e);
             const double cost = (amph_clock_seconds() - t_a) / 20.0;
             if (cost < best_walk[k]) best_walk[k] = cost;
             amph_sim_destroy(ws);

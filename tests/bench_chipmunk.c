@@ -83,7 +83,7 @@ int main(void) {
     for (int r = 0; r < rounds; r++) {
         double t0 = amph_clock_seconds();
         for (int k = 0; k < block; k++)
-            if (amph_sim_step(s, &cm, &e) < 0) return fail("step", &e);
+            if (amph_sim_step(s, &e) < 0) return fail("step", &e);
         double t1 = amph_clock_seconds();
         for (int k = 0; k < block; k++) amph_bw_step(bw, dt, bm->vel_iters, bm->pos_iters);
         double t2 = amph_clock_seconds();

@@ -23,7 +23,7 @@ static inline int state_after(const amph_spec *m, double seconds, amph_state *st
     amph_model cm;
     amph_sim *s = sim_from(m, &cm, e);
     if (!s) return -1;
-    const int rc = amph_sim_run(s, &cm, seconds, NULL, e);
+    const int rc = amph_sim_run(s, seconds, NULL, e);
     amph_sim_state(s, st);
     amph_sim_destroy(s);
     return rc == 0 ? 0 : -1;
@@ -46,7 +46,7 @@ static inline amph_sim *bare_sim_from(const amph_spec *m, amph_model *cm, amph_e
     bm.water_model = AMPH_WATER_NONE;
     bm.ground = 0;
     amph_sim *s = sim_from(&bm, cm, e);
-    if (s && amph_sim_step(s, cm, e) < 0) {
+    if (s && amph_sim_step(s, e) < 0) {
         amph_sim_destroy(s);
         return NULL;
     }

@@ -41,7 +41,7 @@ static uint64_t state_hash(void) {
     if (!s) return 0;
     amph_trace tr = {0};
     uint64_t h = 1469598103934665603ull;
-    if (amph_sim_run(s, &cm, 10.0, &tr, &e) == 0) {
+    if (amph_sim_run(s, 10.0, &tr, &e) == 0) {
         h = fnv(h, tr.s, tr.n * sizeof tr.s[0]);
         amph_state st;
         amph_sim_state(s, &st);

@@ -49,7 +49,7 @@ AMPH_TEST(film, frame_of_the_floating_robot) {
     amph_model s_cm;
     amph_sim *s = sim_from(&m, &s_cm, &e);
     ENSURE(s != NULL);
-    ENSURE(amph_sim_run(s, &s_cm, 2.0, NULL, &e) == 0);
+    ENSURE(amph_sim_run(s, 2.0, NULL, &e) == 0);
     amph_scene *sc = amph_scene_create(NULL); /* scenes are made with their capacities now */
     amph_scene_opts o = {1, 0.0, 1.0, 0.045};
     amph_scene_fill(s, NULL, &o, sc); /* the world's own compiled model; camera.y was a model field */
@@ -218,7 +218,7 @@ AMPH_TEST(film, frames_between_steps_are_interpolated) {
     double ex[20], ey[20];
     for (int k = 0; k < 20; k++) {
         amph_sim_eccentric(twin, &ex[k], &ey[k]); /* the state after k steps */
-        ENSURE(amph_sim_step(twin, &cm, &e) == 0);
+        ENSURE(amph_sim_step(twin, &e) == 0);
     }
     amph_sim_destroy(twin);
 
@@ -237,7 +237,7 @@ AMPH_TEST(film, frames_between_steps_are_interpolated) {
     if (rc != 0) fprintf(stderr, "  %s\n", e.msg);
     ENSURE(rc == 0);
     ENSURE(amph_film_begin_run(f, s, &v, &e) == 0);
-    ENSURE(amph_sim_run_observed(s, &cm, 0.1, NULL, amph_film_observe, f, &e) == 0);
+    ENSURE(amph_sim_run_observed(s, 0.1, NULL, amph_film_observe, f, &e) == 0);
     amph_film_end_run(f, s);
     ENSURE(amph_film_stop(f, &e) == 0);
     amph_film_destroy(f);

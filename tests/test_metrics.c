@@ -123,7 +123,7 @@ AMPH_TEST(metrics, speed_mode_needs_a_whole_turn) {
     amph_sim *s = sim_from(&m, &cm, &e);
     ENSURE(s != NULL);
     amph_trace tr = {0};
-    ENSURE(amph_sim_run(s, &cm, 0.1, &tr, &e) == 0);
+    ENSURE(amph_sim_run(s, 0.1, &tr, &e) == 0);
     amph_metrics r;
     ENSURE(amph_metrics_compute(&tr, 0.0, &cm, &r, &e) < 0 && strstr(e.msg, "no whole turn") &&
            strstr(e.msg, "0.185 s"));
@@ -132,7 +132,7 @@ AMPH_TEST(metrics, speed_mode_needs_a_whole_turn) {
     m.motor_omega = 0.0;
     s = sim_from(&m, &cm, &e);
     ENSURE(s != NULL);
-    ENSURE(amph_sim_run(s, &cm, 0.1, &tr, &e) == 0);
+    ENSURE(amph_sim_run(s, 0.1, &tr, &e) == 0);
     ENSURE(amph_metrics_compute(&tr, 0.0, &cm, &r, &e) == 0 && r.periods == 0);
     amph_trace_free(&tr);
     amph_sim_destroy(s);

@@ -51,7 +51,7 @@ static double heave(int added_mass, double *expect) {
     enum { N = 1500 };
     double *y = malloc(N * sizeof *y);
     for (int k = 0; k < N && y; k++) {
-        if (amph_sim_step(s, &cm, &e) != 0) {
+        if (amph_sim_step(s, &e) != 0) {
             free(y);
             y = NULL;
             break;
@@ -100,7 +100,7 @@ AMPH_TEST(oscillation, pitch_at_sim_pitch) {
     enum { N = 1500 };
     static double p[N];
     for (int k = 0; k < N; k++) {
-        ENSURE(amph_sim_step(s, &cm, &e) == 0);
+        ENSURE(amph_sim_step(s, &e) == 0);
         amph_state st;
         amph_sim_state(s, &st);
         p[k] = st.pitch;

@@ -37,7 +37,7 @@ AMPH_TEST(sim, static_draft) {
     amph_model s_cm;
     amph_sim *s = sim_from(&m, &s_cm, &e);
     ENSURE(s != NULL);
-    ENSURE(amph_sim_run(s, &s_cm, 3.0, NULL, &e) == 0);
+    ENSURE(amph_sim_run(s, 3.0, NULL, &e) == 0);
     amph_state st;
     amph_sim_state(s, &st);
     double draft = -0.5 * (st.front.y_low + st.hind.y_low);
@@ -61,7 +61,7 @@ AMPH_TEST(sim, rectangular_feet_float_at_their_closed_form_draft) {
     amph_model cm;
     amph_sim *s = sim_from(&m, &cm, &e);
     ENSURE(s != NULL);
-    ENSURE(amph_sim_run(s, &cm, 3.0, NULL, &e) == 0);
+    ENSURE(amph_sim_run(s, 3.0, NULL, &e) == 0);
     amph_state st;
     amph_sim_state(s, &st);
     amph_sim_destroy(s);
@@ -77,7 +77,7 @@ static double static_pitch(int force_point) {
     amph_err e;
     amph_model cm;
     amph_sim *s = sim_from(&m, &cm, &e);
-    if (!s || amph_sim_run(s, &cm, 3.0, NULL, &e) != 0) return NAN;
+    if (!s || amph_sim_run(s, 3.0, NULL, &e) != 0) return NAN;
     amph_state st;
     amph_sim_state(s, &st);
     amph_sim_destroy(s);
@@ -117,7 +117,7 @@ AMPH_TEST(sim, centre_of_mass_kept_without_forces) {
     const double x0 = st.com_x, y0 = st.com_y;
     double worst = 0.0, worst_y = 0.0, axis_min = INFINITY, axis_max = -INFINITY;
     for (int k = 0; k < 5000; k++) {
-        ENSURE(amph_sim_step(s, &s_cm, &e) == 0);
+        ENSURE(amph_sim_step(s, &e) == 0);
         amph_sim_state(s, &st);
         worst = fmax(worst, fabs(st.com_x - x0));
         worst_y = fmax(worst_y, fabs(st.com_y - y0));
@@ -148,7 +148,7 @@ static double torque_swing(double tau, double seconds, int *err) {
     double top = 0.0;
     amph_state st;
     for (double t = 0.0; t < seconds; t += m.dt) {
-        if (amph_sim_step(s, &s_cm, &e) < 0) {
+        if (amph_sim_step(s, &e) < 0) {
             *err = 1;
             break;
         }
@@ -186,7 +186,7 @@ static uint64_t run_hash(void) {
     if (!s) return 0;
     amph_trace tr = {0};
     uint64_t h = 1469598103934665603ull;
-    if (amph_sim_run(s, &s_cm, 2.0, &tr, &e) == 0) h = fnv(h, tr.s, tr.n * sizeof tr.s[0]);
+    if (amph_sim_run(s, 2.0, &tr, &e) == 0) h = fnv(h, tr.s, tr.n * sizeof tr.s[0]);
     amph_trace_free(&tr);
     amph_sim_destroy(s);
     return h;
@@ -208,7 +208,7 @@ AMPH_TEST(sim, blow_up_is_an_error) {
     amph_model s_cm;
     amph_sim *s = sim_from(&m, &s_cm, &e);
     ENSURE(s != NULL);
-    int rc = amph_sim_run(s, &s_cm, 5.0, NULL, &e);
+    int rc = amph_sim_run(s, 5.0, NULL, &e);
     amph_sim_destroy(s);
     ENSURE(rc < 0);
     ENSURE(strstr(e.msg, "blew up") != NULL);
@@ -262,7 +262,7 @@ AMPH_TEST(sim, motor_work_becomes_kinetic_energy) {
     double work = 0.0;
     amph_state st;
     for (int k = 0; k < 1000; k++) {
-        ENSURE(amph_sim_step(s, &s_cm, &e) == 0);
+        ENSURE(amph_sim_step(s, &e) == 0);
         amph_sim_state(s, &st);
         work += st.motor_power * m.dt;
     }
@@ -274,10 +274,11 @@ AMPH_TEST(sim, motor_work_becomes_kinetic_energy) {
     ENSURE_NEAR(ke, work, 0.01 * work);
 }
 
-AMPH_TEST(sim, step_refuses_a_model_of_another_build) {
-    /* The world remembers the build key of its compiled model: a model whose
-       motor speed differs steps it (an option, not a build), one whose foot
-       differs is refused with a message saying to rebuild. */
+AMPH_TEST(sim, update_refuses_a_model_of_another_build) {
+    /* The world steps under its own model only: a model whose motor speed
+       differs (a row that may change between steps) is taken over whole by
+       amph_sim_update, one whose foot differs is refused with a message
+       saying to rebuild, and the world keeps the model it had. */
     amph_spec m = defaults();
     amph_model a, b, c;
     amph_err e;
@@ -285,11 +286,13 @@ AMPH_TEST(sim, step_refuses_a_model_of_another_build) {
     ENSURE(s != NULL);
     m.motor_omega = 31.0;
     ENSURE(amph_compile(&m, &b, &e) == 0 && b.build_key == a.build_key);
-    ENSURE(amph_sim_step(s, &b, &e) == 0);
+    ENSURE(amph_sim_update(s, &b, &e) == 0);
+    ENSURE(amph_sim_step(s, &e) == 0);
+    ENSURE(memcmp(amph_sim_model(s), &b, sizeof b) == 0);
     m.foot[0].r1 = m.foot[1].r1 = 0.012;
     ENSURE(amph_compile(&m, &c, &e) == 0 && c.build_key != a.build_key);
-    ENSURE(amph_sim_step(s, &c, &e) < 0 && strstr(e.msg, "another build") && strstr(e.msg, "rebuild"));
-    ENSURE(amph_sim_update(s, &c, &e) < 0);
+    ENSURE(amph_sim_update(s, &c, &e) < 0 && strstr(e.msg, "another build") && strstr(e.msg, "rebuild"));
+    ENSURE(memcmp(amph_sim_model(s), &b, sizeof b) == 0);
     amph_sim_destroy(s);
 }
 
@@ -306,9 +309,9 @@ AMPH_TEST(sim, scene_lerp_copies_deeply) {
     amph_scene *a = amph_scene_create(NULL), *b = amph_scene_create(NULL), *out = amph_scene_create(NULL);
     ENSURE(a && b && out);
     amph_scene_opts o = {1, 0.0, 1.0, 0.0};
-    ENSURE(amph_sim_run(s, &cm, 0.5, NULL, &e) == 0);
+    ENSURE(amph_sim_run(s, 0.5, NULL, &e) == 0);
     amph_scene_fill(s, NULL, &o, a);
-    ENSURE(amph_sim_step(s, &cm, &e) == 0);
+    ENSURE(amph_sim_step(s, &e) == 0);
     amph_scene_fill(s, NULL, &o, b);
     ENSURE(a->npolys == b->npolys && b->npolys > 3 && b->nground == 1 && b->ground_poly[0].n == 8 && b->nwater == 1);
     amph_scene_lerp(a, b, 0.5, out);
@@ -347,7 +350,7 @@ AMPH_TEST(sim, chart_span_follows_the_eccentric_in_torque_mode) {
     amph_err e;
     amph_sim *s = sim_from(&m, &cm, &e);
     ENSURE(s != NULL);
-    ENSURE(amph_sim_run(s, &cm, 0.2, NULL, &e) == 0);
+    ENSURE(amph_sim_run(s, 0.2, NULL, &e) == 0);
     amph_state st;
     amph_sim_state(s, &st);
     ENSURE(fabs(st.rotor_speed) > 10.0);
@@ -420,7 +423,7 @@ AMPH_TEST(sim, motor_reaction_keeps_angular_momentum) {
     const double own = m.rotor_m * m.rotor_r * m.rotor_r * 34.0;
     double worst = 0.0;
     for (int k = 0; k < 2000; k++) {
-        ENSURE(amph_sim_step(s, &cm, &e) == 0);
+        ENSURE(amph_sim_step(s, &e) == 0);
         if (k >= 1) worst = fmax(worst, fabs(angular_momentum(s)));
     }
     amph_sim_destroy(s);
@@ -447,7 +450,7 @@ AMPH_TEST(sim, jointed_legs_keep_angular_momentum) {
     const double own = m.rotor_m * m.rotor_r * m.rotor_r * 34.0;
     double worst = 0.0;
     for (int k = 0; k < 2000; k++) {
-        ENSURE(amph_sim_step(s, &cm, &e) == 0);
+        ENSURE(amph_sim_step(s, &e) == 0);
         if (k < 1) continue;
         amph_state st;
         amph_sim_state(s, &st);
@@ -493,7 +496,7 @@ AMPH_TEST(sim, lowest_point_of_the_d_is_close_to_the_ellipse) {
         amph_bw_set_velocity(s->w, s->top, 0.0, 0.0, 0.5 * dir);
         for (int k = 0; k < 4000; k++) {
             amph_body_state b = top_pose(s);
-            ENSURE(amph_sim_step(s, &cm, &e) == 0);
+            ENSURE(amph_sim_step(s, &e) == 0);
             amph_state st;
             amph_sim_state(s, &st);
             const double c = cos(b.angle), sn = sin(b.angle);
@@ -539,7 +542,7 @@ AMPH_TEST(sim, forces_act_where_the_force_point_says) {
         double deepest = 0.0, worst = 0.0;
         for (int k = 0; k < 300; k++) {
             amph_body_state b = top_pose(s);
-            ENSURE(amph_sim_step(s, &cm, &e) == 0);
+            ENSURE(amph_sim_step(s, &e) == 0);
             amph_state st;
             amph_sim_state(s, &st);
             const double c = cos(b.angle), sn = sin(b.angle);
@@ -576,12 +579,12 @@ AMPH_TEST(sim, free_fall_is_not_a_blow_up) {
     amph_state st;
     amph_sim_state(s, &st);
     const double y0 = st.com_y;
-    ENSURE(amph_sim_run(s, &cm, 0.9, NULL, &e) == 0); /* 8.8 m/s */
+    ENSURE(amph_sim_run(s, 0.9, NULL, &e) == 0); /* 8.8 m/s */
     amph_sim_state(s, &st);
     /* Box2D's semi-implicit Euler falls g dt t / 2 further than the exact
        parabola: 4.4 mm of 3.97 m at 0.9 s */
     ENSURE_NEAR(y0 - st.com_y, 0.5 * 9.81 * 0.81, 2e-3 * 0.5 * 9.81 * 0.81);
-    int rc = amph_sim_run(s, &cm, 1.0, NULL, &e);
+    int rc = amph_sim_run(s, 1.0, NULL, &e);
     amph_sim_destroy(s);
     ENSURE(rc < 0 && strstr(e.msg, "falls at") && strstr(e.msg, "nothing holds it") && !strstr(e.msg, "blew up"));
 }
@@ -597,7 +600,7 @@ AMPH_TEST(sim, run_stops_at_the_end_of_the_pool) {
     amph_err e;
     amph_sim *s = sim_from(&m, &cm, &e);
     ENSURE(s != NULL);
-    int rc = amph_sim_run(s, &cm, 30.0, NULL, &e);
+    int rc = amph_sim_run(s, 30.0, NULL, &e);
     double t = amph_sim_time(s);
     amph_sim_destroy(s);
     ENSURE(rc < 0 && strstr(e.msg, "reached the end of the pool") && strstr(e.msg, "world.pool_length longer"));
@@ -636,7 +639,7 @@ AMPH_TEST(sim, history_is_bounded_by_time_not_steps) {
     amph_scene *sc = amph_scene_create(NULL);
     ENSURE(h && sc);
     hist_ctx hc = {h, 0.5, NAN};
-    ENSURE(amph_sim_run_observed(s, &cm, 1.5, NULL, push_history, &hc, &e) == 0);
+    ENSURE(amph_sim_run_observed(s, 1.5, NULL, push_history, &hc, &e) == 0);
     const size_t last = (h->n - 1) % AMPH_HISTORY_LEN;
     ENSURE(h->n < AMPH_HISTORY_LEN);                 /* every sample kept: 3000, not 150,000 */
     ENSURE_NEAR(h->t[last] - h->t[0], 1.5, 1e-3);    /* the ring spans the run */
@@ -667,7 +670,7 @@ AMPH_TEST(sim, box2d_profile_timers_are_off) {
     ENSURE(s != NULL);
     double total = 0.0;
     for (int k = 0; k < 2000; k++) {
-        ENSURE(amph_sim_step(s, &cm, &e) == 0);
+        ENSURE(amph_sim_step(s, &e) == 0);
         total += amph_bw_profile_step_ms(amph_sim_bridge(s));
     }
     ENSURE(total == 0.0);
@@ -690,7 +693,7 @@ static double twist_frequency(int contact) {
     amph_err e;
     amph_sim *s = sim_from(&m, &cm, &e);
     if (!s) return NAN;
-    for (int k = 0; k < 500; k++) amph_sim_step(s, &cm, &e); /* settled on its feet */
+    for (int k = 0; k < 500; k++) amph_sim_step(s, &e); /* settled on its feet */
     amph_body_state b;
     amph_bw_body(s->w, s->top, &b);
     amph_bw_set_velocity(s->w, s->top, b.vx + 0.005, b.vy, b.w); /* 5 mm/s: some 50 um of twist */
@@ -698,7 +701,7 @@ static double twist_frequency(int contact) {
     static double xs[N];
     double mean = 0.0;
     for (int k = 0; k < N; k++) {
-        if (amph_sim_step(s, &cm, &e) != 0) break;
+        if (amph_sim_step(s, &e) != 0) break;
         amph_bw_body(s->w, s->top, &b);
         xs[k] = b.x;
         mean += b.x / N;
@@ -759,10 +762,10 @@ AMPH_TEST(sim, standing_on_foam_feet) {
     amph_err e;
     amph_sim *s = sim_from(&m, &cm, &e);
     ENSURE(s != NULL);
-    ENSURE(amph_sim_run(s, &cm, 0.5, NULL, &e) == 0);
+    ENSURE(amph_sim_run(s, 0.5, NULL, &e) == 0);
     amph_state a, b;
     amph_sim_state(s, &a);
-    ENSURE(amph_sim_run(s, &cm, 2.0, NULL, &e) == 0);
+    ENSURE(amph_sim_run(s, 2.0, NULL, &e) == 0);
     amph_sim_state(s, &b);
     amph_sim_destroy(s);
     const double R = 0.007 * 0.007 / 0.01, half = 0.5 * 7.5e-3 * 9.81;
@@ -787,14 +790,14 @@ AMPH_TEST(sim, walking_on_flat_ground) {
     amph_err e;
     amph_sim *s = sim_from(&m, &cm, &e);
     ENSURE(s != NULL);
-    ENSURE(amph_sim_run(s, &cm, 10.0, NULL, &e) == 0);
+    ENSURE(amph_sim_run(s, 10.0, NULL, &e) == 0);
     amph_state st;
     amph_sim_state(s, &st);
     const double x0 = st.com_x;
     long flight = 0, steps = 0;
     double deepest = 0.0, worst_pitch = 0.0;
     for (int k = 0; k < 20000; k++) {
-        ENSURE(amph_sim_step(s, &cm, &e) == 0);
+        ENSURE(amph_sim_step(s, &e) == 0);
         amph_sim_state(s, &st);
         flight += st.front.contact == AMPH_CONTACT_FLIGHT;
         steps++;
@@ -850,7 +853,7 @@ AMPH_TEST(sim, walks_down_the_shore_into_the_water) {
     amph_err e;
     amph_sim *s = sim_from(&m, &cm, &e);
     ENSURE(s != NULL);
-    ENSURE(amph_sim_run(s, &cm, 24.0, NULL, &e) == 0);
+    ENSURE(amph_sim_run(s, 24.0, NULL, &e) == 0);
     amph_state st;
     amph_sim_state(s, &st);
     amph_sim_destroy(s);
@@ -891,7 +894,7 @@ AMPH_TEST(sim, geometric_pressure_moment_reaches_the_frame) {
     ENSURE(s != NULL);
     amph_bw_set_velocity(s->w, s->top, 0.1, 0.0, 0.0);
     amph_body_state b0 = top_pose(s), b1;
-    ENSURE(amph_sim_step(s, &cm, &e) == 0);
+    ENSURE(amph_sim_step(s, &e) == 0);
     amph_bw_body(s->w, s->top, &b1);
     const double M = s->top_inertia * (b1.w - b0.w) / cm.opt.dt;
     amph_sim_destroy(s);

@@ -90,7 +90,7 @@ AMPH_TEST(terrain, robot_stands_on_the_floor) {
     amph_err e;
     amph_sim *s = sim_from(&m, &cm, &e);
     ENSURE(s != NULL);
-    ENSURE(amph_sim_run(s, &cm, 2.0, NULL, &e) == 0);
+    ENSURE(amph_sim_run(s, 2.0, NULL, &e) == 0);
     amph_state st;
     amph_sim_state(s, &st);
     amph_sim_destroy(s);

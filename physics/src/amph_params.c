@@ -29,16 +29,19 @@ int amph_errf(amph_err *err, const char *fmt, ...) {
 #define INT(...) AMPH_ROW_INT(amph_spec, __VA_ARGS__)
 #define BOOL(...) AMPH_ROW_BOOL(amph_spec, __VA_ARGS__)
 #define ENUM(...) AMPH_ROW_ENUM(amph_spec, __VA_ARGS__)
+/* a real row that no world reads (see amph_param.no_world) */
+#define REAL_NO_WORLD(name, unit, f, def, lo, hi, doc) \
+    {name, unit, AMPH_REAL, offsetof(amph_spec, f), def, lo, hi, 0, NULL, doc, 0, 1}
 
 /* A foot row three times: foot.X sets both feet (and reads the front one),
    foot.front.X and foot.hind.X one each. */
 #define FOOT_ROWS(fld, unit, kind, def, lo, hi, rb, choices, doc)                                                 \
     {"foot." #fld, unit, kind, offsetof(amph_spec, foot[0].fld), def, lo, hi, rb, choices, doc " (both feet)",    \
-     offsetof(amph_spec, foot[1].fld)},                                                                          \
+     offsetof(amph_spec, foot[1].fld), 0},                                                                       \
         {"foot.front." #fld, unit, kind, offsetof(amph_spec, foot[0].fld), def, lo, hi, rb, choices,              \
-         doc " (front foot)", 0},                                                                                  \
+         doc " (front foot)", 0, 0},                                                                               \
         {"foot.hind." #fld, unit, kind, offsetof(amph_spec, foot[1].fld), def, lo, hi, rb, choices,               \
-         doc " (hind foot)", 0}
+         doc " (hind foot)", 0, 0}
 #define FOOT_REAL(fld, unit, def, lo, hi, rb, doc) FOOT_ROWS(fld, unit, AMPH_REAL, def, lo, hi, rb, NULL, doc)
 #define FOOT_ENUM(fld, def, choices, n, rb, doc) FOOT_ROWS(fld, "-", AMPH_ENUM, def, 0, (n) - 1, rb, choices, doc)
 
@@ -62,12 +65,12 @@ static const amph_param k_params[] = {
          "leg-spine torsional stiffness (Section 3.1; robot.rigid 0)"),
     REAL("robot.c_theta", "N*m*s/rad", c_theta, 2e-5, 0.0, 1.0, 1,
          "leg-spine torsional damping (robot.rigid 0; not in the paper)"),
-    REAL("robot.k_L", "N/m", k_L, 4.3e6, 1.0, 1e12, 0, "axial leg stiffness k_s = k_L (Section 3.1; modes only)"),
+    REAL_NO_WORLD("robot.k_L", "N/m", k_L, 4.3e6, 1.0, 1e12, "axial leg stiffness k_s = k_L (Section 3.1; modes only)"),
     REAL("robot.I_top", "kg*m^2", I_top, 1.114e-6, 0.0, 1.0, 1,
          "moment of inertia of motor and spine about the spine centre (Table 1)"),
     REAL("robot.beam_a", "m", beam_a, 0.8e-3, 1e-5, 0.05, 1, "beam section thickness, in the plane (Table 1)"),
-    REAL("robot.beam_b", "m", beam_b, 2e-3, 1e-5, 0.05, 0, "beam section width, out of the plane (Table 1)"),
-    REAL("robot.E", "Pa", beam_E, 200e9, 1e6, 1e13, 0, "Young's modulus of the spring steel (Table 1)"),
+    REAL_NO_WORLD("robot.beam_b", "m", beam_b, 2e-3, 1e-5, 0.05, "beam section width, out of the plane (Table 1)"),
+    REAL_NO_WORLD("robot.E", "Pa", beam_E, 200e9, 1e6, 1e13, "Young's modulus of the spring steel (Table 1)"),
     BOOL("robot.rigid", rigid, 1, 1, "1: beam, motor and feet are one rigid body (Section 4); 0: legs on soft joints"),
     /* rotor */
     REAL("rotor.m", "kg", rotor_m, 0.7e-3, 0.0, 1.0, 1, "eccentric mass m_p (Table 1)"),
@@ -137,7 +140,7 @@ static const amph_param k_params[] = {
     INT("sim.ground_substeps", ground_substeps, 8, 1, 64, 0,
         "Box2D steps a step while a foot is near the ground (foam contact: sim.dt / this resolves it)"),
     /* metrics */
-    REAL("metrics.settle", "s", settle, 5.0, 0.0, 1e5, 0, "time skipped at the start of a run by `metrics`"),
+    REAL_NO_WORLD("metrics.settle", "s", settle, 5.0, 0.0, 1e5, "time skipped at the start of a run by `metrics`"),
 };
 
 #define NPARAMS (sizeof k_params / sizeof k_params[0])
@@ -191,6 +194,12 @@ static void format_against(double v, double lo, double hi, char *buf, size_t n) 
         double shown = strtod(buf, NULL);
         if ((v < lo && shown < lo) || (v > hi && shown > hi) || (v >= lo && v <= hi)) return;
     }
+}
+
+const char *amph_param_takes_effect(const amph_param *p) {
+    if (p->rebuild) return "rebuilds the world";
+    if (p->no_world) return "no world reads it: changes no run";
+    return "";
 }
 
 void amph_param_format_range(const amph_param *p, char *buf, size_t n) {

@@ -29,12 +29,11 @@ const amph_model *amph_sim_model(const amph_sim *s) { return &s->cm; }
 int amph_sim_update(amph_sim *s, const amph_model *cm, amph_err *err) {
     if (cm->build_key != s->cm.build_key)
         return amph_errf(err, "sim: the new model is of another build than the world: rebuild it instead");
-    s->cm.opt = cm->opt;
-    s->cm.motor = cm->motor;
-    s->cm.water = cm->water;
-    s->cm.tether = cm->tether;
-    s->cm.grip.wet_friction[0] = cm->grip.wet_friction[0], s->cm.grip.wet_friction[1] = cm->grip.wet_friction[1];
-    s->cm.grip.dry_time[0] = cm->grip.dry_time[0], s->cm.grip.dry_time[1] = cm->grip.dry_time[1];
+    /* The whole model, not a list of its parts: a world of the same build
+       key was built from equal values of every row that shapes it, so what
+       differs is exactly what the table says may change between steps, and
+       the step reads all of it from here (s->cm, the world's one copy). */
+    s->cm = *cm;
     for (int i = 0; i < 2; i++) s->wet[i] = -1; /* friction set again at the next step */
     return 0;
 }
@@ -308,8 +307,10 @@ static void foot_ground(amph_sim *s, const amph_model *cm, int i) {
     }
     s->slide[i] = touching ? vt : 0.0;
     const int in_water = f->fy_buoy > 0.0; /* the water holds it up: it is in it */
-    if (in_water) s->wet_until[i] = s->t + cm->grip.dry_time[i];
-    const int wet = in_water || s->t < s->wet_until[i];
+    /* the dry time is read at every step, so that a change takes effect on
+       a foot already out of the water */
+    if (in_water) s->in_water_t[i] = s->t;
+    const int wet = in_water || s->t < s->in_water_t[i] + cm->grip.dry_time[i];
     if (wet != s->wet[i] && cm->terrain.ground && cm->grip.contact == AMPH_CONTACT_BOX2D) {
         for (int k = 0; k < s->foot_nshapes[i]; k++)
             amph_bw_set_friction(s->w, s->foot_shape0[i] + k, wet ? cm->grip.wet_friction[i] : cm->grip.friction[i]);
@@ -756,6 +757,7 @@ amph_sim *amph_sim_create(const amph_model *cm, amph_err *err) {
         posed p = pose_of(s, s->foot_body[i]);
         foot_forces(s, &s->cm, i, &p, 0);
         s->wet[i] = -1; /* its friction set by foot_ground */
+        s->in_water_t[i] = -INFINITY;
         foot_ground(s, &s->cm, i);
     }
     amph_state st;
@@ -811,10 +813,8 @@ static void leg_springs(amph_sim *s, const amph_frame *fr) {
     }
 }
 
-int amph_sim_step(amph_sim *s, const amph_model *cm, amph_err *err) {
-    if (cm->build_key != s->cm.build_key)
-        return amph_errf(err, "sim: the model handed to this step is of another build than the world "
-                              "(a parameter that rebuilds the world changed): rebuild it first");
+int amph_sim_step(amph_sim *s, amph_err *err) {
+    const amph_model *cm = &s->cm;
     const amph_option *o = &cm->opt;
     amph_bw_set_gravity(s->w, 0.0, -o->g);
     posed pose[2];
@@ -1017,10 +1017,10 @@ void amph_sim_sample(const amph_sim *s, amph_sample *p) {
 
 static void record(const amph_sim *s, amph_trace *tr) { amph_sim_sample(s, &tr->s[tr->n++]); }
 
-int amph_sim_run_observed(amph_sim *s, const amph_model *cm, double seconds, amph_trace *tr,
+int amph_sim_run_observed(amph_sim *s, double seconds, amph_trace *tr,
                           amph_step_fn observe, void *ctx, amph_err *err) {
     if (!(seconds >= 0.0) || !isfinite(seconds)) return amph_errf(err, "run: time %g s is not >= 0", seconds);
-    const double dt = cm->opt.dt;
+    const double dt = s->cm.opt.dt;
     double steps_d = floor(seconds / dt + 0.5);
     if (steps_d > 1e9) return amph_errf(err, "run: %g s at sim.dt %g s is too many steps", seconds, dt);
     size_t steps = (size_t)steps_d;
@@ -1029,15 +1029,15 @@ int amph_sim_run_observed(amph_sim *s, const amph_model *cm, double seconds, amp
         if (tr->n == 0) record(s, tr);
     }
     for (size_t k = 0; k < steps; k++) {
-        if (amph_sim_step(s, cm, err) < 0) return -1;
+        if (amph_sim_step(s, err) < 0) return -1;
         if (tr) record(s, tr);
         if (observe && observe(ctx, s, err) < 0) return -1;
     }
     return 0;
 }
 
-int amph_sim_run(amph_sim *s, const amph_model *cm, double seconds, amph_trace *tr, amph_err *err) {
-    return amph_sim_run_observed(s, cm, seconds, tr, NULL, NULL, err);
+int amph_sim_run(amph_sim *s, double seconds, amph_trace *tr, amph_err *err) {
+    return amph_sim_run_observed(s, seconds, tr, NULL, NULL, err);
 }
 
 /* Feeds each step's sample to a meter. */
@@ -1056,14 +1056,14 @@ int amph_experiment_point(const amph_model *cm, double settle, double measure, a
         amph_meter_destroy(m);
         return -1;
     }
-    int rc = amph_sim_run(s, cm, settle, NULL, err);
+    int rc = amph_sim_run(s, settle, NULL, err);
     if (rc == 0) {
         /* measured from the state after settling (half a step of slack, as
            the settle time is rounded to whole steps) */
         amph_meter_begin(m, amph_sim_time(s) - 0.5 * cm->opt.dt);
         rc = feed_meter(m, s, err);
     }
-    if (rc == 0) rc = amph_sim_run_observed(s, cm, measure, NULL, feed_meter, m, err);
+    if (rc == 0) rc = amph_sim_run_observed(s, measure, NULL, feed_meter, m, err);
     if (rc == 0) rc = amph_meter_read(m, cm, out, err);
     amph_sim_destroy(s);
     amph_meter_destroy(m);

@@ -35,7 +35,7 @@ struct amph_sim {
        left it less than its dry time ago) */
     int foot_shape0[2], foot_nshapes[2];
     int wet[2];
-    double wet_until[2];   /* s */
+    double in_water_t[2];  /* s, the last time the foot was in the water (-inf: never); wet dry_time after */
     double slide[2];       /* m/s, the foot's sliding speed on the ground (0: none; NAN: off the ground) */
     int contact[2];        /* amph_contact_state */
     double world_x0, world_x1; /* m, the ends of the terrain */

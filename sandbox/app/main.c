@@ -14,6 +14,7 @@
 #include "amph_export.h"
 #include "app.h"
 #include "console.h"
+#include "rerun.h"
 #include "file_sink.h"
 #include "repl.h"
 
@@ -32,8 +33,10 @@ static void usage(FILE *f) {
             "  --version     show the version\n"
             "  --params-md   print the parameter table as Markdown (the README's copy)\n"
             "  --man         print the manual page amphibox(1), made from the same tables\n"
-            "  --rerun FILE.csv  run again what made FILE.csv, a sweep or a trace (its '# amphibox'\n"
-            "                provenance line), its CSV to standard output\n"
+            "  --rerun FILE  make FILE again from the record it carries (a CSV's '# amphibox'\n"
+            "                provenance line; a PNG's, SVG's or MP4's provenance text): its settings,\n"
+            "                runs and the one command that made it; the file to standard output\n"
+            "  --out OUT     with --rerun: write the file made again to OUT instead\n"
             "  merge OUT.csv SHARD.csv...  recombine the shards of one sweep (as -c \"merge ...\")\n"
             "  --progress[=S]  report the progress of run, record and sweep every S seconds\n"
             "                (default 5) as lines on standard error; on a terminal it shows\n"
@@ -110,8 +113,10 @@ static void print_params_markdown(const amph_console *c, FILE *f) {
         amph_param_format_range(p, range, sizeof range);
         for (char *ch = range; *ch; ch++)
             if (*ch == '|') *ch = '/';
-        fprintf(f, "| `%s` | %s | %s | %s | %s%s%s |\n", p->name, val, p->unit, range, p->doc,
-                p->offset2 ? "; `foot.front.*`, `foot.hind.*` set one foot" : "", p->rebuild ? " (rebuilds the world)" : "");
+        const char *when = amph_param_takes_effect(p);
+        fprintf(f, "| `%s` | %s | %s | %s | %s%s%s%s%s |\n", p->name, val, p->unit, range, p->doc,
+                p->offset2 ? "; `foot.front.*`, `foot.hind.*` set one foot" : "", when[0] ? " (" : "", when,
+                when[0] ? ")" : "");
     }
 }
 
@@ -124,66 +129,11 @@ static int stdout_failed(void) {
     return 1;
 }
 
-/* The provenance line of a file the program wrote ("# amphibox V;
-   reproduce: amphibox -c "COMMANDS"[; shard K/N]"): its first line, or,
-   for a trace made by `trace start ... stop`, its last. 1 when found. */
-static int provenance_line(FILE *f, char *line, size_t cap) {
-    static char cur[16384];
-    int first = 1, found = 0;
-    while (fgets(cur, sizeof cur, f)) {
-        if (!strncmp(cur, "# amphibox ", 11) && (first || !found)) {
-            snprintf(line, cap, "%s", cur);
-            found = 1;
-        }
-        first = 0;
-    }
-    return found;
-}
-
-/* The commands a CSV's provenance line records, into a new string (the
-   shell's escapes \" and \\ inside the quotes undone); NULL with a message
-   on stderr. */
-static char *rerun_commands(const char *path) {
-    FILE *f = fopen(path, "r");
-    if (!f) {
-        fprintf(stderr, "amphibox: --rerun: cannot read '%s': %s\n", path, strerror(errno));
-        return NULL;
-    }
-    static char line[16384];
-    int ok = provenance_line(f, line, sizeof line);
-    fclose(f);
-    const char *key = "; reproduce: amphibox -c \"";
-    char *a = ok ? strstr(line, key) : NULL;
-    if (!a) {
-        fprintf(stderr, "amphibox: --rerun: '%s' has no '# amphibox ...; reproduce: amphibox -c \"...\"' line\n",
-                path);
-        return NULL;
-    }
-    a += strlen(key);
-    char *cmd = malloc(strlen(a) + 32);
-    if (!cmd) return NULL;
-    size_t len = 0;
-    const char *b = a;
-    for (; *b && *b != '"'; b++) {
-        if (*b == '\\' && (b[1] == '"' || b[1] == '\\')) b++;
-        cmd[len++] = *b;
-    }
-    cmd[len] = '\0';
-    if (*b != '"') {
-        fprintf(stderr, "amphibox: --rerun: '%s': its reproduce line has no closing quote\n", path);
-        free(cmd);
-        return NULL;
-    }
-    int k = 0, n = 0;
-    char tail;
-    if (sscanf(b + 1, "; shard %d/%d%c", &k, &n, &tail) >= 2) sprintf(cmd + len, " shard %d/%d", k, n);
-    return cmd;
-}
-
 int main(int argc, char **argv) {
     amph_file_sink_clean_on_signals();
     /* amphibox merge OUT.csv SHARD.csv...: the console's merge command */
     char *merge_cmd = NULL, *rerun_cmd = NULL;
+    const char *rerun_path = NULL, *rerun_out = NULL;
     if (argc >= 2 && !strcmp(argv[1], "merge")) {
         size_t need = 8;
         for (int i = 2; i < argc; i++) need += strlen(argv[i]) * 2 + 3;
@@ -239,17 +189,14 @@ int main(int argc, char **argv) {
                 return amph_manpage_write(stdout) != 0;
             } else if (!strcmp(a, "-i")) {
                 interactive = 1;
-            } else if (!strcmp(a, "--rerun")) {
-                if (i + 1 >= argc || rerun_cmd) {
-                    fprintf(stderr, "amphibox: --rerun needs one sweep CSV (see --help)\n");
+            } else if (!strcmp(a, "--rerun") || !strcmp(a, "--out")) {
+                const char **to = a[2] == 'r' ? &rerun_path : &rerun_out;
+                if (i + 1 >= argc || *to) {
+                    fprintf(stderr, "amphibox: %s needs one file (see --help)\n", a);
                     free(acts);
                     return 2;
                 }
-                if (!(rerun_cmd = rerun_commands(argv[++i]))) {
-                    free(acts);
-                    return 2;
-                }
-                acts[nacts++] = (action){'c', rerun_cmd};
+                *to = argv[++i];
             } else if (!strcmp(a, "--progress") || !strncmp(a, "--progress=", 11)) {
                 char *end = NULL;
                 progress_every = a[10] == '=' ? strtod(a + 11, &end) : 5.0;
@@ -275,12 +222,30 @@ int main(int argc, char **argv) {
         acts[nacts++] = (action){'s', a};
     }
 
+    if ((rerun_out && !rerun_path) || (rerun_path && (nacts > 0 || interactive))) {
+        fprintf(stderr, "amphibox: %s\n", rerun_out && !rerun_path ? "--out goes with --rerun FILE"
+                                                                 : "--rerun runs a file's record alone: no scripts, -c or -i with it");
+        free(acts);
+        return 2;
+    }
     amph_err cerr = {{0}};
-    amph_console *c = amph_app_console_create(stdout, stderr, &cerr);
+    /* a file made again goes to standard output: the console's notes to stderr */
+    amph_console *c = amph_app_console_create(rerun_path ? stderr : stdout, stderr, &cerr);
     if (!c) {
         fprintf(stderr, "amphibox: %s\n", cerr.msg);
         free(acts);
         return 1;
+    }
+    if (rerun_path) {
+        if (!(rerun_cmd = amph_rerun_commands(c, rerun_path, &cerr))) {
+            fprintf(stderr, "amphibox: --rerun: %s\n", cerr.msg);
+            amph_console_destroy(c);
+            free(acts);
+            return 2;
+        }
+        amph_console_set_data_out(c, stdout);
+        amph_console_redirect_outputs(c, rerun_out ? rerun_out : "-");
+        acts[nacts++] = (action){'c', rerun_cmd};
     }
     /* progress on a terminal by default; as lines on request (a log) */
     if (progress_every > 0.0)

@@ -129,7 +129,9 @@ int amph_manpage_write(FILE *f) {
         amph_param_format_range(p, range, sizeof range);
         snprintf(rest, sizeof rest, "(%s) default %s, %s %s", p->unit, val,
                  range[0] == '[' ? "range" : "one of", range);
-        tagged(f, p->name, rest, p->doc, p->rebuild ? " (rebuilds the world)" : NULL);
+        char when[96];
+        snprintf(when, sizeof when, " (%s)", amph_param_takes_effect(p));
+        tagged(f, p->name, rest, p->doc, amph_param_takes_effect(p)[0] ? when : NULL);
     }
 
     fputs(".SH EXIT STATUS\n"

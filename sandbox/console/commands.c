@@ -336,9 +336,10 @@ static void help_param(amph_console *c, const amph_param *p) {
     amph_param_format_range(p, range, sizeof range);
     format_number(p, p->def, def, sizeof def);
     FILE *out = amph_console_out(c);
-    fprintf(out, "%s = %s%s%s, %s %s%s%s, default %s%s%s%s\n", p->name, val, sp, unit,
+    const char *when = amph_console_param_is_physics(p) ? amph_param_takes_effect(p) : "";
+    fprintf(out, "%s = %s%s%s, %s %s%s%s, default %s%s%s%s%s\n", p->name, val, sp, unit,
             p->kind == AMPH_ENUM ? "one of" : "range", range, p->kind == AMPH_ENUM ? "" : sp,
-            p->kind == AMPH_ENUM ? "" : unit, def, sp, unit, p->rebuild ? ", rebuilds the world" : "");
+            p->kind == AMPH_ENUM ? "" : unit, def, sp, unit, when[0] ? ", " : "", when);
     fprintf(out, "  %s\n", p->doc);
 }
 

@@ -3,6 +3,7 @@
 // and the view, the compiled model, the lazily built world, the last run's
 // trace, and the registries of commands and modules.
 #include "console.h"
+#include "csv.h"
 
 #include <errno.h>
 #include <limits.h>
@@ -27,6 +28,7 @@ typedef struct frame {
 
 struct amph_console {
     FILE *out, *errout;
+    FILE *data;           ///< where data given no file goes (NULL: out)
     amph_spec spec;      ///< the spec
     amph_view view;       ///< view settings (never seen by the physics)
     amph_model cm;        ///< compiled from the spec when cm_ok and !cm_stale
@@ -72,6 +74,8 @@ struct amph_console {
     amph_command_done_fn done;
     void *hook_ctx;
     char out_root[1024];  ///< "" none: outputs anywhere; else relative paths under it only
+    char redirect[4096];  ///< "" none; else the one file every output goes to (amph_console_redirect_outputs)
+    char redirected[4096];///< the path the first output asked for, "" before it
     /* the run in progress (amph_console_run_open .. _close) */
     int run_open;
     size_t run_begun;     ///< modules whose run_begin ran
@@ -112,6 +116,10 @@ void amph_console_destroy(amph_console *c) {
 
 FILE *amph_console_out(const amph_console *c) { return c->out; }
 
+FILE *amph_console_data_out(const amph_console *c) { return c->data ? c->data : c->out; }
+
+void amph_console_set_data_out(amph_console *c, FILE *data) { c->data = data; }
+
 void amph_console_set_streams(amph_console *c, FILE *out, FILE *errout) {
     c->out = out ? out : stdout;
     c->errout = errout ? errout : stderr;
@@ -133,8 +141,24 @@ void amph_console_set_output_root(amph_console *c, const char *dir) {
     snprintf(c->out_root, sizeof c->out_root, "%s", dir ? dir : "");
 }
 
+void amph_console_redirect_outputs(amph_console *c, const char *target) {
+    snprintf(c->redirect, sizeof c->redirect, "%s", target ? target : "");
+    c->redirected[0] = '\0';
+}
+
+int amph_console_redirecting(const amph_console *c) { return c->redirect[0] != '\0'; }
+
 int amph_console_output_path(amph_console *c, const char *path, char *buf, size_t cap, amph_err *err) {
     if (!c->writes_allowed) return amph_errf(err, "writing files is turned off in this console");
+    if (c->redirect[0]) {
+        /* one output, whatever it was called */
+        if (c->redirected[0] && strcmp(c->redirected, path) != 0)
+            return amph_errf(err, "'%s' would be a second output file (the first was '%s'): only one is written here",
+                             path, c->redirected);
+        snprintf(c->redirected, sizeof c->redirected, "%s", path);
+        if (snprintf(buf, cap, "%s", c->redirect) >= (int)cap) return amph_errf(err, "the file name is too long");
+        return 0;
+    }
     if (!c->out_root[0] || strcmp(path, "-") == 0) {
         if (snprintf(buf, cap, "%s", path) >= (int)cap) return amph_errf(err, "the file name is too long");
         return 0;
@@ -523,6 +547,18 @@ static void recipe_reset(amph_console *c, const amph_model *cm) {
     amph_spec_default(&c->recipe_spec);
     amph_view_default(&c->recipe_view);
     recipe_sync(c);
+    /* what the modules hold that a record must set again (a caption) */
+    for (size_t i = 0; i < c->nmods; i++) {
+        char text[1024];
+        if (c->mods[i].record_state && c->mods[i].record_state(c->mods[i].ctx, text, sizeof text) == 0)
+            recipe_add(c, "%s", text);
+    }
+}
+
+void amph_console_record_text(amph_console *c, const char *text) {
+    if (!c->sim) return; /* no world yet: the record begins with its build, which asks the modules */
+    recipe_sync(c);
+    recipe_add(c, "%s", text);
 }
 
 /* A mark: the record's length, with the record's epoch above bit 16 (the
@@ -530,7 +566,12 @@ static void recipe_reset(amph_console *c, const amph_model *cm) {
 #define MARK_POS(m) ((m) & 0xffffu)
 #define MARK_EPOCH(m) ((m) >> 16)
 
-size_t amph_console_recipe_mark(const amph_console *c) {
+size_t amph_console_recipe_mark(amph_console *c) {
+    /* a record starts with a world, and a mark comes after the sets made
+       before it (they act on what follows the mark) */
+    amph_err e;
+    if (!c->sim) (void)amph_console_world(c, &e);
+    recipe_sync(c);
     return c->recipe_ok ? ((size_t)(c->recipe_epoch & 0xffffffu) << 16) | c->recipe_len : (size_t)-1;
 }
 
@@ -541,13 +582,12 @@ int amph_console_provenance_at(amph_console *c, size_t mark, const char *insert,
     if (!c->sim) (void)amph_console_world(c, &e);
     if (mark != (size_t)-1 && MARK_EPOCH(mark) != (c->recipe_epoch & 0xffffffu)) {
         /* begun before the world was built again: the record began again there */
-        snprintf(buf, cap, "amphibox %s; made across a rebuild of the world, which its record cannot replay in one line",
-                 amph_version());
+        amph_prov_unkept(buf, cap, "made across a rebuild of the world, which its record cannot replay in one line");
         return 0;
     }
     if (mark != (size_t)-1) mark = MARK_POS(mark);
     if (!c->recipe_ok || !c->sim || (mark != (size_t)-1 && mark > c->recipe_len)) {
-        snprintf(buf, cap, "amphibox %s; made after more commands than its record keeps", amph_version());
+        amph_prov_unkept(buf, cap, "made after more commands than its record keeps");
         return 0;
     }
     /* what changed since the last run, then the command that wrote the file */
@@ -560,42 +600,20 @@ int amph_console_provenance_at(amph_console *c, size_t mark, const char *insert,
         return -1;
     tail[len] = '\0';
     size_t m = mark == (size_t)-1 ? c->recipe_len : mark;
-    /* the record is console text; in the shell's double quotes a " or \ of
-       it takes a backslash (insert and then come escaped already) */
-    size_t at = 0;
-    int w = snprintf(buf, cap, "amphibox %s; reproduce: amphibox -c \"", amph_version());
-    if (w < 0 || (size_t)w >= cap) return -1;
-    at = (size_t)w;
-    const struct {
-        const char *s;
-        size_t n;
-        int esc;
-    } parts[] = {{c->recipe, m, 1},
-                 {insert ? insert : "", insert ? strlen(insert) : 0, 0},
-                 {c->recipe + m, c->recipe_len - m, 1},
-                 {tail, strlen(tail), 1},
-                 {then, strlen(then), 0},
-                 {"\"", 1, 0}};
-    for (size_t k = 0; k < sizeof parts / sizeof parts[0]; k++)
-        for (size_t j = 0; j < parts[k].n; j++) {
-            const char ch = parts[k].s[j];
-            if (parts[k].esc && (ch == '"' || ch == '\\')) {
-                if (at + 1 >= cap) return -1;
-                buf[at++] = '\\';
-            }
-            if (at + 1 >= cap) return -1;
-            buf[at++] = ch;
-        }
-    buf[at] = '\0';
-    return 0;
+    amph_prov_writer w;
+    amph_prov_begin(&w, buf, cap);
+    amph_prov_commands(&w, c->recipe, m);
+    if (insert) amph_prov_commands(&w, insert, strlen(insert));
+    amph_prov_commands(&w, c->recipe + m, c->recipe_len - m);
+    amph_prov_commands(&w, tail, len);
+    amph_prov_commands(&w, then, strlen(then));
+    return amph_prov_end(&w, 0, 0);
 }
 
 /* The words of a command as console text: a word holding blanks, ';', '#'
-   or '"' (or none) in double quotes, with \" and \\ inside them; for the
-   shell (shell 1) each of those quotes and backslashes takes one more
-   backslash, as in amphibox -c "...". Console text cannot hold a line
-   break. */
-static int quote_words(int argc, char *const *argv, int shell, char *buf, size_t cap) {
+   or '"' (or none) in double quotes, with \" and \\ inside them. Console
+   text cannot hold a line break. */
+static int quote_words(int argc, char *const *argv, char *buf, size_t cap) {
     size_t len = 0;
 #define PUT(ch)                        \
     do {                               \
@@ -603,27 +621,15 @@ static int quote_words(int argc, char *const *argv, int shell, char *buf, size_t
         buf[len++] = (ch);             \
     } while (0)
     for (int k = 0; k < argc; k++) {
-        if (!shell && strpbrk(argv[k], "\n\r")) return -1;
+        if (strpbrk(argv[k], "\n\r")) return -1;
         if (k) PUT(' ');
         const int quote = argv[k][0] == '\0' || strpbrk(argv[k], " \t;#\"") != NULL;
-        if (quote) {
-            if (shell) PUT('\\');
-            PUT('"');
-        }
+        if (quote) PUT('"');
         for (const char *ch = argv[k]; *ch; ch++) {
-            if (quote && (*ch == '"' || *ch == '\\')) {
-                if (shell) {
-                    PUT('\\');
-                    PUT('\\');
-                }
-                PUT('\\');
-            }
+            if (quote && (*ch == '"' || *ch == '\\')) PUT('\\');
             PUT(*ch);
         }
-        if (quote) {
-            if (shell) PUT('\\');
-            PUT('"');
-        }
+        if (quote) PUT('"');
     }
 #undef PUT
     buf[len] = '\0';
@@ -631,7 +637,7 @@ static int quote_words(int argc, char *const *argv, int shell, char *buf, size_t
 }
 
 int amph_console_command_text(int argc, char *const *argv, char *buf, size_t cap) {
-    return quote_words(argc, argv, 1, buf, cap);
+    return quote_words(argc, argv, buf, cap);
 }
 
 int amph_console_recipe_text(amph_console *c, char *buf, size_t cap) {
@@ -652,7 +658,7 @@ int amph_console_recipe_text(amph_console *c, char *buf, size_t cap) {
 }
 
 int amph_console_words_text(int argc, char *const *argv, char *buf, size_t cap) {
-    return quote_words(argc, argv, 0, buf, cap);
+    return quote_words(argc, argv, buf, cap);
 }
 
 int amph_console_provenance(amph_console *c, const char *then, char *buf, size_t cap) {
@@ -715,9 +721,8 @@ int amph_console_run_open(amph_console *c, double planned, amph_err *err) {
 
 int amph_console_run_steps(amph_console *c, long n, amph_err *err) {
     if (!c->run_open || !c->sim) return amph_errf(err, "no run is open");
-    const amph_model *cm = amph_sim_model(c->sim);
     for (long k = 0; k < n; k++) {
-        if (amph_sim_step(c->sim, cm, err) < 0) return -1;
+        if (amph_sim_step(c->sim, err) < 0) return -1;
         if (observe_all(c, c->sim, err) < 0) return -1;
     }
     return 0;

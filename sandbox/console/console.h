@@ -188,7 +188,8 @@ const amph_sim *amph_console_sim(const amph_console *c);
 /// after each step, run_end). A failed run marks the world for rebuilding.
 int amph_console_run(amph_console *c, double seconds, amph_err *err);
 
-/// How to make the world and the view as they are now, then run `then`:
+/// How to make the world and the view as they are now, then run `then`
+/// (console text; the provenance grammar, escapes included, is csv.h's):
 /// "amphibox VERSION; reproduce: amphibox -c \"set ...; run T; ...; set
 /// render.width 640; THEN\"": the physics parameters that differ from
 /// their defaults when the world was built, each later change before the run
@@ -196,16 +197,21 @@ int amph_console_run(amph_console *c, double seconds, amph_err *err);
 /// that differ. Into buf; 0, or negative when it does not fit.
 int amph_console_provenance(amph_console *c, const char *then, char *buf, size_t cap);
 /// Where the record stands now, for amph_console_provenance_at: an opaque
-/// mark ((size_t)-1 when the record is too long to keep). A mark taken
+/// mark ((size_t)-1 when the record is too long to keep), after the world
+/// (built here if there is none yet) and the sets made so far. A mark taken
 /// before the world was built again no longer points into the record, which
 /// began again there; amph_console_provenance_at then says so instead of a
 /// reproduce line.
-size_t amph_console_recipe_mark(const amph_console *c);
-/// Writes the command argv[0..argc) into buf as a provenance records it: a
-/// word holding blanks, ';', '#' or '"' in double quotes, and escaped for
-/// the shell line the record is (amphibox -c "..."). 0, or negative when
-/// buf is too small.
+size_t amph_console_recipe_mark(amph_console *c);
+/// Writes the command argv[0..argc) into buf as console text, for `then`
+/// and `insert` of amph_console_provenance (the same as
+/// amph_console_words_text). 0, or negative when buf is too small.
 int amph_console_command_text(int argc, char *const *argv, char *buf, size_t cap);
+/// Appends console text ("caption \"TEXT\"; ") to the record now, after the
+/// sets made before it: a module's command whose state a record must hold.
+/// Without a world yet it does nothing (the record then begins with the
+/// modules' record_state).
+void amph_console_record_text(amph_console *c, const char *text);
 /// The record itself, as console text: "set ...; run T; ...; set ...; " (the
 /// sets and exact runs that make the world and the view as they are now,
 /// from a fresh console). 0, or negative when it is too long to have been
@@ -246,6 +252,13 @@ int amph_console_metrics(amph_console *c, amph_metrics *out, amph_err *err);
 
 /// Normal output stream.
 FILE *amph_console_out(const amph_console *c);
+/// Where a command's data goes when it is given no file, or "-" (a sweep's
+/// CSV, a trace to "-"): the output stream unless set apart.
+FILE *amph_console_data_out(const amph_console *c);
+/// Sets where data given no file goes (NULL: the output stream again), so
+/// that notes and data can be told apart (--rerun: data to standard output,
+/// notes to standard error).
+void amph_console_set_data_out(amph_console *c, FILE *data);
 /// Error stream.
 FILE *amph_console_errout(const amph_console *c);
 
@@ -265,6 +278,13 @@ void amph_console_set_streams(amph_console *c, FILE *out, FILE *errout);
 /// when missing) and any other is refused. Refused too while writes are off.
 /// Every command that writes a file asks this first. 0 or negative.
 int amph_console_output_path(amph_console *c, const char *path, char *buf, size_t cap, amph_err *err);
+/// From now on every output a command asks amph_console_output_path for
+/// goes to target ("-": standard output), and a second, differently named
+/// output is refused: a record replayed writes the one file it made.
+/// NULL or "" turns it off.
+void amph_console_redirect_outputs(amph_console *c, const char *target);
+/// 1 while outputs are redirected (amph_console_redirect_outputs), else 0.
+int amph_console_redirecting(const amph_console *c);
 /// Keeps outputs under dir (NULL or "": anywhere).
 void amph_console_set_output_root(amph_console *c, const char *dir);
 
@@ -331,6 +351,10 @@ typedef struct amph_console_module {
     void (*run_end)(void *ctx, amph_console *c, const amph_sim *s);
     /// The world was built anew: forget what was kept of the old one.
     void (*world_changed)(void *ctx);
+    /// The console text that sets again what this module holds and a record
+    /// must hold (the caption: "caption \"TEXT\"; "), into buf, where a
+    /// record begins (a world built); 0, or negative for nothing to write.
+    int (*record_state)(void *ctx, char *buf, size_t cap);
     /// At the end of the program, successful or not (amph_console_finish).
     int (*finish)(void *ctx, amph_console *c, amph_err *err);
     /// When the console is destroyed.

@@ -13,6 +13,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "console.h"
+#include "csv.h"
+
 /// Most points one sweep may have.
 #define MAX_POINTS 1000000u
 
@@ -42,11 +45,179 @@ int amph_sweep_count(double from, double to, double step, size_t *n, amph_err *e
     return 0;
 }
 
-double amph_sweep_value(const amph_sweep_def *def, size_t i) {
-    double x = def->from + (double)i * def->step;
-    if (def->step > 0.0 && x > def->to) x = def->to;
-    if (def->step < 0.0 && x < def->to) x = def->to;
+/* Value i of the range from..to by step, SI, kept from overshooting `to`. */
+static double range_at(double from, double to, double step, size_t i) {
+    double x = from + (double)i * step;
+    if (step > 0.0 && x > to) x = to;
+    if (step < 0.0 && x < to) x = to;
     return x;
+}
+
+double amph_sweep_value(const amph_sweep_def *def, size_t i) { return range_at(def->from, def->to, def->step, i); }
+
+/* ---------------------------------------------------------------- values */
+
+/* 1 when p is a shape row (foot.shape, foot.front.shape, foot.hind.shape):
+   its values may be outlines. */
+static int is_shape_row(const amph_param *p) {
+    const char *dot = strrchr(p->name, '.');
+    return p->kind == AMPH_ENUM && dot && !strcmp(dot, ".shape") && amph_param_find(p->name) == p;
+}
+
+/* The outline a shape row's value x stands for, or NULL (a built-in one,
+   or an index that outlines[0..n) does not hold). */
+static const amph_sweep_outline *outline_of(const amph_param *p, double x, const amph_sweep_outline *outlines,
+                                            int n) {
+    if (!is_shape_row(p) || !(x < 0.0)) return NULL;
+    const double k = -1.0 - x;
+    return k == floor(k) && k < n ? &outlines[(int)k] : NULL;
+}
+
+/* Gives row p the value x in m: an outline as `set NAME FILE` gives it
+   (shape AMPH_SHAPE_FILE, the outline and its text), any other value by
+   the table (range checked). */
+static int put_value(amph_spec *m, const amph_param *p, double x, const amph_sweep_outline *outlines, int n,
+                     amph_err *err) {
+    const amph_sweep_outline *o = outline_of(p, x, outlines, n);
+    if (o) return amph_spec_set_foot_outline(m, amph_param_foot_of(p), &o->o, o->text, err);
+    if (is_shape_row(p) && x < 0.0) return amph_errf(err, "%s: no outline %g in this sweep", p->name, -1.0 - x);
+    return amph_param_set(m, p, x, err);
+}
+
+/* The words that end a sweep's axes: its options. */
+static int is_option(const char *w) {
+    static const char *const k_options[] = {"settle", "measure", "out", "threads", "shard"};
+    for (size_t i = 0; i < sizeof k_options / sizeof k_options[0]; i++)
+        if (!strcmp(w, k_options[i])) return 1;
+    return 0;
+}
+
+/* A copy of text[0..n) without blanks at either end, into buf. */
+static void trimmed(const char *text, size_t n, char *buf, size_t cap) {
+    while (n > 0 && (*text == ' ' || *text == '\t')) text++, n--;
+    while (n > 0 && (text[n - 1] == ' ' || text[n - 1] == '\t')) n--;
+    snprintf(buf, cap, "%.*s", (int)n, text);
+}
+
+/* The outline `set p TEXT` would give row p, put in def->outline (once: the
+   same text again is the same outline); its index, or negative. */
+static int add_outline(amph_console *c, amph_sweep_def *def, const amph_param *p, const char *text, amph_err *err) {
+    amph_spec *scratch = malloc(sizeof *scratch);
+    if (!scratch) return amph_errf(err, "%s: out of memory", p->name);
+    amph_spec_default(scratch);
+    int rc = amph_console_load_foot_file(c, p, text, scratch, err);
+    const int foot = amph_param_foot_of(p) < 0 ? AMPH_FOOT_FRONT : amph_param_foot_of(p);
+    const char *kept = scratch->foot_file[foot]; /* the full path, or the inline text */
+    if (rc == 0 && !amph_console_inline_outline(kept) && strchr(kept, ','))
+        rc = amph_errf(err, "%s: the outline file '%s' has a comma in its path, which a sweep's list cannot hold "
+                            "(link it from a name without one)", p->name, kept);
+    int k = 0;
+    while (rc == 0 && k < def->noutlines && strcmp(def->outline[k].text, kept) != 0) k++;
+    if (rc == 0 && k == def->noutlines) {
+        if (k == AMPH_SWEEP_MAX_OUTLINES)
+            rc = amph_errf(err, "%s: a sweep takes %d outlines (.foot files and outlines written inline) at most",
+                           p->name, AMPH_SWEEP_MAX_OUTLINES);
+        else {
+            def->outline[k].o = scratch->foot_outline[foot];
+            snprintf(def->outline[k].text, sizeof def->outline[k].text, "%s", kept);
+            def->noutlines++;
+        }
+    }
+    free(scratch);
+    return rc == 0 ? k : -1;
+}
+
+/* One value of ax's list from text (blanks trimmed, not empty), as `set`
+   parses it. */
+static int add_value(amph_console *c, amph_sweep_def *def, amph_sweep_axis *ax, const char *text, amph_err *err) {
+    const amph_param *p = ax->param;
+    if (ax->nlist == AMPH_SWEEP_MAX_LIST) return amph_errf(err, "a list holds %d values at most", AMPH_SWEEP_MAX_LIST);
+    double v;
+    if (is_shape_row(p) && amph_param_choice(p, text) == AMPH_SHAPE_FILE)
+        return amph_errf(err, "%s: give the outline's .foot file instead of 'file'", p->name);
+    if (is_shape_row(p) && amph_param_choice(p, text) < 0) {
+        int k = add_outline(c, def, p, text, err);
+        if (k < 0) return -1;
+        v = -1.0 - k;
+    } else if (amph_console_parse_value(p, text, &v, err) != 0) {
+        return -1;
+    }
+    ax->list[ax->nlist++] = v;
+    return 0;
+}
+
+/* The values of one word of a list (its final comma taken off): an outline
+   written inline is one value on a shape row; any other word is cut at its
+   commas. */
+static int add_word(amph_console *c, amph_sweep_def *def, amph_sweep_axis *ax, const char *word, size_t n,
+                    amph_err *err) {
+    char one[AMPH_FOOT_FILE_MAX];
+    if (n >= sizeof one) return amph_errf(err, "%s: a value of %zu characters is longer than any it takes", ax->param->name, n);
+    trimmed(word, n, one, sizeof one);
+    if (is_shape_row(ax->param) && amph_console_inline_outline(one)) return add_value(c, def, ax, one, err);
+    for (const char *q = word, *end = word + n; q < end;) {
+        const char *comma = memchr(q, ',', (size_t)(end - q));
+        const char *stop = comma ? comma : end;
+        trimmed(q, (size_t)(stop - q), one, sizeof one);
+        if (one[0] && add_value(c, def, ax, one, err) != 0) return -1;
+        q = comma ? comma + 1 : end;
+    }
+    return 0;
+}
+
+/* 1 when word ends in a comma (blanks after it aside): the list goes on in
+   the next word. *n gets its length without that comma. */
+static int continues(const char *word, size_t *n) {
+    size_t len = strlen(word);
+    while (len > 0 && (word[len - 1] == ' ' || word[len - 1] == '\t')) len--;
+    *n = len;
+    if (len == 0 || word[len - 1] != ',') return 0;
+    *n = len - 1;
+    return 1;
+}
+
+int amph_sweep_parse_list(amph_console *c, amph_sweep_def *def, amph_sweep_axis *ax, int argc, char **argv, int *i,
+                          amph_err *err) {
+    const amph_param *p = ax->param;
+    ax->nlist = 0;
+    for (;;) {
+        if (*i >= argc) return amph_errf(err, "%s needs a list of values V1,V2,...", p->name);
+        size_t n;
+        const int more = continues(argv[*i], &n);
+        if (add_word(c, def, ax, argv[*i], n, err) != 0) return -1;
+        (*i)++;
+        if (!more) break;
+        if (*i >= argc || is_option(argv[*i]) || amph_param_find(argv[*i]) || amph_console_param_find(c, argv[*i]))
+            return amph_errf(err, "%s: the list ends with a comma (nothing after '%s')", p->name, argv[*i - 1]);
+    }
+    if (ax->nlist == 0) return amph_errf(err, "%s: an empty list", p->name);
+    return 0;
+}
+
+int amph_sweep_names_files(amph_console *c, int argc, char **argv) {
+    char one[AMPH_FOOT_FILE_MAX];
+    const amph_param *p = NULL;
+    for (int i = 1; i < argc; i++) {
+        const amph_param *q = amph_param_find(argv[i]);
+        if (q || is_option(argv[i])) {
+            p = q && is_shape_row(q) ? q : NULL;
+            continue;
+        }
+        if (!p) continue;
+        /* a word after a shape row, up to the next row or option: any part
+           of it that is no choice and no outline written inline is a file */
+        size_t n = strlen(argv[i]);
+        if (n >= sizeof one) return 1;
+        trimmed(argv[i], n, one, sizeof one);
+        if (amph_console_inline_outline(one)) continue;
+        for (char *save = NULL, *tok = strtok_r(one, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+            char part[AMPH_FOOT_FILE_MAX];
+            trimmed(tok, strlen(tok), part, sizeof part);
+            if (part[0] && amph_param_choice(p, part) < 0) return 1;
+        }
+    }
+    (void)c;
+    return 0;
 }
 
 int amph_sweep_axes(const amph_sweep_def *def, amph_sweep_axis *axes, size_t *total, amph_err *err) {
@@ -72,6 +243,11 @@ int amph_sweep_axes(const amph_sweep_def *def, amph_sweep_axis *axes, size_t *to
             if (axes[a].nlist > AMPH_SWEEP_MAX_LIST)
                 return amph_errf(err, "a list holds %d values at most", AMPH_SWEEP_MAX_LIST);
             k = (size_t)axes[a].nlist;
+            for (int v = 0; v < axes[a].nlist; v++)
+                if (is_shape_row(axes[a].param) && axes[a].list[v] < 0.0 &&
+                    !outline_of(axes[a].param, axes[a].list[v], def->outline, def->noutlines))
+                    return amph_errf(err, "%s: value %d names an outline the sweep does not hold", axes[a].param->name,
+                                     v + 1);
         } else if (amph_sweep_count(axes[a].from, axes[a].to, axes[a].step, &k, err) != 0) {
             return -1;
         }
@@ -91,8 +267,7 @@ static void point_values(const amph_sweep_axis *axes, int na, size_t g, double *
             x[a] = axes[a].list[g % k];
         } else {
             amph_sweep_count(axes[a].from, axes[a].to, axes[a].step, &k, NULL);
-            amph_sweep_def one = {.from = axes[a].from, .to = axes[a].to, .step = axes[a].step};
-            x[a] = amph_sweep_value(&one, g % k);
+            x[a] = range_at(axes[a].from, axes[a].to, axes[a].step, g % k);
         }
         g /= k;
     }
@@ -120,8 +295,10 @@ static int classify(const char *msg) {
     return AMPH_POINT_FAILED;
 }
 
+/* Point i's values into m (checked before the sweep started). */
 static void set_point(amph_spec *m, const amph_sweep_result *r, size_t i) {
-    for (int a = 0; a < r->naxes; a++) amph_param_set(m, r->param[a], r->x[i * (size_t)r->naxes + (size_t)a], NULL);
+    for (int a = 0; a < r->naxes; a++)
+        put_value(m, r->param[a], r->x[i * (size_t)r->naxes + (size_t)a], r->outline, r->noutlines, NULL);
 }
 
 void amph_sweep_describe_point(const amph_sweep_result *r, size_t i, char *buf, size_t n) {
@@ -129,9 +306,12 @@ void amph_sweep_describe_point(const amph_sweep_result *r, size_t i, char *buf, 
     buf[0] = '\0';
     for (int a = 0; a < r->naxes && len < n; a++) {
         const amph_param *p = r->param[a];
-        char v[64];
-        amph_param_format_number(p, r->x[i * (size_t)r->naxes + (size_t)a], v, sizeof v);
-        if (p->kind == AMPH_REAL) snprintf(v, sizeof v, "%.9g", r->x[i * (size_t)r->naxes + (size_t)a]);
+        const double x = r->x[i * (size_t)r->naxes + (size_t)a];
+        const amph_sweep_outline *o = outline_of(p, x, r->outline, r->noutlines);
+        char v[320];
+        amph_param_format_number(p, x, v, sizeof v);
+        if (p->kind == AMPH_REAL) snprintf(v, sizeof v, "%.9g", x);
+        if (o) snprintf(v, sizeof v, amph_console_inline_outline(o->text) ? "\"%.300s\"" : "%.300s", o->text);
         int dimless = strcmp(p->unit, "-") == 0;
         int w = snprintf(buf + len, n - len, "%s%s = %s%s%s", a ? ", " : "", p->name, v, dimless ? "" : " ",
                          dimless ? "" : p->unit);
@@ -216,7 +396,10 @@ int amph_sweep_run(const amph_spec *base, const amph_sweep_def *def, amph_sweep_
     out->m = calloc(n, sizeof *out->m);
     out->status = calloc(n, sizeof *out->status);
     out->why = calloc(n, sizeof *out->why);
-    if (!out->x || !out->m || !out->status || !out->why) {
+    out->noutlines = def->noutlines;
+    out->outline = def->noutlines > 0 ? malloc((size_t)def->noutlines * sizeof *out->outline) : NULL;
+    if (out->outline) memcpy(out->outline, def->outline, (size_t)def->noutlines * sizeof *out->outline);
+    if (!out->x || !out->m || !out->status || !out->why || (def->noutlines > 0 && !out->outline)) {
         amph_sweep_result_free(out);
         return amph_errf(err, "out of memory for %zu points", n);
     }
@@ -233,7 +416,7 @@ int amph_sweep_run(const amph_spec *base, const amph_sweep_def *def, amph_sweep_
         amph_err e = {{0}};
         int bad = 0;
         for (int a = 0; a < na && !bad; a++)
-            bad = amph_param_set(&m, axes[a].param, out->x[i * (size_t)na + (size_t)a], &e) != 0;
+            bad = put_value(&m, axes[a].param, out->x[i * (size_t)na + (size_t)a], def->outline, def->noutlines, &e) != 0;
         if (bad || amph_spec_check(&m, &e) != 0) {
             amph_sweep_describe_point(out, i, what, sizeof what);
             amph_errf(err, "%s: %s", what, e.msg);
@@ -260,8 +443,8 @@ int amph_sweep_run(const amph_spec *base, const amph_sweep_def *def, amph_sweep_
         point_values(axes, na, 0, xa);
         point_values(axes, na, (ka - 1) * stride, xb);
         for (int b = 0; b < na; b++) {
-            amph_param_set(&lo, axes[b].param, xa[b], NULL);
-            amph_param_set(&hi, axes[b].param, xb[b], NULL);
+            put_value(&lo, axes[b].param, xa[b], def->outline, def->noutlines, NULL);
+            put_value(&hi, axes[b].param, xb[b], def->outline, def->noutlines, NULL);
         }
         amph_model ca, cb;
         if (amph_compile(&lo, &ca, NULL) == 0 && amph_compile(&hi, &cb, NULL) == 0 &&
@@ -322,6 +505,7 @@ int amph_sweep_run(const amph_spec *base, const amph_sweep_def *def, amph_sweep_
 }
 
 void amph_sweep_result_free(amph_sweep_result *r) {
+    free(r->outline);
     free(r->x);
     free(r->m);
     free(r->status);
@@ -343,6 +527,25 @@ static int put_num(char *buf, size_t cap, size_t *len, double v, char sep) {
     return 0;
 }
 
+/// Appends a swept value's cell and a comma: a number, or an outline's text
+/// in double quotes (a quote in it doubled).
+static int put_key(char *buf, size_t cap, size_t *len, const amph_sweep_result *r, int a, double x) {
+    const amph_sweep_outline *o = outline_of(r->param[a], x, r->outline, r->noutlines);
+    if (!o) return put_num(buf, cap, len, x, ',');
+    if (*len + 1 >= cap) return -1;
+    buf[(*len)++] = '"';
+    for (const char *q = o->text; *q; q++) {
+        if (*len + 3 >= cap) return -1;
+        if (*q == '"') buf[(*len)++] = '"';
+        buf[(*len)++] = *q;
+    }
+    if (*len + 2 >= cap) return -1;
+    buf[(*len)++] = '"';
+    buf[(*len)++] = ',';
+    buf[*len] = '\0';
+    return 0;
+}
+
 /// The metric table's rows that are CSV columns, in order; returns the count.
 static size_t csv_columns(const amph_metric_def **cols, size_t cap) {
     size_t n = 0;
@@ -352,7 +555,8 @@ static size_t csv_columns(const amph_metric_def **cols, size_t cap) {
 }
 
 int amph_sweep_write_csv(const amph_sweep_result *r, const char *comment, const amph_sink *out) {
-    char line[2048];
+    /* a row: its metrics, and each key an outline's text at most, quoted */
+    char line[2048 + AMPH_SWEEP_MAX_AXES * (2 * AMPH_FOOT_FILE_MAX + 3)];
     const amph_metric_def *cols[64];
     if (amph_metric_count() > 64) return -1; /* more metrics than this writer was made for */
     const size_t nc = csv_columns(cols, 64);
@@ -380,7 +584,7 @@ int amph_sweep_write_csv(const amph_sweep_result *r, const char *comment, const 
     for (size_t i = 0; i < r->n; i++) {
         len = 0;
         for (int a = 0; a < r->naxes; a++)
-            if (put_num(line, sizeof line, &len, r->x[i * (size_t)r->naxes + (size_t)a], ',') != 0) return -1;
+            if (put_key(line, sizeof line, &len, r, a, r->x[i * (size_t)r->naxes + (size_t)a]) != 0) return -1;
         for (size_t k = 0; k < nc; k++)
             if (put_num(line, sizeof line, &len, amph_metric_value(&r->m[i], cols[k]), ',') != 0) return -1;
         w = snprintf(line + len, sizeof line - len, "%s\n", amph_point_status_name(r->status[i]));
@@ -404,42 +608,85 @@ static int append(char *buf, size_t cap, size_t *len, const char *fmt, ...) {
     return 0;
 }
 
-int amph_sweep_provenance(const amph_spec *base, const amph_sweep_def *def, char *buf, size_t cap) {
-    size_t len = 0;
-    char v[64];
-    if (append(buf, cap, &len, "amphibox %s; reproduce: amphibox -c \"", amph_version()) != 0) return -1;
-    amph_spec d;
-    amph_spec_default(&d);
-    if (amph_spec_write_sets(base, &d, buf, cap, &len) != 0) return -1;
+/* One value of a list as the console reads it back: an outline by its
+   text (in the console's quotes where it holds a blank, a quote, a comma or
+   what ends a command), any other value exact. */
+static void list_value(const amph_sweep_def *def, const amph_param *p, double x, char *buf, size_t n) {
+    const amph_sweep_outline *o = outline_of(p, x, def->outline, def->noutlines);
+    if (!o) {
+        exact_value(p, x, buf, n);
+        return;
+    }
+    if (!strpbrk(o->text, " \t;#\"\\,")) {
+        snprintf(buf, n, "%s", o->text);
+        return;
+    }
+    size_t k = 0;
+    buf[k++] = '"';
+    for (const char *q = o->text; *q && k + 4 < n; q++) {
+        if (*q == '"' || *q == '\\') buf[k++] = '\\';
+        buf[k++] = *q;
+    }
+    buf[k++] = '"';
+    buf[k] = '\0';
+}
+
+/* The sweep's commands as console text into cmd: the sets that make base
+   from the defaults, then the sweep in canonical form. */
+static int sweep_commands(const amph_spec *base, const amph_sweep_def *def, char *cmd, size_t cap, size_t *len) {
+    char v[2 * AMPH_FOOT_FILE_MAX + 8];
+    amph_spec *d = malloc(sizeof *d);
+    if (!d) return -1;
+    amph_spec_default(d);
+    int rc = amph_spec_write_sets(base, d, cmd, cap, len);
+    free(d);
+    if (rc != 0) return -1;
     amph_sweep_axis axes[AMPH_SWEEP_MAX_AXES];
     size_t total;
     int na = amph_sweep_axes(def, axes, &total, NULL);
     if (na < 0) return -1;
-    if (append(buf, cap, &len, "sweep") != 0) return -1;
+    if (append(cmd, cap, len, "sweep") != 0) return -1;
     for (int a = 0; a < na; a++) {
-        if (append(buf, cap, &len, " %s ", axes[a].param->name) != 0) return -1;
+        if (append(cmd, cap, len, " %s ", axes[a].param->name) != 0) return -1;
         if (axes[a].nlist > 0) {
+            /* ", " between the values where one is an outline: a quoted one
+               is a word of its own */
+            int outlines = 0;
+            for (int k = 0; k < axes[a].nlist; k++)
+                outlines |= outline_of(axes[a].param, axes[a].list[k], def->outline, def->noutlines) != NULL;
             for (int k = 0; k < axes[a].nlist; k++) {
-                exact_value(axes[a].param, axes[a].list[k], v, sizeof v);
-                if (append(buf, cap, &len, "%s%s", k ? "," : "", v) != 0) return -1;
+                list_value(def, axes[a].param, axes[a].list[k], v, sizeof v);
+                if (append(cmd, cap, len, "%s%s", k ? (outlines ? ", " : ",") : "", v) != 0) return -1;
             }
         } else {
             char f[32], t[32], s[32];
-            snprintf(f, sizeof f, "%.17g", axes[a].from);
-            snprintf(t, sizeof t, "%.17g", axes[a].to);
-            snprintf(s, sizeof s, "%.17g", axes[a].step);
             exact_value(axes[a].param, axes[a].from, f, sizeof f);
             exact_value(axes[a].param, axes[a].to, t, sizeof t);
             amph_param ps = *axes[a].param;
             ps.kind = AMPH_REAL; /* a step is a number even for an int */
             exact_value(&ps, axes[a].step, s, sizeof s);
-            if (append(buf, cap, &len, "%s %s %s", f, t, s) != 0) return -1;
+            if (append(cmd, cap, len, "%s %s %s", f, t, s) != 0) return -1;
         }
     }
     exact_value(&(amph_param){.kind = AMPH_REAL}, def->settle, v, sizeof v);
-    if (append(buf, cap, &len, " settle %s", v) != 0) return -1;
+    if (append(cmd, cap, len, " settle %s", v) != 0) return -1;
     exact_value(&(amph_param){.kind = AMPH_REAL}, def->measure, v, sizeof v);
-    if (append(buf, cap, &len, " measure %s\"", v) != 0) return -1;
+    return append(cmd, cap, len, " measure %s", v);
+}
+
+int amph_sweep_provenance(const amph_spec *base, const amph_sweep_def *def, char *buf, size_t cap) {
+    size_t len = 0, n = 0;
+    if (append(buf, cap, &len, "amphibox %s; reproduce: amphibox -c \"", amph_version()) != 0) return -1;
+    char *cmd = malloc(cap);
+    if (!cmd) return -1;
+    int rc = sweep_commands(base, def, cmd, cap, &n);
+    /* inside the shell's double quotes: each " and \ escaped */
+    for (size_t k = 0; rc == 0 && k < n; k++) {
+        if ((cmd[k] == '"' || cmd[k] == '\\') && append(buf, cap, &len, "\\") != 0) rc = -1;
+        if (rc == 0 && append(buf, cap, &len, "%c", cmd[k]) != 0) rc = -1;
+    }
+    free(cmd);
+    if (rc != 0 || append(buf, cap, &len, "\"") != 0) return -1;
     if (def->shard_n && append(buf, cap, &len, "; shard %d/%d", def->shard_k, def->shard_n) != 0) return -1;
     return 0;
 }

@@ -36,14 +36,28 @@ typedef int (*amph_sweep_estimate_fn)(void *ctx, double first_s, size_t n, int t
 /// Most parameters one sweep varies together (a grid), and most values of a list.
 #define AMPH_SWEEP_MAX_AXES 4
 #define AMPH_SWEEP_MAX_LIST 256
+/// Most outlines (`.foot` files and outlines written inline) the shape rows
+/// of one sweep take, all their lists together (the same one named twice
+/// counts once).
+#define AMPH_SWEEP_MAX_OUTLINES 16
 
 /// One swept parameter: a range (nlist 0) or a list of values.
 typedef struct amph_sweep_axis {
     const amph_param *param;
     double from, to, step;   ///< SI: from + i*step up to `to`
     int nlist;               ///< > 0: the values are list[0..nlist), in that order
+    /// SI; on a shape row (foot.shape, foot.front.shape, foot.hind.shape) a
+    /// built-in outline's index in its choices, or -1 - k for the sweep's
+    /// outline k (amph_sweep_def.outline)
     double list[AMPH_SWEEP_MAX_LIST];
 } amph_sweep_axis;
+
+/// An outline a shape row is swept over, from a `.foot` file or written
+/// inline, as `set NAME TEXT` would give the row.
+typedef struct amph_sweep_outline {
+    amph_outline o;                ///< m, foot frame, checked
+    char text[AMPH_FOOT_FILE_MAX]; ///< what `set` keeps: the file's full path, or the outline as written ("x y, ...", mm)
+} amph_sweep_outline;
 
 /// What to sweep. Make one with amph_sweep_default_def().
 typedef struct amph_sweep_def {
@@ -55,6 +69,10 @@ typedef struct amph_sweep_def {
     /// first axis slowest.
     int naxes;
     amph_sweep_axis axis[AMPH_SWEEP_MAX_AXES];
+    /// The outlines the shape rows' lists name (amph_sweep_parse_list puts
+    /// them here): a list value -1 - k is outline[k].
+    int noutlines;
+    amph_sweep_outline outline[AMPH_SWEEP_MAX_OUTLINES];
     /// 1 <= shard_k <= shard_n: only the points i with i % shard_n ==
     /// shard_k - 1 (interleaved, so shards take about as long); 0: all.
     int shard_k, shard_n;
@@ -86,8 +104,30 @@ int amph_sweep_count(double from, double to, double step, size_t *n, amph_err *e
 double amph_sweep_value(const amph_sweep_def *def, size_t i);
 
 /// The axes of def (its one-parameter form as one axis) into axes; their
-/// count, or negative with a message (no parameter, a bad range).
+/// count, or negative with a message (no parameter, a bad range, an
+/// outline value that def does not hold).
 int amph_sweep_axes(const amph_sweep_def *def, amph_sweep_axis *axes, size_t *total, amph_err *err);
+
+struct amph_console;
+/// Parses the values of the list axis ax (its param set) from the sweep
+/// command's words argv[*i..argc) into ax->list, and moves *i past them. A
+/// list is one word "V1,V2,..." or several, each but the last ending in a
+/// comma ("V1, V2, V3"); values are parsed as `set` parses them (units,
+/// choice names), empty ones skipped. On a shape row a value is a built-in
+/// outline's name, a `.foot` file (a relative path taken as `set` takes it:
+/// from the script that names it, else from here) or an outline written
+/// inline, "x y, x y, ..." in mm, which is one value: quote it so that it
+/// stays one word (`sweep foot.shape d, feet/a.foot, "0 -10, 7 0, 0 10"`).
+/// Outlines are read and checked now, into def->outline. 0 or negative
+/// with a message that names the row.
+int amph_sweep_parse_list(struct amph_console *c, amph_sweep_def *def, amph_sweep_axis *ax, int argc, char **argv,
+                          int *i, amph_err *err);
+
+/// 1 when the words of a `sweep` command (argv[0] "sweep") name a `.foot`
+/// file as a value of a shape row, so that the command reads a file by
+/// its name (erring on the side of 1); else 0. For guards that let a
+/// command read no file (live mode's page).
+int amph_sweep_names_files(struct amph_console *c, int argc, char **argv);
 
 /// A point's outcome.
 typedef enum amph_point_status {
@@ -111,7 +151,9 @@ typedef struct amph_sweep_result {
     size_t total;      ///< points of the whole sweep
     int naxes;
     const amph_param *param[AMPH_SWEEP_MAX_AXES];
-    double *x;         ///< n * naxes values, SI
+    double *x;         ///< n * naxes values, SI (a shape row's -1 - k: outline[k])
+    int noutlines;
+    amph_sweep_outline *outline; ///< the sweep's outlines (a copy of its def's)
     amph_metrics *m;   ///< n metrics
     int *status;       ///< n amph_point_status
     char (*why)[160];  ///< n messages ("" when ok)
@@ -144,15 +186,23 @@ void amph_sweep_result_free(amph_sweep_result *r);
 /// table row marked in_csv (speed[m/s],speed[BL/s],pitch_min[deg],
 /// pitch_max[deg],omega_mean[rad/s],power[W],cot[-],phase_fy[deg]) and
 /// `status`, then one row per point with %.9g values (NaN as `nan`) and its
-/// status word. Fails when a write fails.
+/// status word. A shape row's cell is, as every choice row's, the index of
+/// its built-in outline in the row's choices (0: d), or, for an outline
+/// from a `.foot` file or written inline, what `set` takes for it: the
+/// file's full path or the outline as written, in double quotes (a quote
+/// in it doubled, as RFC 4180 has it), so that a number is always a
+/// built-in outline and a quoted cell never one. Fails when a write fails.
 int amph_sweep_write_csv(const amph_sweep_result *r, const char *comment, const amph_sink *out);
 
 /// The provenance of a sweep of def from base: "amphibox VERSION;
 /// reproduce: amphibox -c "set NAME VALUE; ...; sweep ..."" with every
 /// physics parameter that differs from its default (values exact) and the
 /// sweep in canonical form (settle and measure written out, no out or
-/// threads); a shard's ends with "; shard K/N". Into buf (cap bytes); 0, or
-/// negative when it does not fit.
+/// threads; a list holding an outline written with ", " between its
+/// values, a file by its full path, an outline written inline in the
+/// console's quotes); the commands' " and \ escaped by a backslash, as a
+/// shell's double quotes want them; a shard's ends with "; shard K/N".
+/// Into buf (cap bytes); 0, or negative when it does not fit.
 int amph_sweep_provenance(const amph_spec *base, const amph_sweep_def *def, char *buf, size_t cap);
 
 #ifdef __cplusplus

@@ -157,10 +157,13 @@ static int cmd_sweep(amph_console *c, int argc, char **argv, amph_err *err) {
         return amph_errf(err, "%zu points of %g s are %g s of simulation, more than this console's limit of %g s",
                          n, def.settle + def.measure, sim_s, limit);
 
-    if (out_path && !strcmp(out_path, "-")) out_path = NULL; /* out -: standard output, as without out */
+    /* no out: the console's data stream, unless outputs are redirected (a
+       record replayed), where it is the sweep's one output */
+    if (!out_path && amph_console_redirecting(c)) out_path = "-";
     char where[4096];
     if (out_path && amph_console_output_path(c, out_path, where, sizeof where, err) != 0) return -1;
     if (out_path) out_path = where;
+    if (out_path && !strcmp(out_path, "-")) out_path = NULL; /* out -: standard output, as without out */
     if (out_path && amph_output_check_extension(out_path, ".csv", "a sweep is written as CSV", err) != 0) return -1;
     char prov[8192];
     if (amph_sweep_provenance(amph_console_spec(c), &def, prov, sizeof prov) != 0)
@@ -203,7 +206,7 @@ static int cmd_sweep(amph_console *c, int argc, char **argv, amph_err *err) {
         }
     } else {
         /* every byte checked: a failed write or flush is an error, not a short CSV */
-        amph_sink out = amph_stdio_sink(amph_console_out(c));
+        amph_sink out = amph_stdio_sink(amph_console_data_out(c));
         errno = 0;
         if (amph_sweep_write_csv(&res, prov, &out) != 0)
             rc = amph_errf(err, "cannot write standard output: %s", strerror(errno ? errno : EIO));

@@ -213,7 +213,7 @@ static int trace_start(amph_console *c, const char *path, double rate, const cha
     if (amph_output_check_extension(path, ".csv", "a trace is written as CSV", err) != 0) return -1;
     if (strlen(path) >= sizeof tr->path) return amph_errf(err, "the path is too long");
     if (!strcmp(path, "-")) {
-        tr->sink = amph_stdio_sink(amph_console_out(c));
+        tr->sink = amph_stdio_sink(amph_console_data_out(c));
     } else if (amph_file_sink_open(&tr->sink, path, err) != 0) {
         return -1;
     }

@@ -149,27 +149,63 @@ static int stream_finish(file_sink *s, int ok, amph_err *err) {
     return r;
 }
 
-/* Gives the temporary the replaced file's mode (and owner, where allowed). */
-static void keep_mode(file_sink *s) {
-    struct stat old, mine;
-    if (stat(s->target, &old) != 0 || !S_ISREG(old.st_mode)) return; /* a new file: the umask's mode */
-    int fd = fileno(s->f);
-    if (fstat(fd, &mine) == 0 && (mine.st_uid != old.st_uid || mine.st_gid != old.st_gid))
-        if (fchown(fd, old.st_uid, old.st_gid) != 0) { /* not root: the file becomes ours */ }
-    if (fchmod(fd, old.st_mode & 07777) != 0 && !s->err_no) s->err_no = errno;
+/* 0 when the existing file st (at path) may be replaced: its owner may
+   write it (the mode's owner write bit: root may write a file of mode 0444,
+   but a file so marked is not meant to change, so it is not replaced by
+   root either) and so may we (access W_OK: a file of another user's that
+   we may not write is not ours to replace, though its folder is). Else -1
+   with "cannot write 'PATH': ...". */
+static int replaceable(const char *path, const char *target, const struct stat *st, amph_err *err) {
+    if (!(st->st_mode & S_IWUSR))
+        return amph_errf(err, "cannot write '%s': it is read-only (mode %04o), so it is not replaced", path,
+                         (unsigned)(st->st_mode & 07777));
+    if (access(target, W_OK) != 0 && errno != EROFS)
+        return amph_errf(err, "cannot write '%s': %s (mode %04o, owner %ld), so it is not replaced", path,
+                         strerror(errno), (unsigned)(st->st_mode & 07777), (long)st->st_uid);
+    return 0;
+}
+
+/* Gives the file open as fd the mode of the file old it replaces, and its
+   owner and group where we may: root gives both, any user a group of their
+   own; otherwise the new file is ours (only root gives a file away). The
+   mode is given while the file is still empty, so that what is written to
+   a private file is never readable by more than the file was. */
+static int keep_mode(int fd, const struct stat *old) {
+    struct stat mine;
+    if (fstat(fd, &mine) == 0 && (mine.st_uid != old->st_uid || mine.st_gid != old->st_gid))
+        if (fchown(fd, old->st_uid, old->st_gid) != 0 && mine.st_gid != old->st_gid)
+            if (fchown(fd, (uid_t)-1, old->st_gid) != 0) { /* not one of our groups: the group stays ours */ }
+    /* after the owner: a change of owner clears the set-user-ID bit */
+    return fchmod(fd, old->st_mode & 07777);
+}
+
+/* Before the rename: the file it replaces, if one has appeared or changed
+   since the sink opened, must still be replaceable, and the new file takes
+   its mode and owner as they are now. */
+static int recheck_target(file_sink *s, amph_err *err) {
+    struct stat old;
+    if (stat(s->target, &old) != 0 || !S_ISREG(old.st_mode)) return 0; /* gone, or never there */
+    if (replaceable(s->path, s->target, &old, err) != 0) return -1;
+    if (keep_mode(fileno(s->f), &old) != 0)
+        return amph_errf(err, "cannot write '%s': cannot give the new file mode %04o: %s", s->path,
+                         (unsigned)(old.st_mode & 07777), strerror(errno));
+    return 0;
 }
 
 static int fs_finish(void *ctx, int ok, amph_err *err) {
     file_sink *s = ctx;
     if (s->stream) return stream_finish(s, ok, err);
     int r = 0;
-    if (ok) keep_mode(s);
     if (ok && s->err_no) {
         r = amph_errf(err, "writing '%s': %s", s->path, strerror(s->err_no));
         ok = 0;
     }
     if (ok && (fflush(s->f) != 0 || fsync(fileno(s->f)) != 0)) {
         r = amph_errf(err, "writing '%s': %s", s->path, strerror(errno));
+        ok = 0;
+    }
+    if (ok && recheck_target(s, err) != 0) {
+        r = -1;
         ok = 0;
     }
     // fclose reports late write errors (a full disk on a network file system).
@@ -302,7 +338,12 @@ int amph_file_sink_open(amph_sink *out, const char *path, amph_err *err) {
         }
         return open_stream(out, path, f, 1, err);
     }
-    /* a regular file or a new one, through its symlinks: replaced atomically */
+    /* a regular file or a new one, through its symlinks: replaced atomically,
+       unless it is one that is not to be replaced */
+    if (exists && replaceable(path, target, &st, err) != 0) {
+        free(target);
+        return -1;
+    }
     size_t len = strlen(target);
     const char *slash = strrchr(target, '/');
     size_t dirlen = slash ? (size_t)(slash - target) + 1 : 0; // keeps the '/'
@@ -349,6 +390,14 @@ int amph_file_sink_open(amph_sink *out, const char *path, amph_err *err) {
         return amph_errf(err, "cannot write '%s': %s", path, strerror(e));
     }
     s->slot = temp_register(s->temp, s->made);
+    if (exists && keep_mode(fd, &st) != 0) {
+        int e = errno;
+        close(fd);
+        unlink(s->temp);
+        fs_free(s);
+        return amph_errf(err, "cannot write '%s': cannot give the new file mode %04o: %s", path,
+                         (unsigned)(st.st_mode & 07777), strerror(e));
+    }
     s->f = fdopen(fd, "wb");
     if (!s->f) {
         int e = errno;

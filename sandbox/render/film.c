@@ -31,6 +31,7 @@ struct amph_film {
     char path[4096];         /* the open clip's */
     char preset[16];         /* x264 preset of the clip recording */
     size_t mark;             /* the console's record where the clip began */
+    char start[4200];        /* the command that began it, as console text */
     char caption[AMPH_FILM_CAPTION_MAX + 1]; /* shown on the frames that follow ("" none) */
     amph_film_tap_fn tap;    /* sees each frame, may be NULL */
     void *tap_ctx;
@@ -219,7 +220,11 @@ int amph_film_start(amph_film *f, const amph_view *m, const char *path, amph_err
     return 0;
 }
 
-void amph_film_set_mark(amph_film *f, size_t mark) { f->mark = mark; }
+void amph_film_set_mark(amph_film *f, size_t mark, const char *start) {
+    f->mark = mark;
+    snprintf(f->start, sizeof f->start, "%s", start);
+}
+const char *amph_film_start_text(const amph_film *f) { return f->start; }
 size_t amph_film_mark(const amph_film *f) { return f->mark; }
 
 void amph_film_set_comment(amph_film *f, const char *text) {

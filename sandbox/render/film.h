@@ -63,8 +63,10 @@ int amph_film_start(amph_film *f, const amph_view *v, const char *path, amph_err
 int amph_film_stop(amph_film *f, amph_err *err);
 /// Where the console's record stood when the clip began (kept for its
 /// provenance), and the clip's comment tag (set before amph_film_stop).
-void amph_film_set_mark(amph_film *f, size_t mark);
+void amph_film_set_mark(amph_film *f, size_t mark, const char *start);
 size_t amph_film_mark(const amph_film *f);
+/// The console text that began the clip ("record start FILE; "), as set with its mark.
+const char *amph_film_start_text(const amph_film *f);
 void amph_film_set_comment(amph_film *f, const char *text);
 /// Drops the clip being recorded, leaving no file.
 void amph_film_abort(amph_film *f);

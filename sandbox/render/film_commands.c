@@ -23,16 +23,17 @@ static int output_path(amph_console *c, char **path, char *buf, size_t cap, amph
 }
 
 static int cmd_snapshot(amph_console *c, int argc, char **argv, amph_err *err) {
+    /* the PNG says how to make it again: the command as it was given */
+    char then[4200];
+    if (amph_console_command_text(argc, argv, then, sizeof then) != 0) then[0] = '\0';
     char where[4096];
     if (output_path(c, &argv[1], where, sizeof where, err) != 0) return -1;
     if (amph_output_check_extension(argv[1], ".png", "a snapshot is written as a PNG image", err) != 0) return -1;
     amph_sim *s = amph_console_world(c, err);
     if (!s) return -1;
     int w, h;
-    /* the PNG says how to make it again */
-    char prov[12288], then[4200];
-    snprintf(then, sizeof then, "snapshot %s", argv[1]);
-    if (amph_console_provenance(c, then, prov, sizeof prov) == 0) amph_png_set_comment(prov);
+    char prov[12288];
+    if (then[0] && amph_console_provenance(c, then, prov, sizeof prov) == 0) amph_png_set_comment(prov);
     int rc = amph_film_snapshot(film_of(c), s, amph_console_view(c), argv[1], &w, &h, err);
     amph_png_set_comment(NULL);
     if (rc != 0) return -1;
@@ -43,20 +44,26 @@ static int cmd_snapshot(amph_console *c, int argc, char **argv, amph_err *err) {
 }
 
 static int record_start(amph_console *c, char *path, amph_err *err) {
+    char *words[3] = {"record", "start", path};
+    char start[4200];
+    if (amph_console_command_text(3, words, start, sizeof start - 2) != 0) start[0] = '\0';
+    else strcat(start, "; ");
     char where[4096];
     if (output_path(c, &path, where, sizeof where, err) != 0) return -1;
     if (amph_output_check_extension(path, ".mp4", "a clip is written as an H.264 MP4 video", err) != 0) return -1;
+    /* the mark first: it builds the world if there is none, which the clip's
+       first frame shows */
+    const size_t mark = amph_console_recipe_mark(c);
     if (amph_film_start(film_of(c), amph_console_view(c), path, err) != 0) return -1;
-    amph_film_set_mark(film_of(c), amph_console_recipe_mark(c));
+    amph_film_set_mark(film_of(c), mark, start); /* `record start FILE; ` as given */
     return 0;
 }
 
 /* The clip's provenance tag: the console's record with `record start FILE;`
    where the clip began, then `record stop`. */
 static void tag_clip(amph_console *c, amph_film *f) {
-    char prov[12288], start[4200];
-    snprintf(start, sizeof start, "record start %s; ", amph_film_path(f));
-    if (amph_console_provenance_at(c, amph_film_mark(f), start, "record stop", prov, sizeof prov) == 0)
+    char prov[12288];
+    if (amph_console_provenance_at(c, amph_film_mark(f), amph_film_start_text(f), "record stop", prov, sizeof prov) == 0)
         amph_film_set_comment(f, prov);
 }
 
@@ -116,6 +123,22 @@ static int cmd_record(amph_console *c, int argc, char **argv, amph_err *err) {
     return amph_errf(err, "usage: record start FILE.mp4 | record stop | record FILE.mp4 SECONDS");
 }
 
+/* "caption \"TEXT\"; " (console text that sets the caption again), or
+   "caption; " for none. 0, or negative when it does not fit. */
+static int caption_text(const char *text, char *buf, size_t cap) {
+    char *words[2] = {"caption", (char *)text};
+    if (amph_console_command_text(text[0] ? 2 : 1, words, buf, cap - 2) != 0) return -1;
+    strcat(buf, "; ");
+    return 0;
+}
+
+/* A record that begins (a world built) sets the caption first, when there is one. */
+static int hook_record_state(void *ctx, char *buf, size_t cap) {
+    const amph_film *f = ctx;
+    const char *text = amph_film_caption(f);
+    return text[0] ? caption_text(text, buf, cap) : -1;
+}
+
 /* `caption TEXT...`: the words, joined by one blank, on the frames that
    follow; no words clear it. */
 static int cmd_caption(amph_console *c, int argc, char **argv, amph_err *err) {
@@ -131,25 +154,36 @@ static int cmd_caption(amph_console *c, int argc, char **argv, amph_err *err) {
         n += len;
     }
     text[n] = '\0';
-    return amph_film_set_caption(film_of(c), text, err);
+    if (amph_film_set_caption(film_of(c), text, err) != 0) return -1;
+    /* the records of what follows hold it */
+    char rec[2 * AMPH_FILM_CAPTION_MAX + 16];
+    if (caption_text(text, rec, sizeof rec) == 0) amph_console_record_text(c, rec);
+    return 0;
 }
 
 /* ---------------------------------------------------------------- side by side */
 
+/// How a case is written, for the messages that refuse one.
+#define CASE_EXAMPLE "\"LABEL: NAME VALUE; ...\", e.g. \"fast: motor.omega 40; foot.r1 8mm\""
+
 /* One case "LABEL: NAME VALUE; NAME VALUE ..." onto copies of the console's
-   spec and view. */
+   spec and view. The colon is what parts the label from the settings: a
+   case without one is refused, not taken whole as a label. */
 static int parse_case(amph_console *c, const char *text, amph_montage_case *out, amph_spec *m, amph_err *err) {
     const char *colon = strchr(text, ':');
-    size_t ll = colon ? (size_t)(colon - text) : strlen(text);
-    while (ll > 0 && text[ll - 1] == ' ') ll--;
-    if (ll == 0) return amph_errf(err, "case '%s' has no label (\"LABEL: NAME VALUE; ...\")", text);
+    if (!colon) return amph_errf(err, "case '%s' has no ':' after its label (a case is " CASE_EXAMPLE ")", text);
+    size_t ll = (size_t)(colon - text);
+    while (ll > 0 && (text[ll - 1] == ' ' || text[ll - 1] == '\t')) ll--;
+    if (ll == 0) return amph_errf(err, "case '%s' has no label (a case is " CASE_EXAMPLE ")", text);
     if (ll >= sizeof out->label) return amph_errf(err, "case label '%.*s' is longer than %zu bytes", (int)ll, text,
                                                   sizeof out->label - 1);
     snprintf(out->label, sizeof out->label, "%.*s", (int)ll, text);
     *m = *amph_console_spec(c);
     out->view = *amph_console_view(c);
     char list[1024];
-    snprintf(list, sizeof list, "%s", colon ? colon + 1 : "");
+    if (strlen(colon + 1) >= sizeof list)
+        return amph_errf(err, "case '%s': its settings are longer than %zu bytes", out->label, sizeof list - 1);
+    snprintf(list, sizeof list, "%s", colon + 1);
     for (char *save = NULL, *set = strtok_r(list, ";", &save); set; set = strtok_r(NULL, ";", &save)) {
         char *words[3] = {NULL, NULL, NULL};
         int nw = 0;
@@ -165,6 +199,9 @@ static int parse_case(amph_console *c, const char *text, amph_montage_case *out,
         const char *dot = strrchr(p->name, '.');
         const int shape = amph_console_param_is_physics(p) && p->kind == AMPH_ENUM && dot && !strcmp(dot, ".shape");
         amph_err e;
+        if (shape && amph_param_choice(p, words[1]) == AMPH_SHAPE_FILE)
+            return amph_errf(err, "case '%s': %s: give the outline's .foot file instead of 'file'", out->label,
+                             p->name);
         if (shape && amph_param_choice(p, words[1]) < 0) {
             if (amph_console_load_foot_file(c, p, words[1], m, &e) != 0)
                 return amph_errf(err, "case '%s': %s", out->label, e.msg);
@@ -288,6 +325,7 @@ int amph_film_register(amph_console *c, amph_err *err) {
         .step = amph_film_observe,
         .run_end = hook_run_end,
         .world_changed = hook_world_changed,
+        .record_state = hook_record_state,
         .finish = hook_finish,
         .destroy = hook_destroy,
     };

@@ -50,7 +50,7 @@ static void free_world(world *wd) {
 static int step_all(world *wd, int n, amph_err *err) {
     for (int i = 0; i < n; i++) {
         amph_err e;
-        if (amph_sim_step(wd[i].s, &wd[i].c->cm, &e) != 0)
+        if (amph_sim_step(wd[i].s, &e) != 0)
             return amph_errf(err, "case '%s': %s", wd[i].c->label, e.msg);
         amph_scene_history_push(wd[i].hist, wd[i].s);
     }
@@ -124,7 +124,7 @@ int amph_montage_record(const amph_montage_def *def, const amph_montage_case *ca
             goto done;
         }
         amph_err e;
-        if (!(w->s = amph_sim_create(&w->c->cm, &e)) || amph_sim_run(w->s, &w->c->cm, def->settle, NULL, &e) != 0) {
+        if (!(w->s = amph_sim_create(&w->c->cm, &e)) || amph_sim_run(w->s, def->settle, NULL, &e) != 0) {
             amph_errf(err, "case '%s': %s", w->c->label, e.msg);
             goto done;
         }

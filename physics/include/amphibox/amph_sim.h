@@ -82,22 +82,21 @@ AMPH_API void amph_sim_destroy(amph_sim *s);
 /// run yet. amph_sim_create calls it; calling it again does nothing.
 AMPH_API void amph_sim_global_init(void);
 
-/// Advances one step of cm->opt.dt under cm, which must come from a spec with
-/// the same build key as the world's (options, motor and water coefficients
-/// may differ: they act in this step). What amph_sim_model() reports, and the
-/// scene draws, is the world's own copy: hand a changed model to
-/// amph_sim_update as well, or step with amph_sim_model(s) itself (as the
-/// console does), so that the two agree. Never allocates. Fails (negative)
-/// on a model of another build, and when the state stops being finite or
-/// leaves the scene.
-AMPH_API int amph_sim_step(amph_sim *s, const amph_model *cm, amph_err *err);
+/// Advances one step of the world's own model's sim.dt, reading that model
+/// and nothing else (amph_sim_model; as MuJoCo's mj_step reads its mjModel):
+/// to change what may change between steps, hand a new model of the same
+/// build to amph_sim_update first. Never allocates. Fails (negative) when
+/// the state stops being finite or leaves the scene.
+AMPH_API int amph_sim_step(amph_sim *s, amph_err *err);
 
-/// The compiled model the world was built from (with the options, motor and
-/// water of the last amph_sim_update).
+/// The compiled model the world steps under: the one it was built from, or
+/// the last one handed to amph_sim_update.
 AMPH_API const amph_model *amph_sim_model(const amph_sim *s);
 
-/// Takes the options, motor and water coefficients of cm (of the same build)
-/// as the world's own, between two steps. Refuses a model of another build.
+/// Makes cm the world's model, whole, between two steps. cm must be of the
+/// world's build (the same build key: every row that shapes the world equal,
+/// so what differs is what the parameter table says may change between
+/// steps); a model of another build is refused. 0 or negative.
 AMPH_API int amph_sim_update(amph_sim *s, const amph_model *cm, amph_err *err);
 
 /// Reads the state after the last step.
@@ -143,15 +142,14 @@ AMPH_API void amph_trace_free(amph_trace *tr);
 /// one sample per step to tr when tr is not NULL (its memory is reserved
 /// first, so the loop itself does not allocate). An empty trace first gets a
 /// sample of the starting state, so it holds steps + 1 samples.
-AMPH_API int amph_sim_run(amph_sim *s, const amph_model *cm, double seconds, amph_trace *tr,
-                          amph_err *err);
+AMPH_API int amph_sim_run(amph_sim *s, double seconds, amph_trace *tr, amph_err *err);
 
 /// Called after every step of amph_sim_run_observed; a negative return stops
 /// the run with that error.
 typedef int (*amph_step_fn)(void *ctx, const amph_sim *s, amph_err *err);
 
 /// amph_sim_run, calling `observe(ctx, s, err)` after each step (to film it).
-AMPH_API int amph_sim_run_observed(amph_sim *s, const amph_model *cm, double seconds, amph_trace *tr,
+AMPH_API int amph_sim_run_observed(amph_sim *s, double seconds, amph_trace *tr,
                                    amph_step_fn observe, void *ctx, amph_err *err);
 
 /* ---------------------------------------------------------------- experiments */

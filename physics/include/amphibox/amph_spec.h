@@ -194,17 +194,21 @@ typedef struct amph_param {
     /// 0, or the offset of a second field the row sets to the same value
     /// (`foot.r1` sets foot[0].r1 and foot[1].r1; it reads the first)
     size_t offset2;
+    /// 1: no world reads it (the linear modes' stiffness and beam, the
+    /// metrics' settle time): changing it changes no run, only what
+    /// `modes` or `metrics` report; 0 for every other row
+    int no_world;
 } amph_param;
 
 /// Row makers for a table describing struct T (field f of T).
 #define AMPH_ROW_REAL(T, name, unit, f, def, lo, hi, rb, doc) \
-    {name, unit, AMPH_REAL, offsetof(T, f), def, lo, hi, rb, NULL, doc, 0}
-#define AMPH_ROW_INT(T, name, f, def, lo, hi, rb, doc) {name, "-", AMPH_INT, offsetof(T, f), def, lo, hi, rb, NULL, doc, 0}
+    {name, unit, AMPH_REAL, offsetof(T, f), def, lo, hi, rb, NULL, doc, 0, 0}
+#define AMPH_ROW_INT(T, name, f, def, lo, hi, rb, doc) {name, "-", AMPH_INT, offsetof(T, f), def, lo, hi, rb, NULL, doc, 0, 0}
 #define AMPH_ROW_INT_OF(T, name, f, def, lo, hi, values, rb, doc) \
-    {name, "-", AMPH_INT, offsetof(T, f), def, lo, hi, rb, values, doc, 0}
-#define AMPH_ROW_BOOL(T, name, f, def, rb, doc) {name, "-", AMPH_BOOL, offsetof(T, f), def, 0, 1, rb, NULL, doc, 0}
+    {name, "-", AMPH_INT, offsetof(T, f), def, lo, hi, rb, values, doc, 0, 0}
+#define AMPH_ROW_BOOL(T, name, f, def, rb, doc) {name, "-", AMPH_BOOL, offsetof(T, f), def, 0, 1, rb, NULL, doc, 0, 0}
 #define AMPH_ROW_ENUM(T, name, f, def, choices, nchoices, rb, doc) \
-    {name, "-", AMPH_ENUM, offsetof(T, f), def, 0, (nchoices) - 1, rb, choices, doc, 0}
+    {name, "-", AMPH_ENUM, offsetof(T, f), def, 0, (nchoices) - 1, rb, choices, doc, 0, 0}
 
 /// Number of rows in the table.
 AMPH_API size_t amph_param_count(void);
@@ -229,6 +233,10 @@ AMPH_API int amph_param_set(amph_spec *m, const amph_param *p, double v, amph_er
 AMPH_API int amph_param_choice(const amph_param *p, const char *word);
 /// Formats the value (enums by name, reals with %.6g) into buf.
 AMPH_API void amph_param_format(const amph_spec *m, const amph_param *p, char *buf, size_t n);
+/// When a change of row p acts, as a note for `help`, the manual and the
+/// docs: "rebuilds the world", "no world reads it: changes no run", or ""
+/// (taken over between two steps of a world).
+AMPH_API const char *amph_param_takes_effect(const amph_param *p);
 /// Formats the range as text ("[0, 1]", "speed|torque") into buf.
 AMPH_API void amph_param_format_range(const amph_param *p, char *buf, size_t n);
 

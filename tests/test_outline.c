@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "amph_outline.h"
+#include "amph_spec.h"
 #include "ensure.h"
 
 #define PI 3.14159265358979323846
@@ -368,4 +369,45 @@ AMPH_TEST(outline, convex_pieces_polygon) {
     amph_err e = {{0}};
     ENSURE(amph_outline_convex_pieces(&o, 1e-4, pc, 2, &e) < 0);
     ENSURE(strstr(e.msg, "needs 3 convex pieces, more than the 2 allowed"));
+}
+
+/* A saw: a flat back face 20 mm high and a front of n teeth 3 mm deep, each
+   tooth a concave corner: n = 20 teeth need 21 convex pieces, at least one
+   per tooth and the bar. Outline in m. */
+static void saw(amph_outline *o, int teeth) {
+    o->n = 0;
+    o->p[o->n][0] = 0.0, o->p[o->n++][1] = -0.010;
+    for (int k = 0; k < 2 * teeth; k++) {
+        o->p[o->n][0] = k % 2 == 0 ? 0.007 : 0.004;
+        o->p[o->n++][1] = -0.010 + 0.010 * (k + 1) / teeth;
+    }
+    o->p[o->n][0] = 0.0, o->p[o->n++][1] = 0.010;
+    for (int k = 0; k < o->n; k++) o->line[k] = k + 1;
+}
+
+AMPH_TEST(outline, collision_limit_is_told_at_set) {
+    /* A foot outline that needs more convex pieces than a world gives a foot
+       (AMPH_FOOT_MAX_PIECES, 16) is refused when it is set, with the count,
+       not later when a world is built; one with 8 teeth is taken. A convex
+       outline of many points collides as one 8-gon. */
+    amph_spec m;
+    amph_spec_default(&m);
+    amph_outline o;
+    amph_err e = {{0}};
+    saw(&o, 20);
+    ENSURE(amph_outline_check(&o, "saw.foot", &e) == 0);
+    ENSURE(amph_spec_set_foot_outline(&m, -1, &o, "saw.foot", &e) < 0);
+    ENSURE(strstr(e.msg, "saw.foot") && strstr(e.msg, "more than the 16 allowed"));
+    ENSURE(m.foot[0].shape != AMPH_SHAPE_FILE);
+    saw(&o, 6);
+    ENSURE(amph_spec_set_foot_outline(&m, -1, &o, "saw6.foot", &e) == 0);
+    amph_convex pc[AMPH_FOOT_MAX_PIECES];
+    const int n6 = amph_outline_collision_pieces(&o, pc, &e);
+    ENSURE(n6 >= 7 && n6 <= AMPH_FOOT_MAX_PIECES);
+    /* a spec changed behind set's back is refused by the check, as clearly */
+    saw(&m.foot_outline[1], 20);
+    ENSURE(amph_spec_check(&m, &e) < 0 && strstr(e.msg, "more than the 16 allowed"));
+    amph_outline circle = {.n = 64};
+    for (int i = 0; i < 64; i++) circle.p[i][0] = 0.005 * cos(2.0 * PI * i / 64), circle.p[i][1] = 0.005 * sin(2.0 * PI * i / 64);
+    ENSURE(amph_outline_collision_pieces(&circle, pc, &e) == 1 && pc[0].n == 8);
 }

@@ -414,9 +414,19 @@ int amph_spec_write_sets(const amph_spec *now, const amph_spec *from, char *out,
     return 0;
 }
 
+/* An outline a world can collide: at most AMPH_FOOT_MAX_PIECES convex pieces. */
+static int collidable(const amph_outline *o, const char *file, amph_err *err) {
+    amph_convex piece[AMPH_FOOT_MAX_PIECES];
+    amph_err e;
+    if (amph_outline_collision_pieces(o, piece, &e) > 0) return 0;
+    /* an outline written inline is named by its start */
+    return amph_errf(err, "%.48s%s: %s", file, strlen(file) > 48 ? "..." : "", e.msg);
+}
+
 int amph_spec_set_foot_outline(amph_spec *m, int foot, const amph_outline *o, const char *file, amph_err *err) {
     if (foot < -1 || foot > 1) return amph_errf(err, "model: foot %d is neither front (0) nor hind (1)", foot);
     if (amph_outline_check(o, file, err) != 0) return -1;
+    if (collidable(o, file, err) != 0) return -1;
     if (strlen(file) >= sizeof m->foot_file[0])
         return amph_errf(err, "model: the foot file's name is longer than %zu characters", sizeof m->foot_file[0] - 1);
     for (int i = 0; i < 2; i++) {
@@ -442,6 +452,8 @@ int amph_spec_check(const amph_spec *m, amph_err *err) {
     if (amph_param_check_all(m, k_params, NPARAMS, err) != 0) return -1;
     amph_robot_geom g;
     if (amph_robot_geometry(m, &g, err) != 0) return -1;
+    for (int i = 0; i < 2; i++)
+        if (m->foot[i].shape == AMPH_SHAPE_FILE && collidable(&m->foot_outline[i], m->foot_file[i], err) != 0) return -1;
     if (m->water_model != AMPH_WATER_NONE && m->g > 0.0) {
         /* both feet under water hold up at most rho sum(L_p A) */
         double held = 0.0;

@@ -41,11 +41,7 @@ static int foot_shape(const amph_spec *m, int i, double x, amph_foot_geom *f, am
     f->cy = pr.cy - m->L_v;
     f->I_c = fs->m * pr.J / pr.area;
     f->n_outline = o.n;
-    f->convex = 1;
-    for (int k = 0; k < o.n && f->convex; k++) {
-        const double *a = o.p[k], *b = o.p[(k + 1) % o.n], *c = o.p[(k + 2) % o.n];
-        f->convex = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]) >= 0.0;
-    }
+    f->convex = amph_outline_is_convex(&o);
     for (int k = 0; k < o.n; k++) {
         f->outline[k][0] = o.p[k][0];
         f->outline[k][1] = o.p[k][1] - m->L_v;

@@ -557,11 +557,10 @@ static void static_pose(const amph_model *cm, double *y0, double *phi) {
     }
 }
 
-/* Collision: the outline's convex pieces (Box2D 2.4 takes at most 8
-   vertices a polygon), from the outline simplified to 0.1 mm (Box2D's
-   polygon skin at this scale); a convex outline of more points is one
-   8-gon inscribed in it. The water models keep the fine outline. */
-static int add_foot_shape(amph_sim *s, int foot, int body, double dx, double friction) {
+/* Collision: the outline's convex pieces (amph_outline_collision_pieces:
+   Box2D 2.4 takes at most 8 vertices a polygon). The water models keep the
+   fine outline. */
+static int add_foot_shape(amph_sim *s, int foot, int body, double dx, double friction, amph_err *err) {
     const amph_foot_geom *g = &s->cm.geom.foot[foot];
     /* the outline in its foot's frame (the leg's end at the origin) */
     amph_outline o;
@@ -572,21 +571,8 @@ static int add_foot_shape(amph_sim *s, int foot, int body, double dx, double fri
         o.p[k][1] = g->outline[k][1] + Lv;
         o.line[k] = 0;
     }
-    amph_convex piece[AMPH_FOOT_PIECES];
-    int n;
-    if (g->convex && o.n > 8) {
-        /* a convex outline: one polygon of 8 of its points, evenly spread
-           along it (each piece is a fixture Box2D moves every step) */
-        n = 1;
-        piece[0].n = 8;
-        for (int k = 0; k < 8; k++) {
-            const int src = (int)lround((double)k * (double)(o.n - 1) / 7.0);
-            piece[0].p[k][0] = o.p[src][0];
-            piece[0].p[k][1] = o.p[src][1];
-        }
-    } else {
-        n = amph_outline_convex_pieces(&o, 1e-4, piece, AMPH_FOOT_PIECES, NULL);
-    }
+    amph_convex piece[AMPH_FOOT_MAX_PIECES];
+    const int n = amph_outline_collision_pieces(&o, piece, err);
     if (n <= 0) return -1;
     for (int k = 0; k < n; k++) {
         for (int j = 0; j < piece[k].n; j++) piece[k].p[j][0] += dx, piece[k].p[j][1] -= Lv;
@@ -594,7 +580,8 @@ static int add_foot_shape(amph_sim *s, int foot, int body, double dx, double fri
            foot_foam, not Box2D: the two share a group that never collides */
         int id = amph_bw_add_polygon(s->w, body, (const double(*)[2])piece[k].p, piece[k].n, friction,
                                      s->cm.grip.contact == AMPH_CONTACT_FOAM ? AMPH_GROUP_FOAM : -1);
-        if (id < 0) return -1;
+        if (id < 0) return amph_errf(err, "sim: Box2D refused a piece of the %s foot (thinner than its resolution)",
+                                     foot == AMPH_FRONT ? "front" : "hind");
         if (k == 0) s->foot_shape0[foot] = id;
     }
     s->foot_nshapes[foot] = n;
@@ -651,7 +638,7 @@ static int build_terrain(amph_sim *s) {
     return 0;
 }
 
-static int build_robot(amph_sim *s) {
+static int build_robot(amph_sim *s, amph_err *err) {
     const amph_model *cm = &s->cm;
     const amph_robot_geom *g = &cm->geom;
     const amph_frame *fr = &cm->frame;
@@ -674,7 +661,7 @@ static int build_robot(amph_sim *s) {
             s->foot_body[i] = s->top;
             s->foot_dx[i] = lx;
             r |= add_box_shape(s, s->top, lx - a, -fr->L_v, lx + a, 0.0, mu);
-            r |= add_foot_shape(s, i, s->top, lx, cm->grip.friction[i]);
+            if (add_foot_shape(s, i, s->top, lx, cm->grip.friction[i], err) < 0) return -1;
         }
         s->foot_dy = 0.0;
     } else {
@@ -694,7 +681,7 @@ static int build_robot(amph_sim *s) {
             s->foot_body[i] = b;
             s->foot_dx[i] = 0.0;
             r |= add_box_shape(s, b, -a, -fr->L_v, a, 0.0, mu);
-            r |= add_foot_shape(s, i, b, 0.0, cm->grip.friction[i]);
+            if (add_foot_shape(s, i, b, 0.0, cm->grip.friction[i], err) < 0) return -1;
             if (amph_bw_add_hinge(s->w, s->top, b, ox, oy) < 0) return -1;
         }
         s->foot_dy = 0.0;
@@ -740,9 +727,13 @@ amph_sim *amph_sim_create(const amph_model *cm, amph_err *err) {
     s->cm = *cm;
     s->rigid = cm->frame.rigid;
     s->w = amph_bw_create(0.0, -cm->opt.g);
-    if (!s->w || build_terrain(s) < 0 || build_robot(s) < 0) {
-        amph_errf(err, "sim: Box2D refused to build the world (a part thinner than 0.025 mm, such as robot.beam_a "
-                       "or a foot, is below its resolution)");
+    amph_err why = {{0}};
+    if (!s->w || build_terrain(s) < 0 || build_robot(s, &why) < 0) {
+        if (why.msg[0])
+            amph_errf(err, "%s", why.msg);
+        else
+            amph_errf(err, "sim: Box2D refused to build the world (a part thinner than 0.025 mm, such as robot.beam_a "
+                           "or a foot, is below its resolution)");
         amph_sim_destroy(s);
         return NULL;
     }

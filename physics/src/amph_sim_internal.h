@@ -15,8 +15,7 @@ static const double kRotorRadius = 0.0025;
 /* Box2D collision group of the feet and the ground under the foam contact
    (shapes of one negative group never collide). */
 #define AMPH_GROUP_FOAM (-2)
-/* Most convex pieces of one foot's collision shape. */
-#define AMPH_FOOT_PIECES 16
+
 
 struct amph_sim {
     amph_bw *w;

@@ -595,3 +595,26 @@ int amph_outline_convex_pieces(const amph_outline *o, double tol, amph_convex *p
     }
     return amph_errf(err, "convex pieces: the pieces hold under 99 %% of the outline's area (rounding?)");
 }
+
+int amph_outline_is_convex(const amph_outline *o) {
+    for (int k = 0; k < o->n; k++) {
+        const double *a = o->p[k], *b = o->p[(k + 1) % o->n], *c = o->p[(k + 2) % o->n];
+        if ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]) < 0.0) return 0;
+    }
+    return 1;
+}
+
+int amph_outline_collision_pieces(const amph_outline *o, amph_convex *pieces, amph_err *err) {
+    if (amph_outline_is_convex(o) && o->n > 8) {
+        /* one polygon of 8 of its points, evenly spread along it (each
+           piece is a fixture Box2D moves every step) */
+        pieces[0].n = 8;
+        for (int k = 0; k < 8; k++) {
+            const int src = (int)lround((double)k * (double)(o->n - 1) / 7.0);
+            pieces[0].p[k][0] = o->p[src][0];
+            pieces[0].p[k][1] = o->p[src][1];
+        }
+        return 1;
+    }
+    return amph_outline_convex_pieces(o, 1e-4, pieces, AMPH_FOOT_MAX_PIECES, err);
+}

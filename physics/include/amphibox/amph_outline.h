@@ -105,6 +105,21 @@ AMPH_API void amph_outline_props_of(const amph_outline *o, amph_outline_props *o
 AMPH_API int amph_outline_convex_pieces(const amph_outline *o, double tol, amph_convex *pieces, int max_pieces,
                                         amph_err *err);
 
+/// Most convex pieces a foot's collision shape may take (Box2D fixtures on
+/// its body).
+#define AMPH_FOOT_MAX_PIECES 16
+
+/// 1 when the outline turns left (or goes straight) at every corner.
+AMPH_API int amph_outline_is_convex(const amph_outline *o);
+
+/// A foot's collision pieces as a world builds them: a convex outline of
+/// more than 8 points as one 8-gon of its points, evenly spread along it;
+/// any other as amph_outline_convex_pieces at 0.1 mm (Box2D's polygon skin
+/// at its scale), at most AMPH_FOOT_MAX_PIECES of them. pieces holds
+/// AMPH_FOOT_MAX_PIECES. Their number (> 0), or negative with a message
+/// that says how many the outline needs.
+AMPH_API int amph_outline_collision_pieces(const amph_outline *o, amph_convex *pieces, amph_err *err);
+
 /// A shape's name, "d" ... "file" (AMPH_FOOT_SHAPE_CHOICES); "?" out of range.
 AMPH_API const char *amph_foot_shape_name(int shape);
 

@@ -25,6 +25,7 @@ add_executable(amph_tests
   test_trace.c
   test_plot.c
   test_study.c
+  test_csv.c
 )
 target_compile_options(amph_tests PRIVATE ${AMPH_WARNINGS})
 target_link_libraries(amph_tests PRIVATE amph_app amph_physics_private)
@@ -33,7 +34,7 @@ target_compile_definitions(amph_tests PRIVATE
   AMPH_HAS_RENDER=$<BOOL:${AMPHIBOX_RENDER}>)
 add_dependencies(amph_tests amphibox)
 
-foreach(suite hydro model modes sim ground terrain outline determinism metrics oscillation reference paper console readme interrupt progress outputs trace plot study)
+foreach(suite hydro model modes sim ground terrain outline determinism metrics oscillation reference paper console readme interrupt progress outputs trace plot study csv rerun)
   add_test(NAME ${suite} COMMAND amph_tests ${suite}.)
 endforeach()
 # The console's tests run the program, which may open EGL: one-time leaks

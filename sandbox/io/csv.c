@@ -315,26 +315,29 @@ void amph_csv_split_name(const char *cell, char *name, size_t nname, char *unit,
     }
 }
 
-int amph_csv_column(const amph_csv *csv, const char *name, amph_err *err) {
-    for (int k = 0; k < csv->ncols; k++)
-        if (!strcmp(csv->names[k], name)) return k;
+int amph_csv_column(const amph_csv *csv, const char *want, amph_err *err) {
+    char wn[256], wu[64];
+    amph_csv_split_name(want, wn, sizeof wn, wu, sizeof wu);
+    const int with_unit = strchr(want, '[') != NULL;
+    int found = -1;
     for (int k = 0; k < csv->ncols; k++) {
         char n[256], u[64];
         amph_csv_split_name(csv->names[k], n, sizeof n, u, sizeof u);
-        if (!strcmp(n, name)) return k;
+        if (strcmp(n, wn) != 0 || (with_unit && strcmp(u, wu) != 0)) continue;
+        if (found >= 0)
+            return amph_errf(err, "%s: '%s' matches %s and %s: name one with its unit", csv->path, want,
+                             csv->names[found], csv->names[k]);
+        found = k;
     }
-    char list[400];
+    if (found >= 0) return found;
+    char list[512] = "";
     size_t len = 0;
-    list[0] = '\0';
-    for (int k = 0; k < csv->ncols && len + 4 < sizeof list; k++) {
-        int w = snprintf(list + len, sizeof list - len, "%s%s", k ? ", " : "", csv->names[k]);
-        if (w < 0 || (size_t)w >= sizeof list - len) {
-            snprintf(list + (sizeof list - 5), 5, "...");
-            break;
-        }
-        len += (size_t)w;
+    for (int k = 0; k < csv->ncols && len + 80 < sizeof list; k++) {
+        char n[256], u[64];
+        amph_csv_split_name(csv->names[k], n, sizeof n, u, sizeof u);
+        len += (size_t)snprintf(list + len, sizeof list - len, "%s%.70s", k ? ", " : "", n);
     }
-    return amph_errf(err, "%s: no column %s (it has %s)", csv->path, name, list);
+    return amph_errf(err, "%s: no column '%s' (it has %s%s)", csv->path, want, list, len + 80 >= sizeof list ? ", ..." : "");
 }
 
 const char *amph_csv_cell(const amph_csv *csv, size_t r, int k) { return csv->cells[r * (size_t)csv->ncols + (size_t)k]; }
@@ -344,8 +347,10 @@ int amph_csv_number(const amph_csv *csv, size_t r, int k, double *v, amph_err *e
     char *end;
     errno = 0;
     *v = strtod(s, &end);
-    if (end == s || *end || (errno == ERANGE && isinf(*v)))
-        return amph_errf(err, "%s:%d: column %d (%s) is not a number: '%.40s'", csv->path, csv->line[r], k + 1,
-                         csv->names[k], s);
+    if (end == s || *end || (errno == ERANGE && isinf(*v))) {
+        char n[256], u[64];
+        amph_csv_split_name(csv->names[k], n, sizeof n, u, sizeof u);
+        return amph_errf(err, "%s:%d: column %d (%s) is not a number: '%.40s'", csv->path, csv->line[r], k + 1, n, s);
+    }
     return 0;
 }

@@ -110,8 +110,9 @@ void amph_csv_free(amph_csv *csv);
 /// A header cell's name without its unit ("t[s]" -> "t") into buf, and its
 /// unit (without brackets, "" when none) into unit.
 void amph_csv_split_name(const char *cell, char *name, size_t nname, char *unit, size_t nunit);
-/// The column whose header cell is `name`, exactly or without its unit
-/// ("t" finds "t[s]"); -1 with "FILE: no column NAME (it has A, B, ...)".
+/// The column a user's name means: "name" (any unit) or "name[unit]";
+/// -1 with "FILE: no column 'NAME' (it has A, B, ...)", or when "name"
+/// matches two units ("name one with its unit").
 int amph_csv_column(const amph_csv *csv, const char *name, amph_err *err);
 /// The cell at row r, column k.
 const char *amph_csv_cell(const amph_csv *csv, size_t r, int k);

@@ -41,8 +41,13 @@ typedef struct amph_sink {
 /// ".NAME.tmp-PID-N" beside it now, so a missing folder, a path through a
 /// regular file or an unwritable folder fails here, before any encoding.
 /// A symlink is written through: the temporary goes beside the file it leads
-/// to and is renamed onto that file, the link kept. A replaced file keeps its
-/// mode (and owner, where allowed). A name too long for a temporary beside it
+/// to and is renamed onto that file, the link kept. An existing file is
+/// replaced only where its mode lets its owner write it and we may write it
+/// (so root too leaves a file of mode 0444 alone): otherwise this fails,
+/// the file untouched. A replaced file keeps its mode, given to the
+/// temporary before a byte is written, and its owner and group where the
+/// process may set them (root: both; anyone: a group of their own); it is
+/// checked again just before the rename. A name too long for a temporary beside it
 /// (NAME_MAX) gets a shortened one, ".PREFIX~HASH.tmp-PID-N".
 /// `-` (standard output), a device node, a FIFO and an open file named through
 /// /proc (/dev/stdout) are written in place, streamed: no temporary, no

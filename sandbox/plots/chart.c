@@ -3,55 +3,13 @@
 #include "chart.h"
 
 #include "amph_spec.h"
+#include "csv.h"
 
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-#define MAX_COLS 256
-#define MAX_LINE (1 << 16)
-
-typedef struct column {
-    char name[64], unit[32];
-} column;
-
-/* Splits a header cell "name[unit]" (unit optional). */
-static void split_cell(const char *cell, column *c) {
-    const char *br = strchr(cell, '[');
-    size_t n = br ? (size_t)(br - cell) : strlen(cell);
-    snprintf(c->name, sizeof c->name, "%.*s", (int)n, cell);
-    c->unit[0] = '\0';
-    if (br) {
-        const char *end = strchr(br, ']');
-        size_t u = end ? (size_t)(end - br - 1) : strlen(br + 1);
-        snprintf(c->unit, sizeof c->unit, "%.*s", (int)u, br + 1);
-    }
-}
-
-/* The column a user's name means: "name" or "name[unit]". */
-static int find_column(const column *cols, int ncol, const char *want, const char *path, amph_err *err) {
-    column w;
-    split_cell(want, &w);
-    int found = -1;
-    for (int k = 0; k < ncol; k++) {
-        if (strcmp(cols[k].name, w.name) != 0) continue;
-        if (strchr(want, '[') && strcmp(cols[k].unit, w.unit) != 0) continue;
-        if (found >= 0)
-            return amph_errf(err, "%s: '%s' matches %s[%s] and %s[%s]: name one with its unit", path, want,
-                             cols[found].name, cols[found].unit, cols[k].name, cols[k].unit);
-        found = k;
-    }
-    if (found < 0) {
-        char list[512] = "";
-        size_t len = 0;
-        for (int k = 0; k < ncol && len + 80 < sizeof list; k++)
-            len += (size_t)snprintf(list + len, sizeof list - len, "%s%s", k ? ", " : "", cols[k].name);
-        return amph_errf(err, "%s: no column '%s' (it has %s%s)", path, want, list, len + 80 >= sizeof list ? ", ..." : "");
-    }
-    return found;
-}
 
 void amph_chart_free(amph_chart *c) {
     free(c->x);
@@ -258,39 +216,22 @@ int amph_chart_from_csv_over(amph_chart *out, const char *path, const char *x, c
     memset(out, 0, sizeof *out);
     if (ny < 1 || ny > AMPH_CHART_MAX_SERIES)
         return amph_errf(err, "a chart takes 1 to %d columns to plot, got %d", AMPH_CHART_MAX_SERIES, ny);
-    FILE *f = fopen(path, "r");
-    if (!f) return amph_errf(err, "cannot read '%s': %s", path, strerror(errno));
-    char *line = malloc(MAX_LINE);
-    column *cols = calloc(MAX_COLS, sizeof *cols);
-    int rc = -1, ncol = 0, lineno = 1;
+    amph_csv csv;
+    if (amph_csv_read(path, &csv, err) != 0) return -1;
+    int rc = -1;
     size_t cap = 0;
     double *theta = NULL;
-    if (!line || !cols) {
-        amph_errf(err, "chart: out of memory");
-        goto done;
-    }
-    /* the header (lines starting with # before it are comments) */
-    do {
-        if (!fgets(line, MAX_LINE, f)) {
-            amph_errf(err, "%s: empty, no header line", path);
-            goto done;
-        }
-    } while (line[0] == '#' && ++lineno);
-    for (char *save = NULL, *cell = strtok_r(line, ",\r\n", &save); cell; cell = strtok_r(NULL, ",\r\n", &save)) {
-        if (ncol == MAX_COLS) {
-            amph_errf(err, "%s:%d: more than %d columns", path, lineno, MAX_COLS);
-            goto done;
-        }
-        split_cell(cell, &cols[ncol++]);
-    }
-    int kx = find_column(cols, ncol, x, path, err);
+    int kx = amph_csv_column(&csv, x, err);
     if (kx < 0) goto done;
     int ky[AMPH_CHART_MAX_SERIES];
     for (int i = 0; i < ny; i++)
-        if ((ky[i] = find_column(cols, ncol, ys[i], path, err)) < 0) goto done;
+        if ((ky[i] = amph_csv_column(&csv, ys[i], err)) < 0) goto done;
     int kth = -1, kby[MAX_BY], nby = 0;
-    for (int k = 0; k < ncol; k++)
-        if (!strcmp(cols[k].name, "rotor_angle")) kth = k;
+    for (int k = 0; k < csv.ncols; k++) {
+        char n[64], u[32];
+        amph_csv_split_name(csv.names[k], n, sizeof n, u, sizeof u);
+        if (!strcmp(n, "rotor_angle")) kth = k;
+    }
     if (by) {
         /* by A or by A,B: the columns that split the rows */
         char list[256];
@@ -300,54 +241,34 @@ int amph_chart_from_csv_over(amph_chart *out, const char *path, const char *x, c
                 amph_errf(err, "by: at most %d columns", MAX_BY);
                 goto done;
             }
-            if ((kby[nby++] = find_column(cols, ncol, w, path, err)) < 0) goto done;
+            if ((kby[nby++] = amph_csv_column(&csv, w, err)) < 0) goto done;
         }
         kth = -1; /* no shading when split */
     }
     if (over) {
         /* the column the averaged rows differ in: it must be there */
-        if (find_column(cols, ncol, over, path, err) < 0) goto done;
+        if (amph_csv_column(&csv, over, err) < 0) goto done;
         kth = -1;
     }
-    snprintf(out->xname, sizeof out->xname, "%s", cols[kx].name);
-    snprintf(out->xunit, sizeof out->xunit, "%s", cols[kx].unit);
+    amph_csv_split_name(csv.names[kx], out->xname, sizeof out->xname, out->xunit, sizeof out->xunit);
     out->nseries = ny;
     for (int i = 0; i < ny; i++) {
-        snprintf(out->s[i].name, sizeof out->s[i].name, "%s", cols[ky[i]].name);
-        snprintf(out->s[i].unit, sizeof out->s[i].unit, "%s", cols[ky[i]].unit);
-        size_t nl = strlen(cols[ky[i]].name);
-        out->s[i].shaded = !by && !strcmp(cols[kx].name, "t") && !strcmp(cols[ky[i]].unit, "N") && nl > 3 &&
-                           !strcmp(cols[ky[i]].name + nl - 3, ".fx");
+        amph_csv_split_name(csv.names[ky[i]], out->s[i].name, sizeof out->s[i].name, out->s[i].unit,
+                            sizeof out->s[i].unit);
+        size_t nl = strlen(out->s[i].name);
+        out->s[i].shaded = !by && !strcmp(out->xname, "t") && !strcmp(out->s[i].unit, "N") && nl > 3 &&
+                           !strcmp(out->s[i].name + nl - 3, ".fx");
     }
-    double *row = malloc((size_t)ncol * sizeof *row);
-    if (!row) {
-        amph_errf(err, "chart: out of memory");
-        goto done;
-    }
-    while (fgets(line, MAX_LINE, f)) {
-        lineno++;
-        if (line[0] == '#' || line[0] == '\n') continue;
-        char *s = line;
-        for (int k = 0; k < ncol; k++) {
-            char *end;
-            row[k] = strtod(s, &end);
-            int bad = end == s || (*end != ',' && *end != '\n' && *end != '\r' && *end != '\0');
-            /* only the columns drawn must be numbers (a sweep's status is a word) */
-            int needed = k == kx || k == kth;
-            for (int b = 0; b < nby && !needed; b++) needed = k == kby[b];
-            for (int j = 0; j < ny && !needed; j++) needed = k == ky[j];
-            if (bad && needed) {
-                amph_errf(err, "%s:%d: column %d (%s) is not a number", path, lineno, k + 1, cols[k].name);
-                free(row);
-                goto done;
-            }
-            if (bad) {
-                row[k] = NAN;
-                end = s + strcspn(s, ",\n\r");
-            }
-            s = *end == ',' ? end + 1 : end;
-        }
-        if (!(row[kx] >= from && row[kx] <= to)) continue;
+    for (size_t r = 0; r < csv.nrows; r++) {
+        /* only the columns drawn must be numbers (a sweep's status is a word) */
+        double vx, vy[AMPH_CHART_MAX_SERIES], vth = NAN, vby[MAX_BY];
+        if (amph_csv_number(&csv, r, kx, &vx, err) != 0) goto done;
+        if (!(vx >= from && vx <= to)) continue;
+        for (int i = 0; i < ny; i++)
+            if (amph_csv_number(&csv, r, ky[i], &vy[i], err) != 0) goto done;
+        if (kth >= 0 && amph_csv_number(&csv, r, kth, &vth, err) != 0) goto done;
+        for (int b = 0; b < nby; b++)
+            if (amph_csv_number(&csv, r, kby[b], &vby[b], err) != 0) goto done;
         if (out->n == cap) {
             cap = cap ? 2 * cap : 1024;
             int bad = 0;
@@ -363,24 +284,25 @@ int amph_chart_from_csv_over(amph_chart *out, const char *path, const char *x, c
             }
             if (bad) {
                 amph_errf(err, "chart: out of memory for %zu rows", cap);
-                free(row);
                 goto done;
             }
         }
-        out->x[out->n] = row[kx];
-        for (int i = 0; i < ny; i++) out->s[i].y[out->n] = row[ky[i]];
-        if (kth >= 0) theta[out->n] = row[kth];
-        for (int b = 0; b < nby; b++) theta[out->n * (size_t)nby + (size_t)b] = row[kby[b]];
+        out->x[out->n] = vx;
+        for (int i = 0; i < ny; i++) out->s[i].y[out->n] = vy[i];
+        if (kth >= 0) theta[out->n] = vth;
+        for (int b = 0; b < nby; b++) theta[out->n * (size_t)nby + (size_t)b] = vby[b];
         out->n++;
     }
-    free(row);
     if (out->n < 2) {
         amph_errf(err, "%s: fewer than two rows with %s in [%g, %g]", path, x, from, to);
         goto done;
     }
     if (nby > 0) {
         char byname[MAX_BY][64];
-        for (int b = 0; b < nby; b++) snprintf(byname[b], sizeof byname[b], "%s", cols[kby[b]].name);
+        for (int b = 0; b < nby; b++) {
+            char u[64];
+            amph_csv_split_name(csv.names[kby[b]], byname[b], sizeof byname[b], u, sizeof u);
+        }
         if (regroup(out, ny, theta, nby, byname, over, err) != 0) goto done;
         impulses(out, NULL);
     } else if (over) {
@@ -393,8 +315,6 @@ int amph_chart_from_csv_over(amph_chart *out, const char *path, const char *x, c
 done:
     if (rc != 0) amph_chart_free(out);
     free(theta);
-    free(line);
-    free(cols);
-    fclose(f);
+    amph_csv_free(&csv);
     return rc;
 }

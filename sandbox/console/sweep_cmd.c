@@ -9,6 +9,8 @@
 #include <unistd.h>
 
 #include "console.h"
+#include "csv.h"
+#include "lexer.h"
 #include "file_sink.h"
 #include "sweep.h"
 #include "units.h"
@@ -78,8 +80,10 @@ static const amph_param *swept_param(amph_console *c, const char *name, amph_err
     return NULL;
 }
 
-/* One axis from argv[*i]: NAME FROM TO STEP, or NAME V1,V2,... */
-static int parse_axis(amph_console *c, int argc, char **argv, int *i, amph_sweep_axis *ax, amph_err *err) {
+/* One axis from argv[*i]: NAME FROM TO STEP, or NAME V1,V2,... (its
+   outlines, on a shape row, into def) */
+static int parse_axis(amph_console *c, amph_sweep_def *def, int argc, char **argv, int *i, amph_sweep_axis *ax,
+                      amph_err *err) {
     memset(ax, 0, sizeof *ax);
     if (!(ax->param = swept_param(c, argv[*i], err))) return -1;
     if (*i + 1 >= argc) return amph_errf(err, "%s needs FROM TO STEP or a list V1,V2,...", argv[*i]);
@@ -87,16 +91,8 @@ static int parse_axis(amph_console *c, int argc, char **argv, int *i, amph_sweep
     int is_list = strchr(first, ',') != NULL || *i + 2 >= argc || is_option(argv[*i + 2]) ||
                   amph_param_find(argv[*i + 2]) != NULL;
     if (is_list) {
-        char buf[4096];
-        snprintf(buf, sizeof buf, "%s", first);
-        for (char *save = NULL, *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
-            if (ax->nlist == AMPH_SWEEP_MAX_LIST) return amph_errf(err, "a list holds %d values at most", AMPH_SWEEP_MAX_LIST);
-            if (amph_console_parse_value(ax->param, tok, &ax->list[ax->nlist], err) != 0) return -1;
-            ax->nlist++;
-        }
-        if (ax->nlist == 0) return amph_errf(err, "%s: an empty list", ax->param->name);
-        *i += 2;
-        return 0;
+        (*i)++;
+        return amph_sweep_parse_list(c, def, ax, argc, argv, i, err);
     }
     if (*i + 3 >= argc) return amph_errf(err, "%s needs FROM TO STEP or a list V1,V2,...", ax->param->name);
     if (amph_console_parse_value(ax->param, argv[*i + 1], &ax->from, err) != 0) return -1;
@@ -107,20 +103,23 @@ static int parse_axis(amph_console *c, int argc, char **argv, int *i, amph_sweep
     return 0;
 }
 
-static int cmd_sweep(amph_console *c, int argc, char **argv, amph_err *err) {
-    amph_sweep_def def = amph_sweep_default_def();
+/* The words of a `sweep` command (argv[0] "sweep") into *def, its `out`
+   into *out_path (NULL without one). 0 or negative. */
+static int parse_sweep(amph_console *c, int argc, char **argv, amph_sweep_def *def, const char **out_path,
+                       amph_err *err) {
+    *def = amph_sweep_default_def();
     int i = 1;
     while (i < argc && !is_option(argv[i])) {
         /* after the first axis, a word that names no parameter is a
            mistyped option, not a mistyped parameter */
-        if (def.naxes > 0 && !amph_param_find(argv[i]) && !amph_console_param_find(c, argv[i])) break;
-        if (def.naxes == AMPH_SWEEP_MAX_AXES)
+        if (def->naxes > 0 && !amph_param_find(argv[i]) && !amph_console_param_find(c, argv[i])) break;
+        if (def->naxes == AMPH_SWEEP_MAX_AXES)
             return amph_errf(err, "a sweep varies %d parameters at most", AMPH_SWEEP_MAX_AXES);
-        if (parse_axis(c, argc, argv, &i, &def.axis[def.naxes], err) != 0) return -1;
-        def.naxes++;
+        if (parse_axis(c, def, argc, argv, &i, &def->axis[def->naxes], err) != 0) return -1;
+        def->naxes++;
     }
-    if (def.naxes == 0) return amph_errf(err, "no parameter to sweep");
-    const char *out_path = NULL;
+    if (def->naxes == 0) return amph_errf(err, "no parameter to sweep");
+    *out_path = NULL;
     for (; i < argc; i += 2) {
         const char *opt = argv[i];
         if (!is_option(opt))
@@ -128,26 +127,33 @@ static int cmd_sweep(amph_console *c, int argc, char **argv, amph_err *err) {
         if (i + 1 >= argc) return amph_errf(err, "option '%s' needs a value", opt);
         const char *val = argv[i + 1];
         if (!strcmp(opt, "settle")) {
-            if (parse_time(opt, val, &def.settle, err)) return -1;
+            if (parse_time(opt, val, &def->settle, err)) return -1;
         } else if (!strcmp(opt, "measure")) {
-            if (parse_time(opt, val, &def.measure, err)) return -1;
+            if (parse_time(opt, val, &def->measure, err)) return -1;
         } else if (!strcmp(opt, "out")) {
-            out_path = val;
+            *out_path = val;
         } else if (!strcmp(opt, "shard")) {
             char tail;
-            if (sscanf(val, "%d/%d%c", &def.shard_k, &def.shard_n, &tail) != 2 || def.shard_n < 1 ||
-                def.shard_k < 1 || def.shard_k > def.shard_n)
+            if (sscanf(val, "%d/%d%c", &def->shard_k, &def->shard_n, &tail) != 2 || def->shard_n < 1 ||
+                def->shard_k < 1 || def->shard_k > def->shard_n)
                 return amph_errf(err, "shard: '%s' is not K/N with 1 <= K <= N", val);
         } else {
             double t;
             if (amph_value_parse(val, "threads", "-", &t, err)) return -1;
             if (!(t >= 1 && t <= 256) || t != floor(t))
                 return amph_errf(err, "threads: %s is not a whole number in [1, 256]", val);
-            def.threads = (int)t;
+            def->threads = (int)t;
         }
     }
-    if (!(def.settle >= 0.0)) return amph_errf(err, "settle must be a time >= 0, got %g s", def.settle);
-    if (!(def.measure > 0.0)) return amph_errf(err, "measure must be a time > 0, got %g s", def.measure);
+    if (!(def->settle >= 0.0)) return amph_errf(err, "settle must be a time >= 0, got %g s", def->settle);
+    if (!(def->measure > 0.0)) return amph_errf(err, "measure must be a time > 0, got %g s", def->measure);
+    return 0;
+}
+
+static int cmd_sweep(amph_console *c, int argc, char **argv, amph_err *err) {
+    static _Thread_local amph_sweep_def def; /* large (its outlines): not on the stack */
+    const char *out_path = NULL;
+    if (parse_sweep(c, argc, argv, &def, &out_path, err) != 0) return -1;
     amph_sweep_axis axes[AMPH_SWEEP_MAX_AXES];
     size_t n;
     if (amph_sweep_axes(&def, axes, &n, err) < 0) return -1;
@@ -226,78 +232,119 @@ static int cmd_sweep(amph_console *c, int argc, char **argv, amph_err *err) {
 
 /* ---------------------------------------------------------------- merge */
 
-/* A shard's CSV in memory: its provenance (without "; shard K/N"), K and N,
-   its header and its rows. */
+/* A shard read back: its CSV, its provenance (the sweep's record and K/N). */
 typedef struct shard_file {
-    char *text;
-    const char *path;
-    char *prov;   /* the first line without "# " and the shard suffix */
-    int k, n;
-    char *header; /* the second line */
-    char **rows;
-    size_t nrows;
+    amph_csv csv;
+    amph_prov prov;
+    char where[4200]; /* "FILE:LINE" of its provenance */
 } shard_file;
 
 static void shard_free(shard_file *f) {
-    free(f->text);
-    free(f->rows);
+    amph_csv_free(&f->csv);
+    amph_prov_free(&f->prov);
 }
 
 static int shard_read(shard_file *f, const char *path, amph_err *err) {
     memset(f, 0, sizeof *f);
-    f->path = path;
-    FILE *in = fopen(path, "rb");
-    if (!in) return amph_errf(err, "cannot read '%s': %s", path, strerror(errno));
-    size_t cap = 1 << 16, len = 0;
-    f->text = malloc(cap + 1);
-    for (size_t got; f->text && (got = fread(f->text + len, 1, cap - len, in)) > 0;) {
-        len += got;
-        if (len == cap) {
-            char *p = cap < (1u << 30) ? realloc(f->text, 2 * cap + 1) : NULL;
-            if (!p) {
-                free(f->text);
-                f->text = NULL;
-                break;
-            }
-            f->text = p;
-            cap *= 2;
+    if (amph_csv_read(path, &f->csv, err) != 0) return -1;
+    if (!f->csv.provenance || f->csv.prov_line != 1)
+        return amph_errf(err, "%s: not a sweep's CSV (its first line is no '# %s...' provenance line)", path,
+                         AMPH_PROV_PREFIX);
+    snprintf(f->where, sizeof f->where, "%s:%d", path, f->csv.prov_line);
+    if (amph_prov_parse(f->csv.provenance, f->where, &f->prov, err) != 0) return -1;
+    if (!f->prov.commands) return amph_errf(err, "%s: its provenance keeps no record: %s", f->where, f->prov.why);
+    if (f->prov.shard_n == 0) return amph_errf(err, "%s: not a shard (its provenance has no '; shard K/N')", f->where);
+    return 0;
+}
+
+/* The sweep a record ends with, parsed as the sweep command parses it. */
+static int record_sweep(amph_console *c, const shard_file *f, amph_sweep_def *def, amph_err *err) {
+    amph_lexer lx;
+    amph_words w = {0};
+    amph_lexer_init(&lx, f->prov.commands);
+    int got, rc = 0;
+    char *text = NULL;
+    while ((got = amph_lexer_next(&lx, &w, err)) == 1) {
+        /* keep the last command, as console text */
+        free(text);
+        size_t need = 1;
+        for (int k = 0; k < w.argc; k++) need += strlen(w.argv[k]) * 2 + 3;
+        text = malloc(need);
+        if (!text || amph_console_words_text(w.argc, w.argv, text, need) != 0) {
+            rc = amph_errf(err, "out of memory");
+            break;
         }
     }
-    fclose(in);
-    if (!f->text) return amph_errf(err, "'%s': out of memory (or larger than 1 GiB)", path);
-    f->text[len] = '\0';
-    char *line = f->text, *nl = strchr(line, '\n');
-    const char *suffix = nl ? NULL : NULL;
-    (void)suffix;
-    if (strncmp(line, "# amphibox ", 11) != 0 || !nl)
-        return amph_errf(err, "'%s': not a sweep's CSV (no '# amphibox' provenance line)", path);
-    *nl = '\0';
-    char *sh = strstr(line, "; shard ");
-    char tail;
-    if (!sh || sscanf(sh, "; shard %d/%d%c", &f->k, &f->n, &tail) != 2)
-        return amph_errf(err, "'%s': not a shard (its provenance has no '; shard K/N')", path);
-    *sh = '\0';
-    f->prov = line + 2;
-    f->header = nl + 1;
-    char *p = strchr(f->header, '\n');
-    if (!p) return amph_errf(err, "'%s': no header line", path);
-    *p++ = '\0';
-    size_t rcap = 1024;
-    f->rows = malloc(rcap * sizeof *f->rows);
-    while (f->rows && *p) {
-        if (f->nrows == rcap) {
-            char **q = realloc(f->rows, 2 * rcap * sizeof *q);
-            if (!q) break;
-            f->rows = q;
-            rcap *= 2;
+    amph_words_free(&w);
+    if (rc == 0 && got < 0) rc = -1;
+    if (rc == 0 && !text) rc = amph_errf(err, "%s: its record holds no command", f->where);
+    if (rc == 0) {
+        amph_lexer_init(&lx, text);
+        amph_words sw = {0};
+        if (amph_lexer_next(&lx, &sw, err) != 1) {
+            rc = -1;
+        } else if (strcmp(sw.argv[0], "sweep") != 0) {
+            rc = amph_errf(err, "%s: its record ends with '%s', not a sweep", f->where, sw.argv[0]);
+        } else {
+            const char *out = NULL;
+            amph_err e;
+            if (parse_sweep(c, sw.argc, sw.argv, def, &out, &e) != 0)
+                rc = amph_errf(err, "%s: its sweep: %s", f->where, e.msg);
         }
-        f->rows[f->nrows++] = p;
-        char *e = strchr(p, '\n');
-        if (!e) return amph_errf(err, "'%s': its last line is cut short", path);
-        *e = '\0';
-        p = e + 1;
+        amph_words_free(&sw);
     }
-    if (!f->rows) return amph_errf(err, "'%s': out of memory", path);
+    free(text);
+    return rc;
+}
+
+/* Each cell of row r of a shard as the sweep writes it: the keys those of
+   point g, every metric a number (or nan), the status a status word. */
+static int check_row(const shard_file *f, const amph_sweep_def *def, int naxes, size_t r, size_t g, amph_err *err) {
+    const amph_csv *csv = &f->csv;
+    char keys[AMPH_SWEEP_MAX_AXES * (2 * AMPH_FOOT_FILE_MAX + 3) + 1];
+    if (amph_sweep_csv_keys(def, g, keys, sizeof keys) != 0) return amph_errf(err, "%s: out of memory", csv->path);
+    /* the expected keys, cut as the reader cuts a row */
+    amph_csv want;
+    char line[sizeof keys + 64];
+    size_t at = 0;
+    for (int a = 0; a <= naxes; a++) at += (size_t)snprintf(line + at, sizeof line - at, "%sk%d", a ? "," : "", a);
+    snprintf(line + at, sizeof line - at, "\n%sx\n", keys);
+    int rc = amph_csv_parse(line, strlen(line), csv->path, &want, err);
+    if (rc != 0) return -1;
+    for (int a = 0; a < naxes && rc == 0; a++) {
+        const char *have = amph_csv_cell(csv, r, a), *is = amph_csv_cell(&want, 0, a);
+        if (strcmp(have, is) != 0)
+            rc = amph_errf(err, "%s:%d: %s is %.40s where point %zu of the sweep has %.40s (a row missing, moved or "
+                                "from another sweep)",
+                           csv->path, csv->line[r], csv->names[a], have, g + 1, is);
+    }
+    amph_csv_free(&want);
+    for (int k = naxes; k < csv->ncols - 1 && rc == 0; k++) {
+        double v;
+        rc = amph_csv_number(csv, r, k, &v, err);
+    }
+    if (rc == 0) {
+        const char *st = amph_csv_cell(csv, r, csv->ncols - 1);
+        int known = 0;
+        for (int k = AMPH_POINT_OK; k <= AMPH_POINT_FAILED && !known; k++) known = !strcmp(st, amph_point_status_name(k));
+        if (!known) rc = amph_errf(err, "%s:%d: status '%.40s' is no point's status", csv->path, csv->line[r], st);
+    }
+    return rc;
+}
+
+/* Appends a row's cells as the sweep wrote them: keys as the writer writes
+   them, the other cells as read. */
+static int put_row(const amph_sink *out, const amph_sweep_def *def, const amph_csv *csv, int naxes, size_t r,
+                   size_t g) {
+    char keys[AMPH_SWEEP_MAX_AXES * (2 * AMPH_FOOT_FILE_MAX + 3) + 1];
+    if (amph_sweep_csv_keys(def, g, keys, sizeof keys) != 0 || out->write(out->ctx, keys, strlen(keys)) != 0)
+        return -1;
+    for (int k = naxes; k < csv->ncols; k++) {
+        const char *cell = amph_csv_cell(csv, r, k);
+        if (out->write(out->ctx, cell, strlen(cell)) != 0 ||
+            out->write(out->ctx, k + 1 < csv->ncols ? "," : "\n", 1) != 0)
+            return -1;
+    }
     return 0;
 }
 
@@ -308,52 +355,78 @@ static int cmd_merge(amph_console *c, int argc, char **argv, amph_err *err) {
     const int ns = argc - 2;
     if (amph_output_check_extension(out_path, ".csv", "a sweep is written as CSV", err) != 0) return -1;
     shard_file *sh = calloc((size_t)ns, sizeof *sh);
+    static _Thread_local amph_sweep_def def;
     if (!sh) return amph_errf(err, "out of memory");
     int rc = 0, N = 0;
     for (int i = 0; i < ns && rc == 0; i++) {
         rc = shard_read(&sh[i], argv[2 + i], err);
         if (rc != 0) break;
-        if (i == 0) N = sh[i].n;
-        if (sh[i].n != N || strcmp(sh[i].prov, sh[0].prov) || strcmp(sh[i].header, sh[0].header))
+        if (i == 0) N = sh[i].prov.shard_n;
+        int same = sh[i].prov.shard_n == N && !strcmp(sh[i].prov.commands, sh[0].prov.commands) &&
+                   !strcmp(sh[i].prov.version, sh[0].prov.version) && sh[i].csv.ncols == sh[0].csv.ncols;
+        for (int k = 0; k < sh[i].csv.ncols && same; k++) same = !strcmp(sh[i].csv.names[k], sh[0].csv.names[k]);
+        if (!same)
             rc = amph_errf(err, "'%s' is a shard of another sweep than '%s' (their provenance or header differ)",
-                           sh[i].path, sh[0].path);
+                           argv[2 + i], argv[2]);
         for (int j = 0; j < i && rc == 0; j++)
-            if (sh[j].k == sh[i].k) rc = amph_errf(err, "'%s' and '%s' are both shard %d/%d", sh[j].path, sh[i].path, sh[i].k, N);
+            if (sh[j].prov.shard_k == sh[i].prov.shard_k)
+                rc = amph_errf(err, "'%s' and '%s' are both shard %d/%d", argv[2 + j], argv[2 + i], sh[i].prov.shard_k, N);
     }
     if (rc == 0 && ns != N) {
         char missing[256] = "";
         size_t len = 0;
         for (int k = 1; k <= N && len + 16 < sizeof missing; k++) {
             int have = 0;
-            for (int i = 0; i < ns; i++) have |= sh[i].k == k;
+            for (int i = 0; i < ns; i++) have |= sh[i].prov.shard_k == k;
             if (!have) len += (size_t)snprintf(missing + len, sizeof missing - len, "%s%d/%d", len ? ", " : "", k, N);
         }
         rc = amph_errf(err, "%d of %d shards given: missing %s", ns, N, missing);
     }
-    /* shard k holds the points k - 1, k - 1 + N, ...: point g is row g / N
-       of shard g % N + 1 */
-    size_t total = 0;
+    /* the sweep they are shards of: its header, its points, and each row
+       against the point it must hold (shard k holds the points k - 1,
+       k - 1 + N, ...: point g is row g / N of shard g % N + 1) */
     shard_file *by_k[256] = {0};
     if (rc == 0 && N > 256) rc = amph_errf(err, "more than 256 shards");
+    if (rc == 0) rc = record_sweep(c, &sh[0], &def, err);
+    amph_sweep_axis axes[AMPH_SWEEP_MAX_AXES];
+    size_t total = 0;
+    int na = 0;
+    if (rc == 0 && (na = amph_sweep_axes(&def, axes, &total, err)) < 0) rc = -1;
     if (rc == 0) {
-        for (int i = 0; i < ns; i++) by_k[sh[i].k - 1] = &sh[i], total += sh[i].nrows;
-        for (int k = 0; k < N && rc == 0; k++) {
-            size_t want = total > (size_t)k ? (total - (size_t)k + (size_t)N - 1) / (size_t)N : 0;
-            if (by_k[k]->nrows != want)
-                rc = amph_errf(err, "'%s' (shard %d/%d) has %zu rows where %zu points make %zu", by_k[k]->path, k + 1, N,
-                               by_k[k]->nrows, total, want);
-        }
+        char header[4096];
+        if (amph_sweep_csv_header(&def, header, sizeof header) != 0) rc = amph_errf(err, "the header is too long");
+        size_t len = 0;
+        char have[4096] = "";
+        for (int k = 0; k < sh[0].csv.ncols && rc == 0; k++)
+            len += (size_t)snprintf(have + len, sizeof have - len, "%s%s", k ? "," : "", sh[0].csv.names[k]);
+        if (rc == 0 && strcmp(header, have) != 0)
+            rc = amph_errf(err, "%s:%d: its header is not the one its sweep writes (%.60s...)", argv[2],
+                           sh[0].csv.header_line, header);
+    }
+    for (int i = 0; i < ns && rc == 0; i++) by_k[sh[i].prov.shard_k - 1] = &sh[i];
+    for (int k = 0; k < N && rc == 0; k++) {
+        const shard_file *f = by_k[k];
+        const size_t want = total > (size_t)k ? (total - (size_t)k + (size_t)N - 1) / (size_t)N : 0;
+        for (size_t r = 0; r < f->csv.nrows && r < want && rc == 0; r++)
+            rc = check_row(f, &def, na, r, (size_t)k + r * (size_t)N, err);
+        if (rc == 0 && f->csv.nrows != want)
+            rc = amph_errf(err, "%s: %zu rows where shard %d/%d of the sweep's %zu points holds %zu", f->csv.path,
+                           f->csv.nrows, k + 1, N, total, want);
     }
     amph_sink sink;
     if (rc == 0 && amph_file_sink_open(&sink, out_path, err) != 0) rc = -1;
     if (rc == 0) {
-        int bad = sink.write(sink.ctx, "# ", 2) || sink.write(sink.ctx, sh[0].prov, strlen(sh[0].prov)) ||
-                  sink.write(sink.ctx, "\n", 1) || sink.write(sink.ctx, sh[0].header, strlen(sh[0].header)) ||
+        char prov[16384];
+        amph_prov_writer w;
+        amph_prov_begin_version(&w, prov, sizeof prov, sh[0].prov.version);
+        amph_prov_commands(&w, sh[0].prov.commands, strlen(sh[0].prov.commands));
+        char header[4096];
+        int bad = amph_prov_end(&w, 0, 0) != 0 || amph_sweep_csv_header(&def, header, sizeof header) != 0 ||
+                  sink.write(sink.ctx, "# ", 2) || sink.write(sink.ctx, prov, strlen(prov)) ||
+                  sink.write(sink.ctx, "\n", 1) || sink.write(sink.ctx, header, strlen(header)) ||
                   sink.write(sink.ctx, "\n", 1);
-        for (size_t g = 0; g < total && !bad; g++) {
-            const char *row = by_k[g % (size_t)N]->rows[g / (size_t)N];
-            bad = sink.write(sink.ctx, row, strlen(row)) || sink.write(sink.ctx, "\n", 1);
-        }
+        for (size_t g = 0; g < total && !bad; g++)
+            bad = put_row(&sink, &def, &by_k[g % (size_t)N]->csv, na, g / (size_t)N, g) != 0;
         if (bad) {
             const char *why = sink.why ? sink.why(sink.ctx) : NULL;
             sink.finish(sink.ctx, 0, NULL);

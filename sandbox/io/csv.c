@@ -25,16 +25,18 @@ static void put(amph_prov_writer *w, const char *s, size_t n) {
     w->buf[w->len] = '\0';
 }
 
-void amph_prov_begin(amph_prov_writer *w, char *buf, size_t cap) {
+void amph_prov_begin_version(amph_prov_writer *w, char *buf, size_t cap, const char *version) {
     w->buf = buf;
     w->cap = cap;
     w->len = 0;
     w->ok = cap > 0;
     if (cap) buf[0] = '\0';
     amph_prov_raw(w, AMPH_PROV_PREFIX);
-    amph_prov_raw(w, amph_version());
+    amph_prov_raw(w, version);
     amph_prov_raw(w, AMPH_PROV_REPRODUCE);
 }
+
+void amph_prov_begin(amph_prov_writer *w, char *buf, size_t cap) { amph_prov_begin_version(w, buf, cap, amph_version()); }
 
 /* The characters a shell's double quotes give a meaning to. */
 static int shell_special(char ch) { return ch == '"' || ch == '\\' || ch == '$' || ch == '`'; }

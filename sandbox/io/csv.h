@@ -56,8 +56,11 @@ typedef struct amph_prov_writer {
     int ok;
 } amph_prov_writer;
 
-/// Starts "amphibox VERSION; reproduce: amphibox -c \"" in buf.
+/// Starts "amphibox VERSION; reproduce: amphibox -c \"" in buf, this
+/// program's version.
 void amph_prov_begin(amph_prov_writer *w, char *buf, size_t cap);
+/// The same for another version (a record read back and written again).
+void amph_prov_begin_version(amph_prov_writer *w, char *buf, size_t cap, const char *version);
 /// Appends console text, each " and \ escaped (n bytes of text).
 void amph_prov_commands(amph_prov_writer *w, const char *text, size_t n);
 /// Appends text as it is (already escaped, or holding no " or \).

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// amphibox — `optimize` and `fit` (study_cmd.h), on NLopt's BOBYQA.
+// amphibox — `optimize` and `fit` (study_cmd.h), on NLopt's BOBYQA (and its
+// MLSL for optimize's `search global`).
 #include "study_cmd.h"
 
 #include <errno.h>
@@ -91,42 +92,54 @@ static int parse_evals(const char *v, int *n, amph_err *err) {
     return 0;
 }
 
+/// How `optimize` searches its bounds (its `search` option).
+typedef enum opt_search {
+    SEARCH_LOCAL = 0,  ///< BOBYQA from the current values: the nearest peak (the default)
+    SEARCH_GLOBAL = 1, ///< MLSL: BOBYQA from starts spread over all the bounds
+} opt_search;
+
+static int parse_search(const char *v, int *search, amph_err *err) {
+    if (!strcmp(v, "local")) *search = SEARCH_LOCAL;
+    else if (!strcmp(v, "global")) *search = SEARCH_GLOBAL;
+    else return amph_errf(err, "search: '%s' is not local or global", v);
+    return 0;
+}
+
 /* The options that follow a study from argv[i]: settle S, measure S,
-   evals N, out FILE.csv (`what` says what the CSV holds). 0 or negative. */
+   evals N, out FILE.csv (`what` says what the CSV holds) and, where search
+   is not NULL, search local|global. 0 or negative. */
 static int parse_options(amph_console *c, int argc, char **argv, int i, double *settle, double *measure, int *evals,
-                         const char **out, char *outbuf, size_t outcap, const char *what, amph_err *err) {
+                         int *search, const char **out, char *outbuf, size_t outcap, const char *what,
+                         amph_err *err) {
     for (; i < argc; i += 2) {
         if (i + 1 >= argc) return amph_errf(err, "option '%s' needs a value", argv[i]);
         if (!strcmp(argv[i], "settle") || !strcmp(argv[i], "measure")) {
             if (parse_time_opt(argv[i], argv[i + 1], !strcmp(argv[i], "settle") ? settle : measure, err)) return -1;
         } else if (!strcmp(argv[i], "evals")) {
             if (parse_evals(argv[i + 1], evals, err)) return -1;
+        } else if (search && !strcmp(argv[i], "search")) {
+            if (parse_search(argv[i + 1], search, err)) return -1;
         } else if (!strcmp(argv[i], "out")) {
             /* where the console lets it go */
             if (amph_console_output_path(c, argv[i + 1], outbuf, outcap, err) != 0) return -1;
             *out = outbuf;
             if (amph_output_check_extension(*out, ".csv", what, err) != 0) return -1;
         } else {
-            return amph_errf(err, "unknown option '%s' (settle S, measure S, evals N, out FILE.csv)", argv[i]);
+            return amph_errf(err, "unknown option '%s' (settle S, measure S, evals N, %sout FILE.csv)", argv[i],
+                             search ? "search local|global, " : "");
         }
     }
     return 0;
 }
 
-static int write_log(amph_console *c, const eval_log *lg, const char *path, const char *comment, amph_err *err) {
-    amph_sink sink;
-    if (amph_file_sink_open(&sink, path, err) != 0) return -1;
-    if (amph_sweep_write_csv(&lg->r, comment, &sink) != 0) {
-        const char *why = sink.why ? sink.why(sink.ctx) : NULL;
-        sink.finish(sink.ctx, 0, NULL);
-        return amph_errf(err, "cannot write '%s': %s", path, why ? why : "write failed");
-    }
-    if (sink.finish(sink.ctx, 1, err) != 0) return -1;
-    (void)c;
-    return 0;
-}
-
 /* ---------------------------------------------------------------- optimize */
+
+/// Evaluations a local search is given when `evals` does not say.
+#define LOCAL_EVALS 60
+/// Evaluations a global search is given, a variable, when `evals` does not say.
+#define GLOBAL_EVALS_PER_VAR 100
+/// Evaluations each of a global search's local climbs may take at most.
+#define GLOBAL_LOCAL_EVALS 40
 
 typedef struct opt_ctx {
     amph_spec base;
@@ -144,6 +157,13 @@ typedef struct opt_ctx {
     nlopt_opt opt;
 } opt_ctx;
 
+/* Variable k at u in [0, 1]: between its bounds, a whole number for an
+   integer row. */
+static double opt_value(const opt_ctx *o, int k, double u) {
+    double x = o->lo[k] + u * (o->hi[k] - o->lo[k]);
+    return o->p[k]->kind == AMPH_REAL ? x : round(x);
+}
+
 /* x in [0, 1]^n, each variable scaled between its bounds */
 static double opt_objective(unsigned n, const double *u, double *grad, void *data) {
     (void)grad;
@@ -151,8 +171,7 @@ static double opt_objective(unsigned n, const double *u, double *grad, void *dat
     double x[MAX_VARS];
     amph_spec m = o->base;
     for (unsigned k = 0; k < n; k++) {
-        x[k] = o->lo[k] + u[k] * (o->hi[k] - o->lo[k]);
-        if (o->p[k]->kind != AMPH_REAL) x[k] = round(x[k]);
+        x[k] = opt_value(o, (int)k, u[k]);
         amph_param_set(&m, o->p[k], x[k], NULL);
     }
     amph_model cm;
@@ -187,80 +206,238 @@ static void print_point(FILE *out, const eval_log *lg, size_t i) {
     }
 }
 
+/* The words that end optimize's NAME LO HI triples. */
+static int is_opt_option(const char *w) {
+    return !strcmp(w, "settle") || !strcmp(w, "measure") || !strcmp(w, "evals") || !strcmp(w, "search") ||
+           !strcmp(w, "out");
+}
+
+/* The physics row a variable names, or an error saying what it is instead. */
+static const amph_param *opt_param(amph_console *c, const char *name, amph_err *err) {
+    const amph_param *p = amph_param_find(name);
+    if (p && (p->kind == AMPH_BOOL || p->kind == AMPH_ENUM)) {
+        amph_errf(err, "%s takes no values in between: sweep it instead", p->name);
+        return NULL;
+    }
+    if (p) return p;
+    const char *near = amph_console_suggest(c, name, AMPH_SUGGEST_PARAMS);
+    if (amph_console_param_find(c, name))
+        amph_errf(err, "%s is a view setting, not a physics parameter: no evaluation reads it", name);
+    else if (near)
+        amph_errf(err, "unknown parameter '%s' (did you mean '%s'?)", name, near);
+    else
+        amph_errf(err, "unknown parameter '%s' (list shows them all)", name);
+    return NULL;
+}
+
+/* 1 when rows a and b set a field in common (foot.r1 sets foot.front.r1's). */
+static int rows_overlap(const amph_param *a, const amph_param *b) {
+    const size_t fa[2] = {a->offset, a->offset2}, fb[2] = {b->offset, b->offset2};
+    for (int i = 0; i < 2; i++)
+        for (int j = 0; j < 2; j++)
+            if ((i == 0 || fa[i]) && (j == 0 || fb[j]) && fa[i] == fb[j]) return 1;
+    return 0;
+}
+
+/* p, unless a variable before it sets the same value. 0 or negative. */
+static int check_named_once(const opt_ctx *o, const amph_param *p, amph_err *err) {
+    for (int k = 0; k < o->n; k++) {
+        if (o->p[k] == p) return amph_errf(err, "%s is named twice: give each parameter once, with one LO HI", p->name);
+        if (rows_overlap(o->p[k], p))
+            return amph_errf(err, "%s and %s set the same value (%s sets both feet): name one of them", o->p[k]->name,
+                             p->name, o->p[k]->offset2 ? o->p[k]->name : p->name);
+    }
+    return 0;
+}
+
+/* The start: each variable's current value, within its bounds, as u in
+   [0, 1] and as the value it stands for. */
+static void start_point(const opt_ctx *o, double *u, double *x) {
+    for (int k = 0; k < o->n; k++) {
+        double x0 = amph_param_get(&o->base, o->p[k]);
+        u[k] = fmin(1.0, fmax(0.0, (x0 - o->lo[k]) / (o->hi[k] - o->lo[k])));
+        x[k] = opt_value(o, k, u[k]);
+    }
+}
+
+/* A variable that cannot change the metric: with the others at x, the model
+   compiled at its LO and at its HI simulates the same thing (robot.k_L,
+   robot.E: modes only; motor.torque in speed mode), or differs only in
+   metrics.settle, which optimize does not read (each evaluation settles
+   for its own settle time). 0 or negative. */
+static int check_reads(const opt_ctx *o, const double *x, amph_err *err) {
+    for (int k = 0; k < o->n; k++) {
+        amph_spec a = o->base, b = o->base;
+        for (int j = 0; j < o->n; j++) {
+            amph_param_set(&a, o->p[j], j == k ? opt_value(o, k, 0.0) : x[j], NULL);
+            amph_param_set(&b, o->p[j], j == k ? opt_value(o, k, 1.0) : x[j], NULL);
+        }
+        const char *unit = strcmp(o->p[k]->unit, "-") ? o->p[k]->unit : "", *sp = unit[0] ? " " : "";
+        if (opt_value(o, k, 0.0) == opt_value(o, k, 1.0))
+            return amph_errf(err, "%s: %g..%g%s%s holds one whole number: nothing to optimise", o->p[k]->name,
+                             o->lo[k], o->hi[k], sp, unit);
+        amph_model ma, mb;
+        /* a point that does not compile is a point that matters */
+        if (amph_compile(&a, &ma, NULL) != 0 || amph_compile(&b, &mb, NULL) != 0 ||
+            !amph_model_same_simulation(&ma, &mb))
+            continue;
+        if (ma.opt.settle != mb.opt.settle)
+            return amph_errf(err, "%s is not read by optimize: each evaluation settles for its own settle time (%g s "
+                                  "here; the settle option sets it)",
+                             o->p[k]->name, o->settle);
+        return amph_errf(err, "%s cannot change %s[%s]: the simulation does not read it as set up here (the model "
+                              "at %g and at %g%s%s is the same; motor.mode %s, robot.rigid %d, water.added_mass %d)",
+                         o->p[k]->name, o->metric->name, o->metric->unit, o->lo[k], o->hi[k], sp, unit,
+                         o->base.motor_mode == AMPH_MOTOR_SPEED ? "speed" : "torque", o->base.rigid,
+                         o->base.added_mass);
+    }
+    return 0;
+}
+
+/* The variables at x as "NAME = VALUE UNIT, ...", as the result shows them. */
+static void describe_x(const opt_ctx *o, const double *x, char *buf, size_t cap) {
+    amph_sweep_result r = {.n = 1, .naxes = o->n, .x = (double *)x};
+    for (int k = 0; k < o->n; k++) r.param[k] = o->p[k];
+    amph_sweep_describe_point(&r, 0, buf, cap);
+}
+
+/* A BOBYQA optimiser on the unit cube, climbing from wherever it is started
+   until it moves less than 1e-3 of each range. NULL when NLopt cannot make
+   one. */
+static nlopt_opt make_bobyqa(unsigned n, double step, int maxeval) {
+    nlopt_opt b = nlopt_create(NLOPT_LN_BOBYQA, n);
+    if (!b) return NULL;
+    double lb[MAX_VARS], ub[MAX_VARS], st[MAX_VARS];
+    for (unsigned k = 0; k < n; k++) lb[k] = 0.0, ub[k] = 1.0, st[k] = step;
+    nlopt_set_lower_bounds(b, lb);
+    nlopt_set_upper_bounds(b, ub);
+    nlopt_set_initial_step(b, st);
+    nlopt_set_xtol_abs1(b, 1e-3);
+    if (maxeval > 0) nlopt_set_maxeval(b, maxeval);
+    return b;
+}
+
+/* The optimiser a search runs: BOBYQA alone (local), or NLopt's MLSL with
+   low-discrepancy (Sobol) starts over the whole cube and a BOBYQA climb
+   from each promising one (global). Its evaluations stop at evals. */
+static nlopt_opt make_search(int search, unsigned n, int evals) {
+    if (search == SEARCH_LOCAL) return make_bobyqa(n, 0.2, evals);
+    nlopt_opt g = nlopt_create(NLOPT_G_MLSL_LDS, n), local = make_bobyqa(n, 0.1, GLOBAL_LOCAL_EVALS);
+    double lb[MAX_VARS], ub[MAX_VARS];
+    for (unsigned k = 0; k < n; k++) lb[k] = 0.0, ub[k] = 1.0;
+    if (g && local && nlopt_set_local_optimizer(g, local) == NLOPT_SUCCESS) {
+        nlopt_set_lower_bounds(g, lb);
+        nlopt_set_upper_bounds(g, ub);
+        nlopt_set_maxeval(g, evals);
+        nlopt_destroy(local); /* MLSL keeps its own copy */
+        return g;
+    }
+    nlopt_destroy(g);
+    nlopt_destroy(local);
+    return NULL;
+}
+
+/* The search as the result line names it. */
+static const char *search_name(int search) {
+    return search == SEARCH_LOCAL ? "BOBYQA" : "MLSL-LDS + BOBYQA";
+}
+
+/* Says, before the work, what kind of search runs and from where. */
+static void print_plan(FILE *fo, const opt_ctx *o, int search, int evals, const double *x0) {
+    char at[320];
+    describe_x(o, x0, at, sizeof at);
+    if (search == SEARCH_LOCAL)
+        fprintf(fo, "optimize: BOBYQA is local: it climbs to the nearest %s from %s (the current values, within "
+                    "the bounds); search global looks over all the bounds\n",
+                o->maximize ? "peak" : "valley", at);
+    else
+        fprintf(fo, "optimize: searching all the bounds in %d evaluations: the current values (%s), then NLopt "
+                    "MLSL's BOBYQA climbs from Sobol points spread over the bounds\n",
+                evals, at);
+}
+
+/* The parameters and their bounds from argv[*i]: NAME LO HI ... up to the
+   first option. 0 or negative. */
+static int parse_vars(amph_console *c, opt_ctx *o, int argc, char **argv, int *i, amph_err *err) {
+    while (*i < argc && !is_opt_option(argv[*i])) {
+        if (o->n == MAX_VARS) return amph_errf(err, "at most %d parameters", MAX_VARS);
+        const amph_param *p = opt_param(c, argv[*i], err);
+        if (!p || check_named_once(o, p, err) != 0) return -1;
+        if (*i + 2 >= argc) return amph_errf(err, "%s needs LO HI", p->name);
+        if (amph_console_parse_value(p, argv[*i + 1], &o->lo[o->n], err) != 0 ||
+            amph_console_parse_value(p, argv[*i + 2], &o->hi[o->n], err) != 0)
+            return -1;
+        if (!(o->lo[o->n] < o->hi[o->n]) || o->lo[o->n] < p->min || o->hi[o->n] > p->max)
+            return amph_errf(err, "%s: LO < HI within its range [%g, %g] %s, got %g..%g", p->name, p->min, p->max,
+                             p->unit, o->lo[o->n], o->hi[o->n]);
+        o->p[o->n++] = p;
+        *i += 3;
+    }
+    if (o->n == 0) return amph_errf(err, "no parameter to optimise over");
+    return 0;
+}
+
+/* Writes every evaluation, in order, into the sink opened before them; the
+   first line says how to make it again. 0 or negative. */
+static int write_evaluations(amph_console *c, const opt_ctx *o, int argc, char **argv, amph_sink *sink,
+                             const char *out, amph_err *err) {
+    char then[4400], comment[16384];
+    if (amph_console_command_text(argc, argv, then, sizeof then) != 0 ||
+        amph_console_provenance(c, then, comment, sizeof comment) != 0)
+        snprintf(comment, sizeof comment, "amphibox %s; optimize %s %s: every evaluation, in order", amph_version(),
+                 argv[1], argv[2]);
+    if (amph_sweep_write_csv(&o->lg.r, comment, sink) != 0) {
+        const char *why = sink->why ? sink->why(sink->ctx) : NULL;
+        sink->finish(sink->ctx, 0, NULL);
+        return amph_errf(err, "cannot write '%s': %s", out, why ? why : "write failed");
+    }
+    if (sink->finish(sink->ctx, 1, err) != 0) return -1;
+    fprintf(amph_console_out(c), "optimize: wrote %s (%zu evaluations)\n", out, o->lg.r.n);
+    return 0;
+}
+
 static int cmd_optimize(amph_console *c, int argc, char **argv, amph_err *err) {
-    /* optimize METRIC max|min over NAME LO HI [NAME LO HI ...] [settle S] [measure S] [evals N] [out FILE.csv] */
+    /* optimize METRIC max|min over NAME LO HI [NAME LO HI ...] [settle S] [measure S] [evals N]
+       [search local|global] [out FILE.csv] */
     opt_ctx *o = calloc(1, sizeof *o);
     if (!o) return amph_errf(err, "out of memory");
-    int rc = -1, evals = 60;
+    int rc = -1, evals = 0, search = SEARCH_LOCAL, sink_open = 0;
     const char *out = NULL;
+    amph_sink sink;
     o->base = *amph_console_spec(c);
     o->settle = 15.0, o->measure = 15.0;
     if (argc < 7 || (strcmp(argv[2], "max") && strcmp(argv[2], "min")) || strcmp(argv[3], "over")) {
-        amph_errf(err, "usage: optimize METRIC max|min over NAME LO HI [NAME LO HI ...] [settle S] [measure S] "
-                       "[evals N] [out FILE.csv]");
+        const amph_command *row = amph_console_command_find(c, argv[0]);
+        amph_errf(err, "usage: %s %s", argv[0], row ? row->usage : "");
         goto done;
     }
     if (!(o->metric = find_metric(argv[1], err))) goto done;
     o->maximize = !strcmp(argv[2], "max");
     int i = 4;
-    while (i < argc && strcmp(argv[i], "settle") && strcmp(argv[i], "measure") && strcmp(argv[i], "evals") &&
-           strcmp(argv[i], "out")) {
-        if (o->n == MAX_VARS) {
-            amph_errf(err, "at most %d parameters", MAX_VARS);
-            goto done;
-        }
-        const amph_param *p = amph_param_find(argv[i]);
-        if (!p) {
-            amph_errf(err, "unknown parameter '%s'", argv[i]);
-            goto done;
-        }
-        if (p->kind == AMPH_BOOL || p->kind == AMPH_ENUM) {
-            amph_errf(err, "%s takes no values in between: sweep it instead", p->name);
-            goto done;
-        }
-        if (i + 2 >= argc || amph_console_parse_value(p, argv[i + 1], &o->lo[o->n], err) != 0 ||
-            amph_console_parse_value(p, argv[i + 2], &o->hi[o->n], err) != 0) {
-            if (i + 2 >= argc) amph_errf(err, "%s needs LO HI", p->name);
-            goto done;
-        }
-        if (!(o->lo[o->n] < o->hi[o->n]) || o->lo[o->n] < p->min || o->hi[o->n] > p->max) {
-            amph_errf(err, "%s: LO < HI within its range [%g, %g] %s, got %g..%g", p->name, p->min, p->max, p->unit,
-                      o->lo[o->n], o->hi[o->n]);
-            goto done;
-        }
-        o->p[o->n++] = p;
-        i += 3;
-    }
-    if (o->n == 0) {
-        amph_errf(err, "no parameter to optimise over");
-        goto done;
-    }
+    if (parse_vars(c, o, argc, argv, &i, err) != 0) goto done;
     char outbuf[4096];
-    if (parse_options(c, argc, argv, i, &o->settle, &o->measure, &evals, &out, outbuf, sizeof outbuf,
+    if (parse_options(c, argc, argv, i, &o->settle, &o->measure, &evals, &search, &out, outbuf, sizeof outbuf,
                       "the evaluations are written as CSV", err))
         goto done;
+    if (evals == 0) evals = search == SEARCH_LOCAL ? LOCAL_EVALS : GLOBAL_EVALS_PER_VAR * o->n;
+    double u[MAX_VARS], x0[MAX_VARS];
+    start_point(o, u, x0);
+    if (check_reads(o, x0, err) != 0) goto done;
+    /* the output first, so that a bad path fails before the work */
+    if (out && amph_file_sink_open(&sink, out, err) != 0) goto done;
+    sink_open = out != NULL;
     o->lg.r.naxes = o->n;
     for (int k = 0; k < o->n; k++) o->lg.r.param[k] = o->p[k];
     o->cancel = amph_console_interrupt_flag(c);
-    /* BOBYQA on the unit cube, from the model's own values (clamped) */
-    o->opt = nlopt_create(NLOPT_LN_BOBYQA, (unsigned)o->n);
-    if (!o->opt) {
-        amph_errf(err, "NLopt: cannot make a BOBYQA optimiser");
+    if (!(o->opt = make_search(search, (unsigned)o->n, evals))) {
+        amph_errf(err, "NLopt: cannot make a %s optimiser", search_name(search));
         goto done;
     }
-    double u[MAX_VARS], lb[MAX_VARS], ub[MAX_VARS], step[MAX_VARS];
-    for (int k = 0; k < o->n; k++) {
-        double x0 = amph_param_get(&o->base, o->p[k]);
-        u[k] = fmin(1.0, fmax(0.0, (x0 - o->lo[k]) / (o->hi[k] - o->lo[k])));
-        lb[k] = 0.0, ub[k] = 1.0, step[k] = 0.2;
-    }
-    nlopt_set_lower_bounds(o->opt, lb);
-    nlopt_set_upper_bounds(o->opt, ub);
-    nlopt_set_initial_step(o->opt, step);
-    nlopt_set_maxeval(o->opt, evals);
-    nlopt_set_xtol_abs1(o->opt, 1e-3);
     if (o->maximize) nlopt_set_max_objective(o->opt, opt_objective, o);
     else nlopt_set_min_objective(o->opt, opt_objective, o);
+    FILE *fo = amph_console_out(c);
+    print_plan(fo, o, search, evals, x0);
+    nlopt_srand(1); /* the same evaluations every time, so that a rerun makes the same file */
     double f;
     nlopt_result r = nlopt_optimize(o->opt, u, &f);
     if (o->oom) {
@@ -275,22 +452,16 @@ static int cmd_optimize(amph_console *c, int argc, char **argv, amph_err *err) {
         amph_errf(err, "no evaluation could be measured (%zu tried; NLopt %s)", o->lg.r.n, nlopt_result_to_string(r));
         goto done;
     }
-    FILE *fo = amph_console_out(c);
-    fprintf(fo, "optimize: %s %s %.6g %s after %zu evaluations (NLopt BOBYQA: %s), at\n", o->maximize ? "max" : "min",
-            o->metric->name, o->best, o->metric->unit, o->lg.r.n, nlopt_result_to_string(r));
+    fprintf(fo, "optimize: %s %s %.6g %s after %zu evaluations (NLopt %s: %s), at\n", o->maximize ? "max" : "min",
+            o->metric->name, o->best, o->metric->unit, o->lg.r.n, search_name(search), nlopt_result_to_string(r));
     print_point(fo, &o->lg, o->best_i);
     rc = 0;
-    if (out) {
-        /* every evaluation, in order; the first line says how to make it again */
-        char then[4400], comment[16384];
-        if (amph_console_command_text(argc, argv, then, sizeof then) != 0 ||
-            amph_console_provenance(c, then, comment, sizeof comment) != 0)
-            snprintf(comment, sizeof comment, "amphibox %s; optimize %s %s: every evaluation, in order",
-                     amph_version(), argv[1], argv[2]);
-        rc = write_log(c, &o->lg, out, comment, err);
-        if (rc == 0) fprintf(fo, "optimize: wrote %s (%zu evaluations)\n", out, o->lg.r.n);
+    if (sink_open) {
+        sink_open = 0;
+        rc = write_evaluations(c, o, argc, argv, &sink, out, err);
     }
 done:
+    if (sink_open) sink.finish(sink.ctx, 0, NULL);
     if (o->opt) nlopt_destroy(o->opt);
     amph_sweep_result_free(&o->lg.r);
     free(o);
@@ -313,8 +484,40 @@ typedef struct fit_ctx {
     int have_best;
     volatile sig_atomic_t *cancel;
     nlopt_opt opt;
-    char fail[200];
+    const char *data; /* the measurements' file, for messages */
+    char fail[400];
 } fit_ctx;
+
+/* The sum of squared residuals of the model's speeds against the data's,
+   in the speed's unit squared; a point the model could not measure counts
+   1e6. A residual whose square, or the sum, is not finite (a mistyped
+   exponent in the data, say) cannot be minimised: the file and the point
+   go into f->fail and this returns negative. */
+static int fit_sse(fit_ctx *f, double *sse) {
+    const char *u = f->metric->unit;
+    *sse = 0.0;
+    for (int i = 0; i < f->npts; i++) {
+        if (!isfinite(f->model[i])) {
+            *sse += 1e6;
+            continue;
+        }
+        const double d = f->model[i] - f->meas[i];
+        if (!isfinite(d * d)) {
+            snprintf(f->fail, sizeof f->fail,
+                     "%.160s: the point at motor.omega = %g rad/s, measured %g %s, gives a residual whose square is "
+                     "not finite (model %.6g %s)",
+                     f->data, f->omega[i], f->meas[i], u, f->model[i], u);
+            return -1;
+        }
+        *sse += d * d;
+    }
+    if (!isfinite(*sse)) {
+        snprintf(f->fail, sizeof f->fail, "%.160s: the sum of the squared residuals of its %d points is not finite",
+                 f->data, f->npts);
+        return -1;
+    }
+    return 0;
+}
 
 static double fit_objective(unsigned n, const double *u, double *grad, void *data) {
     (void)grad;
@@ -337,17 +540,18 @@ static double fit_objective(unsigned n, const double *u, double *grad, void *dat
     amph_err e = {{0}};
     f->evals_done++;
     if (amph_sweep_run(&m, &def, &res, &e) != 0) {
-        snprintf(f->fail, sizeof f->fail, "%.199s", e.msg);
+        snprintf(f->fail, sizeof f->fail, "%.399s", e.msg);
         nlopt_force_stop(f->opt);
         return 1e30;
     }
-    double sse = 0.0;
-    for (int i = 0; i < f->npts; i++) {
+    for (int i = 0; i < f->npts; i++)
         f->model[i] = res.status[i] == AMPH_POINT_OK ? amph_metric_value(&res.m[i], f->metric) : NAN;
-        double d = f->model[i] - f->meas[i];
-        sse += isfinite(d) ? d * d : 1e6;
-    }
     amph_sweep_result_free(&res);
+    double sse;
+    if (fit_sse(f, &sse) != 0) {
+        nlopt_force_stop(f->opt);
+        return 1e30;
+    }
     if (!f->have_best || sse < f->best_sse) {
         f->best_sse = sse;
         memcpy(f->best_x, x, sizeof x);
@@ -433,11 +637,12 @@ static int cmd_fit(amph_console *c, int argc, char **argv, amph_err *err) {
     }
     data = argv[i + 1];
     char outbuf[4096];
-    if (parse_options(c, argc, argv, i + 2, &f->settle, &f->measure, &evals, &out, outbuf, sizeof outbuf,
+    if (parse_options(c, argc, argv, i + 2, &f->settle, &f->measure, &evals, NULL, &out, outbuf, sizeof outbuf,
                       "the fitted curve is written as CSV",
                       err))
         goto done;
     if (read_measurements(f, data, err) != 0) goto done;
+    f->data = data;
     f->cancel = amph_console_interrupt_flag(c);
     f->opt = nlopt_create(NLOPT_LN_BOBYQA, (unsigned)f->n);
     if (!f->opt) {
@@ -466,8 +671,13 @@ static int cmd_fit(amph_console *c, int argc, char **argv, amph_err *err) {
         amph_errf(err, "interrupted after %d evaluations", f->evals_done);
         goto done;
     }
-    FILE *fo = amph_console_out(c);
     const double rms = sqrt(f->best_sse / f->npts);
+    if (!f->have_best || !isfinite(rms)) {
+        amph_errf(err, "%s: no finite residual after %d evaluations (NLopt %s)", data, f->evals_done,
+                  nlopt_result_to_string(r));
+        goto done;
+    }
+    FILE *fo = amph_console_out(c);
     fprintf(fo, "fit: %d points of %s, %d evaluations (NLopt BOBYQA: %s): rms residual %.4g %s\n", f->npts, data,
             f->evals_done, nlopt_result_to_string(r), rms, f->metric->unit);
     for (int k = 0; k < f->n; k++) {
@@ -519,9 +729,12 @@ done:
 }
 
 static const amph_command k_study_commands[] = {
-    {"optimize", "METRIC max|min over NAME LO HI [NAME LO HI ...] [settle S] [measure S] [evals N] [out FILE.csv]",
-     "find the parameters within bounds that maximise or minimise a metric (NLopt BOBYQA)", 6, 40, AMPH_ARG_NONE,
-     cmd_optimize},
+    {"optimize",
+     "METRIC max|min over NAME LO HI [NAME LO HI ...] [settle S] [measure S] [evals N] [search local|global] "
+     "[out FILE.csv]",
+     "find the parameters within bounds that maximise or minimise a metric (NLopt BOBYQA from the current values, "
+     "or MLSL over all the bounds with search global)",
+     6, 40, AMPH_ARG_NONE, cmd_optimize},
     {"fit", "NAME... to FILE.csv [settle S] [measure S] [evals N] [out FILE.csv]",
      "adjust parameters so the model's speed against motor.omega matches measured points (least squares, NLopt)", 3,
      40, AMPH_ARG_PARAM, cmd_fit},

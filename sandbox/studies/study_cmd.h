@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: MIT
 // amphibox — design optimisation and calibration with NLopt: `optimize` (a
-// metric maximised or minimised over parameters within bounds) and `fit`
-// (parameters adjusted so the model's speed-against-omega curve matches
-// measured points), both derivative-free (BOBYQA), every evaluation a fresh
-// experiment.
+// metric maximised or minimised over parameters within bounds: BOBYQA from
+// the current values, a local search, or with `search global` MLSL over all
+// the bounds) and `fit` (parameters adjusted so the model's
+// speed-against-omega curve matches measured points, by BOBYQA), all
+// derivative-free, every evaluation a fresh experiment.
 #ifndef AMPH_STUDY_CMD_H
 #define AMPH_STUDY_CMD_H
 

@@ -152,7 +152,8 @@ static int add_value(amph_console *c, amph_sweep_def *def, amph_sweep_axis *ax, 
 static int add_word(amph_console *c, amph_sweep_def *def, amph_sweep_axis *ax, const char *word, size_t n,
                     amph_err *err) {
     char one[AMPH_FOOT_FILE_MAX];
-    if (n >= sizeof one) return amph_errf(err, "%s: a value of %zu characters is longer than any it takes", ax->param->name, n);
+    if (n >= sizeof one)
+        return amph_errf(err, "%s: a value of %zu characters is longer than any it takes", ax->param->name, n);
     trimmed(word, n, one, sizeof one);
     if (is_shape_row(ax->param) && amph_console_inline_outline(one)) return add_value(c, def, ax, one, err);
     for (const char *q = word, *end = word + n; q < end;) {
@@ -199,7 +200,7 @@ int amph_sweep_names_files(amph_console *c, int argc, char **argv) {
     const amph_param *p = NULL;
     for (int i = 1; i < argc; i++) {
         const amph_param *q = amph_param_find(argv[i]);
-        if (q || is_option(argv[i])) {
+        if (q || is_option(argv[i]) || amph_console_param_find(c, argv[i])) {
             p = q && is_shape_row(q) ? q : NULL;
             continue;
         }
@@ -211,12 +212,13 @@ int amph_sweep_names_files(amph_console *c, int argc, char **argv) {
         trimmed(argv[i], n, one, sizeof one);
         if (amph_console_inline_outline(one)) continue;
         for (char *save = NULL, *tok = strtok_r(one, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
-            char part[AMPH_FOOT_FILE_MAX];
+            char part[AMPH_FOOT_FILE_MAX], *end;
             trimmed(tok, strlen(tok), part, sizeof part);
-            if (part[0] && amph_param_choice(p, part) < 0) return 1;
+            if (!part[0] || amph_param_choice(p, part) >= 0) continue;
+            (void)strtod(part, &end);
+            if (*end != '\0') return 1; /* not a number (a range's step) either */
         }
     }
-    (void)c;
     return 0;
 }
 
@@ -416,7 +418,8 @@ int amph_sweep_run(const amph_spec *base, const amph_sweep_def *def, amph_sweep_
         amph_err e = {{0}};
         int bad = 0;
         for (int a = 0; a < na && !bad; a++)
-            bad = put_value(&m, axes[a].param, out->x[i * (size_t)na + (size_t)a], def->outline, def->noutlines, &e) != 0;
+            bad = put_value(&m, axes[a].param, out->x[i * (size_t)na + (size_t)a], def->outline, def->noutlines,
+                            &e) != 0;
         if (bad || amph_spec_check(&m, &e) != 0) {
             amph_sweep_describe_point(out, i, what, sizeof what);
             amph_errf(err, "%s: %s", what, e.msg);
@@ -529,8 +532,9 @@ static int put_num(char *buf, size_t cap, size_t *len, double v, char sep) {
 
 /// Appends a swept value's cell and a comma: a number, or an outline's text
 /// in double quotes (a quote in it doubled).
-static int put_key(char *buf, size_t cap, size_t *len, const amph_sweep_result *r, int a, double x) {
-    const amph_sweep_outline *o = outline_of(r->param[a], x, r->outline, r->noutlines);
+static int put_key(char *buf, size_t cap, size_t *len, const amph_param *p, double x,
+                   const amph_sweep_outline *outlines, int noutlines) {
+    const amph_sweep_outline *o = outline_of(p, x, outlines, noutlines);
     if (!o) return put_num(buf, cap, len, x, ',');
     if (*len + 1 >= cap) return -1;
     buf[(*len)++] = '"';
@@ -554,6 +558,54 @@ static size_t csv_columns(const amph_metric_def **cols, size_t cap) {
     return n;
 }
 
+/* The header line (no line break): each swept row's name[unit], each
+   metric column's, then status. */
+static int put_header(char *line, size_t cap, size_t *len, const amph_param *const *param, int naxes) {
+    const amph_metric_def *cols[64];
+    const size_t nc = csv_columns(cols, 64);
+    int w;
+    for (int a = 0; a < naxes; a++) {
+        w = snprintf(line + *len, cap - *len, "%s%s[%s]", a ? "," : "", param[a]->name, param[a]->unit);
+        if (w < 0 || (size_t)w >= cap - *len) return -1;
+        *len += (size_t)w;
+    }
+    for (size_t k = 0; k < nc; k++) {
+        w = snprintf(line + *len, cap - *len, ",%s[%s]", cols[k]->name, cols[k]->unit);
+        if (w < 0 || (size_t)w >= cap - *len) return -1;
+        *len += (size_t)w;
+    }
+    w = snprintf(line + *len, cap - *len, ",status");
+    if (w < 0 || (size_t)w >= cap - *len) return -1;
+    *len += (size_t)w;
+    return 0;
+}
+
+int amph_sweep_csv_header(const amph_sweep_def *def, char *buf, size_t cap) {
+    amph_sweep_axis axes[AMPH_SWEEP_MAX_AXES];
+    size_t total;
+    const int na = amph_sweep_axes(def, axes, &total, NULL);
+    if (na < 0 || cap == 0) return -1;
+    const amph_param *param[AMPH_SWEEP_MAX_AXES];
+    for (int a = 0; a < na; a++) param[a] = axes[a].param;
+    size_t len = 0;
+    buf[0] = '\0';
+    return put_header(buf, cap, &len, param, na);
+}
+
+int amph_sweep_csv_keys(const amph_sweep_def *def, size_t g, char *buf, size_t cap) {
+    amph_sweep_axis axes[AMPH_SWEEP_MAX_AXES];
+    size_t total;
+    const int na = amph_sweep_axes(def, axes, &total, NULL);
+    if (na < 0 || g >= total || cap == 0) return -1;
+    double x[AMPH_SWEEP_MAX_AXES];
+    point_values(axes, na, g, x);
+    size_t len = 0;
+    buf[0] = '\0';
+    for (int a = 0; a < na; a++)
+        if (put_key(buf, cap, &len, axes[a].param, x[a], def->outline, def->noutlines) != 0) return -1;
+    return 0;
+}
+
 int amph_sweep_write_csv(const amph_sweep_result *r, const char *comment, const amph_sink *out) {
     /* a row: its metrics, and each key an outline's text at most, quoted */
     char line[2048 + AMPH_SWEEP_MAX_AXES * (2 * AMPH_FOOT_FILE_MAX + 3)];
@@ -567,24 +619,15 @@ int amph_sweep_write_csv(const amph_sweep_result *r, const char *comment, const 
     }
     size_t len = 0;
     int w;
-    for (int a = 0; a < r->naxes; a++) {
-        w = snprintf(line + len, sizeof line - len, "%s%s[%s]", a ? "," : "", r->param[a]->name, r->param[a]->unit);
-        if (w < 0 || (size_t)w >= sizeof line - len) return -1;
-        len += (size_t)w;
-    }
-    for (size_t k = 0; k < nc; k++) {
-        w = snprintf(line + len, sizeof line - len, ",%s[%s]", cols[k]->name, cols[k]->unit);
-        if (w < 0 || (size_t)w >= sizeof line - len) return -1;
-        len += (size_t)w;
-    }
-    w = snprintf(line + len, sizeof line - len, ",status\n");
-    if (w < 0 || (size_t)w >= sizeof line - len) return -1;
-    len += (size_t)w;
-    if (out->write(out->ctx, line, len) != 0) return -1;
+    if (put_header(line, sizeof line, &len, r->param, r->naxes) != 0 || out->write(out->ctx, line, len) != 0 ||
+        out->write(out->ctx, "\n", 1) != 0)
+        return -1;
     for (size_t i = 0; i < r->n; i++) {
         len = 0;
         for (int a = 0; a < r->naxes; a++)
-            if (put_key(line, sizeof line, &len, r, a, r->x[i * (size_t)r->naxes + (size_t)a]) != 0) return -1;
+            if (put_key(line, sizeof line, &len, r->param[a], r->x[i * (size_t)r->naxes + (size_t)a], r->outline,
+                        r->noutlines) != 0)
+                return -1;
         for (size_t k = 0; k < nc; k++)
             if (put_num(line, sizeof line, &len, amph_metric_value(&r->m[i], cols[k]), ',') != 0) return -1;
         w = snprintf(line + len, sizeof line - len, "%s\n", amph_point_status_name(r->status[i]));
@@ -675,18 +718,14 @@ static int sweep_commands(const amph_spec *base, const amph_sweep_def *def, char
 }
 
 int amph_sweep_provenance(const amph_spec *base, const amph_sweep_def *def, char *buf, size_t cap) {
-    size_t len = 0, n = 0;
-    if (append(buf, cap, &len, "amphibox %s; reproduce: amphibox -c \"", amph_version()) != 0) return -1;
     char *cmd = malloc(cap);
     if (!cmd) return -1;
+    size_t n = 0;
     int rc = sweep_commands(base, def, cmd, cap, &n);
-    /* inside the shell's double quotes: each " and \ escaped */
-    for (size_t k = 0; rc == 0 && k < n; k++) {
-        if ((cmd[k] == '"' || cmd[k] == '\\') && append(buf, cap, &len, "\\") != 0) rc = -1;
-        if (rc == 0 && append(buf, cap, &len, "%c", cmd[k]) != 0) rc = -1;
-    }
+    /* inside the shell's double quotes, escaped (csv.h's grammar) */
+    amph_prov_writer w;
+    amph_prov_begin(&w, buf, cap);
+    if (rc == 0) amph_prov_commands(&w, cmd, n);
     free(cmd);
-    if (rc != 0 || append(buf, cap, &len, "\"") != 0) return -1;
-    if (def->shard_n && append(buf, cap, &len, "; shard %d/%d", def->shard_k, def->shard_n) != 0) return -1;
-    return 0;
+    return rc == 0 ? amph_prov_end(&w, def->shard_n ? def->shard_k : 0, def->shard_n) : -1;
 }

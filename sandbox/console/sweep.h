@@ -56,7 +56,8 @@ typedef struct amph_sweep_axis {
 /// inline, as `set NAME TEXT` would give the row.
 typedef struct amph_sweep_outline {
     amph_outline o;                ///< m, foot frame, checked
-    char text[AMPH_FOOT_FILE_MAX]; ///< what `set` keeps: the file's full path, or the outline as written ("x y, ...", mm)
+    /// what `set` keeps: the file's full path, or the outline as written ("x y, x y, ...", mm)
+    char text[AMPH_FOOT_FILE_MAX];
 } amph_sweep_outline;
 
 /// What to sweep. Make one with amph_sweep_default_def().
@@ -180,6 +181,14 @@ void amph_sweep_result_free(amph_sweep_result *r);
 
 /* ---------------------------------------------------------------- CSV */
 
+/// The header line amph_sweep_write_csv writes for def's sweep, without its
+/// line break, into buf. 0, or negative when it does not fit.
+int amph_sweep_csv_header(const amph_sweep_def *def, char *buf, size_t cap);
+/// The key cells of point g (0 <= g < the sweep's total) as
+/// amph_sweep_write_csv writes them, each with its comma after it ("20,1.65,"),
+/// into buf. 0, or negative when g is out of range or it does not fit.
+int amph_sweep_csv_keys(const amph_sweep_def *def, size_t g, char *buf, size_t cap);
+
 /// Writes the CSV to out: the comment line `# TEXT` when comment is not
 /// NULL (provenance: how to make the file again), then the header, one
 /// `NAME[unit]` column per swept parameter, `name[unit]` of every metric
@@ -200,8 +209,8 @@ int amph_sweep_write_csv(const amph_sweep_result *r, const char *comment, const 
 /// sweep in canonical form (settle and measure written out, no out or
 /// threads; a list holding an outline written with ", " between its
 /// values, a file by its full path, an outline written inline in the
-/// console's quotes); the commands' " and \ escaped by a backslash, as a
-/// shell's double quotes want them; a shard's ends with "; shard K/N".
+/// console's quotes); the commands escaped as a shell's double quotes want
+/// them (csv.h: amph_prov_commands); a shard's ends with "; shard K/N".
 /// Into buf (cap bytes); 0, or negative when it does not fit.
 int amph_sweep_provenance(const amph_spec *base, const amph_sweep_def *def, char *buf, size_t cap);
 

@@ -566,3 +566,18 @@ AMPH_TEST(study, merge_checks_every_row_against_its_sweep) {
     ENSURE(sh(cmd) == 1 && strstr(slurp("log"), "status 'ko' is no point's status"));
     teardown();
 }
+
+AMPH_TEST(study, fit_refuses_rows_with_extra_or_missing_fields) {
+    /* the measurements are read as every CSV is: a row with a field more or
+       less than its header is refused with its line, before any evaluation */
+    setup();
+    ENSURE(g_dir[0]);
+    ENSURE(sh("printf 'motor.omega[rad/s],speed[m/s]\\n30,0.02\\n34,0.04,9\\n' > extra.csv && "
+              "printf '# measured\\nmotor.omega[rad/s],speed[m/s]\\n30,0.02\\n34\\n' > short.csv") == 0);
+    ENSURE(amph("fit foot.cx_fwd to extra.csv" SHORT " evals 10") == 1);
+    ENSURE(has(slurp("log"), "-c: fit: extra.csv:3: 3 fields where the header (line 1) has 2\n"));
+    ENSURE(amph("fit foot.cx_fwd to short.csv" SHORT " evals 10") == 1);
+    ENSURE(has(slurp("log"), "-c: fit: short.csv:4: 1 field where the header (line 2) has 2\n"));
+    ENSURE(!has(slurp("log"), "fit: 2 points"));
+    teardown();
+}

@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "console.h"
+#include "csv.h"
 #include "file_sink.h"
 #include "sweep.h"
 #include "units.h"
@@ -563,37 +564,27 @@ static double fit_objective(unsigned n, const double *u, double *grad, void *dat
 }
 
 /* The measured points: columns motor.omega[rad/s] and speed[BL/s] (or
-   speed[m/s]) of a CSV; '#' lines are comments. */
+   speed[m/s]) of a CSV (csv.h: comments, the header, every row with the
+   header's fields, each value a finite number). */
 static int read_measurements(fit_ctx *f, const char *path, amph_err *err) {
-    FILE *in = fopen(path, "r");
-    if (!in) return amph_errf(err, "cannot read '%s': %s", path, strerror(errno));
-    char line[4096];
-    int kw = -1, ks = -1, lineno = 0, rc = 0;
-    while (fgets(line, sizeof line, in)) {
-        lineno++;
-        if (line[0] == '#') continue;
-        int col = 0;
-        for (char *save = NULL, *t = strtok_r(line, ",\r\n", &save); t; t = strtok_r(NULL, ",\r\n", &save), col++) {
-            if (!strcmp(t, "motor.omega[rad/s]")) kw = col;
-            if (!strcmp(t, "speed[BL/s]") && ks < 0) ks = col, f->metric = find_metric("speed[BL/s]", NULL);
-            if (!strcmp(t, "speed[m/s]") && ks < 0) ks = col, f->metric = find_metric("speed[m/s]", NULL);
-        }
-        break;
+    amph_csv csv;
+    if (amph_csv_read(path, &csv, err) != 0) return -1;
+    int kw = -1, ks = -1, rc = 0;
+    for (int k = 0; k < csv.ncols; k++) {
+        const char *t = csv.names[k];
+        if (!strcmp(t, "motor.omega[rad/s]")) kw = k;
+        if (!strcmp(t, "speed[BL/s]") && ks < 0) ks = k, f->metric = find_metric("speed[BL/s]", NULL);
+        if (!strcmp(t, "speed[m/s]") && ks < 0) ks = k, f->metric = find_metric("speed[m/s]", NULL);
     }
     if (kw < 0 || ks < 0) rc = amph_errf(err, "%s: needs columns motor.omega[rad/s] and speed[BL/s] (or speed[m/s])", path);
-    while (rc == 0 && fgets(line, sizeof line, in)) {
-        lineno++;
-        if (line[0] == '#' || line[0] == '\n') continue;
-        double w = NAN, v = NAN;
-        int col = 0;
-        for (char *save = NULL, *t = strtok_r(line, ",\r\n", &save); t; t = strtok_r(NULL, ",\r\n", &save), col++) {
-            char *end;
-            double x = strtod(t, &end);
-            if (col == kw) w = end != t ? x : NAN;
-            if (col == ks) v = end != t ? x : NAN;
+    for (size_t r = 0; rc == 0 && r < csv.nrows; r++) {
+        double w, v;
+        if (amph_csv_number(&csv, r, kw, &w, err) != 0 || amph_csv_number(&csv, r, ks, &v, err) != 0) {
+            rc = -1;
+            break;
         }
         if (!isfinite(w) || !isfinite(v)) {
-            rc = amph_errf(err, "%s:%d: motor.omega or speed is not a number", path, lineno);
+            rc = amph_errf(err, "%s:%d: motor.omega or speed is not a finite number", path, csv.line[r]);
             break;
         }
         if (f->npts == AMPH_SWEEP_MAX_LIST) {
@@ -602,7 +593,7 @@ static int read_measurements(fit_ctx *f, const char *path, amph_err *err) {
         }
         f->omega[f->npts] = w, f->meas[f->npts] = v, f->npts++;
     }
-    fclose(in);
+    amph_csv_free(&csv);
     if (rc == 0 && f->npts < 2) rc = amph_errf(err, "%s: fewer than two measured points", path);
     return rc;
 }

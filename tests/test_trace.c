@@ -13,6 +13,7 @@
 
 #include "amph_channels.h"
 #include "console.h"
+#include "csv.h"
 #include "ensure.h"
 
 typedef struct tfx {
@@ -60,43 +61,31 @@ typedef struct csv {
     int comments; /* "#" lines (the provenance) */
 } csv;
 
+/* Read through the program's one CSV module (csv.h): every row must have
+   the header's fields and every cell be a number. */
 static int csv_read(const char *path, csv *out) {
     memset(out, 0, sizeof *out);
-    FILE *f = fopen(path, "r");
-    if (!f) return -1;
-    char line[16384];
-    /* its provenance ("# amphibox ...") on a first or last line: comments */
-    do {
-        if (!fgets(line, sizeof line, f)) {
-            fclose(f);
-            return -1;
-        }
-        if (line[0] == '#') out->comments++;
-    } while (line[0] == '#');
-    for (char *tok = strtok(line, ",\n"); tok && out->ncol < 64; tok = strtok(NULL, ",\n"))
-        snprintf(out->names[out->ncol++], sizeof out->names[0], "%s", tok);
-    long cap = 1024;
-    out->v = malloc((size_t)cap * (size_t)out->ncol * sizeof *out->v);
-    while (out->v && fgets(line, sizeof line, f)) {
-        if (line[0] == '#') {
-            out->comments++;
-            continue;
-        }
-        if (out->nrow == cap) {
-            cap *= 2;
-            double *p = realloc(out->v, (size_t)cap * (size_t)out->ncol * sizeof *p);
-            if (!p) break;
-            out->v = p;
-        }
-        char *s = line;
-        for (int k = 0; k < out->ncol; k++) {
-            out->v[out->nrow * out->ncol + k] = strtod(s, &s);
-            if (*s == ',') s++;
-        }
-        out->nrow++;
+    amph_csv c;
+    amph_err e;
+    if (amph_csv_read(path, &c, &e) != 0) {
+        fprintf(stderr, "  %s\n", e.msg);
+        return -1;
     }
-    fclose(f);
-    return out->v ? 0 : -1;
+    int rc = c.ncols <= 64 ? 0 : -1;
+    out->ncol = rc == 0 ? c.ncols : 0;
+    out->comments = c.ncomments;
+    for (int k = 0; k < out->ncol; k++) snprintf(out->names[k], sizeof out->names[0], "%s", c.names[k]);
+    out->v = malloc((c.nrows + 1) * (size_t)(out->ncol ? out->ncol : 1) * sizeof *out->v);
+    if (!out->v) rc = -1;
+    for (size_t r = 0; r < c.nrows && rc == 0; r++)
+        for (int k = 0; k < out->ncol && rc == 0; k++)
+            if (amph_csv_number(&c, r, k, &out->v[r * (size_t)out->ncol + (size_t)k], &e) != 0) {
+                fprintf(stderr, "  %s\n", e.msg);
+                rc = -1;
+            }
+    out->nrow = (long)c.nrows;
+    amph_csv_free(&c);
+    return rc;
 }
 
 static int col(const csv *t, const char *name) {

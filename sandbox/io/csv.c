@@ -223,6 +223,7 @@ int amph_csv_parse(const char *text, size_t n, const char *path, amph_csv *out, 
         if (nl > s && nl[-1] == '\r') nl[-1] = '\0';
         lineno++;
         if (s[0] == '#') {
+            out->ncomments++;
             const char *c = s + 1 + (s[1] == ' ');
             if (!out->provenance && !strncmp(c, AMPH_PROV_PREFIX, strlen(AMPH_PROV_PREFIX))) {
                 out->provenance = (char *)c;

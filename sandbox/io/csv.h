@@ -91,6 +91,7 @@ typedef struct amph_csv {
     char *text;          ///< the whole file, cut into cells
     char *provenance;    ///< its first provenance comment line (without "# "), else NULL
     int prov_line;       ///< that line's number (1-based), 0 without one
+    int ncomments;       ///< lines that begin with '#'
     int ncols;
     char **names;        ///< the header's cells, e.g. "t[s]"
     size_t nrows;

@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "console.h"
+#include "csv.h"
 #include "ensure.h"
 #include "lexer.h"
 #include "sweep.h"
@@ -737,6 +738,197 @@ AMPH_TEST(console, sweep_writes_a_file_atomically) {
     ENSURE(stat(cmd, &st) != 0 && !has_temp_file(sub));
     fx_close(&fx);
     remove(path);
+    rmdir(sub);
+    rmdir(dir);
+}
+
+/* ---------------------------------------------------------------- outlines swept */
+
+/* The rows of a sweep's CSV text (after its provenance and header): row r's
+   key cell, unquoted (RFC 4180), into key, and the rest of its line (its
+   metrics and status) into rest. 0, or -1 when there is no such row. */
+static int csv_row(const char *csv, int r, char *key, size_t kn, char *rest, size_t rn) {
+    const char *line = csv;
+    for (int skip = 0; skip < r + 2; skip++) {
+        line = strchr(line, '\n');
+        if (!line) return -1;
+        line++;
+    }
+    size_t k = 0;
+    const char *q = line;
+    if (*q == '"') {
+        for (q++; *q && !(*q == '"' && q[1] != '"'); q++) {
+            if (*q == '"') q++; /* a doubled quote is one */
+            if (k + 1 < kn) key[k++] = *q;
+        }
+        if (*q++ != '"') return -1;
+    } else {
+        while (*q && *q != ',' && *q != '\n')
+            if (k + 1 < kn) key[k++] = *q++;
+    }
+    key[k] = '\0';
+    if (*q++ != ',') return -1;
+    const char *nl = strchr(q, '\n');
+    if (!nl) return -1;
+    snprintf(rest, rn, "%.*s", (int)(nl - q), q);
+    return 0;
+}
+
+/* Sets foot.shape in the console as set_cmd says, or (NULL) by sourcing
+   script. */
+static int set_shape(amph_console *c, const char *set_cmd, const char *script) {
+    char cmd[512];
+    if (set_cmd)
+        snprintf(cmd, sizeof cmd, "%s", set_cmd);
+    else
+        snprintf(cmd, sizeof cmd, "source %s", script);
+    return amph_console_exec(c, cmd, "-c");
+}
+
+AMPH_TEST(console, sweep_over_outlines_matches_set_and_single_runs) {
+    /* foot.shape swept, by the program running a script from another
+       folder, over a built-in outline, a .foot file named by a path
+       relative to the script, and an outline written inline. Each row must
+       hold the numbers of `set foot.shape X` (the file named the same way,
+       from a script beside it) and a sweep of that one point: the same spec
+       gives the same world, so the cells agree to the last of their 9
+       digits (tolerance 0). */
+    char dir[] = "/tmp/amph_swept_XXXXXX";
+    ENSURE(mkdtemp(dir) != NULL);
+    char sub[128], feet[160], foot[200], script[200], set_script[200], csv_path[200], cmd[8192], real[4096];
+    snprintf(sub, sizeof sub, "%s/sub", dir);
+    snprintf(feet, sizeof feet, "%s/sub/feet", dir);
+    snprintf(csv_path, sizeof csv_path, "%s/o.csv", dir);
+    ENSURE(mkdir(sub, 0777) == 0 && mkdir(feet, 0777) == 0);
+    /* a D with a notch under it (assets/feet/stepped.foot) */
+    ENSURE(put_file(feet, "step.foot", "0 -10\n3 -10\n3 -6\n6 -5\n7 -2\n7 2\n6 5\n4 8\n0 10\n0 -10\n", foot,
+                    sizeof foot) == 0);
+    ENSURE(realpath(foot, real) != NULL);
+    snprintf(cmd, sizeof cmd,
+             "sweep foot.shape d, feet/step.foot, \"0 -10, 7 0, 0 10\" settle 0.2 measure 0.8 threads 2 out %s\n",
+             csv_path);
+    ENSURE(put_file(sub, "s.amph", cmd, script, sizeof script) == 0);
+    ENSURE(put_file(sub, "set.amph", "set foot.shape feet/step.foot\n", set_script, sizeof set_script) == 0);
+    static char out[1 << 14], err[4096], csv[1 << 14];
+    const char *argv[] = {"amphibox", script, NULL};
+    int st = run_program(argv, NULL, "/", out, sizeof out, err, sizeof err);
+    if (st != 0) fprintf(stderr, "  %s", err);
+    ENSURE(st == 0 && err[0] == '\0');
+    FILE *f = fopen(csv_path, "r");
+    ENSURE(f != NULL);
+    csv[fread(csv, 1, sizeof csv - 1, f)] = '\0';
+    fclose(f);
+    ENSURE(count_lines(csv) == 5);
+    /* the key column says which outline: the built-in's index, the file's
+       full path and the inline outline as written, quoted */
+    const char *want_key[3] = {"0", real, "0 -10, 7 0, 0 10"};
+    const char *set_cmd[3] = {"set foot.shape d", NULL, "set foot.shape \"0 -10, 7 0, 0 10\""};
+    char key[3][4096], rest[3][1024];
+    for (int r = 0; r < 3; r++) {
+        ENSURE(csv_row(csv, r, key[r], sizeof key[r], rest[r], sizeof rest[r]) == 0);
+        if (strcmp(key[r], want_key[r])) fprintf(stderr, "  row %d: key '%s', want '%s'\n", r, key[r], want_key[r]);
+        ENSURE(!strcmp(key[r], want_key[r]));
+    }
+    snprintf(cmd, sizeof cmd, "\n\"%s\",", real);
+    ENSURE(strstr(csv, "\n0,") && strstr(csv, cmd) && strstr(csv, "\n\"0 -10, 7 0, 0 10\","));
+    /* the same three by `set`, each one point */
+    double speed[3];
+    for (int r = 0; r < 3; r++) {
+        fixture one;
+        ENSURE(fx_open(&one) == 0);
+        ENSURE(set_shape(one.c, set_cmd[r], set_script) == 0);
+        ENSURE(amph_console_exec(one.c, "sweep motor.omega 24 settle 0.2 measure 0.8", "-c") == 0);
+        char *got = take(one.out), *row = strstr(got, "\n24,");
+        ENSURE(row != NULL);
+        row += 4;
+        row[strcspn(row, "\n")] = '\0';
+        if (strcmp(row, rest[r])) fprintf(stderr, "  row %d: swept '%s'\n          set   '%s'\n", r, rest[r], row);
+        ENSURE(!strcmp(row, rest[r]));
+        speed[r] = strtod(row, NULL);
+        fx_close(&one);
+    }
+    /* three outlines that swim apart: the comparison is not of one number */
+    for (int r = 0; r < 3; r++)
+        ENSURE(speed[r] > 0.005 && fabs(speed[r] - speed[(r + 1) % 3]) > 0.02 * speed[r]);
+    /* each key reads back as `set` takes it, to the same outline */
+    for (int r = 1; r < 3; r++) {
+        fixture a, b;
+        ENSURE(fx_open(&a) == 0 && fx_open(&b) == 0);
+        snprintf(cmd, sizeof cmd, "set foot.shape \"%s\"", key[r]);
+        ENSURE(amph_console_exec(a.c, cmd, "-c") == 0 && set_shape(b.c, set_cmd[r], set_script) == 0);
+        const amph_spec *ma = amph_console_spec(a.c), *mb = amph_console_spec(b.c);
+        ENSURE(ma->foot[0].shape == AMPH_SHAPE_FILE && ma->foot_outline[0].n == mb->foot_outline[0].n);
+        ENSURE(!memcmp(ma->foot_outline[0].p, mb->foot_outline[0].p,
+                       sizeof ma->foot_outline[0].p[0] * (size_t)ma->foot_outline[0].n));
+        fx_close(&a);
+        fx_close(&b);
+    }
+    /* the provenance records the list so that it parses back to the same
+       values (a file by its full path, the inline outline in quotes), and
+       --rerun, from yet another folder, makes the same bytes */
+    char text[2048];
+    amph_prov prov;
+    snprintf(text, sizeof text, "%.*s", (int)strcspn(csv, "\n"), csv);
+    ENSURE(amph_prov_parse(text, "csv:1", &prov, NULL) == 0 && prov.commands != NULL);
+    snprintf(text, sizeof text, "%s", prov.commands);
+    amph_prov_free(&prov);
+    snprintf(cmd, sizeof cmd, "sweep foot.shape d, %s, \"0 -10, 7 0, 0 10\" settle 0.2 measure 0.8", real);
+    if (strcmp(text, cmd)) fprintf(stderr, "  recorded '%s'\n  expected '%s'\n", text, cmd);
+    ENSURE(!strcmp(text, cmd));
+    fixture fx;
+    ENSURE(fx_open(&fx) == 0);
+    amph_lexer lx;
+    amph_words w = {0};
+    amph_lexer_init(&lx, text);
+    ENSURE(amph_lexer_next(&lx, &w, NULL) == 1 && w.argc == 9);
+    static amph_sweep_def again;
+    again = amph_sweep_default_def();
+    again.axis[0].param = amph_param_find("foot.shape");
+    int i = 2;
+    ENSURE(amph_sweep_parse_list(fx.c, &again, &again.axis[0], w.argc, w.argv, &i, NULL) == 0 && i == 5);
+    amph_words_free(&w);
+    ENSURE(again.axis[0].nlist == 3 && again.noutlines == 2);
+    ENSURE(again.axis[0].list[0] == AMPH_SHAPE_D && again.axis[0].list[1] == -1.0 && again.axis[0].list[2] == -2.0);
+    ENSURE(!strcmp(again.outline[0].text, real) && again.outline[0].o.n == 9);
+    ENSURE(!strcmp(again.outline[1].text, "0 -10, 7 0, 0 10") && again.outline[1].o.n == 3);
+    const char *rerun[] = {"amphibox", "--rerun", csv_path, NULL};
+    st = run_program(rerun, NULL, "/", out, sizeof out, err, sizeof err);
+    if (st != 0 || strcmp(out, csv)) fprintf(stderr, "  --rerun: %d %s\n%s", st, err, out);
+    ENSURE(st == 0 && !strcmp(out, csv));
+    /* refusals name the row */
+    static const struct {
+        const char *cmd, *msg;
+    } bad[] = {
+        {"sweep foot.shape d, file", "-c: sweep: foot.shape: give the outline's .foot file instead of 'file'\n"},
+        {"sweep foot.shape d,no.foot",
+         "-c: sweep: foot.shape: cannot open foot outline 'no.foot': No such file or directory\n"},
+        {"sweep foot.shape d, \"0 -10, 7 0\"", "-c: sweep: foot.shape: fewer than 3 vertices (2)\n"},
+        {"sweep foot.hind.shape rect, settle 1",
+         "-c: sweep: foot.hind.shape: the list ends with a comma (nothing after 'rect,')\n"},
+    };
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+        ENSURE(amph_console_exec(fx.c, bad[k].cmd, "-c") < 0);
+        const char *e = take(fx.err);
+        if (strcmp(e, bad[k].msg)) fprintf(stderr, "  %s: '%s'\n", bad[k].cmd, e);
+        ENSURE(!strcmp(e, bad[k].msg));
+    }
+    /* a list may have blanks after its commas on any row */
+    ENSURE(amph_console_exec(fx.c, "sweep motor.omega 24, 26.5rad/s, 30 settle 0.2 measure 0.8", "-c") == 0);
+    const char *rows = take(fx.out);
+    ENSURE(count_lines(rows) == 5 && strstr(rows, "\n24,") && strstr(rows, "\n26.5,") && strstr(rows, "\n30,"));
+    /* a sweep that names a file is one that reads one (live mode's page guard) */
+    char *files[] = {"sweep", "foot.shape", "d,", "feet/step.foot", "motor.omega", "24,30", NULL};
+    char *none[] = {"sweep",       "foot.front.shape", "d,rect", "0 -10, 7 0, 0 10", "settle", "1",
+                    "motor.omega", "x.foot",           NULL};
+    char *range[] = {"sweep", "foot.shape", "d", "plate", "1", NULL};
+    ENSURE(amph_sweep_names_files(fx.c, 6, files) == 1 && amph_sweep_names_files(fx.c, 8, none) == 0 &&
+           amph_sweep_names_files(fx.c, 5, range) == 0);
+    fx_close(&fx);
+    remove(csv_path);
+    remove(script);
+    remove(set_script);
+    remove(foot);
+    rmdir(feet);
     rmdir(sub);
     rmdir(dir);
 }

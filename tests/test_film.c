@@ -565,3 +565,45 @@ AMPH_TEST(film, side_by_side_tiles_are_the_worlds_alone) {
     }
     rmdir(dir);
 }
+
+AMPH_TEST(film, side_case_without_a_colon_is_refused) {
+    /* A case is "LABEL: SETTINGS". One with no colon used to be taken whole
+       as a label, its settings dropped and its world filmed at the
+       console's; it is refused with one line that names it and shows the
+       form, before any world is built, and nothing is written. */
+    char dir[] = "/tmp/amph_side_XXXXXX";
+    ENSURE(mkdtemp(dir) != NULL);
+    FILE *out = tmpfile(), *err = tmpfile();
+    amph_console *c = amph_console_create(out, err);
+    ENSURE(c != NULL && amph_film_register(c, NULL) == 0);
+    static const char *const bad[] = {"fast motor.omega 40", "motor.omega 40", "fast", "set motor.omega 40"};
+    char cmd[1024], want[512];
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        snprintf(cmd, sizeof cmd,
+                 "set render.width 320; set render.height 180; side %s/x.png 0.1 \"a: motor.omega 20\" \"%s\"", dir,
+                 bad[i]);
+        ENSURE(amph_console_exec(c, cmd, "-c") < 0);
+        snprintf(want, sizeof want,
+                 "-c: side: case '%s' has no ':' after its label (a case is \"LABEL: NAME VALUE; ...\", e.g. "
+                 "\"fast: motor.omega 40; foot.r1 8mm\")\n", bad[i]);
+        const char *e = slurp(err);
+        if (strcmp(e, want)) fprintf(stderr, "  case '%s': %s", bad[i], e);
+        ENSURE(!strcmp(e, want));
+        ENSURE(entries(dir) == 0);
+    }
+    /* 'file' is no outline: the case names the .foot file instead */
+    snprintf(cmd, sizeof cmd, "side %s/x.png 0.1 \"a: motor.omega 20\" \"b: foot.shape file\"", dir);
+    ENSURE(amph_console_exec(c, cmd, "-c") < 0);
+    ENSURE(!strcmp(slurp(err), "-c: side: case 'b': foot.shape: give the outline's .foot file instead of 'file'\n"));
+    /* with its colon, blank or none after it, and with no settings at all */
+    snprintf(cmd, sizeof cmd, "side %s/ok.png 0.1 \"a:motor.omega 20\" \"b:\"", dir);
+    int rc = amph_console_exec(c, cmd, "-c");
+    if (rc != 0) fprintf(stderr, "%s", slurp(err));
+    ENSURE(rc == 0 && strstr(slurp(out), "side: wrote ") != NULL && entries(dir) == 1);
+    amph_console_destroy(c);
+    fclose(out);
+    fclose(err);
+    snprintf(cmd, sizeof cmd, "%s/ok.png", dir);
+    remove(cmd);
+    rmdir(dir);
+}

@@ -155,6 +155,10 @@ AMPH_TEST(live, refuses_what_it_must_and_keeps_running) {
     ENSURE(request(&sv, "POST", "/api/cmd", NULL, NULL, 1, "source /etc/passwd", &b) == 200);
     ENSURE(b && strstr(b, "\"ok\":false") && !strstr(b, "root:"));
     free(b);
+    ENSURE(request(&sv, "POST", "/api/cmd", NULL, NULL, 1, "sweep foot.shape d,/etc/passwd settle 0.1 measure 0.2",
+                   &b) == 200);
+    ENSURE(b && strstr(b, "\"ok\":false") && strstr(b, "live.allow_files") && !strstr(b, "root:"));
+    free(b);
     /* bad requests: unknown path, wrong method, a body over 64 KiB, bytes that are not HTTP */
     ENSURE(request(&sv, "GET", "/nothing", NULL, NULL, 1, NULL, NULL) == 404);
     ENSURE(request(&sv, "GET", "/api/cmd", NULL, NULL, 1, NULL, NULL) == 405);

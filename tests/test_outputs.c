@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // amphibox — outputs and guard rails through the real program (AMPH_BINARY):
 // FIFOs, device nodes and '-' streamed in place; symlinks written through;
-// a replaced file's mode kept; long names; the file size limit; SIGQUIT;
+// a replaced file's mode and owner kept, a read-only one not replaced (by
+// root either); long names; the file size limit; SIGQUIT;
 // write errors on standard output; runs shorter than a step; output names
 // whose extension does not match; clips kept after a failure or not left
 // behind with no frames. Each case checks its message and exit status. All
@@ -14,6 +15,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <grp.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
@@ -44,6 +46,7 @@ typedef struct run_opts {
     const char *cwd; ///< the child's folder (NULL: this one)
     int out_fd;      ///< >= 0: the child's standard output; else captured
     long fsize;      ///< > 0: RLIMIT_FSIZE, bytes
+    long uid;        ///< > 0: run as this user and group (when we are root)
 } run_opts;
 
 typedef struct run_result {
@@ -64,7 +67,7 @@ static size_t slurp_fd(FILE *f, char *buf, size_t cap) {
 
 /// Runs amphibox with argv (argv[0] ignored), stdin empty; fills g_r.
 static int run_amph(const char *const *argv, const run_opts *o) {
-    static const run_opts none = {NULL, -1, 0};
+    static const run_opts none = {NULL, -1, 0, 0};
     if (!o) o = &none;
     g_r.status = -1;
     g_r.out_n = 0;
@@ -80,6 +83,8 @@ static int run_amph(const char *const *argv, const run_opts *o) {
         dup2(o->out_fd >= 0 ? o->out_fd : fileno(fo), 1);
         dup2(fileno(fe), 2);
         if (o->cwd && chdir(o->cwd) != 0) _exit(126);
+        if (o->uid > 0 && (setgroups(0, NULL) != 0 || setgid((gid_t)o->uid) != 0 || setuid((uid_t)o->uid) != 0))
+            _exit(126);
         struct rlimit nocore = {0, 0};
         setrlimit(RLIMIT_CORE, &nocore);
         if (o->fsize > 0) {
@@ -107,7 +112,7 @@ static int run_amph(const char *const *argv, const run_opts *o) {
 /// `amphibox -c TEXT` in folder cwd (may be NULL).
 static int run_c_in(const char *cwd, const char *text) {
     const char *argv[] = {"amphibox", "-c", text, NULL};
-    run_opts o = {cwd, -1, 0};
+    run_opts o = {cwd, -1, 0, 0};
     return run_amph(argv, &o);
 }
 
@@ -354,6 +359,114 @@ AMPH_TEST(outputs, replaced_file_keeps_its_mode) {
     remove_tree(dir);
 }
 
+AMPH_TEST(outputs, read_only_file_is_not_replaced) {
+    /* A file whose mode gives its owner no write bit is left alone, by root
+       too (root may write it, but its mode says it is not to change): the
+       output fails with one line naming the file, before the work, and the
+       file keeps its bytes, mode and owner, reached by its name or through
+       a symlink. */
+    char dir[] = "/tmp/amph_out_XXXXXX";
+    ENSURE(mkdtemp(dir) != NULL);
+    char path[128], link[128], cmd[512], expect[512];
+    snprintf(path, sizeof path, "%s/keep.csv", dir);
+    snprintf(link, sizeof link, "%s/link.csv", dir);
+    FILE *f = fopen(path, "w");
+    ENSURE(f != NULL && fputs("mine\n", f) >= 0 && fclose(f) == 0);
+    ENSURE(chmod(path, 0444) == 0 && symlink("keep.csv", link) == 0);
+    const int root = geteuid() == 0;
+    if (root) ENSURE(chown(path, 65534, 65534) == 0); /* another user's: the owner must not become root */
+    struct stat before, st;
+    ENSURE(stat(path, &before) == 0);
+    const char *names[2] = {path, link};
+    for (int k = 0; k < 2; k++) {
+        snprintf(cmd, sizeof cmd, SWEEP1 " out %s", names[k]);
+        run_c_in(NULL, cmd);
+        snprintf(expect, sizeof expect, "-c: sweep: cannot write '%s': it is read-only (mode 0444), so it is not "
+                                        "replaced\n", names[k]);
+        if (g_r.status != 1 || strcmp(g_r.err, expect) != 0) show(cmd);
+        ENSURE(g_r.status == 1 && !strcmp(g_r.err, expect) && count_lines(g_r.err) == 1);
+        char bytes[64];
+        ENSURE(read_file(path, bytes, sizeof bytes) == 5 && !strcmp(bytes, "mine\n"));
+        ENSURE(stat(path, &st) == 0 && (st.st_mode & 07777) == 0444 && st.st_uid == before.st_uid &&
+               st.st_gid == before.st_gid && st.st_ino == before.st_ino);
+        ENSURE(lstat(link, &st) == 0 && S_ISLNK(st.st_mode));
+        ENSURE(entries(dir, NULL) == 2 && no_temps(dir));
+    }
+#if AMPH_HAS_RENDER
+    /* a still, a clip and a chart are outputs like any other */
+    char png[128];
+    snprintf(png, sizeof png, "%s/keep.png", dir);
+    f = fopen(png, "w");
+    ENSURE(f != NULL && fputs("mine\n", f) >= 0 && fclose(f) == 0 && chmod(png, 0444) == 0);
+    snprintf(cmd, sizeof cmd, "set render.width 64; set render.height 36; snapshot %s", png);
+    run_c_in(NULL, cmd);
+    snprintf(expect, sizeof expect, "-c: snapshot: cannot write '%s': it is read-only (mode 0444), so it is not "
+                                    "replaced\n", png);
+    if (g_r.status != 1 || strcmp(g_r.err, expect) != 0) show(cmd);
+    ENSURE(g_r.status == 1 && !strcmp(g_r.err, expect));
+    ENSURE(file_size(png) == 5 && no_temps(dir));
+#endif
+    if (root) {
+        /* another user, in a folder they may write: a file of ours of mode
+           0644 is not theirs to write, so not theirs to replace either;
+           one of mode 0666 is, and keeps its mode (not its owner: only
+           root gives a file away) */
+        char mine[128], open_to_all[128];
+        snprintf(mine, sizeof mine, "%s/mine.csv", dir);
+        snprintf(open_to_all, sizeof open_to_all, "%s/all.csv", dir);
+        f = fopen(mine, "w");
+        ENSURE(f != NULL && fputs("mine\n", f) >= 0 && fclose(f) == 0 && chmod(mine, 0644) == 0);
+        f = fopen(open_to_all, "w");
+        ENSURE(f != NULL && fputs("mine\n", f) >= 0 && fclose(f) == 0 && chmod(open_to_all, 0666) == 0);
+        ENSURE(chmod(dir, 0777) == 0);
+        snprintf(cmd, sizeof cmd, SWEEP1 " out %s", mine);
+        const char *argv[] = {"amphibox", "-c", cmd, NULL};
+        run_opts as_nobody = {NULL, -1, 0, 65534};
+        run_amph(argv, &as_nobody);
+        snprintf(expect, sizeof expect, "-c: sweep: cannot write '%s': Permission denied (mode 0644, owner 0), so it "
+                                        "is not replaced\n", mine);
+        if (g_r.status != 1 || strcmp(g_r.err, expect) != 0) show(cmd);
+        ENSURE(g_r.status == 1 && !strcmp(g_r.err, expect));
+        ENSURE(stat(mine, &st) == 0 && st.st_uid == 0 && (st.st_mode & 07777) == 0644 && st.st_size == 5);
+        snprintf(cmd, sizeof cmd, SWEEP1 " out %s", open_to_all);
+        if (run_amph(argv, &as_nobody) != 0) show(cmd);
+        ENSURE(g_r.status == 0);
+        ENSURE(stat(open_to_all, &st) == 0 && (st.st_mode & 07777) == 0666 && st.st_size > 100);
+        ENSURE(no_temps(dir));
+    }
+    remove_tree(dir);
+}
+
+AMPH_TEST(outputs, replaced_file_keeps_its_owner_and_mode) {
+    /* A writable file of mode 0640 is replaced by a new one (another inode)
+       with mode 0640; as root, it keeps its owner and group too (here
+       another user's, 65534). */
+    char dir[] = "/tmp/amph_out_XXXXXX";
+    ENSURE(mkdtemp(dir) != NULL);
+    char path[128], cmd[512];
+    snprintf(path, sizeof path, "%s/theirs.csv", dir);
+    FILE *f = fopen(path, "w");
+    ENSURE(f != NULL && fputs("old\n", f) >= 0 && fclose(f) == 0);
+    ENSURE(chmod(path, 0640) == 0);
+    const int root = geteuid() == 0;
+    if (root) ENSURE(chown(path, 65534, 65534) == 0);
+    struct stat before, st;
+    ENSURE(stat(path, &before) == 0);
+    snprintf(cmd, sizeof cmd, SWEEP1 " out %s", path);
+    if (run_c_in(NULL, cmd) != 0) show(cmd);
+    ENSURE(g_r.status == 0 && g_r.err[0] == '\0');
+    static char bytes[1 << 14];
+    ENSURE(read_file(path, bytes, sizeof bytes) > 100 && !strncmp(csv_body(bytes), CSV_HEADER, strlen(CSV_HEADER)));
+    ENSURE(stat(path, &st) == 0 && st.st_ino != before.st_ino && (st.st_mode & 07777) == 0640);
+    if (root) {
+        if (st.st_uid != 65534 || st.st_gid != 65534)
+            fprintf(stderr, "  owner %ld:%ld, was 65534:65534\n", (long)st.st_uid, (long)st.st_gid);
+        ENSURE(st.st_uid == 65534 && st.st_gid == 65534);
+    }
+    ENSURE(entries(dir, NULL) == 1 && no_temps(dir));
+    remove_tree(dir);
+}
+
 AMPH_TEST(outputs, long_file_name_fits) {
     /* A 250-byte name is legal (NAME_MAX 255); ".NAME.tmp-PID-N" beside it is
        not, so the temporary's name is shortened. 255 bytes works too. */
@@ -388,7 +501,7 @@ AMPH_TEST(outputs, file_size_limit_fails_with_a_message) {
     /* 21 points: about 2 KB of CSV against a limit of 1 KB */
     snprintf(cmd, sizeof cmd, "sweep motor.omega 20 30 0.5 settle 0 measure 0.7 out %s", path);
     const char *argv[] = {"amphibox", "-c", cmd, NULL};
-    run_opts o = {NULL, -1, 1024};
+    run_opts o = {NULL, -1, 1024, 0};
     run_amph(argv, &o);
     snprintf(expect, sizeof expect, "-c: sweep: writing '%s': File too large\n", path);
     if (g_r.status != 1 || strcmp(g_r.err, expect) != 0) show(cmd);
@@ -459,7 +572,7 @@ AMPH_TEST(outputs, failed_writes_on_stdout_are_errors) {
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         const char *argv[] = {"amphibox", cases[i].arg1, cases[i].arg2, NULL};
-        run_opts o = {NULL, full, 0};
+        run_opts o = {NULL, full, 0, 0};
         run_amph(argv, &o);
         if (g_r.status != 1 || strcmp(g_r.err, cases[i].msg) != 0) show(cases[i].arg2 ? cases[i].arg2 : cases[i].arg1);
         ENSURE(g_r.status == 1);

@@ -149,13 +149,13 @@ static int stream_finish(file_sink *s, int ok, amph_err *err) {
     return r;
 }
 
-/* 0 when the existing file st (at path) may be replaced: its owner may
-   write it (the mode's owner write bit: root may write a file of mode 0444,
-   but a file so marked is not meant to change, so it is not replaced by
-   root either) and so may we (access W_OK, for the effective user: a file
-   of another user's that we may not write is not ours to replace, though
-   its folder is ours to write). Else -1
-   with "cannot write 'PATH': ...". */
+/* 0 when the existing file st (at path; target, its symlinks followed) may
+   be replaced: its owner may write it (the mode's owner write bit: root may
+   write a file of mode 0444, but a file so marked is not meant to change,
+   so root does not replace it either) and so may we (access W_OK, for the
+   effective user: a file of another user's that we may not write is not
+   ours to replace, though its folder is ours to write). Else -1 with
+   "cannot write 'PATH': ..., so it is not replaced". */
 static int replaceable(const char *path, const char *target, const struct stat *st, amph_err *err) {
     if (!(st->st_mode & S_IWUSR))
         return amph_errf(err, "cannot write '%s': it is read-only (mode %04o), so it is not replaced", path,

@@ -18,6 +18,7 @@
 #include "amph_outline.h"
 #include "film.h"
 #include "live_internal.h"
+#include "sweep.h"
 
 /// Most jobs waiting at once; a flood beyond it is refused (503).
 #define MAX_JOBS 32
@@ -177,6 +178,9 @@ static int page_guard(void *ctx, int argc, char **argv, amph_err *err) {
             return amph_errf(err, "a foot read from a file: not from the page unless live.allow_files is 1 at the "
                                   "console (draw it in the foot editor)");
     }
+    if (!files && !strcmp(cmd, "sweep") && amph_sweep_names_files(L->c, argc, argv))
+        return amph_errf(err, "a sweep over feet read from files: not from the page unless live.allow_files is 1 at "
+                              "the console (sweep outlines written inline)");
     return 0;
 }
 

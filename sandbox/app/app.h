@@ -24,6 +24,17 @@ int amph_app_has_renderer(void);
 /// module failed (the message in *err).
 amph_console *amph_app_console_create(FILE *out, FILE *errout, amph_err *err);
 
+/// One option of the program's command line: `--help` and the manual page
+/// are both made from the one table of them.
+typedef struct amph_app_option {
+    const char *flag; ///< "-c", "--rerun"; "" for a script, "merge" for the merge form
+    const char *arg;  ///< its argument ("COMMANDS"), or ""
+    const char *doc;  ///< what it does, sentences
+} amph_app_option;
+
+/// The table of options (n of them).
+const amph_app_option *amph_app_options(size_t *n);
+
 #ifdef __cplusplus
 }
 #endif

@@ -18,31 +18,45 @@
 #include "file_sink.h"
 #include "repl.h"
 
+/* One option's help: "  FLAG ARG" in a column of 16, its doc wrapped at 80. */
+static void usage_option(FILE *f, const amph_app_option *o) {
+    char head[64];
+    snprintf(head, sizeof head, "  %s%s%s", o->flag, o->flag[0] && o->arg[0] && o->arg[0] != '[' ? " " : "", o->arg);
+    fputs(head, f);
+    size_t col = strlen(head);
+    if (col > 15) {
+        fputs("\n", f);
+        col = 0;
+    }
+    for (; col < 16; col++) fputc(' ', f);
+    for (const char *w = o->doc; *w;) {
+        size_t n = strcspn(w, " ");
+        if (col > 16 && col + 1 + n > 80) {
+            fputs("\n                ", f);
+            col = 16;
+        } else if (col > 16) {
+            fputc(' ', f);
+            col++;
+        }
+        fwrite(w, 1, n, f);
+        col += n;
+        w += n;
+        while (*w == ' ') w++;
+    }
+    fputc('\n', f);
+}
+
 static void usage(FILE *f) {
-    fprintf(f,
-            "usage: amphibox [SCRIPT.amph ...] [-c \"COMMANDS\"] [-i]\n"
-            "\n"
-            "A planar sandbox of the vibration-driven amphibious robot.\n"
-            "Scripts and -c strings run in the order given; a script stops at its first error.\n"
-            "\n"
-            "  SCRIPT.amph   run the commands of a script file ('-' reads standard input)\n"
-            "  -c COMMANDS   run a command string, e.g. -c \"set motor.omega 30; run 20; metrics\"\n"
-            "  -i            then open the interactive console (the default with no argument\n"
-            "                on a terminal; without a terminal, commands are read from stdin)\n"
-            "  --help        show this help\n"
-            "  --version     show the version\n"
-            "  --params-md   print the parameter table as Markdown (the README's copy)\n"
-            "  --man         print the manual page amphibox(1), made from the same tables\n"
-            "  --rerun FILE  make FILE again from the record it carries (a CSV's '# amphibox'\n"
-            "                provenance line; a PNG's, SVG's or MP4's provenance text): its settings,\n"
-            "                runs and the one command that made it; the file to standard output\n"
-            "  --out OUT     with --rerun: write the file made again to OUT instead\n"
-            "  merge OUT.csv SHARD.csv...  recombine the shards of one sweep (as -c \"merge ...\")\n"
-            "  --progress[=S]  report the progress of run, record and sweep every S seconds\n"
-            "                (default 5) as lines on standard error; on a terminal it shows\n"
-            "                as one line rewritten in place without this option\n"
-            "\n"
-            "Type 'help' in the console for the commands, 'list' for the parameters.\n");
+    fputs("usage: amphibox [SCRIPT.amph ...] [-c \"COMMANDS\"] [-i]\n"
+          "\n"
+          "A planar sandbox of the vibration-driven amphibious robot.\n"
+          "Scripts and -c strings run in the order given; a script stops at its first error.\n"
+          "\n",
+          f);
+    size_t n;
+    const amph_app_option *o = amph_app_options(&n);
+    for (size_t i = 0; i < n; i++) usage_option(f, &o[i]);
+    fputs("\nType 'help' in the console for the commands, 'list' for the parameters.\n", f);
 }
 
 /// Reads all of standard input into a new string (NULL on error).

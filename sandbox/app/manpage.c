@@ -56,20 +56,6 @@ static void tagged(FILE *f, const char *word, const char *rest, const char *body
     fputc('\n', f);
 }
 
-static const char *const k_options[][3] = {
-    {"", "SCRIPT.amph", "Run the commands of a script file; a script stops at its first error. "
-                        "'-' reads the commands from standard input."},
-    {"-c", "COMMANDS", "Run a command string, e.g. -c \"set motor.omega 34; run 20; metrics\"."},
-    {"-i", "", "Then open the interactive console, with readline history and completion of "
-               "commands and parameter names. It is the default with no argument on a terminal; "
-               "without a terminal, the commands are read from standard input."},
-    {"--", "", "End the options: every argument after it is a script."},
-    {"--help", "", "Show a short help and exit (also -h)."},
-    {"--version", "", "Show the version and exit."},
-    {"--params-md", "", "Print the parameter table as Markdown and exit."},
-    {"--man", "", "Print this manual page (roff) and exit."},
-};
-
 int amph_manpage_write(FILE *f) {
     amph_err err = {{0}};
     amph_console *c = amph_app_console_create(NULL, NULL, &err);
@@ -108,8 +94,9 @@ int amph_manpage_write(FILE *f) {
               f);
 
     fputs(".SH OPTIONS\n", f);
-    for (size_t i = 0; i < sizeof k_options / sizeof k_options[0]; i++)
-        tagged(f, k_options[i][0], k_options[i][1], k_options[i][2], NULL);
+    size_t nopt;
+    const amph_app_option *opt = amph_app_options(&nopt);
+    for (size_t i = 0; i < nopt; i++) tagged(f, opt[i].flag, opt[i].arg, opt[i].doc, NULL);
 
     fputs(".SH COMMANDS\n", f);
     for (size_t i = 0; i < amph_console_command_count(c); i++) {

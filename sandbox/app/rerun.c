@@ -2,7 +2,6 @@
 // amphibox — `--rerun FILE` (rerun.h): what a record may hold, and nothing else.
 #include "rerun.h"
 
-#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -86,40 +85,6 @@ int amph_rerun_check(amph_console *c, const char *commands, amph_err *err) {
     return rc;
 }
 
-/* The file's bytes (at most 1 GiB), NUL-terminated; NULL with a message. */
-static char *slurp(const char *path, size_t *n, amph_err *err) {
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        amph_errf(err, "cannot read '%s': %s", path, strerror(errno));
-        return NULL;
-    }
-    size_t cap = 1 << 16, len = 0;
-    char *b = malloc(cap + 1);
-    for (size_t got; b && (got = fread(b + len, 1, cap - len, f)) > 0;) {
-        len += got;
-        if (len == cap) {
-            char *p = cap < ((size_t)1 << 30) ? realloc(b, 2 * cap + 1) : NULL;
-            if (!p) {
-                free(b);
-                b = NULL;
-                break;
-            }
-            b = p;
-            cap *= 2;
-        }
-    }
-    const int bad = ferror(f);
-    fclose(f);
-    if (!b || bad) {
-        free(b);
-        amph_errf(err, "cannot read '%s': %s", path, bad ? "read error" : "out of memory (or larger than 1 GiB)");
-        return NULL;
-    }
-    b[len] = '\0';
-    *n = len;
-    return b;
-}
-
 /* The record's text in the file's bytes: a CSV's provenance comment (its
    first line, or the last comment of a trace made by start ... stop), else
    the provenance in a PNG's, SVG's or MP4's text. Into a new string. */
@@ -146,7 +111,7 @@ static char *record_line(const char *path, const char *bytes, size_t n, int *lin
 
 char *amph_rerun_commands(amph_console *c, const char *path, amph_err *err) {
     size_t n;
-    char *bytes = slurp(path, &n, err);
+    char *bytes = amph_read_file(path, &n, err);
     if (!bytes) return NULL;
     int line = 0;
     char *rec = record_line(path, bytes, n, &line, err);

@@ -275,16 +275,18 @@ int amph_csv_parse(const char *text, size_t n, const char *path, amph_csv *out, 
     return rc;
 }
 
-int amph_csv_read(const char *path, amph_csv *out, amph_err *err) {
-    memset(out, 0, sizeof *out);
+char *amph_read_file(const char *path, size_t *n, amph_err *err) {
     FILE *f = fopen(path, "rb");
-    if (!f) return amph_errf(err, "cannot read '%s': %s", path, strerror(errno));
+    if (!f) {
+        amph_errf(err, "cannot read '%s': %s", path, strerror(errno));
+        return NULL;
+    }
     size_t cap = 1 << 16, len = 0;
-    char *text = malloc(cap);
+    char *text = malloc(cap + 1);
     for (size_t got; text && (got = fread(text + len, 1, cap - len, f)) > 0;) {
         len += got;
         if (len == cap) {
-            char *p = cap < ((size_t)1 << 30) ? realloc(text, 2 * cap) : NULL;
+            char *p = cap < ((size_t)1 << 30) ? realloc(text, 2 * cap + 1) : NULL;
             if (!p) {
                 free(text);
                 text = NULL;
@@ -296,11 +298,21 @@ int amph_csv_read(const char *path, amph_csv *out, amph_err *err) {
     }
     const int bad = ferror(f);
     fclose(f);
-    if (!text) return amph_errf(err, "'%s': out of memory (or larger than 1 GiB)", path);
-    if (bad) {
+    if (!text || bad) {
         free(text);
-        return amph_errf(err, "cannot read '%s': read error", path);
+        amph_errf(err, "cannot read '%s': %s", path, bad ? "read error" : "out of memory (or larger than 1 GiB)");
+        return NULL;
     }
+    text[len] = '\0';
+    *n = len;
+    return text;
+}
+
+int amph_csv_read(const char *path, amph_csv *out, amph_err *err) {
+    memset(out, 0, sizeof *out);
+    size_t len;
+    char *text = amph_read_file(path, &len, err);
+    if (!text) return -1;
     int rc = amph_csv_parse(text, len, path, out, err);
     free(text);
     return rc;

@@ -106,6 +106,9 @@ typedef struct amph_csv {
 /// break after its last row) and a header holding a column twice are errors
 /// that name the file and the line. Free with amph_csv_free. 0 or negative.
 int amph_csv_read(const char *path, amph_csv *out, amph_err *err);
+/// A whole file (at most 1 GiB) in a new string, NUL-terminated, its length
+/// in *n; NULL with "cannot read 'PATH': WHY".
+char *amph_read_file(const char *path, size_t *n, amph_err *err);
 /// The same from text in memory (copied); path only names it in messages.
 int amph_csv_parse(const char *text, size_t n, const char *path, amph_csv *out, amph_err *err);
 /// Frees the file's memory. NULL is accepted.

@@ -207,7 +207,9 @@ static int entries(void) {
 }
 
 AMPH_TEST(rerun, every_kind_of_file_replays_to_the_same_bytes) {
-    /* Each file the program makes, from a console that set things first
+    /* Each file the program makes (a trace, a trace start ... stop, a
+       sweep, an optimisation, a fit, a chart as PNG and SVG, a still, a
+       clip and a side-by-side still), from a console that set things first
        (the first build of the world in its record included), made again by
        --rerun from that file alone: to standard output for the CSVs, to
        --out for the rest; byte for byte the same, and nothing else
@@ -218,10 +220,11 @@ AMPH_TEST(rerun, every_kind_of_file_replays_to_the_same_bytes) {
               "trace start u.csv; run 0.05; set motor.omega 31; run 0.05; trace stop; "
               "sweep motor.omega 20,30 settle 0.5 measure 0.5 out s.csv; "
               "optimize speed[BL/s] max over motor.omega 30 36 settle 0.5 measure 0.5 evals 3 out o.csv; "
+              "fit foot.cx_fwd to s.csv settle 0.5 measure 0.5 evals 3 out f.csv; "
               "plot t.csv t front.fx out p.png; plot t.csv t front.fx out p.svg'",
               AMPH_BINARY) == 0);
-    const char *csvs[] = {"t.csv", "u.csv", "s.csv", "o.csv"};
-    for (int k = 0; k < 4; k++) {
+    const char *csvs[] = {"t.csv", "u.csv", "s.csv", "o.csv", "f.csv"};
+    for (int k = 0; k < 5; k++) {
         char cmd[256];
         snprintf(cmd, sizeof cmd, "'%%s' --rerun %s > again.csv", csvs[k]);
         ENSURE(sh(cmd, AMPH_BINARY) == 0);
@@ -239,11 +242,14 @@ AMPH_TEST(rerun, every_kind_of_file_replays_to_the_same_bytes) {
     ENSURE(entries() == before + 2);
 #if AMPH_HAS_RENDER
     ENSURE(sh("'%s' -c 'set motor.omega 40; set render.width 320; set render.height 180; caption \"a $1 `b`\"; "
-              "snapshot a.png; run 0.1; record c.mp4 0.1'",
+              "snapshot a.png; run 0.1; record c.mp4 0.1; "
+              "side d.png 0.1 \"slow: motor.omega 20\" \"fast: motor.omega 40\"'",
               AMPH_BINARY) == 0);
     ENSURE(sh("'%s' --rerun a.png --out again.png && '%s' --rerun c.mp4 --out again.mp4", AMPH_BINARY) == 0);
     ENSURE(same_files("a.png", "again.png"));
     ENSURE(same_files("c.mp4", "again.mp4"));
+    ENSURE(sh("'%s' --rerun d.png --out again_d.png", AMPH_BINARY) == 0);
+    ENSURE(same_files("d.png", "again_d.png"));
     size_t n;
     const char *clip = slurp("c.mp4", &n);
     size_t len;

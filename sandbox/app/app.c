@@ -33,9 +33,9 @@ static const amph_app_option k_options[] = {
     {"--man", "", "Print the manual page amphibox(1) (roff) and exit."},
     {"--rerun", "FILE", "Make FILE again from the record it carries (a CSV's '# amphibox' provenance line; "
                         "a PNG's, SVG's or MP4's provenance text): only its settings, runs and the one command "
-                        "that made it, anything else refused; the file to standard output. Alone: no scripts, "
+                        "that made it, anything else refused; a CSV to standard output. Alone: no scripts, "
                         "-c or -i with it."},
-    {"--out", "OUT", "With --rerun: write the file made again to OUT instead of standard output."},
+    {"--out", "OUT", "With --rerun: write the file made again to OUT (an image or a clip needs it)."},
     {"--progress", "[=S]", "Report the progress of run, record and sweep every S seconds (default 5) as lines "
                            "on standard error; on a terminal it shows as one line rewritten in place without "
                            "this option."},

@@ -250,6 +250,13 @@ int main(int argc, char **argv) {
         free(acts);
         return 1;
     }
+    if (rerun_path && !rerun_out && amph_output_check_extension(rerun_path, ".csv", "", NULL) != 0) {
+        fprintf(stderr, "amphibox: --rerun: '%s' is not a CSV: give --out FILE for what it makes again\n",
+                rerun_path);
+        amph_console_destroy(c);
+        free(acts);
+        return 2;
+    }
     if (rerun_path) {
         if (!(rerun_cmd = amph_rerun_commands(c, rerun_path, &cerr))) {
             fprintf(stderr, "amphibox: --rerun: %s\n", cerr.msg);

@@ -221,6 +221,9 @@ static int parse_case(amph_console *c, const char *text, amph_montage_case *out,
 static int cmd_side(amph_console *c, int argc, char **argv, amph_err *err) {
     static const char usage[] = "usage: side FILE.mp4 SECONDS [settle S] [stack|grid] \"LABEL: NAME VALUE; ...\" "
                                 "(2 to 4 cases)";
+    /* the clip says how to make it again: the command as it was given */
+    char then[4400];
+    if (amph_console_command_text(argc, argv, then, sizeof then) != 0) then[0] = '\0';
     char where[4096];
     if (output_path(c, &argv[1], where, sizeof where, err) != 0) return -1;
     if (argc < 5) return amph_errf(err, "%s", usage);
@@ -258,10 +261,8 @@ static int cmd_side(amph_console *c, int argc, char **argv, amph_err *err) {
     int rc = 0;
     for (int k = 0; k < n && rc == 0; k++) rc = parse_case(c, argv[i + k], &cases[k], spec, err);
     free(spec);
-    /* the clip says how to make it again: the console's record, then this */
-    char then[4400], prov[16384];
-    if (amph_console_command_text(argc, argv, then, sizeof then) != 0) then[0] = '\0';
-    if (rc == 0 && amph_console_provenance(c, then, prov, sizeof prov) == 0) def.comment = prov;
+    char prov[16384];
+    if (rc == 0 && then[0] && amph_console_provenance(c, then, prov, sizeof prov) == 0) def.comment = prov;
     long frames = 0;
     if (rc == 0) rc = amph_montage_record(&def, cases, n, argv[1], &frames, err);
     free(cases);

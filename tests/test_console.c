@@ -1186,3 +1186,40 @@ AMPH_TEST(console, messages_say_what_matters) {
     ENSURE(run_c(word, out, sizeof out, err, sizeof err) == 1);
     ENSURE(strlen(err) < 120 && strstr(err, "unknown command or parameter 'qqqq") && strstr(err, "...'"));
 }
+
+/* The state after the commands in a fresh console, and what it printed. */
+static int state_after_commands(const char *commands, amph_state *st, char *printed, size_t n) {
+    fixture fx;
+    if (fx_open(&fx) != 0) return -1;
+    int rc = amph_console_exec(fx.c, commands, "-c");
+    if (rc == 0) amph_sim_state(amph_console_sim(fx.c), st);
+    fflush(fx.out);
+    rewind(fx.out);
+    size_t got = fread(printed, 1, n - 1, fx.out);
+    printed[got] = '\0';
+    fx_close(&fx);
+    return rc;
+}
+
+AMPH_TEST(console, ground_rows_set_mid_run_change_the_walk) {
+    /* On the bank, walking: ground.stiffness, ground.damping and
+       ground.presliding set between two runs act from the next step on
+       (the world is not rebuilt, and what follows differs from not setting
+       them). */
+    const char *walk = "set robot.rigid 0; set robot.start ground; set robot.x0 10.5; set motor.omega 45; run 0.3; ";
+    static const char *const sets[] = {"set ground.stiffness 5e7; ", "set ground.damping 2e-3; ",
+                                       "set ground.presliding 1e-4; "};
+    char cmd[512];
+    static char printed[4096];
+    amph_state base, st;
+    snprintf(cmd, sizeof cmd, "%srun 0.3", walk);
+    ENSURE(state_after_commands(cmd, &base, printed, sizeof printed) == 0);
+    for (size_t i = 0; i < sizeof sets / sizeof sets[0]; i++) {
+        snprintf(cmd, sizeof cmd, "%s%srun 0.3", walk, sets[i]);
+        ENSURE(state_after_commands(cmd, &st, printed, sizeof printed) == 0);
+        if (!strstr(printed, "world rebuilt") && st.com_x == base.com_x && st.com_y == base.com_y)
+            fprintf(stderr, "  %s changed nothing\n", sets[i]);
+        ENSURE(!strstr(printed, "world rebuilt"));
+        ENSURE(st.t == base.t && (st.com_x != base.com_x || st.com_y != base.com_y || st.pitch != base.pitch));
+    }
+}

@@ -39,9 +39,25 @@ foreach(suite hydro model modes sim ground terrain outline determinism metrics o
 endforeach()
 # The console's tests run the program, which may open EGL: one-time leaks
 # inside Mesa/LLVM are suppressed, the project's own are not.
-set_tests_properties(console readme outputs plot PROPERTIES
+set_tests_properties(console readme outputs plot rerun PROPERTIES
   ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
 set_tests_properties(paper reference readme ground PROPERTIES TIMEOUT 1800)
+
+# Tiers, as ctest labels: `fast` (every module's quick suites, and a quick
+# case of each slow one: ctest --preset fast), `slow` (the physics references,
+# outputs, charts, studies), `docs` (the README's examples), `ground` (the
+# walking ensembles), `live` and `install` (set where those tests are made).
+set_tests_properties(hydro model modes sim terrain outline determinism metrics oscillation paper console
+  interrupt progress trace csv rerun PROPERTIES LABELS fast)
+set_tests_properties(reference outputs plot study PROPERTIES LABELS slow)
+set_tests_properties(readme PROPERTIES LABELS docs)
+set_tests_properties(ground PROPERTIES LABELS ground)
+# the quick cases of the slow suites, so that the fast tier reaches every module
+add_test(NAME plot_quick COMMAND amph_tests plot.bad_columns_and_files)
+add_test(NAME study_quick COMMAND amph_tests study.fit_refuses_rows_with_extra_or_missing_fields)
+add_test(NAME outputs_quick COMMAND amph_tests outputs.read_only_file_is_not_replaced)
+set_tests_properties(plot_quick study_quick outputs_quick PROPERTIES LABELS fast
+  ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
 
 # ---- install: this build into a temporary prefix, then a C program built
 # against it with pkg-config and with find_package(amphibox) (install_test.sh)
@@ -53,7 +69,7 @@ set_tests_properties(install PROPERTIES LABELS install TIMEOUT 600)
 # ---- Slurm: a sweep as a job array on a single-node Slurm started by the
 # test (slurm_test.sh), merged and compared with the unsharded sweep
 add_test(NAME slurm COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:amphibox> ${PROJECT_SOURCE_DIR})
-set_tests_properties(slurm PROPERTIES LABELS slurm TIMEOUT 300 RUN_SERIAL TRUE
+set_tests_properties(slurm PROPERTIES LABELS "install;slurm" TIMEOUT 300 RUN_SERIAL TRUE
   ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 
 # ---- benchmark (run by hand)
@@ -105,7 +121,7 @@ if(AMPHIBOX_RENDER)
   add_test(NAME render COMMAND amph_render_tests render.)
   add_test(NAME film COMMAND amph_render_tests film.)
   # One-time leaks inside Mesa/LLVM and x264 are suppressed; the project's own are not.
-  set_tests_properties(render film PROPERTIES TIMEOUT 300
+  set_tests_properties(render film PROPERTIES TIMEOUT 300 LABELS fast
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
 
   # live mode in process: the server, its refusals, the replayed log
@@ -113,7 +129,7 @@ if(AMPHIBOX_RENDER)
   target_compile_options(amph_live_tests PRIVATE ${AMPH_WARNINGS})
   target_link_libraries(amph_live_tests PRIVATE amph_app)
   add_test(NAME live COMMAND amph_live_tests live.)
-  set_tests_properties(live PROPERTIES TIMEOUT 300
+  set_tests_properties(live PROPERTIES TIMEOUT 300 LABELS "fast;live"
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
 
   # live mode through headless Chromium (Selenium): Debian's own python3,
@@ -122,7 +138,7 @@ if(AMPHIBOX_RENDER)
   if(AMPH_SYSTEM_PYTHON3)
     add_test(NAME live_browser COMMAND ${AMPH_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/live_browser_test.py
       $<TARGET_FILE:amphibox> ${PROJECT_BINARY_DIR}/live_page.png)
-    set_tests_properties(live_browser PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
+    set_tests_properties(live_browser PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE LABELS live
       ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
   endif()
 

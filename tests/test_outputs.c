@@ -359,6 +359,16 @@ AMPH_TEST(outputs, replaced_file_keeps_its_mode) {
     remove_tree(dir);
 }
 
+/* 1 when user uid could run the program: every folder above it open to
+   them (a checkout under a private folder, such as mktemp -d's, is not). */
+static int runnable_by(uid_t uid) {
+    pid_t pid = fork();
+    if (pid < 0) return 0;
+    if (pid == 0) _exit(setgid((gid_t)uid) == 0 && setuid(uid) == 0 && access(AMPH_BINARY, X_OK) == 0 ? 0 : 1);
+    int st;
+    return waitpid(pid, &st, 0) == pid && WIFEXITED(st) && WEXITSTATUS(st) == 0;
+}
+
 AMPH_TEST(outputs, read_only_file_is_not_replaced) {
     /* A file whose mode gives its owner no write bit is left alone, by root
        too (root may write it, but its mode says it is not to change): the
@@ -406,7 +416,9 @@ AMPH_TEST(outputs, read_only_file_is_not_replaced) {
     ENSURE(g_r.status == 1 && !strcmp(g_r.err, expect));
     ENSURE(file_size(png) == 5 && no_temps(dir));
 #endif
-    if (root) {
+    if (root && !runnable_by(65534))
+        fprintf(stderr, "  the part as another user is left out: user 65534 cannot reach %s from here\n", AMPH_BINARY);
+    if (root && runnable_by(65534)) {
         /* another user, in a folder they may write: a file of ours of mode
            0644 is not theirs to write, so not theirs to replace either;
            one of mode 0666 is, and keeps its mode (not its owner: only

@@ -104,3 +104,72 @@ AMPH_TEST(model, lumped_geometry_by_hand) {
     ENSURE_NEAR(g.foot[0].mid_y, -75e-3, 1e-15);
     ENSURE_NEAR(g.foot[0].r2eq, M_PI * 7e-3 / 4.0, 1e-15);
 }
+
+#include "amph_model.h"
+
+/* What a compiled model holds of foot i alone. */
+typedef struct foot_slice {
+    amph_foot_geom geom;
+    double m_leg_part, leg_com_dx, leg_com_y, I_leg_part;
+    amph_hydro_coef water;
+    double m_add, friction, wet_friction, dry_time;
+} foot_slice;
+
+static void slice_of(const amph_model *cm, int i, foot_slice *out) {
+    memset(out, 0, sizeof *out);
+    out->geom = cm->geom.foot[i];
+    out->m_leg_part = cm->geom.m_leg_part[i];
+    out->leg_com_dx = cm->geom.leg_com_dx[i];
+    out->leg_com_y = cm->geom.leg_com_y[i];
+    out->I_leg_part = cm->geom.I_leg_part[i];
+    out->water = cm->water.foot[i];
+    out->m_add = cm->water.m_add[i];
+    out->friction = cm->grip.friction[i];
+    out->wet_friction = cm->grip.wet_friction[i];
+    out->dry_time = cm->grip.dry_time[i];
+}
+
+AMPH_TEST(model, each_foot_row_reaches_its_own_foot) {
+    /* Generated from the table: every one-foot row (foot.front.X,
+       foot.hind.X) set apart from the other foot changes what the compiled
+       model holds of its own foot and leaves the other foot's bit for bit;
+       its both-feet row (foot.X) changes both. Added mass is on, so that
+       eq 22 reaches each foot too. */
+    amph_spec m0;
+    amph_spec_default(&m0);
+    m0.added_mass = 1;
+    amph_model c0;
+    amph_err e = {{0}};
+    ENSURE(amph_compile(&m0, &c0, &e) == 0);
+    foot_slice s0[2];
+    for (int i = 0; i < 2; i++) slice_of(&c0, i, &s0[i]);
+    int rows = 0;
+    for (size_t k = 0; k < amph_param_count(); k++) {
+        const amph_param *p = amph_param_at(k);
+        const int own = amph_param_foot_of(p);
+        if (own < 0 && !p->offset2) continue;
+        /* another value in range: a built-in outline other than the D, else
+           the default a tenth off */
+        double v;
+        if (p->kind == AMPH_ENUM) v = AMPH_SHAPE_RECT;
+        else v = p->def != 0.0 && p->def * 1.1 <= p->max ? p->def * 1.1 : p->def * 0.9 + 0.1 * p->max;
+        amph_spec m = m0;
+        ENSURE(amph_param_set(&m, p, v, &e) == 0);
+        amph_model c;
+        if (amph_compile(&m, &c, &e) != 0) fprintf(stderr, "  %s = %g: %s\n", p->name, v, e.msg);
+        ENSURE(amph_compile(&m, &c, &e) == 0);
+        for (int i = 0; i < 2; i++) {
+            foot_slice s;
+            slice_of(&c, i, &s);
+            const int moved = memcmp(&s, &s0[i], sizeof s) != 0;
+            const int should = own < 0 || own == i;
+            if (moved != should)
+                fprintf(stderr, "  %s: the %s foot %s\n", p->name, i == 0 ? "front" : "hind",
+                        moved ? "moved, and should not" : "did not move");
+            ENSURE(moved == should);
+        }
+        rows++;
+    }
+    /* 14 rows a foot, three times (both, front, hind) */
+    ENSURE(rows == 42);
+}

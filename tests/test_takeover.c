@@ -7,6 +7,7 @@
 // must change nothing; every row that says it rebuilds must change the build
 // key. The table is the one place that says which rows are which: a row
 // missing from this file's list of contexts fails the test by name.
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -246,4 +247,46 @@ AMPH_TEST(sim, no_world_rows_change_no_run) {
         n++;
     }
     ENSURE(n >= 4);
+}
+
+AMPH_TEST(sim, a_foot_stays_wet_for_its_dry_time_from_leaving_the_water) {
+    /* The wet timer runs from the event that starts it, the foot leaving
+       the water, not from t = 0: walking at a 1 degree shore's edge, the
+       hind foot goes in and out of the water; at every step it is wet
+       exactly while it is in the water or less than foot.hind.dry_time
+       (0.05 s) after it was last in it. */
+    amph_spec m;
+    amph_spec_default(&m);
+    ENSURE(set_all(&m, EDGE_HIND) == 0);
+    m.foot[AMPH_FOOT_HIND].dry_time = 0.05;
+    amph_model cm;
+    amph_err e;
+    amph_sim *s = sim_from(&m, &cm, &e);
+    ENSURE(s != NULL);
+    double last_in = -INFINITY;
+    int exits = 0, dried = 0, wet_out = 0, was_in = 0;
+    for (int k = 0; k < 3000; k++) {
+        ENSURE(amph_sim_step(s, &e) == 0);
+        amph_state st;
+        amph_sim_state(s, &st);
+        const int in = st.hind.fy_buoy > 0.0;
+        if (in) last_in = st.t;
+        exits += was_in && !in;
+        was_in = in;
+        const int want = in || st.t < last_in + 0.05;
+        if ((st.hind.wet > 0.5) != want) {
+            fprintf(stderr, "  t = %.3f s: wet %g, in the water %d, last in it at %.3f s\n", st.t, st.hind.wet, in,
+                    last_in);
+            amph_sim_destroy(s);
+            ENSURE(0);
+        }
+        wet_out += !in && want;
+        dried += !in && !want && isfinite(last_in);
+    }
+    amph_sim_destroy(s);
+    fprintf(stderr, "  3 s: the hind foot left the water %d times; out of it %d steps wet, %d dry again\n", exits,
+            wet_out, dried);
+    /* the case was one that tests it: the foot left the water, stayed wet
+       out of it, and dried again */
+    ENSURE(exits >= 1 && wet_out >= 1 && dried >= 1);
 }

@@ -468,6 +468,71 @@ AMPH_TEST(sim, jointed_legs_keep_angular_momentum) {
     ENSURE(worst < 0.05 * own);
 }
 
+AMPH_TEST(sim, leg_dampers_act_on_relative_motion_only) {
+    /* robot.rigid 0 in vacuum, no eccentric mass, motor still, the whole
+       robot set spinning rigidly at 2 rad/s. Its spin bends each leg out at
+       its hinge until the spring holds the centrifugal load: about the
+       hinge h, a leg of mass m and centre p spinning about the robot's
+       centre C at w needs delta = ((p - h) x m w^2 (p - C)) / k_theta.
+       The damper, on relative motion only, takes the swing out in a few
+       tenths of a second and then does nothing: over the second second the
+       spin stays within 2e-3 of one speed (measured: 8.6e-4, Box2D's joints
+       in floats) and each leg's mean bend is delta to 10 % (7e-5 rad here,
+       measured within 2.4 %). A damper on the leg's own speed,
+       c_theta w, would bend it c_theta w / k_theta = 2.4e-3 rad more. */
+    amph_spec m = vacuum();
+    m.rigid = 0;
+    m.rotor_m = 0.0;
+    m.motor_omega = 0.0;
+    m.c_theta = 2e-4; /* ten times the default: damped in 0.1 s */
+    amph_err e;
+    amph_model cm;
+    amph_sim *s = sim_from(&m, &cm, &e);
+    ENSURE(s != NULL && s->nbodies == 3);
+    const double w0 = 2.0;
+    amph_state st;
+    amph_sim_state(s, &st);
+    const int bodies[3] = {s->top, s->foot_body[0], s->foot_body[1]};
+    double rel0[2];
+    amph_body_state top;
+    amph_bw_body(s->w, s->top, &top);
+    for (int k = 0; k < 3; k++) {
+        amph_body_state b;
+        amph_bw_body(s->w, bodies[k], &b);
+        amph_bw_set_velocity(s->w, bodies[k], -w0 * (b.cy - st.com_y), w0 * (b.cx - st.com_x), w0);
+        if (k > 0) rel0[k - 1] = b.angle - top.angle;
+    }
+    ENSURE(amph_sim_run(s, 1.0, NULL, &e) == 0);
+    /* the bend the load asks for, from the state after 1 s */
+    amph_sim_state(s, &st);
+    amph_bw_body(s->w, s->top, &top);
+    double delta[2];
+    for (int i = 0; i < 2; i++) {
+        amph_body_state b;
+        amph_bw_body(s->w, s->foot_body[i], &b);
+        const double w2 = top.w * top.w, mi = cm.geom.m_leg_part[i];
+        delta[i] = ((b.cx - b.x) * mi * w2 * (b.cy - st.com_y) - (b.cy - b.y) * mi * w2 * (b.cx - st.com_x)) /
+                   m.k_theta;
+    }
+    double wmin = INFINITY, wmax = -INFINITY, bend[2] = {0.0, 0.0};
+    const int n = 1000;
+    for (int k = 0; k < n; k++) {
+        ENSURE(amph_sim_step(s, &e) == 0);
+        amph_bw_body(s->w, s->top, &top);
+        wmin = fmin(wmin, top.w), wmax = fmax(wmax, top.w);
+        for (int i = 0; i < 2; i++) {
+            amph_body_state b;
+            amph_bw_body(s->w, s->foot_body[i], &b);
+            bend[i] += (b.angle - top.angle - rel0[i]) / n;
+        }
+    }
+    amph_sim_destroy(s);
+    fprintf(stderr, "  spin %.6f..%.6f rad/s; bends %.3g and %.3g rad against %.3g and %.3g from the load\n", wmin, wmax,
+            bend[0], bend[1], delta[0], delta[1]);
+    ENSURE((wmax - wmin) < 2e-3 * wmax);
+    for (int i = 0; i < 2; i++) ENSURE_NEAR(bend[i], delta[i], 0.1 * fabs(delta[i]) + 2e-6);
+}
+
 /* The frame's pose before a step (the water forces of that step are worked
    out from it). */
 static amph_body_state top_pose(const amph_sim *s) {

@@ -137,6 +137,26 @@ AMPH_TEST(live, refuses_what_it_must_and_keeps_running) {
     free(b);
     ENSURE(request(&sv, "GET", "/", NULL, NULL, 0, NULL, NULL) == 403);
     ENSURE(request(&sv, "GET", "/api/state?token=0123456789abcdef0123456789abcdef", NULL, NULL, 0, NULL, NULL) == 403);
+    {
+        /* near misses of the real token: empty, half of it, one character
+           less, one more, and its last character changed */
+        const size_t n = strlen(sv.token);
+        ENSURE(n >= 16);
+        char near[5][80];
+        snprintf(near[0], sizeof near[0], "%s", "");
+        snprintf(near[1], sizeof near[1], "%.*s", (int)(n / 2), sv.token);
+        snprintf(near[2], sizeof near[2], "%.*s", (int)(n - 1), sv.token);
+        snprintf(near[3], sizeof near[3], "%s0", sv.token);
+        snprintf(near[4], sizeof near[4], "%s", sv.token);
+        near[4][n - 1] = near[4][n - 1] == 'a' ? 'b' : 'a';
+        for (int k = 0; k < 5; k++) {
+            char path[512];
+            snprintf(path, sizeof path, "/api/state?token=%s", near[k]);
+            const int code = request(&sv, "GET", path, NULL, NULL, 0, NULL, NULL);
+            if (code != 403) fprintf(stderr, "  token '%s' got %d\n", near[k], code);
+            ENSURE(code == 403);
+        }
+    }
     ENSURE(request(&sv, "GET", "/api/state", "evil.example:80", NULL, 1, NULL, NULL) == 421);
     ENSURE(request(&sv, "POST", "/api/cmd", NULL, "http://evil.example", 1, "set motor.omega 5", NULL) == 403);
     ENSURE(request(&sv, "POST", "/api/cmd", NULL, origin, 1, "set motor.omega 20", &b) == 200);

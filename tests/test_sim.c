@@ -533,6 +533,68 @@ AMPH_TEST(sim, leg_dampers_act_on_relative_motion_only) {
     for (int i = 0; i < 2; i++) ENSURE_NEAR(bend[i], delta[i], 0.1 * fabs(delta[i]) + 2e-6);
 }
 
+/* The speed and pitch range of spec m after settle 5 s, measure 5 s. */
+static int swim(const amph_spec *m, amph_metrics *r) {
+    amph_model cm;
+    amph_err e;
+    if (amph_compile(m, &cm, &e) != 0 || amph_experiment_point(&cm, 5.0, 5.0, r, &e) != 0) {
+        fprintf(stderr, "  %s\n", e.msg);
+        return -1;
+    }
+    return 0;
+}
+
+AMPH_TEST(sim, a_mirrored_robot_swims_the_mirrored_way) {
+    /* The model has no hand: the robot mirrored front to back (each foot's
+       outline mirrored, the eccentric turning the other way; the paper
+       model's coefficients are those of the foot as it faces, so a turned
+       D keeps its numbers) swims at minus the speed, its pitch range
+       mirrored, to 1e-5 (Box2D works in floats: measured up to 1.2e-6). Both water models; the D, the wedge,
+       and an outline from a file against its mirror image. */
+    static const struct {
+        int model, shape, mirror;
+        double omega;
+    } pairs[] = {
+        {AMPH_WATER_PAPER, AMPH_SHAPE_D, AMPH_SHAPE_D_REVERSED, 34.0},
+        {AMPH_WATER_GEOMETRIC, AMPH_SHAPE_D, AMPH_SHAPE_D_REVERSED, 36.0},
+        {AMPH_WATER_GEOMETRIC, AMPH_SHAPE_WEDGE_FWD, AMPH_SHAPE_WEDGE_BACK, 36.0},
+        {AMPH_WATER_GEOMETRIC, AMPH_SHAPE_FILE, AMPH_SHAPE_FILE, 36.0},
+    };
+    /* assets/feet/flat_nose.foot's outline, and its mirror (x to -x, the
+       order reversed to keep it counterclockwise), m */
+    static const double nose[][2] = {{0, -10}, {4, -10}, {4, 10}, {0, 10}, {-10, 0}};
+    amph_outline o = {.n = 5}, om = {.n = 5};
+    for (int k = 0; k < 5; k++) {
+        o.p[k][0] = 1e-3 * nose[k][0], o.p[k][1] = 1e-3 * nose[k][1];
+        om.p[4 - k][0] = -1e-3 * nose[k][0], om.p[4 - k][1] = 1e-3 * nose[k][1];
+        o.line[k] = om.line[4 - k] = k + 1;
+    }
+    for (size_t i = 0; i < sizeof pairs / sizeof pairs[0]; i++) {
+        amph_spec a = defaults(), b;
+        amph_err e;
+        a.water_model = pairs[i].model;
+        a.motor_omega = pairs[i].omega;
+        b = a;
+        b.motor_omega = -pairs[i].omega;
+        if (pairs[i].shape == AMPH_SHAPE_FILE) {
+            ENSURE(amph_spec_set_foot_outline(&a, -1, &o, "nose.foot", &e) == 0);
+            ENSURE(amph_spec_set_foot_outline(&b, -1, &om, "nose_mirrored.foot", &e) == 0);
+        } else {
+            a.foot[0].shape = a.foot[1].shape = pairs[i].shape;
+            b.foot[0].shape = b.foot[1].shape = pairs[i].mirror;
+        }
+        amph_metrics ra, rb;
+        ENSURE(swim(&a, &ra) == 0 && swim(&b, &rb) == 0);
+        fprintf(stderr, "  %s %s: %+.6f against %+.6f m/s; pitch %.4f..%.4f against %.4f..%.4f deg\n",
+                pairs[i].model == AMPH_WATER_PAPER ? "paper" : "geometric", amph_foot_shape_name(pairs[i].shape),
+                ra.speed, rb.speed, ra.pitch_min, ra.pitch_max, rb.pitch_min, rb.pitch_max);
+        ENSURE(fabs(ra.speed) > 1e-3);
+        ENSURE_NEAR(rb.speed, -ra.speed, 1e-5 * fabs(ra.speed));
+        ENSURE_NEAR(rb.pitch_min, -ra.pitch_max, 1e-5 * ra.pitch_amp);
+        ENSURE_NEAR(rb.pitch_max, -ra.pitch_min, 1e-5 * ra.pitch_amp);
+    }
+}
+
 /* The frame's pose before a step (the water forces of that step are worked
    out from it). */
 static amph_body_state top_pose(const amph_sim *s) {

@@ -153,6 +153,42 @@ AMPH_TEST(csv, a_record_holds_settings_runs_and_one_file) {
     amph_console_destroy(c);
 }
 
+AMPH_TEST(csv, redirected_outputs_make_one_file) {
+    /* While outputs are redirected (a record replayed), every output goes
+       to the one target, whatever it was called, and a second differently
+       named one is refused: nothing is written under either name. */
+    char dir[] = "/tmp/amph_redirect_XXXXXX";
+    ENSURE(mkdtemp(dir) != NULL);
+    char target[128], a[128], b[128], cmd[512];
+    snprintf(target, sizeof target, "%s/target.csv", dir);
+    snprintf(a, sizeof a, "%s/a.csv", dir);
+    snprintf(b, sizeof b, "%s/b.csv", dir);
+    FILE *out = tmpfile(), *err = tmpfile();
+    ENSURE(out && err);
+    amph_console *c = amph_console_create(out, err);
+    ENSURE(c != NULL);
+    amph_console_redirect_outputs(c, target);
+    ENSURE(amph_console_redirecting(c) == 1);
+    snprintf(cmd, sizeof cmd, "trace %s 0.01", a);
+    ENSURE(amph_console_exec(c, cmd, "-c") == 0);
+    snprintf(cmd, sizeof cmd, "trace %s 0.01", b);
+    ENSURE(amph_console_exec(c, cmd, "-c") != 0);
+    amph_console_destroy(c);
+    fflush(err);
+    rewind(err);
+    char msg[1024] = "";
+    size_t n = fread(msg, 1, sizeof msg - 1, err);
+    msg[n] = '\0';
+    fclose(out);
+    fclose(err);
+    struct stat st;
+    ENSURE(stat(target, &st) == 0 && st.st_size > 100);
+    ENSURE(stat(a, &st) != 0 && stat(b, &st) != 0);
+    ENSURE(strstr(msg, "would be a second output file") != NULL);
+    remove(target);
+    ENSURE(rmdir(dir) == 0);
+}
+
 /* ---------------------------------------------------------------- the program */
 
 #ifndef AMPH_BINARY

@@ -279,7 +279,8 @@ AMPH_TEST(rerun, every_kind_of_file_replays_to_the_same_bytes) {
 #if AMPH_HAS_RENDER
     ENSURE(sh("'%s' -c 'set motor.omega 40; set render.width 320; set render.height 180; caption \"a $1 `b`\"; "
               "snapshot a.png; run 0.1; record c.mp4 0.1; "
-              "side d.png 0.1 \"slow: motor.omega 20\" \"fast: motor.omega 40\"'",
+              "side d.png 0.1 \"slow: motor.omega 20\" \"fast: motor.omega 40\"; "
+              "caption later; snapshot e.png'",
               AMPH_BINARY) == 0);
     ENSURE(sh("'%s' --rerun a.png --out again.png && '%s' --rerun c.mp4 --out again.mp4", AMPH_BINARY) == 0);
     ENSURE(same_files("a.png", "again.png"));
@@ -291,6 +292,12 @@ AMPH_TEST(rerun, every_kind_of_file_replays_to_the_same_bytes) {
     size_t len;
     const char *rec = amph_prov_find(clip, n, &len);
     ENSURE(rec && strstr(rec, "caption \\\"a \\$1 \\`b\\`\\\"; run 0.1; record start c.mp4; run 0.1; record stop\""));
+    /* a caption changed after the world was built is in the record where it came */
+    ENSURE(sh("'%s' --rerun e.png --out again_e.png", AMPH_BINARY) == 0);
+    ENSURE(same_files("e.png", "again_e.png"));
+    const char *still = slurp("e.png", &n);
+    rec = amph_prov_find(still, n, &len);
+    ENSURE(rec && strstr(rec, "; run 0.1; run 0.1; caption later; snapshot e.png\""));
 #endif
     char rm[80];
     snprintf(rm, sizeof rm, "rm -rf '%s'", g_dir);

@@ -18,12 +18,13 @@
 #
 # Environment (optional):
 #   MUTANTS_EXCLUDE  ctest -E regex: suites left out of every run (baseline
-#                    included). Default 'determinism|ground': determinism's
-#                    pinned hashes catch any change at all, so a mutant must
-#                    be caught by a check of the physics itself; ground's
-#                    ensembles of walking runs take a minute and a half,
-#                    which every mutant's run would wait for (no mutant here
-#                    is one only it would catch); set it to '' to count both
+#                    included). Default 'determinism|ground|readme':
+#                    determinism's pinned hashes catch any change at all, and
+#                    readme's digits of the docs, so a mutant must be caught
+#                    by a check of the code itself; ground's ensembles of
+#                    walking runs take a minute and a half, which every
+#                    mutant's run would wait for (no mutant here is one only
+#                    it would catch); set it to '' to count all three
 #   MUTANTS_TIMEOUT  seconds one mutant's ctest may take (default 300); a run
 #                    cut off by it counts as killed ("timeout")
 #   MUTANTS_KEEP=1   keep the scratch folder (its path is printed)
@@ -32,7 +33,7 @@ set -eu
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 pattern=${1:-}
-exclude=${MUTANTS_EXCLUDE-determinism|ground}
+exclude=${MUTANTS_EXCLUDE-determinism|ground|readme}
 limit=${MUTANTS_TIMEOUT:-300}
 
 now() { date +%s; }

@@ -34,24 +34,40 @@ target_compile_definitions(amph_tests PRIVATE
   AMPH_HAS_RENDER=$<BOOL:${AMPHIBOX_RENDER}>)
 add_dependencies(amph_tests amphibox)
 
-foreach(suite hydro model modes sim ground terrain outline determinism metrics oscillation reference paper console readme interrupt progress outputs trace plot study csv rerun)
+foreach(suite hydro model modes sim terrain determinism outline metrics oscillation reference paper console interrupt
+        progress outputs trace study csv rerun)
   add_test(NAME ${suite} COMMAND amph_tests ${suite}.)
 endforeach()
+# The costly suites cut into entries that `ctest -j2` can run side by side:
+# each named case its own entry, and the suite's last entry everything the
+# others leave ("-NAME": amph_tests leaves out the tests whose name holds it),
+# so that no case is lost.
+add_test(NAME ground_40 COMMAND amph_tests ground.speed_converges_at_40)
+add_test(NAME ground_43 COMMAND amph_tests ground.speed_converges_at_43)
+add_test(NAME ground_60 COMMAND amph_tests ground.speed_converges_at_60)
+add_test(NAME ground COMMAND amph_tests ground. -ground.speed_converges_at_)
+add_test(NAME plot_lesson_6 COMMAND amph_tests plot.lesson_6)
+add_test(NAME plot COMMAND amph_tests plot. -plot.lesson_6)
+add_test(NAME docs_guide COMMAND amph_tests docs.guide_examples)
+add_test(NAME docs COMMAND amph_tests docs. -docs.guide_examples)
 # The console's tests run the program, which may open EGL: one-time leaks
 # inside Mesa/LLVM are suppressed, the project's own are not.
-set_tests_properties(console readme outputs plot rerun PROPERTIES
+set_tests_properties(console docs docs_guide outputs plot plot_lesson_6 rerun PROPERTIES
   ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
-set_tests_properties(paper reference readme ground PROPERTIES TIMEOUT 1800)
+set_tests_properties(paper reference docs docs_guide ground ground_40 ground_43 ground_60 PROPERTIES TIMEOUT 900)
 
 # Tiers, as ctest labels: `fast` (every module's quick suites, and a quick
 # case of each slow one: ctest --preset fast), `slow` (the physics references,
-# outputs, charts, studies), `docs` (the README's examples), `ground` (the
-# walking ensembles), `live` and `install` (set where those tests are made).
+# outputs, charts, studies), `docs` (the README's and the guide's examples
+# and figures), `ground` (the walking ensembles and the crossings; the three
+# ensembles also `ensemble`, which the asan preset leaves out), `live` and
+# `install` (set where those tests are made).
 set_tests_properties(hydro model modes sim terrain outline determinism metrics oscillation paper console
   interrupt progress trace csv rerun PROPERTIES LABELS fast)
-set_tests_properties(reference outputs plot study PROPERTIES LABELS slow)
-set_tests_properties(readme PROPERTIES LABELS docs)
+set_tests_properties(reference outputs plot plot_lesson_6 study PROPERTIES LABELS slow)
+set_tests_properties(docs docs_guide PROPERTIES LABELS docs)
 set_tests_properties(ground PROPERTIES LABELS ground)
+set_tests_properties(ground_40 ground_43 ground_60 PROPERTIES LABELS "ground;ensemble")
 # the quick cases of the slow suites, so that the fast tier reaches every module
 add_test(NAME plot_quick COMMAND amph_tests plot.bad_columns_and_files)
 add_test(NAME study_quick COMMAND amph_tests study.fit_refuses_rows_with_extra_or_missing_fields)
@@ -69,7 +85,7 @@ set_tests_properties(install PROPERTIES LABELS install TIMEOUT 600)
 # ---- Slurm: a sweep as a job array on a single-node Slurm started by the
 # test (slurm_test.sh), merged and compared with the unsharded sweep
 add_test(NAME slurm COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:amphibox> ${PROJECT_SOURCE_DIR})
-set_tests_properties(slurm PROPERTIES LABELS "install;slurm" TIMEOUT 300 RUN_SERIAL TRUE
+set_tests_properties(slurm PROPERTIES LABELS "install;slurm" TIMEOUT 300
   ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 
 # ---- benchmark (run by hand)

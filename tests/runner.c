@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
-// amphibox — test runner: `amph_tests [FILTER]` runs every registered test
-// whose "suite.name" contains FILTER; exit status 1 when any fails.
+// amphibox — test runner: `amph_tests [FILTER] [-LEAVE ...]` runs every
+// registered test whose "suite.name" contains FILTER and none of the LEAVE
+// strings (so that a suite can be cut into ctest entries with none lost);
+// exit status 1 when any fails, or when none matches.
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -35,6 +37,9 @@ int main(int argc, char **argv) {
         char full[256];
         snprintf(full, sizeof full, "%s.%s", g_tests[i].suite, g_tests[i].name);
         if (!strstr(full, filter)) continue;
+        int leave = 0;
+        for (int a = 2; a < argc; a++) leave |= argv[a][0] == '-' && strstr(full, argv[a] + 1) != NULL;
+        if (leave) continue;
         double t0 = amph_clock_seconds();
         int f = 0;
         g_tests[i].fn(&f);

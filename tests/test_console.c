@@ -1018,15 +1018,15 @@ AMPH_TEST(console, program_stops_a_script_at_its_first_error) {
     rmdir(dir);
 }
 
-AMPH_TEST(console, readme_parameter_table_is_current) {
-    /* README.md holds a copy of `amphibox --params-md` between its markers:
+AMPH_TEST(console, parameter_page_is_current) {
+    /* assets/docs/parameters.md holds a copy of `amphibox --params-md` between its markers:
        the documentation comes from the one parameter table. */
     static char out[65536], err[4096];
     const char *argv[] = {"amphibox", "--params-md", NULL};
     ENSURE(run_program(argv, NULL, NULL, out, sizeof out, err, sizeof err) == 0);
     ENSURE(strncmp(out, "| name |", 8) == 0);
     static char readme[1 << 18];
-    FILE *f = fopen(AMPH_SOURCE_DIR "/README.md", "rb");
+    FILE *f = fopen(AMPH_SOURCE_DIR "/assets/docs/parameters.md", "rb");
     ENSURE(f != NULL);
     size_t got = fread(readme, 1, sizeof readme - 1, f);
     fclose(f);
@@ -1034,7 +1034,7 @@ AMPH_TEST(console, readme_parameter_table_is_current) {
     const char *begin = strstr(readme, "<!-- params:begin -->\n");
     const char *end = strstr(readme, "<!-- params:end -->");
     int same = begin && end && (size_t)(end - begin - 22) == strlen(out) && memcmp(begin + 22, out, strlen(out)) == 0;
-    if (!same) fprintf(stderr, "README.md's parameter table differs from `amphibox --params-md`\n");
+    if (!same) fprintf(stderr, "assets/docs/parameters.md: its parameter table differs from `amphibox --params-md`\n");
     ENSURE(same);
 }
 

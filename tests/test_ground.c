@@ -19,7 +19,8 @@
 #include "compiled.h"
 #include "ensure.h"
 
-enum { kPhases = 16, kThreads = 2 };
+/* one thread an ensemble: ctest runs the three speeds side by side */
+enum { kPhases = 16, kThreads = 1 };
 
 /* One ensemble: the runs on the bank (10 m of flat ground ahead) at omega,
    the eccentric starting at kPhases angles spread evenly round the turn,
@@ -83,30 +84,32 @@ static int ensemble_speed(double omega, double dt, int vel_iters, double measure
     return 0;
 }
 
-AMPH_TEST(ground, speed_converges_with_the_step_and_the_iterations) {
-    /* At three motor speeds across the walking range (nothing walks below
-       35 rad/s), the ensemble mean speed at the default step (1 ms, cut
-       into sim.ground_substeps 8 while a foot is near the ground) against
-       half of it, and against 30 velocity iterations instead of 8: each
-       within 5 %. Sixteen 30 s runs give each mean a standard error of
-       1-1.5 % at these speeds (printed); the difference of two is then
-       resolved to about 2 %. The speeds with a wider spread from run to
-       run (45-58 rad/s) need more runs: the README's sweep gives them. */
-    const double omegas[3] = {40.0, 43.0, 60.0};
-    for (int i = 0; i < 3; i++) {
-        double v1, e1, vh, eh, v30, e30;
-        ENSURE(ensemble_speed(omegas[i], 1e-3, 8, 30.0, &v1, &e1) == 0);
-        ENSURE(ensemble_speed(omegas[i], 5e-4, 8, 30.0, &vh, &eh) == 0);
-        ENSURE(ensemble_speed(omegas[i], 1e-3, 30, 30.0, &v30, &e30) == 0);
-        fprintf(stderr,
-                "  %.0f rad/s: %.5f m/s (se %.5f) at 1 ms; %.5f (se %.5f) at 0.5 ms, %+.1f %%; %.5f (se %.5f) "
-                "with 30 iterations, %+.1f %%\n",
-                omegas[i], v1, e1, vh, eh, 100.0 * (vh - v1) / v1, v30, e30, 100.0 * (v30 - v1) / v1);
-        ENSURE(v1 > 0.02); /* it walks: 0.025-0.034 m/s at these speeds */
-        ENSURE_NEAR(vh, v1, 0.05 * v1);
-        ENSURE_NEAR(v30, v1, 0.05 * v1);
-    }
+/* At one motor speed in the walking range (nothing walks below 35 rad/s),
+   the ensemble mean speed at the default step (1 ms, cut into
+   sim.ground_substeps 8 while a foot is near the ground) against half of
+   it, and against 30 velocity iterations instead of 8: each within 5 %.
+   Sixteen 30 s runs give each mean a standard error of 1-1.5 % at these
+   speeds (printed); the difference of two is then resolved to about 2 %.
+   The speeds with a wider spread from run to run (45-58 rad/s) need more
+   runs: the guide's sweep gives them. One test a speed, so that ctest can
+   run them side by side. */
+static void converges_at(int *amph_failed_, double omega) {
+    double v1, e1, vh, eh, v30, e30;
+    ENSURE(ensemble_speed(omega, 1e-3, 8, 30.0, &v1, &e1) == 0);
+    ENSURE(ensemble_speed(omega, 5e-4, 8, 30.0, &vh, &eh) == 0);
+    ENSURE(ensemble_speed(omega, 1e-3, 30, 30.0, &v30, &e30) == 0);
+    fprintf(stderr,
+            "  %.0f rad/s: %.5f m/s (se %.5f) at 1 ms; %.5f (se %.5f) at 0.5 ms, %+.1f %%; %.5f (se %.5f) "
+            "with 30 iterations, %+.1f %%\n",
+            omega, v1, e1, vh, eh, 100.0 * (vh - v1) / v1, v30, e30, 100.0 * (v30 - v1) / v1);
+    ENSURE(v1 > 0.02); /* it walks: 0.025-0.034 m/s at these speeds */
+    ENSURE_NEAR(vh, v1, 0.05 * v1);
+    ENSURE_NEAR(v30, v1, 0.05 * v1);
 }
+
+AMPH_TEST(ground, speed_converges_at_40) { converges_at(amph_failed_, 40.0); }
+AMPH_TEST(ground, speed_converges_at_43) { converges_at(amph_failed_, 43.0); }
+AMPH_TEST(ground, speed_converges_at_60) { converges_at(amph_failed_, 60.0); }
 
 /* Runs assets/scripts/NAME.amph as the README does, from a scratch folder
    holding a link to assets/, into its log; the hind foot's x from the

@@ -336,22 +336,16 @@ static int run_script(const char *dir, const char *script) {
     return system(cmd);
 }
 
-AMPH_TEST(plot, lessons_run_and_say_what_their_readme_says) {
-    /* every lesson runs from the repository root's layout and makes its
-       charts; lesson 4's speeds and thrusts are the table of
-       assets/lessons/README.md, to the digits it prints */
-    char dir[] = "/tmp/amph_lessons_XXXXXX";
-    ENSURE(mkdtemp(dir) != NULL);
+/* Runs the lessons named (assets/lessons/NAME.amph) one after the other in
+   dir, a fresh folder where `assets` links to the tree's, and checks that
+   each exits 0 and that the files named are made (stills and clips only
+   where the renderer is built). */
+static void run_lessons(int *amph_failed_, const char *dir, const char *const *lessons, size_t nl,
+                        const char *const *made, size_t nm) {
     char cmd[1024];
     snprintf(cmd, sizeof cmd, "ln -s '%s/assets' '%s/assets'", AMPH_SOURCE_DIR, dir);
     ENSURE(system(cmd) == 0);
-    /* (lesson 4 last: its log is read below) */
-    static const char *const lessons[] = {"1_floating", "2_thrust",       "3_resonance",
-                                          "5_foot_shapes", "6_ground_and_shore", "4_what_drives_it"};
-    static const char *const made[] = {"l1_heave.png", "l2_forces.png", "l3_speed.png", "l3_pitch.png",
-                                       "l5_speed.png", "l5_feet.png", "l4_cases.png", "l4_four.png", "l4_four.mp4",
-                                       "l6_speed.png", "l6_gait.png", "l6_walk.png", "l6_walk.mp4"};
-    for (size_t i = 0; i < sizeof lessons / sizeof lessons[0]; i++) {
+    for (size_t i = 0; i < nl; i++) {
         char script[128];
         snprintf(script, sizeof script, "assets/lessons/%s.amph", lessons[i]);
         int rc = run_script(dir, script);
@@ -361,14 +355,47 @@ AMPH_TEST(plot, lessons_run_and_say_what_their_readme_says) {
         (void)rc; /* lesson 1's still needs the renderer */
 #endif
     }
-    for (size_t i = 0; i < sizeof made / sizeof made[0]; i++) {
+    for (size_t i = 0; i < nm; i++) {
         char p[256];
         snprintf(p, sizeof p, "%s/out/%s", dir, made[i]);
 #if !AMPH_HAS_RENDER
-        if (i == 0 || i == 5 || i >= 7) continue; /* stills and clips need the renderer (lesson 6 stops at one) */
+        /* stills and clips need the renderer, and lesson 6 stops at its first */
+        if (!strcmp(made[i], "l1_heave.png") || !strcmp(made[i], "l5_feet.png") || !strncmp(made[i], "l4_four", 7) ||
+            !strncmp(made[i], "l6_", 3))
+            continue;
 #endif
         ENSURE(access(p, F_OK) == 0);
     }
+}
+
+AMPH_TEST(plot, lesson_6_runs_and_makes_its_files) {
+    /* the ground lesson (its sweeps cost most of the lessons' time: a test
+       of its own, so that ctest runs it beside the others) */
+    char dir[] = "/tmp/amph_lessons_XXXXXX";
+    ENSURE(mkdtemp(dir) != NULL);
+    static const char *const lessons[] = {"6_ground_and_shore"};
+    static const char *const made[] = {"l6_speed.png", "l6_gait.png", "l6_walk.png", "l6_walk.mp4"};
+    int failed = 0;
+    run_lessons(&failed, dir, lessons, 1, made, 4);
+    char cmd[1024];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    ENSURE(system(cmd) == 0);
+    ENSURE(!failed);
+}
+
+AMPH_TEST(plot, lessons_run_and_say_what_their_readme_says) {
+    /* lessons 1 to 5 run from the repository root's layout and make their
+       charts; lesson 4's speeds and thrusts are the table of
+       assets/lessons/README.md, to the digits it prints */
+    char dir[] = "/tmp/amph_lessons_XXXXXX";
+    ENSURE(mkdtemp(dir) != NULL);
+    char cmd[1024];
+    /* (lesson 4 last: its log is read below) */
+    static const char *const lessons[] = {"1_floating", "2_thrust", "3_resonance", "5_foot_shapes", "4_what_drives_it"};
+    static const char *const made[] = {"l1_heave.png", "l2_forces.png", "l3_speed.png", "l3_pitch.png",
+                                       "l5_speed.png", "l5_feet.png", "l4_cases.png", "l4_four.png", "l4_four.mp4"};
+    run_lessons(amph_failed_, dir, lessons, sizeof lessons / sizeof lessons[0], made, sizeof made / sizeof made[0]);
+    if (*amph_failed_) return;
     /* lesson 4 ran last: its log holds, per case, the free speed, then the
        held speed and thrust */
     char logp[256], text[16384];

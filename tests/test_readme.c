@@ -119,21 +119,10 @@ static char *squeeze(const char *text) {
     return out;
 }
 
-/* ---------------------------------------------------------------- README */
+/* ---------------------------------------------------------------- documents */
 
-static char *g_readme_text;
-static lines g_readme;
-
-static const lines *readme(void) {
-    if (!g_readme_text) {
-        g_readme_text = slurp(AMPH_SOURCE_DIR "/README.md");
-        g_readme = split_lines(g_readme_text);
-    }
-    return &g_readme;
-}
-
-/// A fenced code block: its info string, the README line (0-based) of its
-/// opening fence, and its lines, less the fence's indentation.
+/// A fenced code block: its info string, the document's line (0-based) of
+/// its opening fence, and its lines, less the fence's indentation.
 typedef struct fence {
     char info[32];
     int line;
@@ -145,12 +134,58 @@ typedef struct fences {
     int n;
 } fences;
 
-static fences g_fences;
-static int g_fences_done;
+/// The documents whose examples are run: the README and every page under
+/// assets/docs (docs.every_page_is_run checks that none is left out).
+typedef struct doc {
+    const char *name; /* path from the source tree's root */
+    char *text;
+    lines l;
+    fences f;
+    int loaded, fenced;
+} doc;
+
+static doc g_docs[] = {
+    {.name = "README.md"},
+    {.name = "assets/docs/guide.md"},
+    {.name = "assets/docs/model.md"},
+    {.name = "assets/docs/parameters.md"},
+    {.name = "assets/docs/development.md"},
+};
+enum { kDocs = (int)(sizeof g_docs / sizeof g_docs[0]) };
+static doc *g_doc = &g_docs[0];
+
+/// The current document's name, for messages ("assets/docs/guide.md:12: ...").
+static const char *doc_name(void) { return g_doc->name; }
+
+static const lines *readme(void);
+
+/// Makes the named document the one the helpers below read (README.md
+/// until told otherwise), and reads it. Returns 0, or -1 when it is not in
+/// the list or cannot be read.
+static int use_doc(const char *name) {
+    for (int i = 0; i < kDocs; i++)
+        if (!strcmp(g_docs[i].name, name)) {
+            g_doc = &g_docs[i];
+            return readme()->n > 0 && g_doc->text ? 0 : -1;
+        }
+    return -1;
+}
+
+static const lines *readme(void) {
+    if (!g_doc->loaded) {
+        g_doc->loaded = 1;
+        char path[512];
+        snprintf(path, sizeof path, "%s/%s", AMPH_SOURCE_DIR, g_doc->name);
+        g_doc->text = slurp(path);
+        g_doc->l = split_lines(g_doc->text);
+    }
+    return &g_doc->l;
+}
 
 static const fences *readme_fences(void) {
-    if (g_fences_done) return &g_fences;
-    g_fences_done = 1;
+    fences *fs = &g_doc->f;
+    if (g_doc->fenced) return fs;
+    g_doc->fenced = 1;
     const lines *md = readme();
     for (int i = 0; i < md->n; i++) {
         const char *s = md->v[i];
@@ -167,13 +202,14 @@ static const fences *readme_fences(void) {
             size_t drop = in < indent ? in : indent;
             lines_push(&f.body, b + drop, strlen(b + drop));
         }
-        if (g_fences.n < (int)(sizeof g_fences.v / sizeof g_fences.v[0])) g_fences.v[g_fences.n++] = f;
+        if (fs->n < (int)(sizeof fs->v / sizeof fs->v[0])) fs->v[fs->n++] = f;
         else lines_free(&f.body);
     }
-    return &g_fences;
+    return fs;
 }
 
-/// The first README line at or after `from` that starts with prefix, or -1.
+/// The first line of the current document at or after `from` that starts
+/// with prefix, or -1.
 static int readme_find(const char *prefix, int from) {
     const lines *md = readme();
     for (int i = from < 0 ? 0 : from; i < md->n; i++)
@@ -383,9 +419,9 @@ static int same_lines(const char *what, int line, char *const *exp, int ne, char
     if (!ok) {
         int first = 0;
         while (first < shown && first < na && line_matches(exp[first], act[first])) first++;
-        fprintf(stderr, "README.md:%d: %s: the output differs from the README%s, from its line %d\n", line, what,
+        fprintf(stderr, "%s:%d: %s: the output differs from the README%s, from its line %d\n", doc_name(), line, what,
                 more ? " (a prefix, then more)" : "", first + 1);
-        print_lines("README.md:", exp, ne);
+        print_lines(doc_name(), exp, ne);
         print_lines("the program:", act, na);
     }
     return ok;
@@ -483,7 +519,7 @@ static int same_number(const char *what, const char *printed, const char *value)
     int ok = round_text(value, decimals, r, sizeof r) == 0;
     if (ok && plus) ok = strtod(value, NULL) > 0 && !strcmp(p + 1, r);
     else if (ok) ok = !strcmp(p, r);
-    if (!ok && !g_quiet) fprintf(stderr, "README.md: %s: the README prints %s, the run gives %s\n", what, printed, value);
+    if (!ok && !g_quiet) fprintf(stderr, "%s: %s: the README prints %s, the run gives %s\n", doc_name(), what, printed, value);
     return ok;
 }
 
@@ -604,7 +640,7 @@ static int run_example(const fence *f, int i, int j) {
     char *words[64];
     int nw = split_words(b->v[i] + 2, words, 64);
     if (nw < 1 || strcmp(words[0], "./build/amphibox") != 0) {
-        fprintf(stderr, "README.md:%d: not one plain ./build/amphibox command: %s\n", line, b->v[i]);
+        fprintf(stderr, "%s:%d: not one plain ./build/amphibox command: %s\n", doc_name(), line, b->v[i]);
         for (int k = 0; k < nw; k++) free(words[k]);
         return 0;
     }
@@ -666,7 +702,7 @@ static int run_example(const fence *f, int i, int j) {
     int shown = ne - (ne > 0 && !strcmp(exp[ne - 1], "..."));
     int want = !interactive && shown > 0 && starts_with(exp[shown - 1], "-c: ");
     if (status != want) {
-        fprintf(stderr, "README.md:%d: %s: exit status %d, expected %d\n", line, b->v[i], status, want);
+        fprintf(stderr, "%s:%d: %s: exit status %d, expected %d\n", doc_name(), line, b->v[i], status, want);
         ok = 0;
     }
     lines_free(&act);
@@ -676,12 +712,17 @@ static int run_example(const fence *f, int i, int j) {
     return ok;
 }
 
-AMPH_TEST(readme, console_examples) {
-    /* every block of `$ ./build/amphibox ...` lines: each command, run, prints
-       the lines shown after it */
+/* Every block of `$ ./build/amphibox ...` lines in the named document: each
+   command, run, prints the lines shown after it. Counts the examples and
+   the interactive ones among them. */
+static int doc_examples(const char *name, int *examples, int *interactive) {
+    if (use_doc(name) != 0 || readme()->n == 0) {
+        fprintf(stderr, "%s: cannot be read\n", name);
+        return -1;
+    }
     const fences *fs = readme_fences();
-    ENSURE(readme()->n > 100 && fs->n > 0);
-    int examples = 0, interactive = 0, failed = 0;
+    int failed = 0;
+    *examples = *interactive = 0;
     for (int k = 0; k < fs->n; k++) {
         const fence *f = &fs->v[k];
         if (f->body.n == 0 || !starts_with(f->body.v[0], "$ ./build/amphibox")) continue;
@@ -689,16 +730,138 @@ AMPH_TEST(readme, console_examples) {
             int j = i + 1;
             while (j < f->body.n && !starts_with(f->body.v[j], "$ ")) j++;
             failed += !run_example(f, i, j);
-            examples++;
-            interactive += strstr(f->body.v[i], " -i") != NULL;
+            (*examples)++;
+            *interactive += strstr(f->body.v[i], " -i") != NULL;
             i = j;
         }
     }
-    ENSURE(failed == 0);
-    ENSURE(examples > interactive && interactive >= 1);
+    return failed;
 }
 
-AMPH_TEST(readme, quick_start_is_the_demo_output) {
+AMPH_TEST(docs, readme_examples) {
+    int n, ni;
+    ENSURE(doc_examples("README.md", &n, &ni) == 0);
+    ENSURE(n >= 3 && ni == 1); /* the tour's console session and its two mistakes */
+}
+
+AMPH_TEST(docs, guide_examples) {
+    int n, ni;
+    ENSURE(doc_examples("assets/docs/guide.md", &n, &ni) == 0);
+    ENSURE(n > ni && ni >= 1);
+}
+
+AMPH_TEST(docs, model_parameters_and_development_examples) {
+    /* these pages show no console session today: any they gain is run */
+    int n, ni, total = 0;
+    ENSURE(doc_examples("assets/docs/model.md", &n, &ni) == 0);
+    total += n;
+    ENSURE(doc_examples("assets/docs/parameters.md", &n, &ni) == 0);
+    total += n;
+    ENSURE(doc_examples("assets/docs/development.md", &n, &ni) == 0);
+    total += n;
+    if (total) fprintf(stderr, "  %d examples on these pages\n", total);
+}
+
+AMPH_TEST(docs, every_page_is_run) {
+    /* every Markdown page under assets/docs is one of the documents whose
+       examples run */
+    DIR *d = opendir(AMPH_SOURCE_DIR "/assets/docs");
+    ENSURE(d != NULL);
+    int pages = 0, missing = 0;
+    struct dirent *e;
+    while (d && (e = readdir(d)) != NULL) {
+        size_t len = strlen(e->d_name);
+        if (len < 4 || strcmp(e->d_name + len - 3, ".md") != 0) continue;
+        char name[300];
+        snprintf(name, sizeof name, "assets/docs/%s", e->d_name);
+        pages++;
+        if (use_doc(name) != 0) {
+            fprintf(stderr, "%s: a page whose examples no test runs (add it to g_docs)\n", name);
+            missing++;
+        }
+    }
+    if (d) closedir(d);
+    ENSURE(pages == kDocs - 1 && missing == 0);
+}
+
+/// GitHub's anchor for a heading's text: lower case, spaces to '-', and
+/// anything but letters, digits, '-' and '_' left out.
+static void heading_anchor(const char *text, char *out, size_t n) {
+    size_t k = 0;
+    for (const unsigned char *c = (const unsigned char *)text; *c && k + 1 < n; c++) {
+        if (isalnum(*c) || *c == '-' || *c == '_') out[k++] = (char)tolower(*c);
+        else if (*c == ' ') out[k++] = '-';
+        else if (*c >= 0x80) out[k++] = (char)*c; /* letters beyond ASCII stay */
+    }
+    out[k] = '\0';
+}
+
+/// 1 when the document `target` (a path from the source root) has a
+/// heading whose anchor is `anchor`.
+static int has_anchor(const char *target, const char *anchor) {
+    doc *keep = g_doc;
+    int found = 0;
+    if (use_doc(target) == 0) {
+        const lines *md = readme();
+        int in_fence = 0;
+        for (int i = 0; i < md->n && !found; i++) {
+            const char *s = md->v[i];
+            if (starts_with(s + strspn(s, " "), "```")) in_fence = !in_fence;
+            if (in_fence || s[0] != '#') continue;
+            char a[256];
+            heading_anchor(s + strspn(s, "#") + 1, a, sizeof a);
+            found = !strcmp(a, anchor);
+        }
+    }
+    g_doc = keep;
+    return found;
+}
+
+AMPH_TEST(docs, links_lead_somewhere) {
+    /* every relative link and picture of every document names a file of
+       the tree, and a #anchor one of that page's headings */
+    int links = 0, bad = 0;
+    for (int d = 0; d < kDocs; d++) {
+        g_doc = &g_docs[d];
+        const char *text = readme()->n ? g_doc->text : "";
+        char dir[256];
+        snprintf(dir, sizeof dir, "%s", g_doc->name);
+        char *slash = strrchr(dir, '/');
+        if (slash) slash[1] = '\0';
+        else dir[0] = '\0';
+        for (const char *s = strstr(text, "]("); s; s = strstr(s + 2, "](")) {
+            const char *t = s + 2, *end = strchr(t, ')');
+            if (!end || end - t >= 400 || starts_with(t, "http://") || starts_with(t, "https://")) continue;
+            char target[512], path[1024], anchor[256] = "";
+            snprintf(target, sizeof target, "%.*s", (int)(end - t), t);
+            char *hash = strchr(target, '#');
+            if (hash) snprintf(anchor, sizeof anchor, "%s", hash + 1), *hash = '\0';
+            /* the target as a path from the source root, ".." taken off */
+            char rel[512];
+            snprintf(rel, sizeof rel, "%s%s", target[0] ? dir : g_doc->name, target);
+            char *up;
+            while ((up = strstr(rel, "/../")) != NULL) {
+                char *prev = up;
+                while (prev > rel && prev[-1] != '/') prev--;
+                memmove(prev, up + 4, strlen(up + 4) + 1);
+            }
+            snprintf(path, sizeof path, "%s/%s", AMPH_SOURCE_DIR, rel);
+            struct stat st;
+            links++;
+            int ok = stat(path, &st) == 0;
+            if (ok && anchor[0]) ok = has_anchor(rel, anchor);
+            if (!ok) {
+                fprintf(stderr, "%s: the link (%s) leads nowhere (%s%s%s)\n", g_doc->name, target[0] ? target : "#",
+                        rel, anchor[0] ? "#" : "", anchor);
+                bad++;
+            }
+        }
+    }
+    ENSURE(links > 10 && bad == 0);
+}
+
+AMPH_TEST(docs, quick_start_is_the_demo_output) {
+    ENSURE(use_doc("README.md") == 0);
     /* the Quick start runs the demo and shows what it prints: all of it, a
        wall-clock time apart */
     int qs = readme_find("## Quick start", 0);
@@ -733,7 +896,8 @@ AMPH_TEST(readme, quick_start_is_the_demo_output) {
     ENSURE(ok);
 }
 
-AMPH_TEST(readme, sweep_csv_excerpt_is_the_demo_csv) {
+AMPH_TEST(docs, sweep_csv_excerpt_is_the_demo_csv) {
+    ENSURE(use_doc("assets/docs/guide.md") == 0);
     /* the CSV excerpt (provenance, header and first row) is the start of
        out/fig9.csv */
     const fences *fs = readme_fences();
@@ -749,7 +913,8 @@ AMPH_TEST(readme, sweep_csv_excerpt_is_the_demo_csv) {
     ENSURE(same_lines("out/fig9.csv", f->line + 3, f->body.v + 1, f->body.n - 1, d->csv_lines.v, f->body.n - 1));
 }
 
-AMPH_TEST(readme, figure9_table_is_the_demo_csv) {
+AMPH_TEST(docs, figure9_table_is_the_demo_csv) {
+    ENSURE(use_doc("assets/docs/guide.md") == 0);
     /* every value of the Figure 9 table is the demo's CSV at that omega,
        rounded to the digits printed */
     const lines *md = readme();
@@ -771,7 +936,7 @@ AMPH_TEST(readme, figure9_table_is_the_demo_csv) {
         const char *pmax = csv_field(&d->csv_lines, w, "pitch_max[deg]", v[2], sizeof v[2]);
         const char *dots = strstr(pitch[k], "..");
         if (!pv || !pmin || !pmax || !dots) {
-            fprintf(stderr, "README.md:%d: omega %s: no such point in the CSV, or no min..max\n", h + 1, omega[k]);
+            fprintf(stderr, "%s:%d: omega %s: no such point in the CSV, or no min..max\n", doc_name(), h + 1, omega[k]);
             bad++;
             continue;
         }
@@ -787,12 +952,13 @@ AMPH_TEST(readme, figure9_table_is_the_demo_csv) {
     ENSURE(bad == 0);
 }
 
-AMPH_TEST(readme, figure9_paragraph_is_the_demo_csv) {
+AMPH_TEST(docs, figure9_paragraph_is_the_demo_csv) {
+    ENSURE(use_doc("assets/docs/guide.md") == 0);
     /* the numbers of the paragraph under the table: the peak, its speed and
        the frequencies it lies between, the shoulder and its phase, the pitch
        at 24 rad/s */
     ENSURE(readme()->n > 0);
-    char *text = squeeze(g_readme_text);
+    char *text = squeeze(g_doc->text);
     const demo_run *d = demo();
     const lines *csv = &d->csv_lines;
     int bad = 0;
@@ -814,7 +980,7 @@ AMPH_TEST(readme, figure9_paragraph_is_the_demo_csv) {
         if (csv_field(csv, ww, "speed[BL/s]", v, sizeof v) && strtod(v, NULL) > best) best = strtod(v, NULL), best_w = ww;
     }
     if (fabs(best_w - strtod(w, NULL)) > 1e-9) {
-        fprintf(stderr, "README.md: the speed peaks at %g rad/s, not %s\n", best_w, w);
+        fprintf(stderr, "%s: the speed peaks at %g rad/s, not %s\n", doc_name(), best_w, w);
         bad++;
     }
     bad += !csv_field(csv, best_w, "speed[BL/s]", v, sizeof v) || !same_number("peak speed (BL/s)", bl, v);
@@ -827,7 +993,7 @@ AMPH_TEST(readme, figure9_paragraph_is_the_demo_csv) {
         char needle[160];
         snprintf(needle, sizeof needle, "\n%s\n", want[k]);
         if (!d->out || !strstr(d->out, needle)) {
-            fprintf(stderr, "README.md: the demo does not print '%s'\n", want[k]);
+            fprintf(stderr, "%s: the demo does not print '%s'\n", doc_name(), want[k]);
             bad++;
         }
     }
@@ -858,7 +1024,7 @@ AMPH_TEST(readme, figure9_paragraph_is_the_demo_csv) {
     if (csv_field(csv, b, "phase_fy[deg]", v, sizeof v)) f1 = strtod(v, NULL);
     double through = strtod(deg, NULL);
     if (!((f0 - through) * (f1 - through) < 0)) {
-        fprintf(stderr, "README.md: phase_fy goes from %g to %g deg: not through %s\n", f0, f1, deg);
+        fprintf(stderr, "%s: phase_fy goes from %g to %g deg: not through %s\n", doc_name(), f0, f1, deg);
         bad++;
     }
 
@@ -904,7 +1070,8 @@ static const char *metric(const char *out, const char *name, const char *unit, c
     return found;
 }
 
-AMPH_TEST(readme, drive_table_is_the_runs) {
+AMPH_TEST(docs, drive_table_is_the_runs) {
+    ENSURE(use_doc("assets/docs/guide.md") == 0);
     /* each row of the "Why it moves" table, run as the README's command does
        it (set metrics.settle 15; run 30; metrics): speed in m/s and BL/s to
        the digits printed; then the drag asymmetry's bias of the paragraph */
@@ -937,7 +1104,7 @@ AMPH_TEST(readme, drive_table_is_the_runs) {
         char *out = NULL;
         int st = run_c(cmd, &out);
         int got = st == 0 && out && metric(out, "speed", "m/s", ms, sizeof ms) && metric(out, "speed", "BL/s", bls, sizeof bls);
-        if (!got) fprintf(stderr, "README.md:%d: %s: exit status %d, output:\n%s", r + 1, cmd, st, out ? out : "");
+        if (!got) fprintf(stderr, "%s:%d: %s: exit status %d, output:\n%s", doc_name(), r + 1, cmd, st, out ? out : "");
         char what[160];
         snprintf(what, sizeof what, "line %d, omega %s, drag %s / %s, speed (m/s)", r + 1, om, fwd, back);
         bad += !got || !same_number(what, cells[2], ms);
@@ -950,13 +1117,13 @@ AMPH_TEST(readme, drive_table_is_the_runs) {
         snprintf(rows[nrows].ms, sizeof rows[nrows].ms, "%s", got ? ms : "nan");
     }
     ENSURE(nrows >= 2);
-    if (!command_shown) fprintf(stderr, "README.md:%d: the command shown is none of the table's runs\n", sh->line + 2);
+    if (!command_shown) fprintf(stderr, "%s:%d: the command shown is none of the table's runs\n", doc_name(), sh->line + 2);
     ENSURE(command_shown);
 
     /* "The drag asymmetry adds a forward bias of +0.008 to +0.011 m/s
        whichever way the eccentric turns": asymmetric minus symmetric drag at
        the same rotation */
-    char *text = squeeze(g_readme_text);
+    char *text = squeeze(g_doc->text);
     char lo[32], hi[32];
     const char *p = take_text(strstr(text, "adds a forward bias of "), "adds a forward bias of ");
     p = take_text(take_number(p, lo, sizeof lo), " to ");
@@ -980,7 +1147,7 @@ AMPH_TEST(readme, drive_table_is_the_runs) {
     ENSURE(bad == 0);
 }
 
-AMPH_TEST(readme, rounding_and_matching_helpers) {
+AMPH_TEST(docs, rounding_and_matching_helpers) {
     /* the test's own tools: halves away from zero on the printed digits, and
        the wall-clock pattern */
     char r[64];
@@ -1050,16 +1217,17 @@ static int torque_sweep(double w0, amph_sweep_result *res) {
 
 static int says(const char *text, const char *phrase) {
     if (strstr(text, phrase)) return 1;
-    fprintf(stderr, "  the README does not say \"%s\"\n", phrase);
+    fprintf(stderr, "  %s does not say \"%s\"\n", doc_name(), phrase);
     return 0;
 }
 
-AMPH_TEST(readme, torque_paragraph_is_torque_amph) {
+AMPH_TEST(docs, torque_paragraph_is_torque_amph) {
+    ENSURE(use_doc("assets/docs/model.md") == 0);
     /* The "Constant torque" paragraph, from the two sweeps of
        assets/scripts/torque.amph: the last torque that stalls, the first
        that runs away, and the ranges they reach. */
     ENSURE(readme()->n > 0);
-    char *text = squeeze(g_readme_text);
+    char *text = squeeze(g_doc->text);
     amph_sweep_result rest, spun;
     ENSURE(torque_sweep(0.0, &rest) == 0 && torque_sweep(30.0, &spun) == 0);
     ENSURE(says(text, "sweeps 4e-5 to 2e-4 N·m in steps of 5e-6 N·m at a step of 0.25 ms"));
@@ -1101,4 +1269,187 @@ AMPH_TEST(readme, torque_paragraph_is_torque_amph) {
     amph_sweep_result_free(&rest);
     amph_sweep_result_free(&spun);
     free(text);
+}
+
+/* ---------------------------------------------------------------- the ground sweep */
+
+#include "csv.h"
+
+/// The words of a console line, split at spaces (no quotes: a sweep's).
+static int plain_words(const char *s, char w[][128], int max) {
+    int n = 0;
+    while (*s && n < max) {
+        s += strspn(s, " ");
+        size_t len = strcspn(s, " ");
+        if (!len) break;
+        snprintf(w[n++], 128, "%.*s", (int)len, s);
+        s += len;
+    }
+    return n;
+}
+
+/// 1 when two sweep command texts are the same sweep: word for word, a
+/// number equal to a number however it is written ("3.9270", "3.927"), and
+/// the `out FILE` words left out of both.
+static int same_sweep(const char *a, const char *b) {
+    char wa[64][128], wb[64][128];
+    int na = plain_words(a, wa, 64), nb = plain_words(b, wb, 64);
+    if (na >= 2 && !strcmp(wa[na - 2], "out")) na -= 2;
+    if (nb >= 2 && !strcmp(wb[nb - 2], "out")) nb -= 2;
+    if (na != nb) return 0;
+    for (int i = 0; i < na; i++) {
+        if (!strcmp(wa[i], wb[i])) continue;
+        /* a list: each of its values as numbers */
+        char *pa = wa[i], *pb = wb[i];
+        for (;;) {
+            char *ea, *eb;
+            double x = strtod(pa, &ea), y = strtod(pb, &eb);
+            if (ea == pa || eb == pb || x != y) return 0;
+            if (*ea != *eb) return 0;
+            if (!*ea) break;
+            if (*ea != ',') return 0;
+            pa = ea + 1, pb = eb + 1;
+        }
+    }
+    return 1;
+}
+
+/// The row of csv whose two key columns hold x and y (as numbers), or -1.
+static long find_row(const amph_csv *csv, int kx, int ky, double x, double y) {
+    for (size_t r = 0; r < csv->nrows; r++)
+        if (strtod(amph_csv_cell(csv, r, kx), NULL) == x && strtod(amph_csv_cell(csv, r, ky), NULL) == y)
+            return (long)r;
+    return -1;
+}
+
+AMPH_TEST(docs, ground_sweep_is_the_committed_csv) {
+    /* assets/scripts/ground_sweep.amph costs about 170 CPU-s, so the suite
+       does not run it whole; assets/data/ground.csv is its output. (1) The
+       copy's provenance is the script's set-up and sweep: the set-up run
+       again writes the same record; (2) six of its points, run again now
+       from that set-up, give the copy's rows, every cell as printed (each
+       point is a fresh world: study.grid_and_list_rows_are_single_sweeps_rows);
+       (3) the guide's figures are the copy's ensemble means. */
+    ENSURE(use_doc("assets/docs/guide.md") == 0);
+    amph_csv csv;
+    amph_err e;
+    ENSURE(amph_csv_read(AMPH_SOURCE_DIR "/assets/data/ground.csv", &csv, &e) == 0);
+    amph_prov prov;
+    ENSURE(csv.provenance && amph_prov_parse(csv.provenance, "assets/data/ground.csv", &prov, &e) == 0);
+    ENSURE(prov.commands != NULL);
+    const char *sweep_at = strstr(prov.commands, "sweep ");
+    ENSURE(sweep_at != NULL);
+    /* the script: its set-up lines and its sweep */
+    char *script = slurp(AMPH_SOURCE_DIR "/assets/scripts/ground_sweep.amph");
+    ENSURE(script != NULL);
+    lines sl = split_lines(script);
+    char setup[2048] = "", sweep[1024] = "";
+    for (int i = 0; i < sl.n; i++) {
+        const char *l = sl.v[i];
+        if (!l[0] || l[0] == '#') continue;
+        if (starts_with(l, "sweep ")) {
+            snprintf(sweep, sizeof sweep, "%s", l);
+            break;
+        }
+        size_t len = strlen(setup);
+        snprintf(setup + len, sizeof setup - len, "%s; ", l);
+    }
+    ENSURE(sweep[0] != '\0');
+    ENSURE(same_sweep(sweep, sweep_at));
+    /* the sweep's settle and measure, and six of its points */
+    char w[64][128];
+    int nw = plain_words(sweep, w, 64);
+    const char *settle = NULL, *measure = NULL;
+    for (int i = 0; i + 1 < nw; i++) {
+        if (!strcmp(w[i], "settle")) settle = w[i + 1];
+        if (!strcmp(w[i], "measure")) measure = w[i + 1];
+    }
+    ENSURE(settle && measure);
+    char cmd[4096];
+    snprintf(cmd, sizeof cmd, "%ssweep motor.omega 38,42,51 rotor.angle0 0.7854,3.927 settle %s measure %s out spot.csv",
+             setup, settle, measure);
+    char dir[64];
+    ENSURE(make_workdir(dir, sizeof dir) == 0);
+    char *args[2] = {"-c", cmd}, *out = NULL;
+    int status = run_in(dir, args, 2, NULL, &out);
+    char spot_path[128];
+    snprintf(spot_path, sizeof spot_path, "%s/spot.csv", dir);
+    amph_csv spot;
+    int got = status == 0 && amph_csv_read(spot_path, &spot, &e) == 0;
+    remove_workdir(dir);
+    if (!got) fprintf(stderr, "  the spot sweep: exit status %d: %s", status, out ? out : "");
+    free(out);
+    ENSURE(got);
+    /* (1) the same set-up, recorded the same way */
+    amph_prov sp;
+    ENSURE(spot.provenance && amph_prov_parse(spot.provenance, "spot.csv", &sp, &e) == 0 && sp.commands);
+    const char *sp_sweep = strstr(sp.commands, "sweep ");
+    ENSURE(sp_sweep && sp_sweep - sp.commands == sweep_at - prov.commands &&
+           !strncmp(sp.commands, prov.commands, (size_t)(sweep_at - prov.commands)));
+    /* (2) each spot row is the copy's */
+    ENSURE(spot.ncols == csv.ncols && spot.nrows == 6);
+    for (int k = 0; k < csv.ncols; k++) ENSURE(!strcmp(spot.names[k], csv.names[k]));
+    const int kw = amph_csv_column(&csv, "motor.omega", &e), ka = amph_csv_column(&csv, "rotor.angle0", &e),
+              kb = amph_csv_column(&csv, "speed[BL/s]", &e);
+    ENSURE(kw >= 0 && ka >= 0 && kb >= 0);
+    int differ = 0;
+    for (size_t r = 0; r < spot.nrows; r++) {
+        long c = find_row(&csv, kw, ka, strtod(amph_csv_cell(&spot, r, kw), NULL), strtod(amph_csv_cell(&spot, r, ka), NULL));
+        ENSURE(c >= 0);
+        for (int k = 0; k < csv.ncols; k++)
+            if (strcmp(amph_csv_cell(&spot, r, k), amph_csv_cell(&csv, (size_t)c, k)) != 0) {
+                fprintf(stderr, "  assets/data/ground.csv:%d: %s is %s; run again now it is %s (run the script again)\n",
+                        csv.line[c], csv.names[k], amph_csv_cell(&csv, (size_t)c, k), amph_csv_cell(&spot, r, k));
+                differ++;
+            }
+    }
+    ENSURE(differ == 0);
+    /* (3) the figures: the mean over start angles at each speed */
+    double omega[64], mean[64], lo[64], hi[64];
+    int n = 0, count[64] = {0};
+    for (size_t r = 0; r < csv.nrows; r++) {
+        double x = strtod(amph_csv_cell(&csv, r, kw), NULL), v = strtod(amph_csv_cell(&csv, r, kb), NULL);
+        int i = 0;
+        while (i < n && omega[i] != x) i++;
+        ENSURE(i < 64);
+        if (i == n) omega[n] = x, mean[n] = 0.0, lo[n] = INFINITY, hi[n] = -INFINITY, n++;
+        mean[i] += v, count[i]++, lo[i] = fmin(lo[i], v), hi[i] = fmax(hi[i], v);
+    }
+    ENSURE(n == 41 && csv.nrows == 328);
+    for (int i = 0; i < n; i++) mean[i] /= count[i];
+    /* a start angle walks when it makes 0.05 BL/s */
+    const double walks = 0.05;
+    int first = 0, peak = 0, all = -1;
+    while (first < n && !(hi[first] > walks)) first++;
+    for (int i = 0; i < n; i++) if (mean[i] > mean[peak]) peak = i;
+    for (int i = first; i < n && all < 0; i++) if (lo[i] > walks) all = i;
+    ENSURE(first > 0 && all > first && peak > all && peak + 1 < n);
+    double creep = 0.0;
+    for (int i = 0; i < first; i++) creep = fmax(creep, fabs(mean[i]));
+    int dip = peak + 1;
+    for (int i = peak + 1; i < n; i++) if (mean[i] < mean[dip]) dip = i;
+    const double spread = fmax(hi[peak] - mean[peak], mean[peak] - lo[peak]);
+    char *text = squeeze(g_doc->text);
+    char phrase[256];
+    snprintf(phrase, sizeof phrase, "Below %g rad/s nothing walks", omega[first]);
+    ENSURE(says(text, phrase));
+    snprintf(phrase, sizeof phrase, "It creeps back by under %.3f BL/s", ceil(creep * 1000.0) / 1000.0);
+    ENSURE(says(text, phrase));
+    snprintf(phrase, sizeof phrase, "%g" EN_DASH "%g rad/s is the threshold", omega[first], omega[all - 1]);
+    ENSURE(says(text, phrase));
+    snprintf(phrase, sizeof phrase, "The peak is %.3f BL/s at %g rad/s** (%.3f at %g)", mean[peak], omega[peak],
+             mean[peak + 1], omega[peak + 1]);
+    ENSURE(says(text, phrase));
+    snprintf(phrase, sizeof phrase, "speed lies within \xc2\xb1%.2f BL/s of the mean", spread);
+    ENSURE(says(text, phrase));
+    snprintf(phrase, sizeof phrase, "A dip to %.3f BL/s at %g rad/s**, then %.3f at %g", mean[dip], omega[dip],
+             mean[n - 1], omega[n - 1]);
+    ENSURE(says(text, phrase));
+    free(text);
+    lines_free(&sl);
+    free(script);
+    amph_prov_free(&sp);
+    amph_prov_free(&prov);
+    amph_csv_free(&spot);
+    amph_csv_free(&csv);
 }

@@ -247,10 +247,19 @@ static void foot_foam(amph_sim *s, const amph_model *cm, int i, const posed *p, 
     const amph_ground_law law = {cm->grip.k, cm->grip.damping, cm->grip.presliding, mu, cm->geom.foot[i].length};
     /* each hull point in the world and its depth under the surface */
     double w[AMPH_FOOT_MAX_PTS][2], d[AMPH_FOOT_MAX_PTS];
+    /* the segment the foot stands on, once (the same numbers as asking the
+       terrain point by point, which is done where a point lies beyond it) */
+    amph_surface_line ln;
+    int on_line = amph_terrain_line(t, s->seg[i], &ln);
     for (int k = 0; k < n; k++) {
-        double vx, vy;
-        point_of(p, hull[k][0], hull[k][1], &w[k][0], &w[k][1], &vx, &vy);
-        d[k] = (amph_terrain_surface_near(t, w[k][0], nrm, &s->seg[i]) - w[k][1]) * nrm[1];
+        w[k][0] = p->b.x + p->c * hull[k][0] - p->sn * hull[k][1];
+        w[k][1] = p->b.y + p->sn * hull[k][0] + p->c * hull[k][1];
+        if (on_line && w[k][0] >= ln.x0 && w[k][0] <= ln.x1) {
+            d[k] = (amph_surface_line_y(&ln, w[k][0]) - w[k][1]) * ln.n[1];
+        } else {
+            d[k] = (amph_terrain_surface_near(t, w[k][0], nrm, &s->seg[i]) - w[k][1]) * nrm[1];
+            on_line = amph_terrain_line(t, s->seg[i], &ln);
+        }
     }
     double deepest = 0.0;
     for (int k = 0; k < n; k++) {

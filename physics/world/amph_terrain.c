@@ -19,21 +19,27 @@ double amph_terrain_height(const amph_terrain *t, double x) {
     return t->profile[t->nprofile - 1][1];
 }
 
+int amph_terrain_line(const amph_terrain *t, int seg, amph_surface_line *l) {
+    if (seg < 1 || seg >= t->nprofile) return 0;
+    const double *a = t->profile[seg - 1], *b = t->profile[seg];
+    if (!(b[0] > a[0])) return 0;
+    l->x0 = l->ax = a[0], l->x1 = b[0], l->ay = a[1];
+    l->slope = (b[1] - a[1]) / (b[0] - a[0]);
+    if (l->slope == 0.0) {
+        l->n[0] = 0.0, l->n[1] = 1.0;
+    } else {
+        const double len = sqrt(1.0 + l->slope * l->slope);
+        l->n[0] = -l->slope / len, l->n[1] = 1.0 / len;
+    }
+    return 1;
+}
+
 double amph_terrain_surface_near(const amph_terrain *t, double x, double n[2], int *seg) {
     /* the segment of the last call first: a foot moves little a step */
-    const int i = *seg;
-    if (i >= 1 && i < t->nprofile) {
-        const double *a = t->profile[i - 1], *b = t->profile[i];
-        if (b[0] > a[0] && x >= a[0] && x <= b[0]) {
-            const double slope = (b[1] - a[1]) / (b[0] - a[0]);
-            if (slope == 0.0) {
-                n[0] = 0.0, n[1] = 1.0;
-            } else {
-                const double len = sqrt(1.0 + slope * slope);
-                n[0] = -slope / len, n[1] = 1.0 / len;
-            }
-            return a[1] + (x - a[0]) * slope;
-        }
+    amph_surface_line l;
+    if (amph_terrain_line(t, *seg, &l) && x >= l.x0 && x <= l.x1) {
+        n[0] = l.n[0], n[1] = l.n[1];
+        return amph_surface_line_y(&l, x);
     }
     for (int k = 1; k < t->nprofile; k++)
         if (x <= t->profile[k][0] && t->profile[k][0] > t->profile[k - 1][0] && x >= t->profile[k - 1][0]) {

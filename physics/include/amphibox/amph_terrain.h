@@ -79,6 +79,22 @@ AMPH_API double amph_terrain_surface(const amph_terrain *t, double x, double n[2
 /// asks near where it asked last finds it at once.
 AMPH_API double amph_terrain_surface_near(const amph_terrain *t, double x, double n[2], int *seg);
 
+/// One straight segment of the ground surface: from x0 to x1 (m), the
+/// height ay at ax plus slope times the distance, its upward unit normal n.
+typedef struct amph_surface_line {
+    double x0, x1, ax, ay, slope, n[2];
+} amph_surface_line;
+
+/// The profile segment seg (index of its second point, as
+/// amph_terrain_surface_near keeps it) as a line, computed as
+/// amph_terrain_surface_near computes it. Returns 1, or 0 when seg is no
+/// segment of the profile or a vertical one.
+AMPH_API int amph_terrain_line(const amph_terrain *t, int seg, amph_surface_line *l);
+
+/// Height of line l at x (m): for x0 <= x <= x1, the same number as
+/// amph_terrain_surface_near gives on that segment.
+static inline double amph_surface_line_y(const amph_surface_line *l, double x) { return l->ay + (x - l->ax) * l->slope; }
+
 #ifdef __cplusplus
 }
 #endif

@@ -228,13 +228,13 @@ static void foot_foam(amph_sim *s, const amph_model *cm, int i, const posed *p, 
     /* far above the ground (afloat, or in flight): nothing to do. The
        lowest point is the water's (same pose) on a step's first sub-step */
     double low, lx, nrm[2];
+    int k_low = s->low_k[i];
     if (fresh) {
         low = s->foot[i].y_low + t->water_y;
         lx = s->low_x[i];
     } else {
-        int k0 = s->low_k[i];
-        low = hull_lowest(p, hull, n, &k0);
-        lx = p->b.x + p->c * hull[k0][0] - p->sn * hull[k0][1];
+        low = hull_lowest(p, hull, n, &k_low);
+        lx = p->b.x + p->c * hull[k_low][0] - p->sn * hull[k_low][1];
     }
     const int was_near = s->foam_near[i];
     s->foam_near[i] = !(low > amph_terrain_surface_near(t, lx, nrm, &s->seg[i]) + 2e-3);
@@ -251,7 +251,29 @@ static void foot_foam(amph_sim *s, const amph_model *cm, int i, const posed *p, 
        terrain point by point, which is done where a point lies beyond it) */
     amph_surface_line ln;
     int on_line = amph_terrain_line(t, s->seg[i], &ln);
-    for (int k = 0; k < n; k++) {
+    if (on_line && ln.slope == 0.0 && p->b.x - s->hull_r[i] >= ln.x0 && p->b.x + s->hull_r[i] <= ln.x1) {
+        /* on one level segment: the depth is the height under the surface,
+           and the points under it are a run of the convex hull round its
+           lowest point. Only that run and the point past each of its ends
+           are found (the rest lie above: their edges hold nothing) */
+        for (int k = 0; k < n; k++) d[k] = -1.0;
+        int k = k_low, run = 0;
+        do {
+            w[k][0] = p->b.x + p->c * hull[k][0] - p->sn * hull[k][1];
+            w[k][1] = p->b.y + p->sn * hull[k][0] + p->c * hull[k][1];
+            d[k] = (amph_surface_line_y(&ln, w[k][0]) - w[k][1]) * ln.n[1];
+            k = k + 1 == n ? 0 : k + 1;
+        } while (d[k == 0 ? n - 1 : k - 1] > 0.0 && ++run < n);
+        const int stop = k; /* the first point forward of the run not under */
+        k = k_low == 0 ? n - 1 : k_low - 1;
+        for (run = 0; d[k_low] > 0.0 && k != stop && run < n; run++) {
+            w[k][0] = p->b.x + p->c * hull[k][0] - p->sn * hull[k][1];
+            w[k][1] = p->b.y + p->sn * hull[k][0] + p->c * hull[k][1];
+            d[k] = (amph_surface_line_y(&ln, w[k][0]) - w[k][1]) * ln.n[1];
+            if (!(d[k] > 0.0)) break;
+            k = k == 0 ? n - 1 : k - 1;
+        }
+    } else for (int k = 0; k < n; k++) {
         w[k][0] = p->b.x + p->c * hull[k][0] - p->sn * hull[k][1];
         w[k][1] = p->b.y + p->sn * hull[k][0] + p->c * hull[k][1];
         if (on_line && w[k][0] >= ln.x0 && w[k][0] <= ln.x1) {
@@ -263,7 +285,7 @@ static void foot_foam(amph_sim *s, const amph_model *cm, int i, const posed *p, 
     }
     double deepest = 0.0;
     for (int k = 0; k < n; k++) {
-        const int j = (k + 1) % n;
+        const int j = k + 1 == n ? 0 : k + 1;
         if (!(d[k] > 0.0) && !(d[j] > 0.0)) {
             s->anchor[i][k].on = 0;
             continue;
@@ -752,6 +774,8 @@ amph_sim *amph_sim_create(const amph_model *cm, amph_err *err) {
         double pts[AMPH_FOOT_MAX_PTS][2];
         for (int k = 0; k < f->n_outline; k++) pts[k][0] = s->foot_dx[i] + f->outline[k][0], pts[k][1] = f->outline[k][1];
         s->nhull[i] = convex_hull((const double(*)[2])pts, f->n_outline, s->hull[i]);
+        s->hull_r[i] = 0.0;
+        for (int k = 0; k < s->nhull[i]; k++) s->hull_r[i] = fmax(s->hull_r[i], hypot(s->hull[i][k][0], s->hull[i][k][1]));
         s->low_k[i] = 0;
         for (int k = 0; k < s->nhull[i]; k++) s->anchor[i][k].on = 0;
         posed p = pose_of(s, s->foot_body[i]);

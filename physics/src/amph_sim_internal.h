@@ -30,6 +30,7 @@ struct amph_sim {
        no three points on a line) and the hull point lowest at the last step:
        the lowest point is found by walking from there */
     int nhull[2], low_k[2];
+    double hull_r[2]; /* m, the farthest hull point from its body's origin */
     /* each foot's collision shapes, and whether it is wet (in the water, or
        left it less than its dry time ago) */
     int foot_shape0[2], foot_nshapes[2];

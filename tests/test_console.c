@@ -442,9 +442,14 @@ AMPH_TEST(console, modules_register_commands) {
     ENSURE(fx_open(&fx) == 0);
     size_t n = amph_console_command_count(fx.c);
     ENSURE(amph_console_command_find(fx.c, "sweep") && amph_console_command_find(fx.c, "set"));
-    static const amph_command dup[] = {{"sweep", "", "again", 0, 0, AMPH_ARG_NONE, NULL}};
+    static const amph_command dup[] = {{"sweep", "", "again", 0, 0, AMPH_ARG_NONE, NULL, AMPH_CMD_PAGE}};
     amph_err e;
     ENSURE(amph_console_add_commands(fx.c, dup, 1, &e) < 0 && strstr(e.msg, "'sweep' is registered twice"));
+    /* a row must say where it may run: the page or the console, one of them */
+    static const amph_command none[] = {{"nowhere", "", "x", 0, 0, AMPH_ARG_NONE, NULL, AMPH_CMD_READS}};
+    static const amph_command both[] = {{"both", "", "x", 0, 0, AMPH_ARG_NONE, NULL, AMPH_CMD_PAGE | AMPH_CMD_CONSOLE}};
+    ENSURE(amph_console_add_commands(fx.c, none, 1, &e) < 0 && strstr(e.msg, "'nowhere': its row must say where"));
+    ENSURE(amph_console_add_commands(fx.c, both, 1, &e) < 0 && strstr(e.msg, "'both': its row must say where"));
     ENSURE(amph_console_command_count(fx.c) == n);
     fx_close(&fx);
 }
@@ -1018,24 +1023,44 @@ AMPH_TEST(console, program_stops_a_script_at_its_first_error) {
     rmdir(dir);
 }
 
-AMPH_TEST(console, parameter_page_is_current) {
-    /* assets/docs/parameters.md holds a copy of `amphibox --params-md` between its markers:
-       the documentation comes from the one parameter table. */
-    static char out[65536], err[4096];
-    const char *argv[] = {"amphibox", "--params-md", NULL};
-    ENSURE(run_program(argv, NULL, NULL, out, sizeof out, err, sizeof err) == 0);
-    ENSURE(strncmp(out, "| name |", 8) == 0);
-    static char readme[1 << 18];
-    FILE *f = fopen(AMPH_SOURCE_DIR "/assets/docs/parameters.md", "rb");
-    ENSURE(f != NULL);
-    size_t got = fread(readme, 1, sizeof readme - 1, f);
+/* 1 when assets/docs/reference.md holds, between "<!-- TAG:begin -->" and
+   "<!-- TAG:end -->", exactly what `amphibox OPTION` prints. */
+static int reference_holds(const char *option, const char *tag, const char *starts) {
+    static char out[65536], err[4096], page[1 << 18];
+    const char *argv[] = {"amphibox", option, NULL};
+    if (run_program(argv, NULL, NULL, out, sizeof out, err, sizeof err) != 0 || strncmp(out, starts, strlen(starts)))
+        return 0;
+    FILE *f = fopen(AMPH_SOURCE_DIR "/assets/docs/reference.md", "rb");
+    if (!f) return 0;
+    size_t got = fread(page, 1, sizeof page - 1, f);
     fclose(f);
-    readme[got] = '\0';
-    const char *begin = strstr(readme, "<!-- params:begin -->\n");
-    const char *end = strstr(readme, "<!-- params:end -->");
-    int same = begin && end && (size_t)(end - begin - 22) == strlen(out) && memcmp(begin + 22, out, strlen(out)) == 0;
-    if (!same) fprintf(stderr, "assets/docs/parameters.md: its parameter table differs from `amphibox --params-md`\n");
-    ENSURE(same);
+    page[got] = '\0';
+    char b[64], e[64];
+    snprintf(b, sizeof b, "<!-- %s:begin -->\n", tag);
+    snprintf(e, sizeof e, "<!-- %s:end -->", tag);
+    const char *begin = strstr(page, b), *end = strstr(page, e);
+    const size_t nb = strlen(b);
+    int same = begin && end && end > begin && (size_t)(end - begin - nb) == strlen(out) &&
+               memcmp(begin + nb, out, strlen(out)) == 0;
+    if (!same) fprintf(stderr, "assets/docs/reference.md: its %s table differs from `amphibox %s`\n", tag, option);
+    return same;
+}
+
+AMPH_TEST(console, parameter_page_is_current) {
+    /* the reference page's parameter table is `amphibox --params-md`: the
+       documentation comes from the one parameter table */
+    ENSURE(reference_holds("--params-md", "params", "| name |"));
+}
+
+AMPH_TEST(console, command_page_is_current) {
+    /* and its command table is `amphibox --commands-md`, the rows every
+       module registers (the full build's: without the renderer, the film's
+       and live mode's rows say they are not in the build) */
+#if AMPH_HAS_RENDER
+    ENSURE(reference_holds("--commands-md", "commands", "| command |"));
+#else
+    ENSURE(!reference_holds("--commands-md", "commands", "| command |"));
+#endif
 }
 
 AMPH_TEST(console, same_script_twice_same_bytes) {

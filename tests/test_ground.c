@@ -111,7 +111,8 @@ AMPH_TEST(ground, speed_converges_at_40) { converges_at(amph_failed_, 40.0); }
 AMPH_TEST(ground, speed_converges_at_43) { converges_at(amph_failed_, 43.0); }
 AMPH_TEST(ground, speed_converges_at_60) { converges_at(amph_failed_, 60.0); }
 
-/* Runs assets/scripts/NAME.amph as the README does, from a scratch folder
+#if AMPH_HAS_RENDER
+/* Runs assets/scripts/NAME.amph as the user guide does, from a scratch folder
    holding a link to assets/, into its log; the hind foot's x from the
    script's closing `where`, and whether it ends in the water. */
 static int run_crossing(const char *dir, const char *name, double *hind_x, int *in_water) {
@@ -132,6 +133,7 @@ static int run_crossing(const char *dir, const char *name, double *hind_x, int *
     fclose(f);
     return found ? 0 : -1;
 }
+#endif
 
 AMPH_TEST(ground, crossing_scripts_end_past_the_shore_line) {
     /* assets/scripts/to_water.amph ends with the hind foot past the near

@@ -17,6 +17,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "amph_clock.h"
 #include "app.h"
 #include "console.h"
 #include "ensure.h"
@@ -359,4 +360,196 @@ AMPH_TEST(live, log_replayed_makes_the_same_trace) {
     unlink("t.csv");
     ENSURE(chdir(cwd) == 0);
     ENSURE(rmdir(dir) == 0);
+}
+
+/* The JSON answer's "err" (or "out") text holds s. */
+static int answer_says(const char *b, const char *s) { return b && strstr(b, s) != NULL; }
+
+AMPH_TEST(live, the_page_policy_is_the_command_rows) {
+    /* every registered command, sent bare from the page: refused "not from
+       the page" exactly when its row says console only, "it reads files"
+       exactly when it reads files (live.allow_files is 0), and neither
+       otherwise (a bare command may still fail for want of arguments) */
+    server sv;
+    ENSURE(start(&sv) == 0);
+    int checked = 0, bad = 0;
+    for (size_t i = 0; i < amph_console_command_count(sv.c); i++) {
+        const amph_command *cmd = amph_console_command_at(sv.c, i);
+        if (!strcmp(cmd->name, "step") || !strcmp(cmd->name, "run")) continue; /* bare: a usage error anyway */
+        char *b = NULL;
+        ENSURE(request(&sv, "POST", "/api/cmd", NULL, NULL, 1, cmd->name, &b) == 200);
+        const int console_only = answer_says(b, "not from the page: type it at the console"), reads = answer_says(b, "it reads files");
+        const int want_console = (cmd->flags & AMPH_CMD_CONSOLE) != 0;
+        const int want_reads = !want_console && (cmd->flags & AMPH_CMD_READS) != 0;
+        if (console_only != want_console || reads != want_reads) {
+            fprintf(stderr, "  %s from the page: %s\n", cmd->name, b ? b : "(no answer)");
+            bad++;
+        }
+        checked++;
+        free(b);
+    }
+    fprintf(stderr, "  %d commands sent from the page\n", checked);
+    ENSURE(checked >= 20 && bad == 0);
+    ENSURE(amph_console_exec(sv.c, "live stop", "repl") == 0);
+    stop(&sv);
+}
+
+AMPH_TEST(live, a_page_reset_leaves_live_settings_alone) {
+    server sv;
+    ENSURE(start(&sv) == 0);
+    ENSURE(amph_console_exec(sv.c, "set live.rate 0.5; set live.quality 40; set motor.omega 20", "repl") == 0);
+    char *b = NULL;
+    ENSURE(request(&sv, "POST", "/api/cmd", NULL, NULL, 1, "reset", &b) == 200);
+    ENSURE(answer_says(b, "\"ok\":true"));
+    free(b);
+    const amph_view *v = amph_console_view(sv.c);
+    ENSURE(v->live_rate == 0.5 && v->live_quality == 40);
+    ENSURE(amph_console_spec(sv.c)->motor_omega == 24.0); /* the rest is reset */
+    ENSURE(amph_console_exec(sv.c, "live stop", "repl") == 0);
+    stop(&sv);
+}
+
+AMPH_TEST(live, a_page_command_that_would_ask_is_refused_at_once) {
+    /* a sweep from the page whose estimate passes a minute would ask "go
+       on?" on the console's terminal, where no one at the page can answer:
+       it is refused after its first point, with the estimate, and the world
+       goes on */
+    server sv;
+    ENSURE(start(&sv) == 0);
+    /* (past the page's cap on simulated time, which would refuse it first) */
+    ENSURE(amph_console_exec(sv.c, "set live.max_run 1e9", "repl") == 0);
+    char *b = NULL;
+    const double t0 = amph_clock_seconds();
+    ENSURE(request(&sv, "POST", "/api/cmd", NULL, NULL, 1, "sweep motor.omega 10 50 0.01 settle 50 measure 50", &b) == 200);
+    const double took = amph_clock_seconds() - t0;
+    fprintf(stderr, "  answered in %.2f s\n", took);
+    ENSURE(answer_says(b, "\"ok\":false") && answer_says(b, "may not ask") && answer_says(b, "s more"));
+    ENSURE(took < 20.0);
+    free(b);
+    const double s0 = sim_time(&sv);
+    nap(0.3);
+    ENSURE(sim_time(&sv) > s0);
+    ENSURE(amph_console_exec(sv.c, "live stop", "repl") == 0);
+    stop(&sv);
+}
+
+typedef struct slow_arg {
+    const server *sv;
+    int status;
+} slow_arg;
+
+static void *slow_one(void *p) {
+    slow_arg *a = p;
+    a->status = request(a->sv, "POST", "/api/cmd", NULL, NULL, 1, "step 300000", NULL);
+    return NULL;
+}
+
+AMPH_TEST(live, a_full_queue_refuses_the_repl_and_runs_nothing_beside_the_world) {
+    /* with the world's queue full of slow page commands, a command typed at
+       the console is refused with a message, not run on its own thread
+       beside the world's */
+    server sv;
+    ENSURE(start(&sv) == 0);
+    enum { N = 36 };
+    pthread_t th[N];
+    slow_arg args[N];
+    for (int i = 0; i < N; i++) {
+        args[i].sv = &sv;
+        args[i].status = 0;
+        ENSURE(pthread_create(&th[i], NULL, slow_one, &args[i]) == 0);
+    }
+    /* until a page request is refused for a full queue, then the console */
+    int refused_repl = 0, full = 0;
+    for (int tries = 0; tries < 200 && !refused_repl; tries++) {
+        if (request(&sv, "POST", "/api/cmd", NULL, NULL, 1, "get motor.omega", NULL) != 429) {
+            nap(0.02);
+            continue;
+        }
+        full++;
+        fflush(sv.out);
+        const size_t before = sv.outn;
+        const int rc = amph_console_exec(sv.c, "echo typed-while-full", "repl");
+        fflush(sv.out);
+        const int printed = strstr(sv.outbuf + before, "typed-while-full") != NULL;
+        refused_repl = rc != 0 && !printed;
+        if (!refused_repl) fprintf(stderr, "  the console's echo: rc %d, printed %d (a slot may have been free)\n", rc, printed);
+    }
+    for (int i = 0; i < N; i++) pthread_join(th[i], NULL);
+    fprintf(stderr, "  queue seen full %d times; the console refused: %d\n", full, refused_repl);
+    ENSURE(full >= 1 && refused_repl);
+    ENSURE(amph_console_exec(sv.c, "echo after", "repl") == 0);
+    ENSURE(amph_console_exec(sv.c, "live stop", "repl") == 0);
+    stop(&sv);
+}
+
+typedef struct page_run_arg {
+    const server *sv;
+    int status;
+    char *body;
+    double done_at;
+} page_run_arg;
+
+static void *page_run(void *p) {
+    page_run_arg *a = p;
+    a->status = request(a->sv, "POST", "/api/cmd", NULL, NULL, 1, "set motor.omega 0; step 550000; echo page-side", &a->body);
+    a->done_at = amph_clock_seconds();
+    return NULL;
+}
+
+AMPH_TEST(live, the_console_waits_for_the_page_and_keeps_its_own_output) {
+    /* while a page command runs on the world's thread, a command typed at
+       the console neither runs beside it nor writes into the page's answer:
+       it waits its turn, runs with the console's streams, and a setting it
+       makes lands after the page's run, not in the middle of it */
+    server sv;
+    ENSURE(start(&sv) == 0);
+    page_run_arg a = {&sv, 0, NULL, 0.0};
+    pthread_t th;
+    ENSURE(pthread_create(&th, NULL, page_run, &a) == 0);
+    nap(0.3); /* the page's command is running */
+    fflush(sv.out);
+    const size_t before = sv.outn;
+    ENSURE(amph_console_exec(sv.c, "echo console-side; set motor.omega 40", "repl") == 0);
+    const double console_done = amph_clock_seconds();
+    pthread_join(th, NULL);
+    fflush(sv.out);
+    if (!answer_says(a.body, "page-side")) fprintf(stderr, "  page: %d %s\n", a.status, a.body ? a.body : "");
+    ENSURE(a.status == 200 && answer_says(a.body, "\"ok\":true") && answer_says(a.body, "page-side"));
+    ENSURE(!answer_says(a.body, "console-side"));
+    ENSURE(strstr(sv.outbuf + before, "console-side") != NULL && !strstr(sv.outbuf + before, "page-side"));
+    (void)console_done;
+    ENSURE(amph_console_spec(sv.c)->motor_omega == 40.0);
+    /* the session's log, in the order the world's thread ran them: the
+       page's step, then the console's set (not in the middle of the step) */
+    char *log = NULL;
+    ENSURE(request(&sv, "GET", "/api/script", NULL, NULL, 1, NULL, &log) == 200 && log);
+    const char *page_step = strstr(log, "step 550000"), *console_set = strstr(log, "set motor.omega 40");
+    if (!page_step || !console_set || console_set < page_step) fprintf(stderr, "  the log:\n%s", log);
+    ENSURE(page_step && console_set && console_set > page_step);
+    free(log);
+    free(a.body);
+    ENSURE(amph_console_exec(sv.c, "live stop", "repl") == 0);
+    stop(&sv);
+}
+
+AMPH_TEST(live, page_commands_are_capped_by_live_max_run) {
+    /* a page command may ask for live.max_run simulated seconds at most (600
+       by default): a longer run, step or sweep is refused before it starts,
+       naming the setting; the console's own commands are not capped */
+    server sv;
+    ENSURE(start(&sv) == 0);
+    char *b = NULL;
+    ENSURE(request(&sv, "POST", "/api/cmd", NULL, NULL, 1, "run 700", &b) == 200);
+    ENSURE(answer_says(b, "\"ok\":false") && answer_says(b, "live.max_run") && answer_says(b, "600 s"));
+    free(b);
+    ENSURE(request(&sv, "POST", "/api/cmd", NULL, NULL, 1, "sweep motor.omega 10 50 1 settle 10 measure 10", &b) == 200);
+    ENSURE(answer_says(b, "\"ok\":false") && answer_says(b, "820 s of simulation") && answer_says(b, "live.max_run"));
+    free(b);
+    ENSURE(amph_console_exec(sv.c, "set live.max_run 1000", "repl") == 0);
+    ENSURE(request(&sv, "POST", "/api/cmd", NULL, NULL, 1, "set motor.omega 0; run 700", &b) == 200);
+    ENSURE(answer_says(b, "\"ok\":true"));
+    free(b);
+    ENSURE(amph_console_exec(sv.c, "set live.max_run 1; run 5", "repl") == 0);
+    ENSURE(amph_console_exec(sv.c, "live stop", "repl") == 0);
+    stop(&sv);
 }

@@ -148,7 +148,7 @@ static doc g_docs[] = {
     {.name = "README.md"},
     {.name = "assets/docs/guide.md"},
     {.name = "assets/docs/model.md"},
-    {.name = "assets/docs/parameters.md"},
+    {.name = "assets/docs/reference.md"},
     {.name = "assets/docs/development.md"},
 };
 enum { kDocs = (int)(sizeof g_docs / sizeof g_docs[0]) };
@@ -755,7 +755,7 @@ AMPH_TEST(docs, model_parameters_and_development_examples) {
     int n, ni, total = 0;
     ENSURE(doc_examples("assets/docs/model.md", &n, &ni) == 0);
     total += n;
-    ENSURE(doc_examples("assets/docs/parameters.md", &n, &ni) == 0);
+    ENSURE(doc_examples("assets/docs/reference.md", &n, &ni) == 0);
     total += n;
     ENSURE(doc_examples("assets/docs/development.md", &n, &ni) == 0);
     total += n;

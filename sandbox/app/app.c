@@ -30,6 +30,7 @@ static const amph_app_option k_options[] = {
     {"--help", "", "Show this help and exit (also -h)."},
     {"--version", "", "Show the version and exit."},
     {"--params-md", "", "Print the parameter table as Markdown and exit."},
+    {"--commands-md", "", "Print the command table (this build's) as Markdown and exit."},
     {"--man", "", "Print the manual page amphibox(1) (roff) and exit."},
     {"--rerun", "FILE", "Make FILE again from the record it carries (a CSV's '# amphibox' provenance line; "
                         "a PNG's, SVG's or MP4's provenance text): only its settings, runs and the one command "

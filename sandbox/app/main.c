@@ -114,8 +114,8 @@ typedef struct action {
     const char *text;
 } action;
 
-/* The parameter tables (physics, then view) as Markdown (README.md holds a
-   copy; a test checks that the two agree). */
+/* The parameter tables (physics, then view) as Markdown (assets/docs/reference.md
+   holds a copy; a test checks that the two agree). */
 static void print_params_markdown(const amph_console *c, FILE *f) {
     fprintf(f, "| name | default | unit | range | meaning |\n|---|---|---|---|---|\n");
     for (size_t i = 0; i < amph_console_param_count(c); i++) {
@@ -195,6 +195,32 @@ int main(int argc, char **argv) {
                 }
                 print_params_markdown(pc, stdout);
                 amph_console_destroy(pc);
+                free(acts);
+                return stdout_failed();
+            } else if (!strcmp(a, "--commands-md")) {
+                /* the command rows every module of this build registers, as
+                   Markdown (assets/docs/reference.md holds the full build's) */
+                amph_err err = {{0}};
+                amph_console *cc = amph_app_console_create(NULL, NULL, &err);
+                if (!cc) {
+                    fprintf(stderr, "amphibox: %s\n", err.msg);
+                    free(acts);
+                    return 1;
+                }
+                printf("| command | arguments | what it does | where, and what it touches |\n|---|---|---|---|\n");
+                for (size_t k = 0; k < amph_console_command_count(cc); k++) {
+                    const amph_command *cmd = amph_console_command_at(cc, k);
+                    if (!cmd) continue;
+                    printf("| `%s` | ", cmd->name);
+                    /* a usage may hold '|' (alternatives): escaped for the table */
+                    for (const char *u = cmd->usage ? cmd->usage : ""; *u; u++) {
+                        if (*u == '|') putchar('\\');
+                        putchar(*u);
+                    }
+                    char what[160];
+                    printf(" | %s | %s |\n", cmd->doc, amph_command_flags_text(cmd->flags, what, sizeof what));
+                }
+                amph_console_destroy(cc);
                 free(acts);
                 return stdout_failed();
             } else if (!strcmp(a, "--man")) {

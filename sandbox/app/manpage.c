@@ -73,7 +73,7 @@ int amph_manpage_write(FILE *f) {
           "[\\fISCRIPT.amph\\fR ...] [\\fB\\-c\\fR \\fICOMMANDS\\fR] [\\fB\\-i\\fR]\n"
           ".br\n"
           ".B amphibox\n"
-          "\\fB\\-\\-help\\fR | \\fB\\-\\-version\\fR | \\fB\\-\\-params\\-md\\fR | \\fB\\-\\-man\\fR\n"
+          "\\fB\\-\\-help\\fR | \\fB\\-\\-version\\fR | \\fB\\-\\-params\\-md\\fR | \\fB\\-\\-commands\\-md\\fR | \\fB\\-\\-man\\fR\n"
           ".SH DESCRIPTION\n"
           ".B amphibox\n"
           "simulates, in the plane (Box2D), a robot made of a U\\-shaped beam with a D\\-shaped "
@@ -101,7 +101,10 @@ int amph_manpage_write(FILE *f) {
     fputs(".SH COMMANDS\n", f);
     for (size_t i = 0; i < amph_console_command_count(c); i++) {
         const amph_command *cmd = amph_console_command_at(c, i);
-        if (cmd) tagged(f, cmd->name, cmd->usage, cmd->doc, NULL);
+        if (!cmd) continue;
+        char what[160], tail[200];
+        snprintf(tail, sizeof tail, " (%s.)", amph_command_flags_text(cmd->flags, what, sizeof what));
+        tagged(f, cmd->name, cmd->usage, cmd->doc, tail);
     }
 
     fputs(".SH PARAMETERS\n"
@@ -133,7 +136,7 @@ int amph_manpage_write(FILE *f) {
           ".SH SEE ALSO\n"
           ".BR pkg\\-config (1)\n"
           "for the physics library (amphibox.pc, \\fB#include \"amph_sim.h\"\\fR), and\n"
-          "find_package(amphibox) in CMake (target amphibox::physics); the project's README.md.\n",
+          "find_package(amphibox) in CMake (target amphibox::physics); the project's README.md and assets/docs (guide, model, parameters).\n",
           f);
     amph_console_destroy(c);
     if (fflush(f) != 0 || ferror(f)) {

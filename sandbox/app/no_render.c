@@ -14,20 +14,20 @@ static int cmd_no_renderer(amph_console *c, int argc, char **argv, amph_err *err
 
 static const amph_command k_no_film[] = {
     {"snapshot", "FILE.png", "write the current frame as a PNG (not in this build: no renderer)", 1, 1,
-     AMPH_ARG_FILE, cmd_no_renderer},
+     AMPH_ARG_FILE, cmd_no_renderer, AMPH_CMD_PAGE | AMPH_CMD_WRITES},
     {"record", "start FILE.mp4 | stop | FILE.mp4 SECONDS",
      "film the runs that follow into an MP4 (not in this build: no renderer)", 1, 2, AMPH_ARG_FILE,
-     cmd_no_renderer},
+     cmd_no_renderer, AMPH_CMD_PAGE | AMPH_CMD_WRITES | AMPH_CMD_LONG},
     {"caption", "[TEXT...]", "show TEXT on the stills and clips that follow (not in this build: no renderer)", 0, -1,
-     AMPH_ARG_NONE, cmd_no_renderer},
+     AMPH_ARG_NONE, cmd_no_renderer, AMPH_CMD_PAGE},
     {"side", "FILE.mp4|FILE.png SECONDS [settle S] [stack|grid] CASE...",
-     "film two to four worlds side by side (not in this build: no renderer)", 2, -1, AMPH_ARG_FILE, cmd_no_renderer},
+     "film two to four worlds side by side (not in this build: no renderer)", 2, -1, AMPH_ARG_FILE, cmd_no_renderer, AMPH_CMD_PAGE | AMPH_CMD_READS | AMPH_CMD_WRITES | AMPH_CMD_LONG},
     {"live", "start [PORT] [bind ADDR] [dir DIR] | stop | status | wait",
      "run the world in real time behind a web page (not in this build: no renderer)", 1, 6, AMPH_ARG_NONE,
-     cmd_no_renderer},
-    {"pause", "", "live mode: hold the world (not in this build: no renderer)", 0, 0, AMPH_ARG_NONE, cmd_no_renderer},
+     cmd_no_renderer, AMPH_CMD_CONSOLE},
+    {"pause", "", "live mode: hold the world (not in this build: no renderer)", 0, 0, AMPH_ARG_NONE, cmd_no_renderer, AMPH_CMD_PAGE},
     {"resume", "", "live mode: let the world run again (not in this build: no renderer)", 0, 0, AMPH_ARG_NONE,
-     cmd_no_renderer},
+     cmd_no_renderer, AMPH_CMD_PAGE},
 };
 
 int amph_app_register_modules(amph_console *c, amph_err *err) {

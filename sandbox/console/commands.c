@@ -348,7 +348,9 @@ static int cmd_help(amph_console *c, int argc, char **argv, amph_err *err) {
     if (argc > 1) {
         const amph_command *cmd = amph_console_command_find(c, argv[1]);
         if (cmd) {
-            fprintf(out, "%s%s%s\n  %s\n", cmd->name, cmd->usage[0] ? " " : "", cmd->usage, cmd->doc);
+            char what[160];
+            fprintf(out, "%s%s%s\n  %s\n  (%s)\n", cmd->name, cmd->usage[0] ? " " : "", cmd->usage, cmd->doc,
+                    amph_command_flags_text(cmd->flags, what, sizeof what));
             return 0;
         }
         const amph_param *p = amph_console_param_find(c, argv[1]);
@@ -382,31 +384,31 @@ static int cmd_help(amph_console *c, int argc, char **argv, amph_err *err) {
 
 static const amph_command k_commands[] = {
     {"set", "NAME VALUE", "set a parameter; VALUE may carry a unit (10mm, 24rad/s, torque)", 2, 2, AMPH_ARG_PARAM,
-     cmd_set},
-    {"get", "NAME", "print a parameter: name, value, unit (typing NAME does the same)", 1, 1, AMPH_ARG_PARAM, cmd_get},
+     cmd_set, AMPH_CMD_PAGE},
+    {"get", "NAME", "print a parameter: name, value, unit (typing NAME does the same)", 1, 1, AMPH_ARG_PARAM, cmd_get, AMPH_CMD_PAGE},
     {"list", "[PREFIX]", "list parameters (name, value, unit, range, doc), e.g. list foot", 0, 1, AMPH_ARG_PARAM,
-     cmd_list},
+     cmd_list, AMPH_CMD_PAGE},
     {"reset", "[NAME]", "reset one parameter, or all (and rebuild the world), to the default", 0, 1, AMPH_ARG_PARAM,
-     cmd_reset},
+     cmd_reset, AMPH_CMD_PAGE},
     {"run", "SECONDS", "simulate for SECONDS (the world is built or rebuilt first if needed)", 1, 1, AMPH_ARG_NONE,
-     cmd_run},
+     cmd_run, AMPH_CMD_PAGE | AMPH_CMD_LONG},
     {"step", "N", "simulate N steps of sim.dt (a run of N steps; in live mode also while paused)", 1, 1, AMPH_ARG_NONE,
-     cmd_step},
+     cmd_step, AMPH_CMD_PAGE | AMPH_CMD_LONG},
     {"metrics", "", "measure the last run from its start + metrics.settle: speed, pitch, power, cot", 0, 0,
-     AMPH_ARG_NONE, cmd_metrics},
+     AMPH_ARG_NONE, cmd_metrics, AMPH_CMD_PAGE},
     {"modes", "", "natural frequencies of Section 3 and of the simulated model, rad/s", 0, 0, AMPH_ARG_NONE,
-     cmd_modes},
+     cmd_modes, AMPH_CMD_PAGE},
     {"where", "",
      "where the robot is now (or starts): its centre of mass, each foot on what and whether wet, the shore lines", 0,
-     0, AMPH_ARG_NONE, cmd_where},
+     0, AMPH_ARG_NONE, cmd_where, AMPH_CMD_PAGE},
     {"drag", "", "the geometric water model's drag and lift coefficients for each built-in foot (its calibration)", 0,
-     0, AMPH_ARG_NONE, cmd_drag},
+     0, AMPH_ARG_NONE, cmd_drag, AMPH_CMD_PAGE},
     {"source", "FILE", "run the commands of FILE, then go on (relative: here, then the script's directory)", 1, 1,
-     AMPH_ARG_FILE, cmd_source},
-    {"echo", "[TEXT...]", "print TEXT", 0, -1, AMPH_ARG_NONE, cmd_echo},
+     AMPH_ARG_FILE, cmd_source, AMPH_CMD_PAGE | AMPH_CMD_READS},
+    {"echo", "[TEXT...]", "print TEXT", 0, -1, AMPH_ARG_NONE, cmd_echo, AMPH_CMD_PAGE},
     {"help", "[COMMAND|NAME]", "list the commands, or explain one command or parameter", 0, 1, AMPH_ARG_NAME,
-     cmd_help},
-    {"quit", "", "stop (the REPL, or the script)", 0, 0, AMPH_ARG_NONE, cmd_quit},
+     cmd_help, AMPH_CMD_PAGE},
+    {"quit", "", "stop (the REPL, or the script)", 0, 0, AMPH_ARG_NONE, cmd_quit, AMPH_CMD_CONSOLE},
 };
 
 int amph_console_core_register(amph_console *c, amph_err *err) {

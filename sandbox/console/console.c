@@ -41,6 +41,7 @@ struct amph_console {
     int rebuild;          ///< 1: rebuild the world before its next use
     char rebuild_why[160];///< what marked it, for the "world rebuilt" line
     double max_sim_seconds;
+    const char *max_sim_why;   ///< where the limit comes from, for its message (NULL: "this console's limit")
     amph_confirm_fn confirm;
     void *confirm_ctx;
     /* how the world got where it is: the sets and runs since it was built,
@@ -70,6 +71,8 @@ struct amph_console {
     /* live mode: commands from other threads, a guard and a log of commands */
     amph_forward_fn forward;
     void *forward_ctx;
+    amph_idle_fn idle;    ///< called when a top-level text is done (depth back to 0)
+    void *idle_ctx;
     amph_command_guard_fn guard;
     amph_command_done_fn done;
     void *hook_ctx;
@@ -123,6 +126,11 @@ void amph_console_set_data_out(amph_console *c, FILE *data) { c->data = data; }
 void amph_console_set_streams(amph_console *c, FILE *out, FILE *errout) {
     c->out = out ? out : stdout;
     c->errout = errout ? errout : stderr;
+}
+
+void amph_console_set_idle(amph_console *c, amph_idle_fn fn, void *ctx) {
+    c->idle = fn;
+    c->idle_ctx = ctx;
 }
 
 void amph_console_set_forward(amph_console *c, amph_forward_fn fn, void *ctx) {
@@ -181,6 +189,12 @@ int amph_console_output_path(amph_console *c, const char *path, char *buf, size_
 FILE *amph_console_errout(const amph_console *c) { return c->errout; }
 
 void amph_console_set_max_sim_seconds(amph_console *c, double seconds) { c->max_sim_seconds = seconds; }
+
+void amph_console_set_max_sim_why(amph_console *c, const char *why) { c->max_sim_why = why; }
+
+const char *amph_console_max_sim_why(const amph_console *c) {
+    return c->max_sim_why ? c->max_sim_why : "this console's limit";
+}
 
 void amph_console_set_confirm(amph_console *c, amph_confirm_fn fn, void *ctx) {
     c->confirm = fn;
@@ -245,8 +259,30 @@ void amph_console_request_quit(amph_console *c) { c->quit = 1; }
 
 /* ---------------------------------------------------------------- registries */
 
+char *amph_command_flags_text(unsigned flags, char *buf, size_t n) {
+    static const struct {
+        unsigned bit;
+        const char *word;
+    } k_words[] = {{AMPH_CMD_PAGE, "may run from the live page"}, {AMPH_CMD_CONSOLE, "at the console only"},
+                   {AMPH_CMD_READS, "reads files"},      {AMPH_CMD_WRITES, "writes files"},
+                   {AMPH_CMD_LONG, "runs long"}, {AMPH_CMD_ASKS, "may ask to go on"}};
+    size_t len = 0;
+    if (n) buf[0] = '\0';
+    for (size_t i = 0; i < sizeof k_words / sizeof k_words[0]; i++)
+        if (flags & k_words[i].bit) {
+            int w = snprintf(buf + len, len < n ? n - len : 0, "%s%s", len ? ", " : "", k_words[i].word);
+            if (w > 0) len += (size_t)w;
+            if (len >= n) break;
+        }
+    return buf;
+}
+
 int amph_console_add_commands(amph_console *c, const amph_command *rows, size_t n, amph_err *err) {
     for (size_t i = 0; i < n; i++) {
+        const unsigned where = rows[i].flags & (AMPH_CMD_PAGE | AMPH_CMD_CONSOLE);
+        if (where != AMPH_CMD_PAGE && where != AMPH_CMD_CONSOLE)
+            return amph_errf(err, "command '%s': its row must say where it may run (AMPH_CMD_PAGE or AMPH_CMD_CONSOLE)",
+                             rows[i].name);
         if (amph_console_command_find(c, rows[i].name))
             return amph_errf(err, "command '%s' is registered twice", rows[i].name);
         if (c->ncmds == AMPH_CONSOLE_MAX_COMMANDS)
@@ -317,6 +353,13 @@ double amph_console_param_get(const amph_console *c, const amph_param *p) {
 
 const amph_spec *amph_console_spec(const amph_console *c) { return &c->spec; }
 const amph_view *amph_console_view(const amph_console *c) { return &c->view; }
+
+void amph_console_restore_view(amph_console *c, const amph_view *saved) { c->view = *saved; }
+
+amph_confirm_fn amph_console_confirm_fn(const amph_console *c, void **ctx) {
+    *ctx = c->confirm_ctx;
+    return c->confirm;
+}
 
 const amph_model *amph_console_model(amph_console *c, amph_err *err) {
     if (c->cm_stale) {
@@ -766,7 +809,7 @@ int amph_console_run(amph_console *c, double seconds, amph_err *err) {
     if (!isfinite(seconds) || seconds <= 0.0)
         return amph_errf(err, "SECONDS must be a positive time, got %g s", seconds);
     if (seconds > c->max_sim_seconds)
-        return amph_errf(err, "%g s is more than this console's limit of %g s", seconds, c->max_sim_seconds);
+        return amph_errf(err, "%g s is more than %s of %g s", seconds, amph_console_max_sim_why(c), c->max_sim_seconds);
     double steps = seconds / c->spec.dt;
     /* the world steps round(seconds / dt) times: refuse a run of none */
     if (floor(steps + 0.5) < 1.0)
@@ -944,11 +987,6 @@ static int dispatch(amph_console *c, const frame *f, const amph_words *w) {
         argc++;
     }
     int nargs = argc - 1;
-    /* live mode: a command given on another thread runs on the world's */
-    if (c->forward && c->depth == c->top_depth) {
-        int frc = 0;
-        if (c->forward(c->forward_ctx, argc, argv, &frc)) return frc < 0 ? AMPH_CONSOLE_REPORTED : 0;
-    }
     if (c->guard && c->guard(c->hook_ctx, argc, argv, &err) < 0) {
         report(c, f, w->line, "%s: %s", cmd->name, err.msg);
         return -1;
@@ -1034,6 +1072,12 @@ static void pop_frame(amph_console *c) {
 }
 
 int amph_console_exec(amph_console *c, const char *text, const char *where) {
+    /* live mode: a text given on a thread other than the world's is handed
+       to the world's thread whole, before anything here is touched */
+    if (c->forward) {
+        int frc = 0;
+        if (c->forward(c->forward_ctx, text, where, &frc)) return frc < 0 ? -1 : 0;
+    }
     int file_like = strcmp(where, "-c") != 0 && strcmp(where, "repl") != 0 && strcmp(where, "page") != 0;
     const char *nl = strchr(text, '\n');
     int one_line = !nl || nl[1] == '\0';
@@ -1045,6 +1089,7 @@ int amph_console_exec(amph_console *c, const char *text, const char *where) {
     }
     int rc = exec_frame(c, &c->frames[c->depth - 1], text);
     pop_frame(c);
+    if (c->depth == 0 && c->idle) c->idle(c->idle_ctx);
     return rc < 0 ? -1 : 0;
 }
 

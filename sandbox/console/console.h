@@ -127,6 +127,12 @@ void amph_console_request_quit(amph_console *c);
 const amph_spec *amph_console_spec(const amph_console *c);
 /// The current view settings (read-only; change them with amph_console_set_param).
 const amph_view *amph_console_view(const amph_console *c);
+/// Puts back view settings saved from amph_console_view (values the table
+/// accepted once): live mode keeps its live.* settings through a page's
+/// `reset`.
+void amph_console_restore_view(amph_console *c, const amph_view *saved);
+/// Who answers questions now (NULL: no one), and its ctx into *ctx.
+amph_confirm_fn amph_console_confirm_fn(const amph_console *c, void **ctx);
 
 /// The model compiled from the current spec (compiled again when a
 /// parameter changed since). NULL, with the reason, when the spec does not
@@ -267,6 +273,11 @@ FILE *amph_console_errout(const amph_console *c);
 void amph_console_set_max_sim_seconds(amph_console *c, double seconds);
 /// The limit set by amph_console_set_max_sim_seconds, s.
 double amph_console_max_sim_seconds(const amph_console *c);
+/// Names where the limit comes from in its messages ("live.max_run, the
+/// page's limit"; NULL: "this console's limit"). The text must outlive it.
+void amph_console_set_max_sim_why(amph_console *c, const char *why);
+/// That name.
+const char *amph_console_max_sim_why(const amph_console *c);
 
 /// Sets the output streams (NULL: stdout, stderr), e.g. to capture what one
 /// command prints.
@@ -309,6 +320,24 @@ typedef enum amph_arg_kind {
 /// error (without the command's name) into *err and returns negative.
 typedef int (*amph_command_fn)(amph_console *c, int argc, char **argv, amph_err *err);
 
+/// What a command does, as flags on its row (as Redis's command table has
+/// "write" and "denyoom"): the live page's policy, `help`, the manual page
+/// and the reference page are made from them. Every row names exactly one
+/// of AMPH_CMD_PAGE and AMPH_CMD_CONSOLE (amph_console_add_commands refuses
+/// a row with neither or both).
+enum {
+    AMPH_CMD_PAGE = 1 << 0,    ///< may run from the live page
+    AMPH_CMD_CONSOLE = 1 << 1, ///< at the console only (scripts, -c, the REPL), never from the page
+    AMPH_CMD_READS = 1 << 2,   ///< reads files named in its arguments (the page: only with live.allow_files 1)
+    AMPH_CMD_WRITES = 1 << 3,  ///< writes files (refused where writing is turned off)
+    AMPH_CMD_LONG = 1 << 4,    ///< may run for long: it steps worlds, and Ctrl-C stops it
+    AMPH_CMD_ASKS = 1 << 5,    ///< may ask to go on (at the prompt); from the page it is refused instead
+};
+
+/// The flags as words, for help and the docs: "page, writes files, long"
+/// into buf (n bytes). Returns buf.
+char *amph_command_flags_text(unsigned flags, char *buf, size_t n);
+
 /// One row of the command table.
 typedef struct amph_command {
     const char *name;    ///< e.g. "sweep"
@@ -318,6 +347,7 @@ typedef struct amph_command {
     int max_args;        ///< most arguments, -1: no limit
     amph_arg_kind arg;   ///< what the first argument names
     amph_command_fn fn;
+    unsigned flags;      ///< AMPH_CMD_*: where it may run and what it does
 } amph_command;
 
 /// Registers n command rows (kept by pointer: rows must outlive the console).
@@ -372,14 +402,21 @@ void *amph_console_module_ctx(const amph_console *c, const char *name);
 /// while the thread that gave them waits inside its own text.
 int amph_console_exec_forwarded(amph_console *c, const char *text, const char *where);
 
-/// Offered each command given at the top of a text (not those inside a
-/// sourced file): returns 1 when it took the command (run elsewhere, its
+/// Offered every text at amph_console_exec's entry, before the console is
+/// touched: returns 1 when it took the text (run on another thread, its
 /// result in *rc, negative when that failed and was reported), 0 to run it
-/// here. Live mode hands the commands typed on the REPL's thread to the
-/// thread that steps the world.
-typedef int (*amph_forward_fn)(void *ctx, int argc, char **argv, int *rc);
+/// here. Live mode hands a text given on any thread but the world's to the
+/// world's thread whole, with the caller's context: forwarding is decided
+/// by the caller's thread, never by what the console is doing.
+typedef int (*amph_forward_fn)(void *ctx, const char *text, const char *where, int *rc);
 /// Sets (fn NULL: clears) the forwarder.
 void amph_console_set_forward(amph_console *c, amph_forward_fn fn, void *ctx);
+/// Called on the thread that ran a top-level text once it is done (the
+/// console's script stack empty again): live mode's world thread starts
+/// taking commands only then.
+typedef void (*amph_idle_fn)(void *ctx);
+/// Sets (fn NULL: clears) the idle hook.
+void amph_console_set_idle(amph_console *c, amph_idle_fn fn, void *ctx);
 /// Asked before every command runs, sourced ones too: negative (with *err)
 /// refuses it.
 typedef int (*amph_command_guard_fn)(void *ctx, int argc, char **argv, amph_err *err);

@@ -160,8 +160,8 @@ static int cmd_sweep(amph_console *c, int argc, char **argv, amph_err *err) {
     double sim_s = (double)n * (def.settle + def.measure);
     double limit = amph_console_max_sim_seconds(c);
     if (sim_s > limit)
-        return amph_errf(err, "%zu points of %g s are %g s of simulation, more than this console's limit of %g s",
-                         n, def.settle + def.measure, sim_s, limit);
+        return amph_errf(err, "%zu points of %g s are %g s of simulation, more than %s of %g s", n,
+                         def.settle + def.measure, sim_s, amph_console_max_sim_why(c), limit);
 
     /* no out: the console's data stream, unless outputs are redirected (a
        record replayed), where it is the sweep's one output */
@@ -445,9 +445,9 @@ static int cmd_merge(amph_console *c, int argc, char **argv, amph_err *err) {
 static const amph_command k_sweep_commands[] = {
     {"sweep", "NAME FROM TO STEP|NAME V1,V2,... [NAME ...] [settle S] [measure S] [out FILE.csv] [threads N] [shard K/N]",
      "one fresh experiment per value (a grid over several NAMEs), in parallel; a CSV to FILE or stdout", 2, 40,
-     AMPH_ARG_PARAM, cmd_sweep},
+     AMPH_ARG_PARAM, cmd_sweep, AMPH_CMD_PAGE | AMPH_CMD_WRITES | AMPH_CMD_LONG | AMPH_CMD_ASKS},
     {"merge", "OUT.csv SHARD.csv...", "recombine the shards of one sweep (sweep ... shard K/N) into its whole CSV", 2,
-     257, AMPH_ARG_FILE, cmd_merge},
+     257, AMPH_ARG_FILE, cmd_merge, AMPH_CMD_PAGE | AMPH_CMD_READS | AMPH_CMD_WRITES},
 };
 
 int amph_sweep_register(amph_console *c, amph_err *err) {

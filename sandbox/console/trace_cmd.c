@@ -289,7 +289,7 @@ static int cmd_trace(amph_console *c, int argc, char **argv, amph_err *err) {
 static const amph_command k_trace_commands[] = {
     {"trace", "start FILE.csv [rate HZ] | stop | FILE.csv SECONDS [rate HZ]",
      "write the runs that follow as time series (every channel, every step or at HZ); the short form runs SECONDS",
-     1, 4, AMPH_ARG_FILE, cmd_trace},
+     1, 4, AMPH_ARG_FILE, cmd_trace, AMPH_CMD_PAGE | AMPH_CMD_WRITES | AMPH_CMD_LONG},
 };
 
 int amph_trace_cmd_register(amph_console *c, amph_err *err) {

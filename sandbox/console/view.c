@@ -43,6 +43,9 @@ static const amph_param k_view[] = {
     AMPH_ROW_INT(amph_view, "live.quality", live_quality, 80, 10, 100, 0, "live mode: JPEG quality of the page's frames"),
     AMPH_ROW_BOOL(amph_view, "live.allow_files", live_allow_files, 0, 0,
          "live mode: 1 lets commands from the page write files, under the live folder only (set at the console)"),
+    AMPH_ROW_REAL(amph_view, "live.max_run", "s", live_max_run, 600.0, 0.001, 1e9, 0,
+         "live mode: the most simulated time one command from the page may ask for (a run, a step, a sweep's points "
+         "times settle and measure; set at the console)"),
 };
 
 size_t amph_view_param_count(void) { return sizeof k_view / sizeof k_view[0]; }

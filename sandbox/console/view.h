@@ -42,6 +42,7 @@ typedef struct amph_view {
     int live_fps;                    ///< live mode: frames per second sent to the page
     int live_quality;                ///< live mode: JPEG quality, 1..100
     int live_allow_files;            ///< live mode: 1 lets the page's commands write files (under one folder)
+    double live_max_run;             ///< live mode: s, the most simulated time one page command may ask for
 } amph_view;
 
 /// The x264 presets record.preset names, fastest first.

@@ -362,7 +362,12 @@ int amph_file_sink_open(amph_sink *out, const char *path, amph_err *err) {
     int fd = -1, made_folder = 0, mkdir_errno = 0;
     for (int tries = 0; tries < 100 && fd < 0; tries++) {
         temp_name(s->temp, len + 64, target, dirlen, base);
+        /* known to the signal handler before it exists: a signal from the
+           moment it appears removes it (and a folder made for it) */
+        const int slot = temp_register(s->temp, s->made);
         fd = open(s->temp, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+        if (fd < 0) temp_unregister(slot);
+        else s->slot = slot;
         if (fd < 0 && errno == ENOENT && !made_folder && dirlen > 1 && dirlen <= 4096) {
             /* the last folder is missing: make it (its parent must exist) */
             char dir[4096];
@@ -390,7 +395,6 @@ int amph_file_sink_open(amph_sink *out, const char *path, amph_err *err) {
         if (e == ENOTDIR) return amph_errf(err, "cannot write '%s': a part of '%s' is a file, not a folder", path, dir);
         return amph_errf(err, "cannot write '%s': %s", path, strerror(e));
     }
-    s->slot = temp_register(s->temp, s->made);
     if (exists && keep_mode(fd, &st) != 0) {
         int e = errno;
         close(fd);

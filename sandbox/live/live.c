@@ -38,6 +38,7 @@ typedef struct live_job {
     char *text;
     int foot;
     int rc;    ///< forwarded command's result
+    const char *where; ///< forwarded text's origin, for messages ("repl", "-c")
     char *body;///< the page's answer
     int status;
     int done, refs;
@@ -55,6 +56,7 @@ typedef struct amph_live {
     int njobs;
     int stop;
     int ended;               ///< the world's thread has ended
+    int hold;                ///< 1 until the text that started live mode is done (its thread owns the console)
     /* published state (under mu) */
     double t, omega, speed_bl, sim_rate, rate;
     int paused_pub, clients, width, height, allow_files;
@@ -164,13 +166,13 @@ static int page_guard(void *ctx, int argc, char **argv, amph_err *err) {
     amph_live *L = ctx;
     if (t_world != L || !L->page_cmd) return 0;
     const char *cmd = argv[0];
-    if (!strcmp(cmd, "quit") || !strcmp(cmd, "live"))
-        return amph_errf(err, "not from the page: type it at the console");
+    /* the command's row says where it may run and whether it reads files */
+    const amph_command *row = amph_console_command_find(L->c, cmd);
+    if (row && !(row->flags & AMPH_CMD_PAGE)) return amph_errf(err, "not from the page: type it at the console");
     if ((!strcmp(cmd, "set") || !strcmp(cmd, "reset")) && argc > 1 && starts(argv[1], "live."))
         return amph_errf(err, "live.* settings are set at the console, not from the page");
     const int files = amph_console_view(L->c)->live_allow_files;
-    if (!files && (!strcmp(cmd, "source") || !strcmp(cmd, "exec") || !strcmp(cmd, "plot") || !strcmp(cmd, "fit") ||
-                   !strcmp(cmd, "merge")))
+    if (!files && row && (row->flags & AMPH_CMD_READS))
         return amph_errf(err, "it reads files: not from the page unless live.allow_files is 1 at the console");
     if (!files && !strcmp(cmd, "set") && argc > 2 && starts(argv[1], "foot.") && strstr(argv[1], ".shape")) {
         const amph_param *p = amph_console_param_find(L->c, argv[1]);
@@ -201,6 +203,18 @@ static void command_done(void *ctx, int argc, char **argv, int rc) {
         log_line(L, "%s  # t = %.6f s%s", text, t, L->page_cmd ? " (page)" : "");
 }
 
+/* A page command may not ask (no one at the page can answer on the
+   console's terminal): the question is refused at once, and the page is
+   told what it would have cost and how to lower it. */
+static int page_confirm(void *ctx, const char *question) {
+    amph_live *L = ctx;
+    fprintf(amph_console_errout(L->c),
+            "%s no: a command from the page may not ask (make it shorter: fewer points, a shorter settle or measure; "
+            "or give it at the console)\n",
+            question);
+    return 0;
+}
+
 /* Runs text as the page's command, its output captured. */
 static char *page_exec(amph_live *L, const char *text, int *ok) {
     char *obuf = NULL, *ebuf = NULL;
@@ -213,9 +227,28 @@ static char *page_exec(amph_live *L, const char *text, int *ok) {
         amph_console_set_output_root(L->c, L->dir);
         const int files = amph_console_view(L->c)->live_allow_files;
         amph_console_allow_writes(L->c, files);
+        /* the page's context: it may not ask, and its live.* settings stay
+           what the console made them (a page's `reset` included) */
+        void *confirm_ctx;
+        amph_confirm_fn confirm = amph_console_confirm_fn(L->c, &confirm_ctx);
+        amph_console_set_confirm(L->c, page_confirm, L);
+        const amph_view before = *amph_console_view(L->c);
+        /* and it may ask for live.max_run simulated seconds at most */
+        const double max_sim = amph_console_max_sim_seconds(L->c);
+        const int page_limits = before.live_max_run < max_sim;
+        amph_console_set_max_sim_seconds(L->c, fmin(max_sim, before.live_max_run));
+        if (page_limits) amph_console_set_max_sim_why(L->c, "the page's limit (live.max_run, set at the console)");
         L->page_cmd = 1;
-        rc = amph_console_exec(L->c, text, "page");
+        rc = amph_console_exec_forwarded(L->c, text, "page");
         L->page_cmd = 0;
+        amph_console_set_max_sim_seconds(L->c, max_sim);
+        if (page_limits) amph_console_set_max_sim_why(L->c, NULL);
+        amph_view after = *amph_console_view(L->c);
+        after.live_rate = before.live_rate, after.live_fps = before.live_fps;
+        after.live_quality = before.live_quality, after.live_allow_files = before.live_allow_files;
+        after.live_max_run = before.live_max_run;
+        amph_console_restore_view(L->c, &after);
+        amph_console_set_confirm(L->c, confirm, confirm_ctx);
         /* a change that rebuilds the world does it now, and says so here */
         amph_err e;
         if (!amph_console_world(L->c, &e) && rc == 0) {
@@ -386,7 +419,7 @@ static void run_job(amph_live *L, live_job *j) {
     int ok = 0;
     switch (j->kind) {
     case JOB_FORWARD:
-        j->rc = amph_console_exec_forwarded(L->c, j->text, "repl");
+        j->rc = amph_console_exec_forwarded(L->c, j->text, j->where ? j->where : "repl");
         break;
     case LIVE_JOB_CMD: j->body = page_exec(L, j->text, &ok); break;
     case LIVE_JOB_PARAMS: j->body = params_json(L); break;
@@ -445,6 +478,10 @@ static void *world_main(void *arg) {
     double next_frame = wall_base;
     double rate_wall = wall_base, rate_sim = -1.0;
     pthread_mutex_lock(&L->mu);
+    /* the thread that started live mode owns the console until the text
+       that started it is done (live_release) */
+    while (L->hold && !L->stop) pthread_cond_wait(&L->work_cv, &L->mu);
+    wall_base = next_frame = rate_wall = amph_clock_seconds();
     for (;;) {
         /* the commands first, each between two steps */
         while (L->head) {
@@ -632,23 +669,59 @@ int live_run_job(amph_live *L, live_job_kind kind, const char *text, int foot, c
     return status;
 }
 
-/* The REPL's commands run on the world's thread while live mode runs. */
-static int forward(void *ctx, int argc, char **argv, int *rc) {
+/* 1 for a text that is one `live` command (live stop, live wait, ...): it
+   runs on the thread that gave it, which is the one that may stop the
+   world's. */
+static int live_control_line(const char *text) {
+    while (*text == ' ' || *text == '\t') text++;
+    if (strncmp(text, "live", 4) != 0 || (text[4] && text[4] != ' ' && text[4] != '\t' && text[4] != '\n')) return 0;
+    const char *end = text + strcspn(text, ";\n");
+    return *end == '\0' || (*end == '\n' && end[1 + strspn(end + 1, " \t\n")] == '\0');
+}
+
+/* Every text given while live mode runs, from any thread but the world's,
+   is queued whole to the world's thread (Quake's Cbuf_AddText) and run
+   there with the caller's streams and permissions, the caller waiting: the
+   thread decides, at the entry, never what the console is doing. */
+static int forward(void *ctx, const char *text, const char *where, int *rc) {
     amph_live *L = ctx;
-    if (t_world == L || !strcmp(argv[0], "live")) return 0;
-    char text[16384];
-    if (amph_console_words_text(argc, argv, text, sizeof text) != 0) return 0;
+    if (t_world == L) return 0;
+    pthread_mutex_lock(&L->mu);
+    const int hold = L->hold;
+    pthread_mutex_unlock(&L->mu);
+    if (hold || live_control_line(text)) return 0;
     live_job *j = calloc(1, sizeof *j);
     if (!j || !(j->text = strdup(text))) {
         free(j);
-        return 0;
+        fprintf(amph_console_errout(L->c), "%s: out of memory\n", where);
+        *rc = -1;
+        return 1;
     }
     j->kind = JOB_FORWARD;
+    j->where = where;
     int status = submit(L, j, -1.0);
     if (status == 200) *rc = j->rc;
     job_drop(L, j);
-    /* refused (the thread is ending): run it here */
-    return status == 200;
+    /* a full queue: refused, never run here beside the world's thread.
+       Once that thread has ended (503) nothing else touches the console,
+       and the text runs here */
+    if (status == 503) return 0;
+    if (status != 200) {
+        fprintf(amph_console_errout(L->c), "%s: not run: the world's thread has too many commands waiting (from the "
+                                           "page); try again\n", where);
+        *rc = -1;
+    }
+    return 1;
+}
+
+/* The idle hook: the text that started live mode is done; the world's
+   thread takes the console from here. */
+static void live_release(void *ctx) {
+    amph_live *L = ctx;
+    pthread_mutex_lock(&L->mu);
+    L->hold = 0;
+    pthread_cond_broadcast(&L->work_cv);
+    pthread_mutex_unlock(&L->mu);
 }
 
 /* ---------------------------------------------------------------- start, stop */
@@ -684,6 +757,7 @@ static void live_stop(amph_live *L) {
     pthread_cond_destroy(&L->done_cv);
     pthread_mutex_destroy(&L->mu);
     amph_console_set_forward(L->c, NULL, NULL);
+    amph_console_set_idle(L->c, NULL, NULL);
     amph_console_set_command_hooks(L->c, NULL, NULL, NULL);
     amph_console_set_progress(L->c, L->saved_progress, L->saved_every);
     L->running = 0;
@@ -733,11 +807,14 @@ static int live_start(amph_live *L, int port, const char *addr, const char *dir,
     amph_console_set_command_hooks(c, page_guard, command_done, L);
     amph_console_set_forward(c, forward, L);
     amph_console_set_progress(c, AMPH_PROGRESS_OFF, 0.0);
+    L->hold = 1;
+    amph_console_set_idle(c, live_release, L);
     if (pthread_create(&L->th, NULL, world_main, L) != 0) {
         int e = errno;
         live_http_stop(L->http);
         L->http = NULL;
         live_frames_stop(&L->frames);
+        amph_console_set_idle(c, NULL, NULL);
         amph_console_set_forward(c, NULL, NULL);
         amph_console_set_command_hooks(c, NULL, NULL, NULL);
         amph_console_set_progress(c, L->saved_progress, L->saved_every);
@@ -761,6 +838,9 @@ fail:
 static int cmd_live(amph_console *c, int argc, char **argv, amph_err *err) {
     amph_live *L = live_of(c);
     const char *sub = argv[1];
+    if (t_world == L && strcmp(sub, "status") != 0)
+        return amph_errf(err, "'live %s' goes on a line of its own at the console (this line ran on the world's "
+                              "thread)", sub);
     if (!strcmp(sub, "start")) {
         int port = 8000;
         const char *addr = "127.0.0.1", *dir = "live-out";
@@ -808,6 +888,7 @@ static int cmd_live(amph_console *c, int argc, char **argv, amph_err *err) {
     }
     if (!strcmp(sub, "wait")) {
         if (!L->running) return amph_errf(err, "live mode is not running");
+        live_release(L); /* this thread only waits from here: the world's takes the console */
         pthread_mutex_lock(&L->mu);
         while (!L->ended && !amph_console_interrupted(c)) {
             struct timespec ts;
@@ -838,10 +919,10 @@ static int cmd_pause(amph_console *c, int argc, char **argv, amph_err *err) {
 
 static const amph_command k_live_cmds[] = {
     {"live", "start [PORT] [bind ADDR] [dir DIR] | stop | status | wait",
-     "run the world in real time and serve a page that shows and steers it (see the README)", 1, 6, AMPH_ARG_NONE,
-     cmd_live},
-    {"pause", "", "live mode: hold the world (commands still run; step N moves it)", 0, 0, AMPH_ARG_NONE, cmd_pause},
-    {"resume", "", "live mode: let the world run again in real time", 0, 0, AMPH_ARG_NONE, cmd_pause},
+     "run the world in real time and serve a page that shows and steers it (see the user guide)", 1, 6, AMPH_ARG_NONE,
+     cmd_live, AMPH_CMD_CONSOLE},
+    {"pause", "", "live mode: hold the world (commands still run; step N moves it)", 0, 0, AMPH_ARG_NONE, cmd_pause, AMPH_CMD_PAGE},
+    {"resume", "", "live mode: let the world run again in real time", 0, 0, AMPH_ARG_NONE, cmd_pause, AMPH_CMD_PAGE},
 };
 
 static void live_destroy(void *ctx) {

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // amphibox — live mode's HTTP server (libmicrohttpd, a thread per
 // connection): the page, the MJPEG stream and the JSON API (see live.h and
-// the README). Every request must carry the token and name this server in
+// the user guide). Every request must carry the token and name this server in
 // its Host header (and in Origin, when it sends one); bodies are at most
 // 64 KiB; what the page asks of the world runs on the world's thread.
 #include <arpa/inet.h>

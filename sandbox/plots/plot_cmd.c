@@ -126,7 +126,7 @@ static int cmd_plot(amph_console *c, int argc, char **argv, amph_err *err) {
 static const amph_command k_plot_commands[] = {
     {"plot", "FILE.csv X Y... [from X0] [to X1] [by COLUMN] [mean COLUMN] [out FILE.png|svg] [title TEXT] [size WxH]",
      "chart columns of a sweep's or a trace's CSV with PLplot (PNG or SVG), a curve per value of COLUMN with by, "
-     "the rows that differ only in COLUMN averaged with mean", 3, 24, AMPH_ARG_FILE, cmd_plot},
+     "the rows that differ only in COLUMN averaged with mean", 3, 24, AMPH_ARG_FILE, cmd_plot, AMPH_CMD_PAGE | AMPH_CMD_READS | AMPH_CMD_WRITES},
 };
 
 int amph_plot_register(amph_console *c, amph_err *err) {

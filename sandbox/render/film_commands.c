@@ -279,15 +279,15 @@ static int cmd_side(amph_console *c, int argc, char **argv, amph_err *err) {
 
 static const amph_command k_film_commands[] = {
     {"snapshot", "FILE.png", "write the current frame as a PNG (render.*, camera.*)", 1, 1, AMPH_ARG_FILE,
-     cmd_snapshot},
+     cmd_snapshot, AMPH_CMD_PAGE | AMPH_CMD_WRITES},
     {"record", "start FILE.mp4 | stop | FILE.mp4 SECONDS",
      "film the runs that follow into an H.264 MP4 at record.speed; the short form runs SECONDS", 1, 2,
-     AMPH_ARG_FILE, cmd_record},
+     AMPH_ARG_FILE, cmd_record, AMPH_CMD_PAGE | AMPH_CMD_WRITES | AMPH_CMD_LONG},
     {"side", "FILE.mp4|FILE.png SECONDS [settle S] [stack|grid] CASE...",
      "film 2 to 4 worlds side by side in lock-step (or a still of them), each CASE \"LABEL: NAME VALUE; ...\"",
-     4, 12, AMPH_ARG_FILE, cmd_side},
+     4, 12, AMPH_ARG_FILE, cmd_side, AMPH_CMD_PAGE | AMPH_CMD_READS | AMPH_CMD_WRITES | AMPH_CMD_LONG},
     {"caption", "[TEXT...]", "show TEXT as one line on the stills and clip frames that follow; no TEXT clears it", 0,
-     -1, AMPH_ARG_NONE, cmd_caption},
+     -1, AMPH_ARG_NONE, cmd_caption, AMPH_CMD_PAGE},
 };
 
 /* ---------------------------------------------------------------- hooks */

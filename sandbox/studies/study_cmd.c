@@ -725,10 +725,10 @@ static const amph_command k_study_commands[] = {
      "[out FILE.csv]",
      "find the parameters within bounds that maximise or minimise a metric (NLopt BOBYQA from the current values, "
      "or MLSL over all the bounds with search global)",
-     6, 40, AMPH_ARG_NONE, cmd_optimize},
+     6, 40, AMPH_ARG_NONE, cmd_optimize, AMPH_CMD_PAGE | AMPH_CMD_WRITES | AMPH_CMD_LONG},
     {"fit", "NAME... to FILE.csv [settle S] [measure S] [evals N] [out FILE.csv]",
      "adjust parameters so the model's speed against motor.omega matches measured points (least squares, NLopt)", 3,
-     40, AMPH_ARG_PARAM, cmd_fit},
+     40, AMPH_ARG_PARAM, cmd_fit, AMPH_CMD_PAGE | AMPH_CMD_READS | AMPH_CMD_WRITES | AMPH_CMD_LONG},
 };
 
 int amph_study_register(amph_console *c, amph_err *err) {

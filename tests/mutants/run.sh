@@ -10,17 +10,18 @@
 # (scratch/build, as the default preset), builds it once and checks that the
 # unmutated suite passes. Then, for each patch in order (only those whose
 # name contains PATTERN, when given): applies it, rebuilds incrementally, runs
-# `ctest --test-dir build -j2 --stop-on-failure` (output to a log file) and
-# records "killed" (the build or a test failed) or "survived", reverts the
-# patch and goes on. Prints a table (patch, result, what killed it, seconds)
+# the ctest entries its "killed-by:" line names (the ones that caught it last
+# time), and only if they pass `ctest --test-dir build -j2 --stop-on-failure`
+# (output to a log file), and records "killed" (the build or a test failed)
+# or "survived", reverts the patch and goes on. Prints a table (patch, result, what killed it, seconds)
 # and the total time, removes the scratch folder, and exits 1 if any mutant
 # survived or failed to apply (2 if the unmutated build or suite fails).
 #
 # Environment (optional):
 #   MUTANTS_EXCLUDE  ctest -E regex: suites left out of every run (baseline
-#                    included). Default 'determinism|ground|readme':
+#                    included). Default 'determinism|ground|docs':
 #                    determinism's pinned hashes catch any change at all, and
-#                    readme's digits of the docs, so a mutant must be caught
+#                    docs' digits of the documents, so a mutant must be caught
 #                    by a check of the code itself; ground's ensembles of
 #                    walking runs take a minute and a half, which every
 #                    mutant's run would wait for (no mutant here is one only
@@ -28,12 +29,16 @@
 #   MUTANTS_TIMEOUT  seconds one mutant's ctest may take (default 300); a run
 #                    cut off by it counts as killed ("timeout")
 #   MUTANTS_KEEP=1   keep the scratch folder (its path is printed)
+#   MUTANTS_HINTS=write  rewrite each patch's "killed-by:" line (its second
+#                    line) with what caught it this time. The line is only a
+#                    hint of what to run first: a stale one costs time, never
+#                    a verdict, since the rest of the suite runs after it
 set -eu
 
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 pattern=${1:-}
-exclude=${MUTANTS_EXCLUDE-determinism|ground|readme}
+exclude=${MUTANTS_EXCLUDE-determinism|ground|docs}
 limit=${MUTANTS_TIMEOUT:-300}
 
 now() { date +%s; }
@@ -141,8 +146,14 @@ for p in "$here"/*.patch; do
             by="build"
         else
             rc=0
-            [ -s "$ranked" ] && cp "$ranked" "$costs"
-            run_ctest "$log.ctest" --stop-on-failure || rc=$?
+            hint=$(sed -n '2s/^killed-by: //p' "$p" | tr , '|')
+            if [ -n "$hint" ] && [ "$hint" != build ] && [ "$hint" != timeout ]; then
+                run_ctest "$log.ctest" --stop-on-failure -R "^($hint)\$" || rc=$?
+            fi
+            if [ "$rc" = 0 ]; then
+                [ -s "$ranked" ] && cp "$ranked" "$costs"
+                run_ctest "$log.ctest" --stop-on-failure || rc=$?
+            fi
             if [ "$rc" = 0 ]; then
                 result="survived"
                 bad=$((bad + 1))
@@ -160,6 +171,11 @@ for p in "$here"/*.patch; do
             cat "$table"
             exit 2
         fi
+    fi
+    if [ "${MUTANTS_HINTS:-}" = write ] && [ "$result" = killed ] && [ -n "$by" ]; then
+        # the hint, as the patch's second line (patch skips text before "---")
+        awk -v by="$by" 'NR == 1 { print; print "killed-by: " by; next } NR == 2 && /^killed-by: / { next } { print }' \
+            "$p" >"$p.tmp" && mv "$p.tmp" "$p"
     fi
     printf '%-36s %-9s %-24s %4d\n' "$name" "$result" "$by" "$(($(now) - t0))" >>"$table"
     printf 'mutants: %-36s %s %s\n' "$name" "$result" "$by"

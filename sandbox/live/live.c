@@ -74,6 +74,8 @@ typedef struct amph_live {
     long seg_steps;
     double seg_dt;
     live_buf log;
+    FILE *home_err;          ///< the console's own error stream when live mode started (the REPL's): a
+                             ///< refusal is told there, never where a page's command has its streams
     int saved_progress;
     double saved_every;
 } amph_live;
@@ -693,7 +695,7 @@ static int forward(void *ctx, const char *text, const char *where, int *rc) {
     live_job *j = calloc(1, sizeof *j);
     if (!j || !(j->text = strdup(text))) {
         free(j);
-        fprintf(amph_console_errout(L->c), "%s: out of memory\n", where);
+        fprintf(L->home_err, "%s: out of memory\n", where);
         *rc = -1;
         return 1;
     }
@@ -707,8 +709,8 @@ static int forward(void *ctx, const char *text, const char *where, int *rc) {
        and the text runs here */
     if (status == 503) return 0;
     if (status != 200) {
-        fprintf(amph_console_errout(L->c), "%s: not run: the world's thread has too many commands waiting (from the "
-                                           "page); try again\n", where);
+        fprintf(L->home_err, "%s: not run: the world's thread has too many commands waiting (from the page); try "
+                             "again\n", where);
         *rc = -1;
     }
     return 1;
@@ -808,6 +810,7 @@ static int live_start(amph_live *L, int port, const char *addr, const char *dir,
     amph_console_set_forward(c, forward, L);
     amph_console_set_progress(c, AMPH_PROGRESS_OFF, 0.0);
     L->hold = 1;
+    L->home_err = amph_console_errout(c);
     amph_console_set_idle(c, live_release, L);
     if (pthread_create(&L->th, NULL, world_main, L) != 0) {
         int e = errno;

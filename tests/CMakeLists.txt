@@ -144,8 +144,12 @@ if(AMPHIBOX_RENDER)
   add_executable(amph_live_tests runner.c test_live.c)
   target_compile_options(amph_live_tests PRIVATE ${AMPH_WARNINGS})
   target_link_libraries(amph_live_tests PRIVATE amph_app)
-  add_test(NAME live COMMAND amph_live_tests live.)
+  # (the two floods of slow commands in an entry of their own, beside the fast tier)
+  add_test(NAME live COMMAND amph_live_tests live. -live.a_f)
+  add_test(NAME live_queue COMMAND amph_live_tests live.a_f)
   set_tests_properties(live PROPERTIES TIMEOUT 300 LABELS "fast;live"
+    ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+  set_tests_properties(live_queue PROPERTIES TIMEOUT 300 LABELS "slow;live"
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
 
   # live mode through headless Chromium (Selenium): Debian's own python3,
@@ -154,7 +158,7 @@ if(AMPHIBOX_RENDER)
   if(AMPH_SYSTEM_PYTHON3)
     add_test(NAME live_browser COMMAND ${AMPH_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/live_browser_test.py
       $<TARGET_FILE:amphibox> ${PROJECT_BINARY_DIR}/live_page.png)
-    set_tests_properties(live_browser PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE LABELS live
+    set_tests_properties(live_browser PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 LABELS live
       ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
   endif()
 

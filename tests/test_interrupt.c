@@ -4,6 +4,7 @@
 // settings; a sweep stops and writes nothing; at the prompt the line is
 // dropped and the session goes on.
 #include <dirent.h>
+#include <stdint.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -155,6 +156,60 @@ AMPH_TEST(interrupt, sweep_stops_and_writes_nothing) {
     snprintf(path, sizeof path, "%s/.amphibox_history", dir);
     remove(path);
     rmdir(dir);
+}
+
+/* The clip of a session ended by sig while it is open: the program must
+   exit 0 and leave clip.mp4 whole (an MP4's "ftyp" box first, more than a
+   few frames' bytes) and no temporary. */
+static void clip_survives(int *amph_failed_, int sig) {
+    char dir[] = "/tmp/amph_int_XXXXXX";
+    ENSURE(mkdtemp(dir) != NULL);
+    session s;
+    ENSURE(start(&s, dir) == 0);
+    say(&s, "record start clip.mp4\nrun 1\necho filmed\n");
+    ENSURE(wait_for(&s, "filmed\n")); /* the run is filmed; the clip is still open */
+    nap(0.2);
+    ENSURE(kill(s.pid, sig) == 0);
+    char *out, *err;
+    int rc = finish(&s, &out, &err);
+    char path[96];
+    snprintf(path, sizeof path, "%s/clip.mp4", dir);
+    FILE *f = fopen(path, "rb");
+    unsigned char head[12] = {0};
+    long size = 0;
+    if (f) {
+        size_t got = fread(head, 1, sizeof head, f);
+        (void)got;
+        fseek(f, 0, SEEK_END);
+        size = ftell(f);
+        fclose(f);
+    }
+    int temps = 0;
+    DIR *d = opendir(dir);
+    struct dirent *e;
+    while (d && (e = readdir(d)) != NULL) {
+        if (strstr(e->d_name, ".tmp")) temps++;
+        if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..")) {
+            char p[300];
+            snprintf(p, sizeof p, "%s/%s", dir, e->d_name);
+            remove(p);
+        }
+    }
+    if (d) closedir(d);
+    rmdir(dir);
+    const int ok = rc == 0 && size > 2000 && !memcmp(head + 4, "ftyp", 4) && temps == 0;
+    if (!ok) fprintf(stderr, "  signal %d: exit %d, clip %ld bytes, %d temporaries; err: %s\n", sig, rc, size, temps, err);
+    ENSURE(ok);
+}
+
+AMPH_TEST(interrupt, hangup_and_term_finish_an_open_clip_as_quit_does) {
+    /* closing the terminal (SIGHUP) or a SIGTERM ends the session as quit
+       does: the clip opened with `record start` is finished, not deleted */
+#if AMPH_HAS_RENDER
+    clip_survives(amph_failed_, SIGHUP);
+    if (*amph_failed_) return;
+    clip_survives(amph_failed_, SIGTERM);
+#endif
 }
 
 AMPH_TEST(progress, lines_on_request) {

@@ -6,6 +6,7 @@
 // a session, replayed as a script in a fresh console, writes the same trace
 // byte for byte.
 #include <arpa/inet.h>
+#include <dirent.h>
 #include <errno.h>
 #include <netinet/in.h>
 #include <pthread.h>
@@ -36,18 +37,20 @@ static void nap(double s) {
     nanosleep(&ts, NULL);
 }
 
-static int start(server *sv) {
+static int start_with(server *sv, const char *cmd) {
     memset(sv, 0, sizeof *sv);
     sv->out = open_memstream(&sv->outbuf, &sv->outn);
     amph_err err = {{0}};
     sv->c = amph_app_console_create(sv->out, stderr, &err);
     if (!sv->c) return -1;
-    if (amph_console_exec(sv->c, "live start 0", "-c") != 0) return -1;
+    if (amph_console_exec(sv->c, cmd, "-c") != 0) return -1;
     fflush(sv->out);
     const char *u = strstr(sv->outbuf, "http://127.0.0.1:");
     if (!u || sscanf(u, "http://127.0.0.1:%d/?token=%63s", &sv->port, sv->token) != 2) return -1;
     return 0;
 }
+
+static int start(server *sv) { return start_with(sv, "live start 0"); }
 
 static void stop(server *sv) {
     if (sv->c) {
@@ -440,7 +443,7 @@ typedef struct slow_arg {
 
 static void *slow_one(void *p) {
     slow_arg *a = p;
-    a->status = request(a->sv, "POST", "/api/cmd", NULL, NULL, 1, "step 300000", NULL);
+    a->status = request(a->sv, "POST", "/api/cmd", NULL, NULL, 1, "step 150000", NULL);
     return NULL;
 }
 
@@ -552,4 +555,75 @@ AMPH_TEST(live, page_commands_are_capped_by_live_max_run) {
     ENSURE(amph_console_exec(sv.c, "set live.max_run 1; run 5", "repl") == 0);
     ENSURE(amph_console_exec(sv.c, "live stop", "repl") == 0);
     stop(&sv);
+}
+
+AMPH_TEST(live, bound_to_every_address_the_host_must_name_this_machine) {
+    /* bound to 0.0.0.0, a request's Host must name a loopback address, one
+       of the machine's own or the name given with `host`, with the port: a
+       Host that merely holds a colon (a DNS name of another site pointing
+       here) is refused, the token notwithstanding */
+    server sv;
+    ENSURE(start_with(&sv, "live start 0 bind 0.0.0.0 host amphibox.test") == 0);
+    char host[128];
+    snprintf(host, sizeof host, "evil.example:%d", sv.port);
+    ENSURE(request(&sv, "GET", "/api/state", host, NULL, 1, NULL, NULL) == 421);
+    ENSURE(request(&sv, "GET", "/api/state", "x:1", NULL, 1, NULL, NULL) == 421);
+    snprintf(host, sizeof host, "amphibox.test:%d", sv.port + 1); /* the name, another port */
+    ENSURE(request(&sv, "GET", "/api/state", host, NULL, 1, NULL, NULL) == 421);
+    snprintf(host, sizeof host, "amphibox.test:%d", sv.port);
+    ENSURE(request(&sv, "GET", "/api/state", host, NULL, 1, NULL, NULL) == 200);
+    ENSURE(request(&sv, "GET", "/api/state", NULL, NULL, 1, NULL, NULL) == 200); /* 127.0.0.1:PORT */
+    ENSURE(amph_console_exec(sv.c, "live stop", "repl") == 0);
+    stop(&sv);
+    /* a host name with a port or a slash is refused up front */
+    server bad;
+    ENSURE(start_with(&bad, "live start 0 host evil:80") != 0);
+    stop(&bad);
+}
+
+AMPH_TEST(live, page_files_never_leave_the_live_folder_through_a_link) {
+    /* with live.allow_files 1, a page's file goes under the live folder: a
+       symbolic link in it, to a folder or to a file outside, is refused,
+       and nothing is written outside */
+    char top[] = "/tmp/amph_live_links_XXXXXX";
+    ENSURE(mkdtemp(top) != NULL);
+    char live[128], outside[128], link1[160], link2[160], cmd[256];
+    snprintf(live, sizeof live, "%s/live", top);
+    snprintf(outside, sizeof outside, "%s/outside", top);
+    ENSURE(mkdir(live, 0777) == 0 && mkdir(outside, 0777) == 0);
+    snprintf(link1, sizeof link1, "%s/linkdir", live);
+    snprintf(link2, sizeof link2, "%s/f.png", live);
+    ENSURE(symlink(outside, link1) == 0);
+    char target[160];
+    snprintf(target, sizeof target, "%s/f.png", outside);
+    ENSURE(symlink(target, link2) == 0);
+    server sv;
+    snprintf(cmd, sizeof cmd, "live start 0 dir %s", live);
+    ENSURE(start_with(&sv, cmd) == 0);
+    ENSURE(amph_console_exec(sv.c, "set live.allow_files 1", "repl") == 0);
+    const char *tries[] = {"snapshot linkdir/esc.png", "snapshot f.png", "trace linkdir/t.csv 0.01",
+                           "sweep motor.omega 20,30 settle 0.1 measure 0.1 out linkdir/s.csv"};
+    for (int k = 0; k < 4; k++) {
+        char *b = NULL;
+        ENSURE(request(&sv, "POST", "/api/cmd", NULL, NULL, 1, tries[k], &b) == 200);
+        if (!answer_says(b, "symbolic link")) fprintf(stderr, "  %s: %s\n", tries[k], b ? b : "");
+        ENSURE(answer_says(b, "\"ok\":false") && answer_says(b, "symbolic link"));
+        free(b);
+    }
+    /* a plain name under the folder is still written */
+    char *b = NULL;
+    ENSURE(request(&sv, "POST", "/api/cmd", NULL, NULL, 1, "trace ok.csv 0.01", &b) == 200);
+    ENSURE(answer_says(b, "\"ok\":true"));
+    free(b);
+    ENSURE(amph_console_exec(sv.c, "live stop", "repl") == 0);
+    stop(&sv);
+    int outside_files = 0;
+    DIR *d = opendir(outside);
+    struct dirent *e;
+    while (d && (e = readdir(d)) != NULL) outside_files += e->d_name[0] != '.';
+    if (d) closedir(d);
+    ENSURE(outside_files == 0);
+    char rm[256];
+    snprintf(rm, sizeof rm, "rm -rf '%s'", top);
+    ENSURE(system(rm) == 0);
 }

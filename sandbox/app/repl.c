@@ -177,6 +177,15 @@ static void on_sigint(int sig) {
     g_interrupt = 1;
 }
 
+/* SIGHUP (the terminal closed) and SIGTERM: stop what runs, then leave as
+   `quit` does, so that an open clip or trace is finished, not deleted. */
+static volatile sig_atomic_t g_hangup;
+
+static void on_hangup(int sig) {
+    g_hangup = sig;
+    g_interrupt = 1;
+}
+
 /* The line readline has finished (NULL at end of input). */
 static char *g_line;
 static int g_line_ready, g_eof;
@@ -240,6 +249,13 @@ int amph_repl(amph_console *c, const char *prompt) {
     sa.sa_handler = on_sigint;
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, &old);
+    struct sigaction hup, old_hup, old_term;
+    memset(&hup, 0, sizeof hup);
+    hup.sa_handler = on_hangup;
+    sigemptyset(&hup.sa_mask);
+    g_hangup = 0;
+    sigaction(SIGHUP, &hup, &old_hup);
+    sigaction(SIGTERM, &hup, &old_term);
     rl_catch_signals = 0;
     g_interrupt = 0;
     amph_console_set_interrupt(c, &g_interrupt);
@@ -252,7 +268,8 @@ int amph_repl(amph_console *c, const char *prompt) {
         fd_set in;
         FD_ZERO(&in);
         FD_SET(fd, &in);
-        int r = select(fd + 1, &in, NULL, NULL, NULL);
+        int r = g_hangup ? -1 : select(fd + 1, &in, NULL, NULL, NULL);
+        if (g_hangup) break;
         if (r < 0 && errno == EINTR) {
             if (g_interrupt) { /* at the prompt: a fresh, empty line */
                 g_interrupt = 0;
@@ -278,13 +295,16 @@ int amph_repl(amph_console *c, const char *prompt) {
         run_line(c, line);
         free(line);
         g_interrupt = 0; /* an interrupt has stopped what it was meant for */
-        if (amph_console_quit_requested(c)) break;
+        if (amph_console_quit_requested(c) || g_hangup) break;
         rl_callback_handler_install(prompt, on_line);
     }
     rl_callback_handler_remove();
     amph_console_set_interrupt(c, NULL);
     amph_console_set_confirm(c, NULL, NULL);
     sigaction(SIGINT, &old, NULL);
+    sigaction(SIGHUP, &old_hup, NULL);
+    sigaction(SIGTERM, &old_term, NULL);
+    if (g_hangup) fprintf(stderr, "amphibox: %s: finishing what is open, as quit does\n", strsignal((int)g_hangup));
     if (hist) write_history(hist); /* best effort */
     free(hist);
     cands_clear();

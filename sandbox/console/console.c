@@ -11,7 +11,9 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "lexer.h"
 #include "trace_cmd.h"
@@ -183,6 +185,34 @@ int amph_console_output_path(amph_console *c, const char *path, char *buf, size_
     }
     if (mkdir(c->out_root, 0777) != 0 && errno != EEXIST)
         return amph_errf(err, "cannot make the output folder '%s': %s", c->out_root, strerror(errno));
+    /* and no symbolic link on the way, which would lead out of the root:
+       each component that exists is looked at itself (not followed) */
+    int dfd = open(c->out_root, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (dfd < 0) return amph_errf(err, "cannot open the output folder '%s': %s", c->out_root, strerror(errno));
+    for (const char *q = path; *q && dfd >= 0;) {
+        size_t n = strcspn(q, "/");
+        char comp[256];
+        if (n >= sizeof comp) {
+            close(dfd);
+            return amph_errf(err, "'%s': a part of the name is too long", path);
+        }
+        memcpy(comp, q, n), comp[n] = '\0';
+        q += n;
+        while (*q == '/') q++;
+        if (n == 0 || (n == 1 && comp[0] == '.')) continue;
+        struct stat st;
+        if (fstatat(dfd, comp, &st, AT_SYMLINK_NOFOLLOW) != 0) break; /* missing from here: made, or an error, later */
+        if (S_ISLNK(st.st_mode)) {
+            close(dfd);
+            return amph_errf(err, "'%s': '%s' is a symbolic link: files go under %s/ here, and links are not followed",
+                             path, comp, c->out_root);
+        }
+        if (!*q) break; /* the file itself: not a link */
+        int next = openat(dfd, comp, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+        close(dfd);
+        dfd = next;
+    }
+    if (dfd >= 0) close(dfd);
     if (snprintf(buf, cap, "%s/%s", c->out_root, path) >= (int)cap) return amph_errf(err, "the file name is too long");
     return 0;
 }

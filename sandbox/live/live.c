@@ -765,7 +765,7 @@ static void live_stop(amph_live *L) {
     L->running = 0;
 }
 
-static int live_start(amph_live *L, int port, const char *addr, const char *dir, amph_err *err) {
+static int live_start(amph_live *L, int port, const char *addr, const char *host, const char *dir, amph_err *err) {
     if (L->running) return amph_errf(err, "live mode is already running (live stop first)");
     amph_console *c = L->c;
     amph_film *film = amph_console_module_ctx(c, "film");
@@ -802,7 +802,7 @@ static int live_start(amph_live *L, int port, const char *addr, const char *dir,
     L->clients = 0;
     L->saved_progress = amph_console_progress(c, &L->saved_every);
     publish_state(L, NULL, 0.0);
-    if (live_http_start(&L->http, L, addr, port, err) != 0) {
+    if (live_http_start(&L->http, L, addr, host, port, err) != 0) {
         live_frames_stop(&L->frames);
         goto fail;
     }
@@ -825,8 +825,8 @@ static int live_start(amph_live *L, int port, const char *addr, const char *dir,
         goto fail;
     }
     L->running = 1;
-    const char *host = strcmp(addr, "0.0.0.0") ? addr : "127.0.0.1";
-    fprintf(amph_console_out(c), "live: http://%s:%d/?token=%s\n", host, live_http_port(L->http), L->token);
+    const char *shown = strcmp(addr, "0.0.0.0") ? addr : "127.0.0.1";
+    fprintf(amph_console_out(c), "live: http://%s:%d/?token=%s\n", shown, live_http_port(L->http), L->token);
     fflush(amph_console_out(c));
     return 0;
 fail:
@@ -846,7 +846,7 @@ static int cmd_live(amph_console *c, int argc, char **argv, amph_err *err) {
                               "thread)", sub);
     if (!strcmp(sub, "start")) {
         int port = 8000;
-        const char *addr = "127.0.0.1", *dir = "live-out";
+        const char *addr = "127.0.0.1", *dir = "live-out", *host = "";
         int i = 2;
         if (i < argc && strcmp(argv[i], "bind") && strcmp(argv[i], "dir")) {
             char *end;
@@ -857,16 +857,21 @@ static int cmd_live(amph_console *c, int argc, char **argv, amph_err *err) {
             i++;
         }
         for (; i < argc; i += 2) {
-            if (i + 1 >= argc) return amph_errf(err, "'%s' needs a value (live start [PORT] [bind ADDR] [dir DIR])", argv[i]);
+            if (i + 1 >= argc)
+                return amph_errf(err, "'%s' needs a value (live start [PORT] [bind ADDR] [host NAME] [dir DIR])", argv[i]);
             if (!strcmp(argv[i], "bind"))
                 addr = argv[i + 1];
+            else if (!strcmp(argv[i], "host"))
+                host = argv[i + 1];
             else if (!strcmp(argv[i], "dir"))
                 dir = argv[i + 1];
             else
-                return amph_errf(err, "unknown option '%s' (live start [PORT] [bind ADDR] [dir DIR])", argv[i]);
+                return amph_errf(err, "unknown option '%s' (live start [PORT] [bind ADDR] [host NAME] [dir DIR])", argv[i]);
         }
+        if (strlen(host) > 200 || strpbrk(host, " :/\\@"))
+            return amph_errf(err, "host: give a plain host name (no port), got '%s'", host);
         if (!dir[0]) return amph_errf(err, "dir: give a folder name");
-        return live_start(L, port, addr, dir, err);
+        return live_start(L, port, addr, host, dir, err);
     }
     if (argc != 2) return amph_errf(err, "'live %s' takes no more arguments", sub);
     if (!strcmp(sub, "stop")) {
@@ -921,8 +926,8 @@ static int cmd_pause(amph_console *c, int argc, char **argv, amph_err *err) {
 }
 
 static const amph_command k_live_cmds[] = {
-    {"live", "start [PORT] [bind ADDR] [dir DIR] | stop | status | wait",
-     "run the world in real time and serve a page that shows and steers it (see the user guide)", 1, 6, AMPH_ARG_NONE,
+    {"live", "start [PORT] [bind ADDR] [host NAME] [dir DIR] | stop | status | wait",
+     "run the world in real time and serve a page that shows and steers it (see the user guide)", 1, 8, AMPH_ARG_NONE,
      cmd_live, AMPH_CMD_CONSOLE},
     {"pause", "", "live mode: hold the world (commands still run; step N moves it)", 0, 0, AMPH_ARG_NONE, cmd_pause, AMPH_CMD_PAGE},
     {"resume", "", "live mode: let the world run again in real time", 0, 0, AMPH_ARG_NONE, cmd_pause, AMPH_CMD_PAGE},

@@ -5,6 +5,7 @@
 // its Host header (and in Origin, when it sends one); bodies are at most
 // 64 KiB; what the page asks of the world runs on the world's thread.
 #include <arpa/inet.h>
+#include <ifaddrs.h>
 #include <errno.h>
 #include <netinet/in.h>
 #include <stdint.h>
@@ -31,6 +32,9 @@ struct live_http {
     struct amph_live *L;
     int port;
     char addr[64];
+    char host[256];     ///< a name given with `live start ... host NAME` ("" none)
+    char ifaddrs[16][64]; ///< bound to 0.0.0.0: the machine's IPv4 addresses when it started
+    int nifaddrs;
     volatile int stopping;
 };
 
@@ -87,16 +91,23 @@ static int token_ok(const char *given, const char *want) {
     return diff == 0;
 }
 
-/* The Host header names this server: a loopback name, or the address it was
-   bound to (any host when bound to every address). */
+/* The Host header names this server, with its port: a loopback name, the
+   address it was bound to, a name given with `live start ... host NAME`,
+   or, bound to every address, one of the machine's own. Anything else (a
+   DNS name pointing here from another site, say) is refused: the token is
+   not the only guard. */
 static int host_ok(const live_http *H, const char *host) {
     if (!host) return 0;
-    char want[96];
-    const char *names[] = {"127.0.0.1", "localhost", "[::1]", H->addr};
-    if (!strcmp(H->addr, "0.0.0.0")) return strchr(host, ':') != NULL;
+    char want[320];
+    const char *names[] = {"127.0.0.1", "localhost", "[::1]", H->addr, H->host};
     for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
+        if (!names[i][0] || !strcmp(names[i], "0.0.0.0")) continue;
         snprintf(want, sizeof want, "%s:%d", names[i], H->port);
         if (!strcasecmp(host, want)) return 1;
+    }
+    for (int i = 0; i < H->nifaddrs; i++) {
+        snprintf(want, sizeof want, "%s:%d", H->ifaddrs[i], H->port);
+        if (!strcmp(host, want)) return 1;
     }
     return 0;
 }
@@ -105,7 +116,8 @@ static int host_ok(const live_http *H, const char *host) {
 static unsigned check(live_http *H, struct MHD_Connection *conn, const char **why) {
     const char *host = MHD_lookup_connection_value(conn, MHD_HEADER_KIND, "Host");
     if (!host_ok(H, host)) {
-        *why = "wrong Host header: this server answers to 127.0.0.1 or localhost with its port";
+        *why = "wrong Host header: this server answers to 127.0.0.1 or localhost with its port, the address it is "
+               "bound to, or a name given with live start ... host NAME";
         return MHD_HTTP_MISDIRECTED_REQUEST;
     }
     const char *origin = MHD_lookup_connection_value(conn, MHD_HEADER_KIND, "Origin");
@@ -321,7 +333,7 @@ static void completed(void *cls, struct MHD_Connection *conn, void **con_cls, en
     *con_cls = NULL;
 }
 
-int live_http_start(live_http **out, struct amph_live *L, const char *addr, int port, amph_err *err) {
+int live_http_start(live_http **out, struct amph_live *L, const char *addr, const char *host, int port, amph_err *err) {
     *out = NULL;
     struct sockaddr_in sa;
     memset(&sa, 0, sizeof sa);
@@ -334,6 +346,19 @@ int live_http_start(live_http **out, struct amph_live *L, const char *addr, int 
     if (!H) return amph_errf(err, "out of memory");
     H->L = L;
     snprintf(H->addr, sizeof H->addr, "%s", addr);
+    snprintf(H->host, sizeof H->host, "%s", host ? host : "");
+    if (!strcmp(addr, "0.0.0.0")) {
+        /* every address: the machine's own, as they are now */
+        struct ifaddrs *ifs = NULL;
+        if (getifaddrs(&ifs) == 0) {
+            for (struct ifaddrs *i = ifs; i && H->nifaddrs < 16; i = i->ifa_next)
+                if (i->ifa_addr && i->ifa_addr->sa_family == AF_INET &&
+                    inet_ntop(AF_INET, &((struct sockaddr_in *)i->ifa_addr)->sin_addr, H->ifaddrs[H->nifaddrs],
+                              sizeof H->ifaddrs[0]))
+                    H->nifaddrs++;
+            freeifaddrs(ifs);
+        }
+    }
     errno = 0;
     H->d = MHD_start_daemon(MHD_USE_THREAD_PER_CONNECTION | MHD_USE_INTERNAL_POLLING_THREAD | MHD_USE_ERROR_LOG,
                             (uint16_t)port, NULL, NULL, handler, H, MHD_OPTION_SOCK_ADDR, (struct sockaddr *)&sa,

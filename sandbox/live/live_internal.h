@@ -115,8 +115,11 @@ void live_clients_add(struct amph_live *L, int delta);
 
 typedef struct live_http live_http;
 
-/// Serves the page and its API on addr:port (port 0: a free one).
-int live_http_start(live_http **out, struct amph_live *L, const char *addr, int port, amph_err *err);
+/// Serves the page and its API on addr:port (port 0: a free one). Requests
+/// must name it in their Host header: a loopback name, the bound address,
+/// the name given (host, "" for none) or, bound to 0.0.0.0, an address of
+/// one of the machine's interfaces; each with the port.
+int live_http_start(live_http **out, struct amph_live *L, const char *addr, const char *host, int port, amph_err *err);
 /// The port it listens on.
 int live_http_port(const live_http *h);
 /// Stops serving (closes every connection) and frees h; NULL is accepted.

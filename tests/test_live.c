@@ -443,7 +443,14 @@ typedef struct slow_arg {
 
 static void *slow_one(void *p) {
     slow_arg *a = p;
-    a->status = request(a->sv, "POST", "/api/cmd", NULL, NULL, 1, "step 150000", NULL);
+    __atomic_store_n(&a->status, request(a->sv, "POST", "/api/cmd", NULL, NULL, 1, "step 150000", NULL), __ATOMIC_SEQ_CST);
+    return NULL;
+}
+
+static void *slowest_one(void *p) {
+    slow_arg *a = p;
+    __atomic_store_n(&a->status, request(a->sv, "POST", "/api/cmd", NULL, NULL, 1, "step 3000000", NULL),
+                     __ATOMIC_SEQ_CST);
     return NULL;
 }
 
@@ -453,32 +460,37 @@ AMPH_TEST(live, a_full_queue_refuses_the_repl_and_runs_nothing_beside_the_world)
        beside the world's */
     server sv;
     ENSURE(start(&sv) == 0);
+    /* the first command holds the world's thread for a few seconds (past
+       the page's usual cap), so that the others fill the queue behind it
+       however loaded the machine is */
+    ENSURE(amph_console_exec(sv.c, "set live.max_run 1e6; set motor.omega 0", "repl") == 0);
     enum { N = 36 };
     pthread_t th[N];
     slow_arg args[N];
     for (int i = 0; i < N; i++) {
         args[i].sv = &sv;
         args[i].status = 0;
-        ENSURE(pthread_create(&th[i], NULL, slow_one, &args[i]) == 0);
+        ENSURE(pthread_create(&th[i], NULL, i == 0 ? slowest_one : slow_one, &args[i]) == 0);
+        if (i == 0) nap(0.1); /* it runs first */
     }
-    /* until a page request is refused for a full queue, then the console */
+    /* until one of them is refused for a full queue (while the first still
+       holds the world's thread, nothing leaves the queue), then the console */
     int refused_repl = 0, full = 0;
-    for (int tries = 0; tries < 200 && !refused_repl; tries++) {
-        if (request(&sv, "POST", "/api/cmd", NULL, NULL, 1, "get motor.omega", NULL) != 429) {
-            nap(0.02);
-            continue;
-        }
-        full++;
+    for (int tries = 0; tries < 1000 && !full; tries++) {
+        for (int i = 1; i < N; i++) full += __atomic_load_n(&args[i].status, __ATOMIC_SEQ_CST) == 429;
+        if (!full) nap(0.01);
+    }
+    if (full && __atomic_load_n(&args[0].status, __ATOMIC_SEQ_CST) == 0) {
         fflush(sv.out);
         const size_t before = sv.outn;
         const int rc = amph_console_exec(sv.c, "echo typed-while-full", "repl");
         fflush(sv.out);
         const int printed = strstr(sv.outbuf + before, "typed-while-full") != NULL;
         refused_repl = rc != 0 && !printed;
-        if (!refused_repl) fprintf(stderr, "  the console's echo: rc %d, printed %d (a slot may have been free)\n", rc, printed);
+        if (!refused_repl) fprintf(stderr, "  the console's echo: rc %d, printed %d\n", rc, printed);
     }
     for (int i = 0; i < N; i++) pthread_join(th[i], NULL);
-    fprintf(stderr, "  queue seen full %d times; the console refused: %d\n", full, refused_repl);
+    fprintf(stderr, "  %d page commands refused for a full queue; the console refused: %d\n", full, refused_repl);
     ENSURE(full >= 1 && refused_repl);
     ENSURE(amph_console_exec(sv.c, "echo after", "repl") == 0);
     ENSURE(amph_console_exec(sv.c, "live stop", "repl") == 0);

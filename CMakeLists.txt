@@ -122,8 +122,17 @@ target_link_libraries(amph_studies PUBLIC amph_console amph_io PRIVATE PkgConfig
 # shaders in assets/shaders/ are embedded into a generated C file, so the
 # program draws from any working folder.
 if(AMPHIBOX_RENDER)
-  pkg_check_modules(AMPH_RENDER_DEPS REQUIRED IMPORTED_TARGET
-    egl glesv2 freetype2 libpng libavformat libavcodec libavutil libswscale)
+  pkg_check_modules(AMPH_RENDER_DEPS REQUIRED IMPORTED_TARGET egl glesv2 freetype2 libpng)
+  # FFmpeg's libraries: their headers at build time, the libraries loaded
+  # by video_mp4.c when the first clip is opened (dlopen, by the sonames
+  # below: libavformat 59.x is libavformat.so.59), so that a program that
+  # films nothing does not pay for loading them at every start
+  pkg_check_modules(AMPH_AV REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil libswscale)
+  foreach(lib avformat avcodec avutil swscale)
+    string(REGEX MATCH "^[0-9]+" major "${AMPH_AV_lib${lib}_VERSION}")
+    string(TOUPPER ${lib} LIB)
+    list(APPEND AMPH_AV_SONAMES "AMPH_SO_${LIB}=\"lib${lib}.so.${major}\"")
+  endforeach()
   set(AMPH_SHADER_DIR ${PROJECT_SOURCE_DIR}/assets/shaders)
   file(GLOB AMPH_SHADER_FILES CONFIGURE_DEPENDS ${AMPH_SHADER_DIR}/*.vert ${AMPH_SHADER_DIR}/*.frag)
   list(SORT AMPH_SHADER_FILES)
@@ -148,7 +157,10 @@ if(AMPHIBOX_RENDER)
   # the colour conversion's row loops vectorise at -O3 (see yuv420.c)
   set_source_files_properties(sandbox/render/yuv420.c PROPERTIES COMPILE_OPTIONS "-O3")
   target_compile_options(amph_render PRIVATE ${AMPH_WARNINGS})
-  target_link_libraries(amph_render PUBLIC amph_physics amph_io PkgConfig::AMPH_RENDER_DEPS Threads::Threads m)
+  target_link_libraries(amph_render PUBLIC amph_physics amph_io PkgConfig::AMPH_RENDER_DEPS Threads::Threads m
+    PRIVATE ${CMAKE_DL_LIBS})
+  target_include_directories(amph_render PRIVATE ${AMPH_AV_INCLUDE_DIRS})
+  set_source_files_properties(sandbox/render/video_mp4.c PROPERTIES COMPILE_DEFINITIONS "${AMPH_AV_SONAMES}")
 
   add_library(amph_film STATIC sandbox/render/film.c sandbox/render/film_commands.c sandbox/render/montage.c)
   target_compile_options(amph_film PRIVATE ${AMPH_WARNINGS})

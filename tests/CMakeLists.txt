@@ -133,7 +133,8 @@ endif()
 if(AMPHIBOX_RENDER)
   add_executable(amph_render_tests runner.c test_render.c test_film.c)
   target_compile_options(amph_render_tests PRIVATE ${AMPH_WARNINGS})
-  target_link_libraries(amph_render_tests PRIVATE amph_film)
+  # (the tests read clips back with libavformat themselves)
+  target_link_libraries(amph_render_tests PRIVATE amph_film PkgConfig::AMPH_AV)
   add_test(NAME render COMMAND amph_render_tests render.)
   add_test(NAME film COMMAND amph_render_tests film.)
   # One-time leaks inside Mesa/LLVM and x264 are suppressed; the project's own are not.
@@ -164,6 +165,6 @@ if(AMPHIBOX_RENDER)
 
   add_executable(amph_bench_render bench_render.c)
   target_compile_options(amph_bench_render PRIVATE ${AMPH_WARNINGS})
-  target_link_libraries(amph_bench_render PRIVATE amph_film)
+  target_link_libraries(amph_bench_render PRIVATE amph_film PkgConfig::AMPH_AV)
 endif()
 # ---- end of the renderer block ----------------------------------------------

@@ -158,6 +158,7 @@ AMPH_TEST(interrupt, sweep_stops_and_writes_nothing) {
     rmdir(dir);
 }
 
+#if AMPH_HAS_RENDER
 /* The clip of a session ended by sig while it is open: the program must
    exit 0 and leave clip.mp4 whole (an MP4's "ftyp" box first, more than a
    few frames' bytes) and no temporary. */
@@ -201,6 +202,7 @@ static void clip_survives(int *amph_failed_, int sig) {
     if (!ok) fprintf(stderr, "  signal %d: exit %d, clip %ld bytes, %d temporaries; err: %s\n", sig, rc, size, temps, err);
     ENSURE(ok);
 }
+#endif
 
 AMPH_TEST(interrupt, hangup_and_term_finish_an_open_clip_as_quit_does) {
     /* closing the terminal (SIGHUP) or a SIGTERM ends the session as quit

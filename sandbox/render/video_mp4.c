@@ -3,6 +3,7 @@
 // libavcodec, libavformat's mp4 muxer on an AVIOContext that calls an amph_sink.
 #include "video_mp4.h"
 
+#include <dlfcn.h>
 #include <errno.h>
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
@@ -42,6 +43,83 @@ struct amph_mp4 {
 static _Thread_local char t_av_msg[256];
 static pthread_once_t g_av_once = PTHREAD_ONCE_INIT;
 
+/* ---------------------------------------------------------------- libav, loaded on first use */
+
+// FFmpeg's libraries and what they pull in (x264, x265, gnutls, ...) take
+// about 65 ms of every start of the program, which most runs (a sweep, a
+// shard on a cluster node, a test) never need. So they are loaded when the
+// first clip is opened, by the sonames this build was compiled against
+// (AMPH_SO_*, from pkg-config), and called through this table.
+#define AMPH_AV_FUNCS(X) \
+    X(av_dict_free) \
+    X(av_dict_set) \
+    X(av_frame_alloc) \
+    X(av_frame_free) \
+    X(av_frame_get_buffer) \
+    X(av_frame_make_writable) \
+    X(av_free) \
+    X(av_freep) \
+    X(av_image_copy) \
+    X(av_interleaved_write_frame) \
+    X(av_log_set_callback) \
+    X(av_log_set_level) \
+    X(av_malloc) \
+    X(av_packet_alloc) \
+    X(av_packet_free) \
+    X(av_packet_rescale_ts) \
+    X(av_strerror) \
+    X(av_write_trailer) \
+    X(avcodec_alloc_context3) \
+    X(avcodec_find_encoder_by_name) \
+    X(avcodec_free_context) \
+    X(avcodec_open2) \
+    X(avcodec_parameters_from_context) \
+    X(avcodec_receive_packet) \
+    X(avcodec_send_frame) \
+    X(avformat_alloc_output_context2) \
+    X(avformat_free_context) \
+    X(avformat_new_stream) \
+    X(avformat_write_header) \
+    X(avio_alloc_context) \
+    X(avio_context_free) \
+    X(avio_flush) \
+    X(sws_freeContext) \
+    X(sws_getCoefficients) \
+    X(sws_getContext) \
+    X(sws_scale) \
+    X(sws_setColorspaceDetails) \
+
+static struct {
+#define AMPH_AV_SLOT(f) __typeof__(&f) f;
+    AMPH_AV_FUNCS(AMPH_AV_SLOT)
+#undef AMPH_AV_SLOT
+} g_av;
+static char g_av_error[600]; ///< why libav could not be loaded ("" when it is)
+#define AV(f) (g_av.f)
+
+/* Loads the four libraries and every function of the table; on failure
+   g_av_error says which and why. */
+static void av_load(void) {
+    static const char *const libs[] = {AMPH_SO_AVUTIL, AMPH_SO_SWSCALE, AMPH_SO_AVCODEC, AMPH_SO_AVFORMAT};
+    void *h[4];
+    for (int i = 0; i < 4; i++)
+        if (!(h[i] = dlopen(libs[i], RTLD_NOW | RTLD_LOCAL))) {
+            snprintf(g_av_error, sizeof g_av_error, "cannot load %s: %s", libs[i], dlerror());
+            return;
+        }
+    void *sym;
+#define AMPH_AV_FIND(f)                                                                              \
+    sym = NULL;                                                                                      \
+    for (int i = 0; i < 4 && !sym; i++) sym = dlsym(h[i], #f);                                       \
+    if (!sym) {                                                                                      \
+        snprintf(g_av_error, sizeof g_av_error, "FFmpeg's libraries (%s, ...) have no %s", libs[3], #f); \
+        return;                                                                                      \
+    }                                                                                                \
+    memcpy(&g_av.f, &sym, sizeof sym);
+    AMPH_AV_FUNCS(AMPH_AV_FIND)
+#undef AMPH_AV_FIND
+}
+
 static void on_av_log(void *avcl, int level, const char *fmt, va_list vl) {
     (void)avcl;
     if (level > AV_LOG_ERROR) return;
@@ -51,13 +129,15 @@ static void on_av_log(void *avcl, int level, const char *fmt, va_list vl) {
 }
 
 static void av_setup(void) {
-    av_log_set_level(AV_LOG_ERROR);
-    av_log_set_callback(on_av_log);
+    av_load();
+    if (g_av_error[0]) return;
+    AV(av_log_set_level)(AV_LOG_ERROR);
+    AV(av_log_set_callback)(on_av_log);
 }
 
 static int av_fail(amph_mp4 *v, amph_err *err, const char *what, int averr) {
     char e[AV_ERROR_MAX_STRING_SIZE] = "";
-    av_strerror(averr, e, sizeof e);
+    AV(av_strerror)(averr, e, sizeof e);
     if (v && v->io_why[0])
         amph_errf(err, "MP4: %s: %s", what, v->io_why);
     else if (t_av_msg[0])
@@ -128,15 +208,15 @@ amph_mp4_config amph_mp4_config_default(int width, int height, int fps) {
 
 static void release(amph_mp4 *v) {
     if (!v) return;
-    sws_freeContext(v->sws);
-    av_frame_free(&v->frame);
-    av_packet_free(&v->pkt);
-    avcodec_free_context(&v->cc);
+    AV(sws_freeContext)(v->sws);
+    AV(av_frame_free)(&v->frame);
+    AV(av_packet_free)(&v->pkt);
+    AV(avcodec_free_context)(&v->cc);
     if (v->pb) {
-        av_freep(&v->pb->buffer);
-        avio_context_free(&v->pb);
+        AV(av_freep)(&v->pb->buffer);
+        AV(avio_context_free)(&v->pb);
     }
-    avformat_free_context(v->oc);
+    AV(avformat_free_context)(v->oc);
     free(v);
 }
 
@@ -161,6 +241,10 @@ int amph_mp4_open_sink(amph_mp4 **out, amph_sink sink, const amph_mp4_config *cf
     *out = NULL;
     pthread_once(&g_av_once, av_setup);
     t_av_msg[0] = '\0';
+    if (g_av_error[0]) {
+        if (sink.finish) sink.finish(sink.ctx, 0, NULL);
+        return amph_errf(err, "MP4: %s", g_av_error);
+    }
     if (check_config(cfg, err) || !sink.write || !sink.seek) {
         if (sink.write && !sink.seek) amph_errf(err, "MP4: the output cannot seek (the mp4 index is written last)");
         if (!sink.write) amph_errf(err, "MP4: no output");
@@ -176,28 +260,28 @@ int amph_mp4_open_sink(amph_mp4 **out, amph_sink sink, const amph_mp4_config *cf
     v->sink = sink;
     const amph_mp4_config *c = &v->cfg;
     int r;
-    const AVCodec *codec = avcodec_find_encoder_by_name("libx264");
+    const AVCodec *codec = AV(avcodec_find_encoder_by_name)("libx264");
     if (!codec) {
         fail(v, err, "libavcodec has no libx264 encoder (Debian's libavcodec59 links libx264)");
         goto failed;
     }
-    if ((r = avformat_alloc_output_context2(&v->oc, NULL, "mp4", NULL)) < 0) {
+    if ((r = AV(avformat_alloc_output_context2)(&v->oc, NULL, "mp4", NULL)) < 0) {
         av_fail(v, err, "no mp4 muxer", r);
         goto failed;
     }
-    uint8_t *buf = av_malloc(IO_BUFFER_SIZE);
-    if (buf) v->pb = avio_alloc_context(buf, IO_BUFFER_SIZE, 1, v, NULL, io_write, io_seek);
+    uint8_t *buf = AV(av_malloc)(IO_BUFFER_SIZE);
+    if (buf) v->pb = AV(avio_alloc_context)(buf, IO_BUFFER_SIZE, 1, v, NULL, io_write, io_seek);
     if (!v->pb) {
-        av_free(buf);
+        AV(av_free)(buf);
         fail(v, err, "out of memory");
         goto failed;
     }
     v->oc->pb = v->pb;
     v->oc->flags |= AVFMT_FLAG_CUSTOM_IO;
-    v->st = avformat_new_stream(v->oc, NULL);
-    v->cc = avcodec_alloc_context3(codec);
-    v->frame = av_frame_alloc();
-    v->pkt = av_packet_alloc();
+    v->st = AV(avformat_new_stream)(v->oc, NULL);
+    v->cc = AV(avcodec_alloc_context3)(codec);
+    v->frame = AV(av_frame_alloc)();
+    v->pkt = AV(av_packet_alloc)();
     if (!v->st || !v->cc || !v->frame || !v->pkt) {
         fail(v, err, "out of memory");
         goto failed;
@@ -219,21 +303,21 @@ int amph_mp4_open_sink(amph_mp4 **out, amph_sink sink, const amph_mp4_config *cf
     AVDictionary *opts = NULL;
     char crf[16];
     snprintf(crf, sizeof crf, "%d", c->crf);
-    av_dict_set(&opts, "preset", c->preset, 0);
-    av_dict_set(&opts, "crf", crf, 0);
-    r = avcodec_open2(cc, codec, &opts);
-    av_dict_free(&opts);
+    AV(av_dict_set)(&opts, "preset", c->preset, 0);
+    AV(av_dict_set)(&opts, "crf", crf, 0);
+    r = AV(avcodec_open2)(cc, codec, &opts);
+    AV(av_dict_free)(&opts);
     if (r < 0) {
         av_fail(v, err, "opening libx264 (preset, crf, size)", r);
         goto failed;
     }
-    if ((r = avcodec_parameters_from_context(v->st->codecpar, cc)) < 0) {
+    if ((r = AV(avcodec_parameters_from_context)(v->st->codecpar, cc)) < 0) {
         av_fail(v, err, "stream parameters", r);
         goto failed;
     }
     v->st->time_base = cc->time_base;
     v->st->avg_frame_rate = cc->framerate;
-    if ((r = avformat_write_header(v->oc, NULL)) < 0) {
+    if ((r = AV(avformat_write_header)(v->oc, NULL)) < 0) {
         av_fail(v, err, "writing the mp4 header", r);
         goto failed;
     }
@@ -241,19 +325,19 @@ int amph_mp4_open_sink(amph_mp4 **out, amph_sink sink, const amph_mp4_config *cf
     v->frame->format = AV_PIX_FMT_YUV420P;
     v->frame->width = c->width;
     v->frame->height = c->height;
-    if ((r = av_frame_get_buffer(v->frame, 0)) < 0) {
+    if ((r = AV(av_frame_get_buffer)(v->frame, 0)) < 0) {
         av_fail(v, err, "frame buffer", r);
         goto failed;
     }
-    v->sws = sws_getContext(c->width, c->height, AV_PIX_FMT_RGBA, c->width, c->height, AV_PIX_FMT_YUV420P,
+    v->sws = AV(sws_getContext)(c->width, c->height, AV_PIX_FMT_RGBA, c->width, c->height, AV_PIX_FMT_YUV420P,
                             SWS_BILINEAR, NULL, NULL, NULL);
     if (!v->sws) {
         fail(v, err, "libswscale cannot convert RGBA to yuv420p");
         goto failed;
     }
     // RGB in full range -> BT.709 YUV in limited (video) range, as tagged above.
-    const int *bt709 = sws_getCoefficients(SWS_CS_ITU709);
-    sws_setColorspaceDetails(v->sws, bt709, 1, bt709, 0, 0, 1 << 16, 1 << 16);
+    const int *bt709 = AV(sws_getCoefficients)(SWS_CS_ITU709);
+    AV(sws_setColorspaceDetails)(v->sws, bt709, 1, bt709, 0, 0, 1 << 16, 1 << 16);
     *out = v;
     return 0;
 failed:
@@ -281,15 +365,15 @@ int amph_mp4_open(amph_mp4 **out, const char *path, int width, int height, int f
 
 // Sends frame (NULL: flush) and writes every packet the encoder gives back.
 static int encode(amph_mp4 *v, AVFrame *frame, amph_err *err) {
-    int r = avcodec_send_frame(v->cc, frame);
+    int r = AV(avcodec_send_frame)(v->cc, frame);
     if (r < 0) return av_fail(v, err, "encoding a frame", r);
     for (;;) {
-        r = avcodec_receive_packet(v->cc, v->pkt);
+        r = AV(avcodec_receive_packet)(v->cc, v->pkt);
         if (r == AVERROR(EAGAIN) || r == AVERROR_EOF) break;
         if (r < 0) return av_fail(v, err, "encoding a frame", r);
-        av_packet_rescale_ts(v->pkt, v->cc->time_base, v->st->time_base);
+        AV(av_packet_rescale_ts)(v->pkt, v->cc->time_base, v->st->time_base);
         v->pkt->stream_index = v->st->index;
-        r = av_interleaved_write_frame(v->oc, v->pkt); // takes the packet's data
+        r = AV(av_interleaved_write_frame)(v->oc, v->pkt); // takes the packet's data
         if (r < 0) return av_fail(v, err, "writing a packet", r);
     }
     if (v->pb->error < 0) return av_fail(v, err, "writing", v->pb->error);
@@ -306,14 +390,14 @@ int amph_yuv_frame_alloc(amph_yuv_frame *f, int width, int height, amph_err *err
     f->stride[0] = width;
     f->stride[1] = f->stride[2] = width / 2;
     size_t ysz = (size_t)f->stride[0] * (size_t)height, csz = (size_t)f->stride[1] * (size_t)(height / 2);
-    uint8_t *p = av_malloc(ysz + 2 * csz);
+    uint8_t *p = AV(av_malloc)(ysz + 2 * csz);
     if (!p) return amph_errf(err, "yuv420p picture %dx%d: out of memory", width, height);
     f->plane[0] = p, f->plane[1] = p + ysz, f->plane[2] = p + ysz + csz;
     return 0;
 }
 
 void amph_yuv_frame_free(amph_yuv_frame *f) {
-    av_free(f->plane[0]);
+    AV(av_free)(f->plane[0]);
     memset(f, 0, sizeof *f);
 }
 
@@ -327,7 +411,7 @@ int amph_mp4_convert(amph_mp4 *v, const uint8_t *rgba, size_t stride, amph_yuv_f
     const int src_stride[4] = {(int)stride, 0, 0, 0};
     uint8_t *dst[4] = {f->plane[0], f->plane[1], f->plane[2], NULL};
     int dst_stride[4] = {f->stride[0], f->stride[1], f->stride[2], 0};
-    sws_scale(v->sws, src, src_stride, 0, v->cfg.height, dst, dst_stride);
+    AV(sws_scale)(v->sws, src, src_stride, 0, v->cfg.height, dst, dst_stride);
     return 0;
 }
 
@@ -335,11 +419,11 @@ int amph_mp4_push_yuv(amph_mp4 *v, const amph_yuv_frame *f, amph_err *err) {
     if (v->failed) return amph_errf(err, "%s", v->first.msg);
     if (f->width != v->cfg.width || f->height != v->cfg.height)
         return fail(v, err, "picture size differs from the clip's");
-    int r = av_frame_make_writable(v->frame);
+    int r = AV(av_frame_make_writable)(v->frame);
     if (r < 0) return av_fail(v, err, "frame buffer", r);
     const uint8_t *src[4] = {f->plane[0], f->plane[1], f->plane[2], NULL};
     const int src_stride[4] = {f->stride[0], f->stride[1], f->stride[2], 0};
-    av_image_copy(v->frame->data, v->frame->linesize, src, src_stride, AV_PIX_FMT_YUV420P, f->width, f->height);
+    AV(av_image_copy)(v->frame->data, v->frame->linesize, src, src_stride, AV_PIX_FMT_YUV420P, f->width, f->height);
     v->frame->pts = v->frames;
     if (encode(v, v->frame, err)) return -1;
     v->frames++;
@@ -350,7 +434,7 @@ int amph_mp4_push_rgba(amph_mp4 *v, const uint8_t *rgba, size_t stride, amph_err
     if (v->failed) return amph_errf(err, "%s", v->first.msg);
     if (stride < (size_t)v->cfg.width * 4 || stride > (size_t)INT32_MAX)
         return fail(v, err, "frame stride is below 4 * width or too large");
-    int r = av_frame_make_writable(v->frame);
+    int r = AV(av_frame_make_writable)(v->frame);
     if (r < 0) return av_fail(v, err, "frame buffer", r);
     amph_rgba_to_yuv420(rgba, stride, v->cfg.width, v->cfg.height, v->frame->data, v->frame->linesize);
     v->frame->pts = v->frames;
@@ -365,10 +449,10 @@ int amph_mp4_close(amph_mp4 *v, amph_err *err) {
     amph_err e = {{0}};
     if (!v->failed) encode(v, NULL, &e);
     if (!v->failed) {
-        int r = av_write_trailer(v->oc);
+        int r = AV(av_write_trailer)(v->oc);
         if (r < 0) av_fail(v, &e, "writing the mp4 index", r);
         else {
-            avio_flush(v->pb);
+            AV(avio_flush)(v->pb);
             if (v->pb->error < 0) av_fail(v, &e, "writing", v->pb->error);
         }
     }
@@ -393,5 +477,5 @@ int64_t amph_mp4_frames(const amph_mp4 *v) { return v->frames; }
 
 void amph_mp4_set_comment(amph_mp4 *v, const char *text) {
     /* the mp4 muxer writes the metadata into the index, at the end */
-    if (v && v->oc) av_dict_set(&v->oc->metadata, "comment", text && text[0] ? text : NULL, 0);
+    if (v && v->oc) AV(av_dict_set)(&v->oc->metadata, "comment", text && text[0] ? text : NULL, 0);
 }

@@ -1070,6 +1070,25 @@ static const char *metric(const char *out, const char *name, const char *unit, c
     return found;
 }
 
+AMPH_TEST(docs, readme_figure9_sentence_is_the_guide_s) {
+    /* the README's tour quotes the guide's sentence on the Figure 9 peak
+       (which docs.figure9_paragraph_is_the_demo_csv checks against the
+       run): word for word, so that it cannot go stale on its own */
+    ENSURE(use_doc("assets/docs/guide.md") == 0);
+    char *guide = squeeze(g_doc->text);
+    ENSURE(use_doc("README.md") == 0);
+    char *readme_text = squeeze(g_doc->text);
+    const char *a = strstr(guide, "The speed peaks at "), *b = a ? strstr(a, " frequencies") : NULL;
+    ENSURE(a && b);
+    char sentence[512];
+    snprintf(sentence, sizeof sentence, "%.*s", (int)(b - a) + 12, a);
+    const int same = strstr(readme_text, sentence) != NULL;
+    if (!same) fprintf(stderr, "  README.md does not say, as the guide does: \"%s\"\n", sentence);
+    free(guide);
+    free(readme_text);
+    ENSURE(same);
+}
+
 AMPH_TEST(docs, drive_table_is_the_runs) {
     ENSURE(use_doc("assets/docs/guide.md") == 0);
     /* each row of the "Why it moves" table, run as the README's command does

@@ -228,15 +228,29 @@ AMPH_TEST(live, refuses_what_it_must_and_keeps_running) {
     stop(&sv);
 }
 
-typedef struct flood_arg {
+/* One page command sent on a thread of its own; its HTTP status is stored
+   atomically, so that the test's thread may look at it before the join. */
+typedef struct page_cmd_arg {
     const server *sv;
+    const char *cmd;
     int status;
-} flood_arg;
+} page_cmd_arg;
 
-static void *flood_one(void *p) {
-    flood_arg *a = p;
-    a->status = request(a->sv, "POST", "/api/cmd", NULL, NULL, 1, "step 30000", NULL);
+static void *page_cmd_one(void *p) {
+    page_cmd_arg *a = p;
+    __atomic_store_n(&a->status, request(a->sv, "POST", "/api/cmd", NULL, NULL, 1, a->cmd, NULL), __ATOMIC_SEQ_CST);
     return NULL;
+}
+
+/* Starts n threads, each sending cmd (the first: first, when not NULL). */
+static int page_cmds_start(const server *sv, pthread_t *th, page_cmd_arg *args, int n, const char *first,
+                           const char *cmd) {
+    for (int i = 0; i < n; i++) {
+        args[i] = (page_cmd_arg){sv, i == 0 && first ? first : cmd, 0};
+        if (pthread_create(&th[i], NULL, page_cmd_one, &args[i]) != 0) return -1;
+        if (i == 0 && first) nap(0.1); /* it runs first */
+    }
+    return 0;
 }
 
 AMPH_TEST(live, a_flood_of_commands_is_refused_in_part) {
@@ -247,12 +261,8 @@ AMPH_TEST(live, a_flood_of_commands_is_refused_in_part) {
     ENSURE(start(&sv) == 0);
     enum { N = 38 };
     pthread_t th[N];
-    flood_arg args[N];
-    for (int i = 0; i < N; i++) {
-        args[i].sv = &sv;
-        args[i].status = 0;
-        ENSURE(pthread_create(&th[i], NULL, flood_one, &args[i]) == 0);
-    }
+    page_cmd_arg args[N];
+    ENSURE(page_cmds_start(&sv, th, args, N, NULL, "step 30000") == 0);
     int ok = 0, refused = 0, late = 0;
     for (int i = 0; i < N; i++) {
         pthread_join(th[i], NULL);
@@ -436,24 +446,6 @@ AMPH_TEST(live, a_page_command_that_would_ask_is_refused_at_once) {
     stop(&sv);
 }
 
-typedef struct slow_arg {
-    const server *sv;
-    int status;
-} slow_arg;
-
-static void *slow_one(void *p) {
-    slow_arg *a = p;
-    __atomic_store_n(&a->status, request(a->sv, "POST", "/api/cmd", NULL, NULL, 1, "step 150000", NULL), __ATOMIC_SEQ_CST);
-    return NULL;
-}
-
-static void *slowest_one(void *p) {
-    slow_arg *a = p;
-    __atomic_store_n(&a->status, request(a->sv, "POST", "/api/cmd", NULL, NULL, 1, "step 3000000", NULL),
-                     __ATOMIC_SEQ_CST);
-    return NULL;
-}
-
 AMPH_TEST(live, a_full_queue_refuses_the_repl_and_runs_nothing_beside_the_world) {
     /* with the world's queue full of slow page commands, a command typed at
        the console is refused with a message, not run on its own thread
@@ -466,13 +458,8 @@ AMPH_TEST(live, a_full_queue_refuses_the_repl_and_runs_nothing_beside_the_world)
     ENSURE(amph_console_exec(sv.c, "set live.max_run 1e6; set motor.omega 0", "repl") == 0);
     enum { N = 36 };
     pthread_t th[N];
-    slow_arg args[N];
-    for (int i = 0; i < N; i++) {
-        args[i].sv = &sv;
-        args[i].status = 0;
-        ENSURE(pthread_create(&th[i], NULL, i == 0 ? slowest_one : slow_one, &args[i]) == 0);
-        if (i == 0) nap(0.1); /* it runs first */
-    }
+    page_cmd_arg args[N];
+    ENSURE(page_cmds_start(&sv, th, args, N, "step 3000000", "step 150000") == 0);
     /* until one of them is refused for a full queue (while the first still
        holds the world's thread, nothing leaves the queue), then the console */
     int refused_repl = 0, full = 0;

@@ -22,6 +22,7 @@
 #include "app.h"
 #include "console.h"
 #include "ensure.h"
+#include "http_test.h"
 
 typedef struct server {
     amph_console *c;
@@ -62,63 +63,10 @@ static void stop(server *sv) {
     free(sv->outbuf);
 }
 
-/* Sends raw bytes; returns the whole answer (malloc'd) or NULL. */
-static char *raw(int port, const char *req, size_t reqlen, size_t *got) {
-    int fd = socket(AF_INET, SOCK_STREAM, 0);
-    struct sockaddr_in sa = {0};
-    sa.sin_family = AF_INET;
-    sa.sin_port = htons((uint16_t)port);
-    sa.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    if (fd < 0 || connect(fd, (struct sockaddr *)&sa, sizeof sa) != 0) {
-        if (fd >= 0) close(fd);
-        return NULL;
-    }
-    struct timeval tv = {60, 0}; /* past the server's 30 s wait for a command */
-    setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
-    size_t off = 0;
-    while (off < reqlen) {
-        ssize_t n = send(fd, req + off, reqlen - off, MSG_NOSIGNAL);
-        if (n <= 0) break;
-        off += (size_t)n;
-    }
-    shutdown(fd, SHUT_WR);
-    size_t cap = 1 << 16, n = 0;
-    char *buf = malloc(cap);
-    for (;;) {
-        if (n + 1 >= cap) buf = realloc(buf, cap *= 2);
-        ssize_t k = recv(fd, buf + n, cap - 1 - n, 0);
-        if (k <= 0) break;
-        n += (size_t)k;
-    }
-    buf[n] = '\0';
-    close(fd);
-    if (got) *got = n;
-    return buf;
-}
-
 /* One request; the status, and the body into *body (malloc'd, may be NULL). */
 static int request(const server *sv, const char *method, const char *path, const char *host, const char *origin,
                    int with_token, const char *body, char **answer) {
-    char req[1 << 17];
-    char hostbuf[64];
-    if (!host) {
-        snprintf(hostbuf, sizeof hostbuf, "127.0.0.1:%d", sv->port);
-        host = hostbuf;
-    }
-    const size_t blen = body ? strlen(body) : 0;
-    int w = snprintf(req, sizeof req, "%s %s%s%s HTTP/1.1\r\nHost: %s\r\n%s%s%sConnection: close\r\nContent-Length: %zu\r\n\r\n%s",
-                     method, path, with_token ? (strchr(path, '?') ? "&token=" : "?token=") : "",
-                     with_token ? sv->token : "", host, origin ? "Origin: " : "", origin ? origin : "", origin ? "\r\n" : "",
-                     blen, body ? body : "");
-    char *r = raw(sv->port, req, (size_t)w, NULL);
-    int status = -1;
-    if (r) sscanf(r, "HTTP/1.%*d %d", &status);
-    if (answer) {
-        char *b = r ? strstr(r, "\r\n\r\n") : NULL;
-        *answer = b ? strdup(b + 4) : NULL;
-    }
-    free(r);
-    return status;
+    return http_request(sv->port, with_token ? sv->token : NULL, method, path, host, origin, body, answer);
 }
 
 static double sim_time(const server *sv) {
@@ -192,7 +140,7 @@ AMPH_TEST(live, refuses_what_it_must_and_keeps_running) {
     ENSURE(request(&sv, "POST", "/api/cmd", NULL, NULL, 1, big, NULL) == 413);
     free(big);
     size_t n;
-    char *junk = raw(sv.port, "\x01\x02 garbage\r\n\r\n", 14, &n);
+    char *junk = http_raw(sv.port, "\x01\x02 garbage\r\n\r\n", 14, &n);
     ENSURE(junk == NULL || strncmp(junk, "HTTP/1.1 200", 12) != 0);
     free(junk);
     /* a client that reads half a frame and leaves */
@@ -626,3 +574,217 @@ AMPH_TEST(live, page_files_never_leave_the_live_folder_through_a_link) {
     snprintf(rm, sizeof rm, "rm -rf '%s'", top);
     ENSURE(system(rm) == 0);
 }
+
+/* A command sent from the page on a thread of its own, with its answer and
+   when it came. */
+typedef struct page_job {
+    int port;
+    const char *token, *cmd;
+    int status;
+    char *body;
+    double done_at;
+} page_job;
+
+static void *page_job_main(void *p) {
+    page_job *a = p;
+    a->status = http_request(a->port, a->token, "POST", "/api/cmd", NULL, NULL, a->cmd, &a->body);
+    a->done_at = amph_clock_seconds();
+    return NULL;
+}
+
+typedef struct repl_job {
+    amph_console *c;
+    const char *cmd;
+    int rc;
+    double done_at;
+} repl_job;
+
+static void *repl_job_main(void *p) {
+    repl_job *a = p;
+    a->rc = amph_console_exec(a->c, a->cmd, "repl");
+    a->done_at = amph_clock_seconds();
+    return NULL;
+}
+
+/* The state's "job" field holds want (NULL: is empty). */
+static int job_is(const server *sv, const char *want, const char *from) {
+    char *b = NULL;
+    int ok = request(sv, "GET", "/api/state", NULL, NULL, 1, NULL, &b) == 200 && b;
+    if (ok && want) {
+        char f[64];
+        snprintf(f, sizeof f, "\"job_from\":\"%s\"", from);
+        ok = strstr(b, want) && strstr(b, f);
+    } else if (ok) {
+        ok = strstr(b, "\"job\":\"\"") != NULL;
+    }
+    if (!ok) fprintf(stderr, "  state: %s\n", b ? b : "(none)");
+    free(b);
+    return ok;
+}
+
+/* 50,000 simulated seconds at ω = 0: about half a minute of stepping, far
+   longer than any test waits */
+#define LONG_RUN "set motor.omega 0; run 50000"
+
+AMPH_TEST(live, the_page_s_stop_ends_whatever_the_world_runs) {
+    /* the page's Stop (POST /api/stop) ends the command the world runs now,
+       from the page or from the console, at its next step; the page that
+       sent it gets its answer with the error line; the world goes on; with
+       nothing running, Stop says so and stops nothing. Ctrl-C's handler
+       calls amph_console_request_stop, which ends a page's command too. */
+    server sv;
+    ENSURE(start(&sv) == 0);
+    ENSURE(amph_console_exec(sv.c, "set live.max_run 100000", "repl") == 0);
+    char *b = NULL;
+    ENSURE(request(&sv, "POST", "/api/stop", NULL, NULL, 1, "", &b) == 200);
+    ENSURE(answer_says(b, "\"stopped\":false"));
+    free(b);
+    ENSURE(job_is(&sv, NULL, NULL));
+    /* a page's run, stopped from the page */
+    page_job pj = {sv.port, sv.token, LONG_RUN, 0, NULL, 0.0};
+    pthread_t th;
+    ENSURE(pthread_create(&th, NULL, page_job_main, &pj) == 0);
+    nap(0.5);
+    ENSURE(job_is(&sv, "run 50000", "page"));
+    b = NULL;
+    ENSURE(request(&sv, "POST", "/api/stop", NULL, NULL, 1, "", &b) == 200);
+    const double stopped_at = amph_clock_seconds();
+    ENSURE(answer_says(b, "\"stopped\":true") && answer_says(b, "run 50000"));
+    free(b);
+    pthread_join(th, NULL);
+    if (!answer_says(pj.body, "interrupted at t")) fprintf(stderr, "  page: %d %s\n", pj.status, pj.body);
+    ENSURE(pj.status == 200 && answer_says(pj.body, "\"ok\":false") && answer_says(pj.body, "interrupted at t"));
+    ENSURE(pj.done_at - stopped_at < 5.0);
+    free(pj.body);
+    ENSURE(job_is(&sv, NULL, NULL));
+    const double t1 = sim_time(&sv);
+    nap(0.3);
+    ENSURE(sim_time(&sv) > t1); /* the world goes on in real time */
+    /* a console's run, stopped from the page */
+    repl_job rj = {sv.c, "run 50000", 0, 0.0};
+    ENSURE(pthread_create(&th, NULL, repl_job_main, &rj) == 0);
+    nap(0.5);
+    ENSURE(job_is(&sv, "run 50000", "repl"));
+    b = NULL;
+    ENSURE(request(&sv, "POST", "/api/stop", NULL, NULL, 1, "", &b) == 200 && answer_says(b, "\"stopped\":true"));
+    free(b);
+    const double stopped2 = amph_clock_seconds();
+    pthread_join(th, NULL);
+    ENSURE(rj.rc != 0 && rj.done_at - stopped2 < 5.0);
+    /* a page's run, stopped as Ctrl-C at the console stops it */
+    page_job pj2 = {sv.port, sv.token, LONG_RUN, 0, NULL, 0.0};
+    ENSURE(pthread_create(&th, NULL, page_job_main, &pj2) == 0);
+    nap(0.5);
+    ENSURE(amph_console_request_stop(sv.c) == 1);
+    const double stopped3 = amph_clock_seconds();
+    pthread_join(th, NULL);
+    ENSURE(answer_says(pj2.body, "interrupted at t") && pj2.done_at - stopped3 < 5.0);
+    free(pj2.body);
+    /* the next command is not stopped by the last one's stop */
+    b = NULL;
+    ENSURE(request(&sv, "POST", "/api/cmd", NULL, NULL, 1, "run 0.5; echo after", &b) == 200);
+    ENSURE(answer_says(b, "\"ok\":true") && answer_says(b, "after"));
+    free(b);
+    ENSURE(amph_console_exec(sv.c, "live stop", "repl") == 0);
+    stop(&sv);
+}
+
+#ifdef AMPH_BINARY
+#include <signal.h>
+#include <sys/wait.h>
+
+/* Text the program has written to f so far (static buffer). */
+static const char *file_text(FILE *f) {
+    static char buf[1 << 16];
+    ssize_t n = pread(fileno(f), buf, sizeof buf - 1, 0);
+    buf[n > 0 ? n : 0] = '\0';
+    return buf;
+}
+
+static int wait_text(FILE *f, const char *want, double seconds) {
+    for (double t = 0.0; t < seconds; t += 0.02) {
+        if (strstr(file_text(f), want)) return 1;
+        nap(0.02);
+    }
+    return 0;
+}
+
+AMPH_TEST(live, ctrl_c_at_the_repl_stops_a_page_command_and_live_wait_goes_on) {
+    /* the real program, its console reading a pipe: in `live wait`, SIGINT
+       (Ctrl-C) stops the page's run and the page is told; the page's own
+       Stop never ends the wait; a Ctrl-C with nothing running ends it, and
+       the console goes on */
+    signal(SIGPIPE, SIG_IGN);
+    int p[2];
+    ENSURE(pipe(p) == 0);
+    FILE *out = tmpfile(), *errf = tmpfile();
+    ENSURE(out && errf);
+    char home[] = "/tmp/amph_live_repl_XXXXXX";
+    ENSURE(mkdtemp(home) != NULL);
+    pid_t pid = fork();
+    ENSURE(pid >= 0);
+    if (pid == 0) {
+        dup2(p[0], 0);
+        dup2(fileno(out), 1);
+        dup2(fileno(errf), 2);
+        close(p[0]);
+        close(p[1]);
+        if (chdir(home) != 0) _exit(126);
+        setenv("HOME", home, 1);
+        execl(AMPH_BINARY, "amphibox", "-i", (char *)NULL);
+        _exit(127);
+    }
+    close(p[0]);
+    const char *start = "set live.max_run 100000\nlive start 0\nlive wait\n";
+    ENSURE(write(p[1], start, strlen(start)) == (ssize_t)strlen(start));
+    ENSURE(wait_text(out, "live: http://127.0.0.1:", 30.0));
+    int port = 0;
+    char token[64] = "";
+    ENSURE(sscanf(strstr(file_text(out), "http://127.0.0.1:"), "http://127.0.0.1:%d/?token=%63s", &port, token) == 2);
+    nap(0.3); /* live wait is waiting */
+    /* Ctrl-C stops the page's run; the wait goes on */
+    page_job pj = {port, token, LONG_RUN, 0, NULL, 0.0};
+    pthread_t th;
+    ENSURE(pthread_create(&th, NULL, page_job_main, &pj) == 0);
+    nap(0.8);
+    ENSURE(kill(pid, SIGINT) == 0);
+    const double sent = amph_clock_seconds();
+    pthread_join(th, NULL);
+    if (!answer_says(pj.body, "interrupted at t")) fprintf(stderr, "  page: %d %s\n", pj.status, pj.body);
+    ENSURE(answer_says(pj.body, "interrupted at t") && pj.done_at - sent < 5.0);
+    free(pj.body);
+    char *b = NULL;
+    ENSURE(http_request(port, token, "GET", "/api/state", NULL, NULL, NULL, &b) == 200);
+    free(b);
+    /* the page's Stop ends the page's run, never the wait */
+    page_job pj2 = {port, token, LONG_RUN, 0, NULL, 0.0};
+    ENSURE(pthread_create(&th, NULL, page_job_main, &pj2) == 0);
+    nap(0.8);
+    b = NULL;
+    ENSURE(http_request(port, token, "POST", "/api/stop", NULL, NULL, "", &b) == 200 && answer_says(b, "\"stopped\":true"));
+    free(b);
+    pthread_join(th, NULL);
+    ENSURE(answer_says(pj2.body, "interrupted at t"));
+    free(pj2.body);
+    nap(0.3);
+    b = NULL;
+    ENSURE(http_request(port, token, "GET", "/api/state", NULL, NULL, NULL, &b) == 200);
+    free(b);
+    /* with nothing running, Ctrl-C ends the wait and live mode; the console goes on */
+    ENSURE(kill(pid, SIGINT) == 0);
+    ENSURE(wait_text(out, "live: stopped", 10.0));
+    const char *more = "echo still-here\n";
+    ENSURE(write(p[1], more, strlen(more)) == (ssize_t)strlen(more));
+    ENSURE(wait_text(out, "still-here", 10.0));
+    close(p[1]);
+    int status = 0;
+    ENSURE(waitpid(pid, &status, 0) == pid);
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) fprintf(stderr, "  stderr: %s\n", file_text(errf));
+    ENSURE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    fclose(out);
+    fclose(errf);
+    char rm[128];
+    snprintf(rm, sizeof rm, "rm -rf '%s'", home);
+    ENSURE(system(rm) == 0);
+}
+#endif

@@ -168,13 +168,20 @@ static char *history_path(void) {
     return p;
 }
 
-/* Ctrl-C: set by the signal handler, read by the console between steps and
-   by the loop below at the prompt. */
+/* Ctrl-C: stops the text running on the console, on whatever thread (in
+   live mode, a command from the page too); at the prompt the loop below
+   also drops the line being typed. */
 static volatile sig_atomic_t g_interrupt;
+static volatile sig_atomic_t g_stopped; /* a text was running and was asked to stop */
 
 static void on_sigint(int sig) {
     (void)sig;
     g_interrupt = 1;
+    if (!g_console) return;
+    if (amph_console_request_stop(g_console))
+        g_stopped = 1;
+    else
+        amph_console_note_interrupt(g_console); /* live wait ends on it */
 }
 
 /* SIGHUP (the terminal closed) and SIGTERM: stop what runs, then leave as
@@ -184,6 +191,7 @@ static volatile sig_atomic_t g_hangup;
 static void on_hangup(int sig) {
     g_hangup = sig;
     g_interrupt = 1;
+    if (g_console) (void)amph_console_request_stop(g_console);
 }
 
 /* The line readline has finished (NULL at end of input). */
@@ -257,8 +265,7 @@ int amph_repl(amph_console *c, const char *prompt) {
     sigaction(SIGHUP, &hup, &old_hup);
     sigaction(SIGTERM, &hup, &old_term);
     rl_catch_signals = 0;
-    g_interrupt = 0;
-    amph_console_set_interrupt(c, &g_interrupt);
+    g_interrupt = g_stopped = 0;
     /* someone to ask, where a person types (not lines piped in) */
     if (isatty(fileno(stdin))) amph_console_set_confirm(c, ask, NULL);
     g_eof = g_line_ready = 0;
@@ -273,6 +280,9 @@ int amph_repl(amph_console *c, const char *prompt) {
         if (r < 0 && errno == EINTR) {
             if (g_interrupt) { /* at the prompt: a fresh, empty line */
                 g_interrupt = 0;
+                if (g_stopped) /* only live mode runs a text while the prompt waits */
+                    fprintf(stderr, "\nlive: the command running in the world stops at its next step");
+                g_stopped = 0;
                 rl_free_line_state();
                 rl_callback_sigcleanup();
                 rl_replace_line("", 0);
@@ -294,12 +304,11 @@ int amph_repl(amph_console *c, const char *prompt) {
         g_line = NULL;
         run_line(c, line);
         free(line);
-        g_interrupt = 0; /* an interrupt has stopped what it was meant for */
+        g_interrupt = g_stopped = 0; /* an interrupt has stopped what it was meant for */
         if (amph_console_quit_requested(c) || g_hangup) break;
         rl_callback_handler_install(prompt, on_line);
     }
     rl_callback_handler_remove();
-    amph_console_set_interrupt(c, NULL);
     amph_console_set_confirm(c, NULL, NULL);
     sigaction(SIGINT, &old, NULL);
     sigaction(SIGHUP, &old_hup, NULL);

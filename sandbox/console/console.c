@@ -56,7 +56,9 @@ struct amph_console {
     amph_view recipe_view;   ///< the view as of the recipe's last set
     int writes_allowed;   ///< 1: commands may write files
     int quit;
-    volatile sig_atomic_t *interrupt; ///< set by a signal handler: stop at the next step
+    atomic_int stop;      ///< a stop was asked for the text running (amph_console_request_stop)
+    atomic_int busy;      ///< texts given at the top now running, less those that only wait
+    atomic_uint interrupts; ///< Ctrl-C at the console that found nothing to stop
     int progress;                 ///< amph_progress_mode
     double progress_every;        ///< s of wall time between two reports
     struct {
@@ -243,7 +245,17 @@ int amph_console_writes_allowed(const amph_console *c) { return c->writes_allowe
 
 int amph_console_quit_requested(const amph_console *c) { return c->quit; }
 
-void amph_console_set_interrupt(amph_console *c, volatile sig_atomic_t *flag) { c->interrupt = flag; }
+int amph_console_request_stop(amph_console *c) {
+    if (atomic_load(&c->busy) <= 0) return 0;
+    atomic_store(&c->stop, 1);
+    return 1;
+}
+
+void amph_console_waiting(amph_console *c, int on) { atomic_fetch_add(&c->busy, on ? -1 : 1); }
+
+void amph_console_note_interrupt(amph_console *c) { atomic_fetch_add(&c->interrupts, 1u); }
+
+unsigned amph_console_interrupts(const amph_console *c) { return atomic_load(&((amph_console *)c)->interrupts); }
 
 void amph_console_set_progress(amph_console *c, int mode, double interval) {
     c->progress = mode;
@@ -282,9 +294,9 @@ static void report_run_progress(amph_console *c, double t, double now) {
     fflush(c->errout);
 }
 
-int amph_console_interrupted(const amph_console *c) { return c->interrupt && *c->interrupt; }
+int amph_console_interrupted(const amph_console *c) { return atomic_load(&((amph_console *)c)->stop) != 0; }
 
-volatile sig_atomic_t *amph_console_interrupt_flag(const amph_console *c) { return c->interrupt; }
+const atomic_int *amph_console_stop_flag(const amph_console *c) { return &c->stop; }
 void amph_console_request_quit(amph_console *c) { c->quit = 1; }
 
 /* ---------------------------------------------------------------- registries */
@@ -745,7 +757,7 @@ static int observe_all(void *ctx, const amph_sim *s, amph_err *err) {
     amph_sim_sample(s, &smp);
     if (amph_meter_add(c->meter, &smp, err) < 0) return -1;
     /* an open-ended run (live mode) is stopped by its owner, not by Ctrl-C */
-    if (c->run_planned && c->interrupt && *c->interrupt)
+    if (c->run_planned && amph_console_interrupted(c))
         return amph_errf(err, "interrupted at t = %.3f s (the world and every setting are kept)", amph_sim_time(s));
     if (c->progress && c->run_planned && (++c->run_progress.steps & 1023u) == 0) {
         double now = amph_clock_seconds();
@@ -1117,7 +1129,15 @@ int amph_console_exec(amph_console *c, const char *text, const char *where) {
         fprintf(c->errout, "%s: %s\n", where, err.msg);
         return -1;
     }
+    /* a text given at the top starts with no stop asked; a stop asked while
+       it runs stops it, whichever thread asks */
+    const int top = c->depth == c->top_depth;
+    if (top) {
+        atomic_store(&c->stop, 0);
+        atomic_fetch_add(&c->busy, 1);
+    }
     int rc = exec_frame(c, &c->frames[c->depth - 1], text);
+    if (top) atomic_fetch_sub(&c->busy, 1);
     pop_frame(c);
     if (c->depth == 0 && c->idle) c->idle(c->idle_ctx);
     return rc < 0 ? -1 : 0;

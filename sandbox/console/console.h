@@ -23,7 +23,7 @@
 #ifndef AMPH_CONSOLE_H
 #define AMPH_CONSOLE_H
 
-#include <signal.h>
+#include <stdatomic.h>
 #include <stddef.h>
 #include <stdio.h>
 
@@ -82,12 +82,27 @@ int amph_console_source(amph_console *c, const char *path, amph_err *err);
 /// 1 after a `quit` command.
 int amph_console_quit_requested(const amph_console *c);
 
-/// Lets a signal handler stop what runs: when *flag becomes non-zero, a run
+/// Asks the text running on c, on whatever thread it runs, to stop: a run
 /// stops at the next step boundary keeping its world, its samples and every
-/// setting (its command fails with "interrupted at t = ..."), a sweep stops
-/// claiming points, and the text being run stops before its next command.
-/// The owner of the flag clears it. NULL (the default): nothing interrupts.
-void amph_console_set_interrupt(amph_console *c, volatile sig_atomic_t *flag);
+/// setting (its command fails with "interrupted at t = ..."), a sweep, a
+/// study or a fit stops claiming points, and the text stops before its next
+/// command. Returns 1 when a text was running (it stops), 0 when none was
+/// (nothing to stop: the request is dropped). Each text given at the top
+/// starts with no stop asked. Async-signal-safe (lock-free atomics only): the
+/// REPL calls it from its SIGINT handler, live mode's Stop button from a
+/// connection's thread.
+int amph_console_request_stop(amph_console *c);
+/// The text running on this thread only waits, from now (on 1) until it
+/// stops waiting (0), for texts run on another thread (live wait): a stop
+/// asked goes to those, not to it.
+void amph_console_waiting(amph_console *c, int on);
+/// Counts an interrupt from the person at the console that found no text
+/// to stop (the REPL's Ctrl-C: amph_console_request_stop gave 0). Async-
+/// signal-safe.
+void amph_console_note_interrupt(amph_console *c);
+/// How many amph_console_note_interrupt so far: a command that waits for the
+/// person (live wait) ends when it changes.
+unsigned amph_console_interrupts(const amph_console *c);
 /// How a long command shows that it is working, on the error stream.
 typedef enum amph_progress_mode {
     AMPH_PROGRESS_OFF = 0,   ///< nothing (the default)
@@ -114,10 +129,10 @@ void amph_console_set_progress(amph_console *c, int mode, double interval);
 /// The progress mode and its interval (s).
 int amph_console_progress(const amph_console *c, double *interval);
 
-/// 1 while the interrupt flag is set.
+/// 1 once a stop was asked for the text now running (amph_console_request_stop).
 int amph_console_interrupted(const amph_console *c);
-/// The flag given to amph_console_set_interrupt (NULL if none).
-volatile sig_atomic_t *amph_console_interrupt_flag(const amph_console *c);
+/// The stop flag itself, for a sweep's threads to read between points.
+const atomic_int *amph_console_stop_flag(const amph_console *c);
 /// Asks the console to stop running text (what `quit` does).
 void amph_console_request_quit(amph_console *c);
 

@@ -357,7 +357,7 @@ static void *worker(void *arg) {
     for (;;) {
         pthread_mutex_lock(&pl->lock);
         size_t i = pl->next;
-        int stop = i >= pl->res->n || (def->cancel && *def->cancel);
+        int stop = i >= pl->res->n || (def->cancel && atomic_load(def->cancel));
         if (!stop) pl->next++;
         pthread_mutex_unlock(&pl->lock);
         if (stop) break;
@@ -497,7 +497,7 @@ int amph_sweep_run(const amph_spec *base, const amph_sweep_def *def, amph_sweep_
 
     out->threads = started + 1;
     out->wall_s = amph_clock_seconds() - t0;
-    if (def->cancel && *def->cancel && pl.done < n) {
+    if (def->cancel && atomic_load(def->cancel) && pl.done < n) {
         amph_errf(err, "interrupted after %zu of %zu points (nothing written)", pl.done, n);
         amph_sweep_result_free(out);
         return -1;

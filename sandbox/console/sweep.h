@@ -9,7 +9,7 @@
 #ifndef AMPH_SWEEP_H
 #define AMPH_SWEEP_H
 
-#include <signal.h>
+#include <stdatomic.h>
 #include <stddef.h>
 #include <stdio.h>
 
@@ -82,9 +82,9 @@ typedef struct amph_sweep_def {
     int threads;             ///< worker threads; 0: one per online core (default)
     amph_sweep_progress_fn progress; ///< may be NULL
     void *progress_ctx;
-    /// When non-NULL and set (by a signal handler), no more points start and
+    /// When non-NULL and set (a stop asked from any thread), no more points start and
     /// the sweep fails with "interrupted after N of M points".
-    volatile sig_atomic_t *cancel;
+    const atomic_int *cancel;
     amph_sweep_estimate_fn estimate; ///< may be NULL
     void *estimate_ctx;
 } amph_sweep_def;

@@ -192,7 +192,7 @@ static int cmd_sweep(amph_console *c, int argc, char **argv, amph_err *err) {
         def.estimate = show_estimate;
         def.estimate_ctx = &pc;
     }
-    def.cancel = amph_console_interrupt_flag(c);
+    def.cancel = amph_console_stop_flag(c);
     amph_sweep_result res;
     if (amph_sweep_run(amph_console_spec(c), &def, &res, err) != 0) {
         if (out_path) sink.finish(sink.ctx, 0, NULL);

@@ -62,6 +62,9 @@ typedef struct amph_live {
     int paused_pub, clients, width, height, allow_files;
     long log_lines;
     char error[600];
+    char job[200];           ///< the command the world runs now ("" none), and who gave it
+    char job_from[16];
+    double job_t0;           ///< wall clock when it began, s
     live_frames frames;
     live_http *http;
     char token[33];
@@ -117,7 +120,39 @@ void live_state_json(amph_live *L, live_buf *b) {
                     drawn, L->clients, L->width, L->height, L->allow_files ? "true" : "false", L->log_lines);
     live_buf_puts(b, ",\"error\":");
     live_buf_json(b, L->error[0] ? L->error : draw_err);
+    live_buf_puts(b, ",\"job\":");
+    live_buf_json(b, L->job);
+    live_buf_puts(b, ",\"job_from\":");
+    live_buf_json(b, L->job_from);
+    live_buf_puts(b, ",\"job_s\":");
+    live_buf_json_num(b, L->job[0] ? amph_clock_seconds() - L->job_t0 : 0.0);
     live_buf_puts(b, "}");
+    pthread_mutex_unlock(&L->mu);
+}
+
+int live_stop_job(amph_live *L, char *what, size_t cap) {
+    pthread_mutex_lock(&L->mu);
+    int stopped = L->job[0] && amph_console_request_stop(L->c);
+    snprintf(what, cap, "%s", stopped ? L->job : "");
+    pthread_mutex_unlock(&L->mu);
+    return stopped;
+}
+
+/* What the world runs now, for the page (text NULL: nothing). */
+static void set_job(amph_live *L, const char *text, const char *from) {
+    pthread_mutex_lock(&L->mu);
+    if (text) {
+        /* its first line, shortened */
+        size_t n = strcspn(text, "\n");
+        if (n >= sizeof L->job) n = sizeof L->job - 1;
+        memcpy(L->job, text, n);
+        L->job[n] = '\0';
+        if (text[n] && n >= sizeof L->job - 4) memcpy(L->job + sizeof L->job - 4, "...", 4);
+        snprintf(L->job_from, sizeof L->job_from, "%s", from);
+        L->job_t0 = amph_clock_seconds();
+    } else {
+        L->job[0] = L->job_from[0] = '\0';
+    }
     pthread_mutex_unlock(&L->mu);
 }
 
@@ -419,6 +454,9 @@ static char *foot_set(amph_live *L, const char *text, int foot) {
 
 static void run_job(amph_live *L, live_job *j) {
     int ok = 0;
+    if (j->kind == JOB_FORWARD || j->kind == LIVE_JOB_CMD || j->kind == LIVE_JOB_FOOT_SET)
+        set_job(L, j->kind == LIVE_JOB_FOOT_SET ? "foot outline" : j->text,
+                j->kind == JOB_FORWARD ? (j->where ? j->where : "repl") : "page");
     switch (j->kind) {
     case JOB_FORWARD:
         j->rc = amph_console_exec_forwarded(L->c, j->text, j->where ? j->where : "repl");
@@ -436,6 +474,7 @@ static void run_job(amph_live *L, live_job *j) {
         break;
     }
     }
+    set_job(L, NULL, NULL);
     j->status = 200;
 }
 
@@ -897,8 +936,12 @@ static int cmd_live(amph_console *c, int argc, char **argv, amph_err *err) {
     if (!strcmp(sub, "wait")) {
         if (!L->running) return amph_errf(err, "live mode is not running");
         live_release(L); /* this thread only waits from here: the world's takes the console */
+        /* Ctrl-C stops the command running in the world, if one is; with
+           none, it ends the wait (the page's Stop never does) */
+        amph_console_waiting(c, 1);
+        const unsigned seen = amph_console_interrupts(c);
         pthread_mutex_lock(&L->mu);
-        while (!L->ended && !amph_console_interrupted(c)) {
+        while (!L->ended && amph_console_interrupts(c) == seen) {
             struct timespec ts;
             clock_gettime(CLOCK_REALTIME, &ts);
             ts.tv_nsec += 100000000L;
@@ -909,7 +952,9 @@ static int cmd_live(amph_console *c, int argc, char **argv, amph_err *err) {
             pthread_cond_timedwait(&L->done_cv, &L->mu, &ts);
         }
         pthread_mutex_unlock(&L->mu);
+        amph_console_waiting(c, 0);
         live_stop(L);
+        fprintf(amph_console_out(c), "live: stopped\n");
         return 0;
     }
     return amph_errf(err, "unknown subcommand '%s' (start, stop, status, wait)", sub);

@@ -3,7 +3,7 @@
 // thread of its own while the REPL goes on, and a web page served on
 // 127.0.0.1 shows it, drawn by the same renderer as the clips, and steers it.
 //
-//   live start [PORT] [bind ADDR] [dir DIR]   start (PORT 0: any free port)
+//   live start [PORT] [bind ADDR] [host NAME] [dir DIR]   start (PORT 0: any free port)
 //   live stop | live status | live wait       end it, say how it runs, wait for its end
 //   pause | resume | step N                   hold the world, let it go, N steps
 //
@@ -13,6 +13,9 @@
 // The world steps in open-ended runs between two commands, each logged as
 // `run T` with its exact length, so the log (`/api/script`, "copy as
 // script") replayed as a script makes the same world again, step for step.
+// Ctrl-C at the REPL and the page's Stop (`POST /api/stop`, answered on the
+// connection's thread) end the command the world runs, wherever it came
+// from; `/api/state` names it.
 //
 // Frames: at live.fps of wall time the world's thread fills a scene
 // description (the film's, with trails and the force chart) into one of two

@@ -280,6 +280,18 @@ static enum MHD_Result route(live_http *H, struct MHD_Connection *conn, const ch
         if (strlen(text) != rq->body.n) return send_error(conn, MHD_HTTP_BAD_REQUEST, "the body holds a NUL byte");
         return job(H, conn, LIVE_JOB_CMD, text, 0, json);
     }
+    if (!strcmp(url, "/api/stop")) {
+        if (!post) return send_error(conn, MHD_HTTP_METHOD_NOT_ALLOWED, "POST to stop the running command");
+        /* here, on this connection's thread: the world is busy with what it stops */
+        char what[256];
+        const int stopped = live_stop_job(H->L, what, sizeof what);
+        live_buf b;
+        live_buf_init(&b, 4096);
+        live_buf_printf(&b, "{\"ok\":true,\"stopped\":%s,\"job\":", stopped ? "true" : "false");
+        live_buf_json(&b, what);
+        live_buf_puts(&b, "}");
+        return send_body(conn, MHD_HTTP_OK, live_buf_take(&b), json);
+    }
     if (!strcmp(url, "/api/foot")) {
         int foot = foot_arg(conn, post);
         if (foot == -2) return send_error(conn, MHD_HTTP_BAD_REQUEST, post ? "foot= front, hind or both" : "foot= front or hind");

@@ -102,6 +102,10 @@ typedef enum live_job_kind {
 /// (200, or 503 when the queue is full or live mode is stopping, 504 when it
 /// took too long). foot: 0 front, 1 hind, -1 both.
 int live_run_job(struct amph_live *L, live_job_kind kind, const char *text, int foot, char **body);
+/// The page's Stop: asks the command the world runs now (from the page or
+/// the console) to stop at its next step, as Ctrl-C at the console does.
+/// 1 when one was running (its first line in what), 0 when none was.
+int live_stop_job(struct amph_live *L, char *what, size_t cap);
 /// The state line of /api/state, as JSON.
 void live_state_json(struct amph_live *L, live_buf *b);
 /// The token every request must carry (32 hex digits).

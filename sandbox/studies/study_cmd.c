@@ -154,7 +154,7 @@ typedef struct opt_ctx {
     double best;
     size_t best_i;
     int have_best, oom;
-    volatile sig_atomic_t *cancel;
+    const atomic_int *cancel;
     nlopt_opt opt;
 } opt_ctx;
 
@@ -189,7 +189,7 @@ static double opt_objective(unsigned n, const double *u, double *grad, void *dat
         o->best_i = o->lg.r.n - 1;
         o->have_best = 1;
     }
-    if (o->oom || (o->cancel && *o->cancel)) nlopt_force_stop(o->opt);
+    if (o->oom || (o->cancel && atomic_load(o->cancel))) nlopt_force_stop(o->opt);
     /* a point that cannot be measured is the worst there is */
     if (!isfinite(v)) return o->maximize ? -1e30 : 1e30;
     return v;
@@ -429,7 +429,7 @@ static int cmd_optimize(amph_console *c, int argc, char **argv, amph_err *err) {
     sink_open = out != NULL;
     o->lg.r.naxes = o->n;
     for (int k = 0; k < o->n; k++) o->lg.r.param[k] = o->p[k];
-    o->cancel = amph_console_interrupt_flag(c);
+    o->cancel = amph_console_stop_flag(c);
     if (!(o->opt = make_search(search, (unsigned)o->n, evals))) {
         amph_errf(err, "NLopt: cannot make a %s optimiser", search_name(search));
         goto done;
@@ -445,7 +445,7 @@ static int cmd_optimize(amph_console *c, int argc, char **argv, amph_err *err) {
         amph_errf(err, "out of memory for the evaluations");
         goto done;
     }
-    if (o->cancel && *o->cancel) {
+    if (o->cancel && atomic_load(o->cancel)) {
         amph_errf(err, "interrupted after %zu evaluations (nothing written)", o->lg.r.n);
         goto done;
     }
@@ -483,7 +483,7 @@ typedef struct fit_ctx {
     int evals_done;
     double best_sse, best_x[MAX_VARS], best_model[AMPH_SWEEP_MAX_LIST];
     int have_best;
-    volatile sig_atomic_t *cancel;
+    const atomic_int *cancel;
     nlopt_opt opt;
     const char *data; /* the measurements' file, for messages */
     char fail[400];
@@ -559,7 +559,7 @@ static double fit_objective(unsigned n, const double *u, double *grad, void *dat
         memcpy(f->best_model, f->model, (size_t)f->npts * sizeof f->model[0]);
         f->have_best = 1;
     }
-    if (f->cancel && *f->cancel) nlopt_force_stop(f->opt);
+    if (f->cancel && atomic_load(f->cancel)) nlopt_force_stop(f->opt);
     return sse;
 }
 
@@ -634,7 +634,7 @@ static int cmd_fit(amph_console *c, int argc, char **argv, amph_err *err) {
         goto done;
     if (read_measurements(f, data, err) != 0) goto done;
     f->data = data;
-    f->cancel = amph_console_interrupt_flag(c);
+    f->cancel = amph_console_stop_flag(c);
     f->opt = nlopt_create(NLOPT_LN_BOBYQA, (unsigned)f->n);
     if (!f->opt) {
         amph_errf(err, "NLopt: cannot make a BOBYQA optimiser");
@@ -658,7 +658,7 @@ static int cmd_fit(amph_console *c, int argc, char **argv, amph_err *err) {
         amph_errf(err, "%s", f->fail);
         goto done;
     }
-    if (f->cancel && *f->cancel) {
+    if (f->cancel && atomic_load(f->cancel)) {
         amph_errf(err, "interrupted after %d evaluations", f->evals_done);
         goto done;
     }

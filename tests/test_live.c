@@ -788,3 +788,126 @@ AMPH_TEST(live, ctrl_c_at_the_repl_stops_a_page_command_and_live_wait_goes_on) {
     ENSURE(system(rm) == 0);
 }
 #endif
+
+/* ---------------------------------------------------------------- slowloris */
+
+typedef struct loris {
+    int port, nsock;
+    double seconds, topup_s;
+    /* what it saw */
+    int opened, most_held;
+    double longest; /* s, the longest a half-sent request stayed open */
+} loris;
+
+/* Holds up to nsock connections open on one address, each a request whose
+   headers never end, one more header line every topup_s (the slowloris
+   attack); a connection the server closes is opened again at once. */
+static void *loris_main(void *p) {
+    loris *a = p;
+    enum { MAXS = 128 };
+    int fd[MAXS];
+    double opened_at[MAXS], last[MAXS];
+    for (int i = 0; i < MAXS; i++) fd[i] = -1;
+    char head[128];
+    snprintf(head, sizeof head, "GET /api/state HTTP/1.1\r\nHost: 127.0.0.1:%d\r\n", a->port);
+    const double t0 = amph_clock_seconds();
+    while (amph_clock_seconds() - t0 < a->seconds) {
+        const double now = amph_clock_seconds();
+        int held = 0;
+        for (int i = 0; i < a->nsock && i < MAXS; i++) {
+            if (fd[i] >= 0) {
+                char c;
+                ssize_t k = recv(fd[i], &c, 1, MSG_DONTWAIT);
+                int closed = k == 0 || (k < 0 && errno != EAGAIN && errno != EWOULDBLOCK) || k > 0;
+                if (!closed && now - last[i] >= a->topup_s) {
+                    closed = send(fd[i], "X-a: b\r\n", 8, MSG_NOSIGNAL | MSG_DONTWAIT) != 8;
+                    last[i] = now;
+                }
+                if (closed) {
+                    if (now - opened_at[i] > a->longest) a->longest = now - opened_at[i];
+                    close(fd[i]);
+                    fd[i] = -1;
+                }
+            }
+            if (fd[i] < 0) {
+                int s = socket(AF_INET, SOCK_STREAM, 0);
+                struct sockaddr_in sa = {0};
+                sa.sin_family = AF_INET;
+                sa.sin_port = htons((uint16_t)a->port);
+                sa.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+                if (s >= 0 && connect(s, (struct sockaddr *)&sa, sizeof sa) == 0 &&
+                    send(s, head, strlen(head), MSG_NOSIGNAL) == (ssize_t)strlen(head)) {
+                    fd[i] = s;
+                    opened_at[i] = last[i] = now;
+                    a->opened++;
+                } else if (s >= 0) {
+                    close(s);
+                }
+            }
+            held += fd[i] >= 0;
+        }
+        if (held > a->most_held) a->most_held = held;
+        nap(0.05);
+    }
+    const double end = amph_clock_seconds();
+    for (int i = 0; i < MAXS; i++)
+        if (fd[i] >= 0) {
+            if (end - opened_at[i] > a->longest) a->longest = end - opened_at[i];
+            close(fd[i]);
+        }
+    return NULL;
+}
+
+/* The page asks for its state n times while the attack runs; how many were
+   answered, and the slowest (s). */
+static int page_asks(const server *sv, int n, double *slowest) {
+    int served = 0;
+    *slowest = 0.0;
+    for (int k = 0; k < n; k++) {
+        const double t = amph_clock_seconds();
+        char *b = NULL;
+        const int st = request(sv, "GET", "/api/state", NULL, NULL, 1, NULL, &b);
+        const double took = amph_clock_seconds() - t;
+        if (st == 200 && b && strstr(b, "\"t\":")) served++;
+        if (took > *slowest) *slowest = took;
+        free(b);
+        nap(0.4);
+    }
+    return served;
+}
+
+AMPH_TEST(live, a_flood_of_half_sent_requests_cannot_lock_the_page_out) {
+    /* connections from the page's own address (loopback), each a request
+       whose headers never end, topped up every second (slowloris). A few
+       (8, fewer than the 16 that may wait for the token) are each dropped
+       at the deadline for a whole request, 5 s, though they are never idle;
+       80, opened again as soon as the server drops one, cannot keep a
+       client with the token out: it is answered at once, every time */
+    server sv;
+    ENSURE(start(&sv) == 0);
+    loris few = {sv.port, 8, 6.5, 1.0, 0, 0, 0.0};
+    pthread_t th;
+    ENSURE(pthread_create(&th, NULL, loris_main, &few) == 0);
+    nap(0.5);
+    double slow1;
+    const int served1 = page_asks(&sv, 5, &slow1);
+    pthread_join(th, NULL);
+    fprintf(stderr, "  slowloris, %d sockets: %d held at most, %d opened in %.1f s, the longest open %.2f s; the page: "
+                    "%d of 5 answered, the slowest in %.3f s\n",
+            few.nsock, few.most_held, few.opened, few.seconds, few.longest, served1, slow1);
+    ENSURE(few.longest > 5.0 - 0.1 && few.longest < 5.0 + 1.0);
+    ENSURE(served1 == 5 && slow1 < 2.0);
+    loris many = {sv.port, 80, 5.0, 1.0, 0, 0, 0.0};
+    ENSURE(pthread_create(&th, NULL, loris_main, &many) == 0);
+    nap(1.0); /* the attack holds its sockets */
+    double slow2;
+    const int served2 = page_asks(&sv, 8, &slow2);
+    pthread_join(th, NULL);
+    fprintf(stderr, "  slowloris, %d sockets: %d held at most, %d opened in %.1f s, the longest open %.2f s; the page: "
+                    "%d of 8 answered, the slowest in %.3f s\n",
+            many.nsock, many.most_held, many.opened, many.seconds, many.longest, served2, slow2);
+    ENSURE(served2 == 8 && slow2 < 2.0);
+    ENSURE(many.longest < 5.0 + 1.0);
+    ENSURE(amph_console_exec(sv.c, "live stop", "repl") == 0);
+    stop(&sv);
+}

@@ -768,3 +768,72 @@ AMPH_TEST(outputs, clip_with_no_frames_is_not_left_behind) {
 }
 
 #endif
+
+#include "file_sink.h"
+
+/* Writes text through a sink open on path (confined or not); 0 on success,
+   else -1 with the message in why. */
+static int sink_write(amph_sink *k, const char *text, char *why, size_t cap) {
+    amph_err e = {{0}};
+    int rc = k->write(k->ctx, text, strlen(text));
+    rc = k->finish(k->ctx, rc == 0, &e) == 0 && rc == 0 ? 0 : -1;
+    snprintf(why, cap, "%s", e.msg);
+    return rc;
+}
+
+AMPH_TEST(outputs, a_confined_sink_never_follows_a_link) {
+    /* the page's files (amph_file_sink_confine): a link in the way is
+       refused when the file is opened, and a link swapped in while it is
+       written (the folder, or the file) cannot lead the bytes out */
+    char top[] = "/tmp/amph_confine_XXXXXX";
+    ENSURE(mkdtemp(top) != NULL);
+    char root[128], outside[128], p[256], q[256], why[512];
+    snprintf(root, sizeof root, "%s/root", top);
+    snprintf(outside, sizeof outside, "%s/outside", top);
+    ENSURE(mkdir(root, 0777) == 0 && mkdir(outside, 0777) == 0);
+    snprintf(p, sizeof p, "%s/linkdir", root);
+    ENSURE(symlink(outside, p) == 0);
+    snprintf(p, sizeof p, "%s/f.csv", root);
+    snprintf(q, sizeof q, "%s/f.csv", outside);
+    ENSURE(symlink(q, p) == 0);
+    amph_file_sink_confine(root);
+    amph_sink k;
+    amph_err e = {{0}};
+    /* a link on the way, or as the file: refused at once */
+    snprintf(p, sizeof p, "%s/linkdir/x.csv", root);
+    ENSURE(amph_file_sink_open(&k, p, &e) != 0 && strstr(e.msg, "symbolic link"));
+    snprintf(p, sizeof p, "%s/f.csv", root);
+    ENSURE(amph_file_sink_open(&k, p, &e) != 0 && strstr(e.msg, "symbolic link"));
+    /* outside the root by name: refused */
+    snprintf(p, sizeof p, "%s/x.csv", outside);
+    ENSURE(amph_file_sink_open(&k, p, &e) != 0 && strstr(e.msg, "files go under"));
+    /* the folder swapped for a link while the file is written: the bytes
+       land in the folder that was opened, never outside */
+    snprintf(p, sizeof p, "%s/sub", root);
+    ENSURE(mkdir(p, 0777) == 0);
+    snprintf(p, sizeof p, "%s/sub/a.csv", root);
+    ENSURE(amph_file_sink_open(&k, p, &e) == 0);
+    char from[256], to[256];
+    snprintf(from, sizeof from, "%s/sub", root);
+    snprintf(to, sizeof to, "%s/sub.old", root);
+    ENSURE(rename(from, to) == 0 && symlink(outside, from) == 0);
+    ENSURE(sink_write(&k, "a\n", why, sizeof why) == 0);
+    snprintf(p, sizeof p, "%s/sub.old/a.csv", root);
+    ENSURE(file_size(p) == 2);
+    /* the file swapped for a link before the rename: refused, nothing written */
+    snprintf(p, sizeof p, "%s/b.csv", root);
+    ENSURE(amph_file_sink_open(&k, p, &e) == 0);
+    snprintf(q, sizeof q, "%s/b.csv", outside);
+    ENSURE(symlink(q, p) == 0);
+    ENSURE(sink_write(&k, "b\n", why, sizeof why) != 0 && strstr(why, "symbolic link"));
+    /* the last folder is made, as it is without a root */
+    snprintf(p, sizeof p, "%s/new/c.csv", root);
+    ENSURE(amph_file_sink_open(&k, p, &e) == 0 && sink_write(&k, "c\n", why, sizeof why) == 0 && file_size(p) == 2);
+    amph_file_sink_confine(NULL);
+    int out_files = 0, temps = 0;
+    out_files = entries(outside, &temps);
+    ENSURE(out_files == 0);
+    snprintf(p, sizeof p, "%s/sub.old", root);
+    ENSURE(no_temps(root) && no_temps(p));
+    remove_tree(top);
+}

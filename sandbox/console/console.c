@@ -4,6 +4,7 @@
 // trace, and the registries of commands and modules.
 #include "console.h"
 #include "csv.h"
+#include "file_sink.h"
 
 #include <errno.h>
 #include <limits.h>
@@ -151,6 +152,8 @@ void amph_console_set_command_hooks(amph_console *c, amph_command_guard_fn guard
 
 void amph_console_set_output_root(amph_console *c, const char *dir) {
     snprintf(c->out_root, sizeof c->out_root, "%s", dir ? dir : "");
+    /* and every file the outputs open on this thread is opened beneath it */
+    amph_file_sink_confine(dir && dir[0] ? dir : NULL);
 }
 
 void amph_console_redirect_outputs(amph_console *c, const char *target) {

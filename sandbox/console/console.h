@@ -311,7 +311,9 @@ int amph_console_output_path(amph_console *c, const char *path, char *buf, size_
 void amph_console_redirect_outputs(amph_console *c, const char *target);
 /// 1 while outputs are redirected (amph_console_redirect_outputs), else 0.
 int amph_console_redirecting(const amph_console *c);
-/// Keeps outputs under dir (NULL or "": anywhere).
+/// Keeps outputs under dir (NULL or "": anywhere): their names are checked
+/// by amph_console_output_path, and the files are opened beneath dir on the
+/// calling thread (amph_file_sink_confine), no link followed.
 void amph_console_set_output_root(amph_console *c, const char *dir);
 
 /// Allows (1, the default) or forbids (0) commands that write files, such as

@@ -32,7 +32,14 @@ typedef struct file_sink {
     char *made; ///< the folder it created, removed again on failure (or NULL)
     int stream; ///< 1: written in place (device, FIFO, '-'): no temporary, no rename
     int own_f;  ///< 1: f is ours to close (0 for standard output)
+    int dirfd;  ///< opened beneath a root (amph_file_sink_confine): its folder, else -1
+    const char *tbase, *base; ///< then: the temporary's and the file's names in dirfd
 } file_sink;
+
+/* The folder this thread's sinks are confined to ("" none). */
+static _Thread_local char t_root[4096];
+
+void amph_file_sink_confine(const char *root) { snprintf(t_root, sizeof t_root, "%s", root ? root : ""); }
 
 static atomic_uint g_counter;
 
@@ -123,6 +130,7 @@ static const char *fs_why(void *ctx) {
 
 static void fs_free(file_sink *s) {
     temp_unregister(s->slot);
+    if (s->dirfd >= 0) close(s->dirfd);
     free(s->made);
     free(s->path);
     free(s->temp);
@@ -156,14 +164,19 @@ static int stream_finish(file_sink *s, int ok, amph_err *err) {
    effective user: a file of another user's that we may not write is not
    ours to replace, though its folder is ours to write). Else -1 with
    "cannot write 'PATH': ..., so it is not replaced". */
-static int replaceable(const char *path, const char *target, const struct stat *st, amph_err *err) {
+static int replaceable_at(int dirfd, const char *path, const char *target, const struct stat *st, amph_err *err) {
     if (!(st->st_mode & S_IWUSR))
         return amph_errf(err, "cannot write '%s': it is read-only (mode %04o), so it is not replaced", path,
                          (unsigned)(st->st_mode & 07777));
-    if (faccessat(AT_FDCWD, target, W_OK, AT_EACCESS) != 0 && errno != EROFS)
+    if (faccessat(dirfd, target, W_OK, AT_EACCESS | (dirfd == AT_FDCWD ? 0 : AT_SYMLINK_NOFOLLOW)) != 0 &&
+        errno != EROFS)
         return amph_errf(err, "cannot write '%s': %s (mode %04o, owner %ld), so it is not replaced", path,
                          strerror(errno), (unsigned)(st->st_mode & 07777), (long)st->st_uid);
     return 0;
+}
+
+static int replaceable(const char *path, const char *target, const struct stat *st, amph_err *err) {
+    return replaceable_at(AT_FDCWD, path, target, st, err);
 }
 
 /* Gives the file open as fd the mode of the file old it replaces, and its
@@ -185,8 +198,17 @@ static int keep_mode(int fd, const struct stat *old) {
    its mode and owner as they are now. */
 static int recheck_target(file_sink *s, amph_err *err) {
     struct stat old;
-    if (stat(s->target, &old) != 0 || !S_ISREG(old.st_mode)) return 0; /* gone, or never there */
-    if (replaceable(s->path, s->target, &old, err) != 0) return -1;
+    if (s->dirfd >= 0) {
+        /* beneath a root: what is there now must still be a plain file, not a link */
+        if (fstatat(s->dirfd, s->base, &old, AT_SYMLINK_NOFOLLOW) != 0) return 0;
+        if (!S_ISREG(old.st_mode))
+            return amph_errf(err, "cannot write '%s': it became a %s meanwhile, so it is not replaced", s->path,
+                             S_ISLNK(old.st_mode) ? "symbolic link" : "folder or device");
+        if (replaceable_at(s->dirfd, s->path, s->base, &old, err) != 0) return -1;
+    } else {
+        if (stat(s->target, &old) != 0 || !S_ISREG(old.st_mode)) return 0; /* gone, or never there */
+        if (replaceable(s->path, s->target, &old, err) != 0) return -1;
+    }
     if (keep_mode(fileno(s->f), &old) != 0)
         return amph_errf(err, "cannot write '%s': cannot give the new file mode %04o: %s", s->path,
                          (unsigned)(old.st_mode & 07777), strerror(errno));
@@ -214,12 +236,15 @@ static int fs_finish(void *ctx, int ok, amph_err *err) {
         r = amph_errf(err, "closing '%s': %s", s->path, strerror(errno));
         ok = 0;
     }
-    if (ok && rename(s->temp, s->target) != 0) {
+    if (ok && (s->dirfd >= 0 ? renameat(s->dirfd, s->tbase, s->dirfd, s->base) : rename(s->temp, s->target)) != 0) {
         r = amph_errf(err, "cannot replace '%s': %s", s->path, strerror(errno));
         ok = 0;
     }
     if (!ok) {
-        unlink(s->temp);
+        if (s->dirfd >= 0)
+            unlinkat(s->dirfd, s->tbase, 0);
+        else
+            unlink(s->temp);
         if (s->made) rmdir(s->made); /* only if empty: nothing else was put there */
     }
     fs_free(s);
@@ -304,6 +329,7 @@ static int open_stream(amph_sink *out, const char *path, FILE *f, int own, amph_
     }
     s->f = f;
     s->slot = -1;
+    s->dirfd = -1;
     s->stream = 1;
     s->own_f = own;
     out->write = fs_write;
@@ -314,10 +340,131 @@ static int open_stream(amph_sink *out, const char *path, FILE *f, int own, amph_
     return 0;
 }
 
+/* The sink for path = ROOT/REL beneath t_root: every folder of REL opened
+   from ROOT's descriptor without following a symbolic link (the last one
+   made if missing), the file itself a plain file or new, the temporary made
+   and renamed in that folder's descriptor: a link put anywhere, at any
+   moment, cannot lead the bytes out of ROOT. */
+static int open_beneath(amph_sink *out, const char *path, amph_err *err) {
+    const size_t rl = strlen(t_root);
+    if (strncmp(path, t_root, rl) != 0 || path[rl] != '/' || !path[rl + 1])
+        return amph_errf(err, "cannot write '%s': files go under %s/ here", path, t_root);
+    const char *rel = path + rl + 1;
+    const size_t plen = strlen(path);
+    if (path[plen - 1] == '/') return amph_errf(err, "'%s' names a folder, not a file", path);
+    int dfd = open(t_root, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (dfd < 0) return amph_errf(err, "cannot write '%s': cannot open the folder '%s': %s", path, t_root, strerror(errno));
+    char *made = NULL;
+    const char *q = rel;
+    for (;;) {
+        size_t n = strcspn(q, "/");
+        if (!q[n]) break; /* q is the file's name */
+        char comp[NAME_MAX + 1];
+        if (n > NAME_MAX) {
+            close(dfd);
+            return amph_errf(err, "cannot write '%s': a part of the name is too long", path);
+        }
+        memcpy(comp, q, n);
+        comp[n] = '\0';
+        q += n;
+        while (*q == '/') q++;
+        if (n == 0 || !strcmp(comp, ".")) continue;
+        if (!strcmp(comp, "..")) {
+            close(dfd);
+            return amph_errf(err, "cannot write '%s': '..' is not allowed under %s/", path, t_root);
+        }
+        int next = openat(dfd, comp, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+        if (next < 0 && errno == ENOENT && !strchr(q, '/') && !made) {
+            /* the last folder is missing: made, as without a root */
+            if (mkdirat(dfd, comp, 0777) == 0) {
+                made = malloc((size_t)(q - path) + 1);
+                if (made) snprintf(made, (size_t)(q - path) + 1, "%.*s", (int)(q - path), path);
+            }
+            next = openat(dfd, comp, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+        }
+        if (next < 0) {
+            const int e = errno;
+            struct stat ls;
+            const int link = fstatat(dfd, comp, &ls, AT_SYMLINK_NOFOLLOW) == 0 && S_ISLNK(ls.st_mode);
+            close(dfd);
+            if (made) rmdir(made);
+            free(made);
+            if (link)
+                return amph_errf(err, "cannot write '%s': '%s' is a symbolic link: files go under %s/ here, and links "
+                                      "are not followed",
+                                 path, comp, t_root);
+            if (e == ENOTDIR)
+                return amph_errf(err, "cannot write '%s': '%s' is a file, not a folder", path, comp);
+            if (e == ENOENT) return amph_errf(err, "cannot write '%s': folder '%s' does not exist", path, comp);
+            return amph_errf(err, "cannot write '%s': %s", path, strerror(e));
+        }
+        close(dfd);
+        dfd = next;
+    }
+    const char *base = q;
+    struct stat st;
+    const int exists = fstatat(dfd, base, &st, AT_SYMLINK_NOFOLLOW) == 0;
+    const char *why = !exists                ? NULL
+                      : S_ISLNK(st.st_mode) ? "is a symbolic link (links are not followed here)"
+                      : S_ISDIR(st.st_mode) ? "is a folder, not a file"
+                      : !S_ISREG(st.st_mode) ? "is not a plain file"
+                                             : NULL;
+    int rc = why ? amph_errf(err, "cannot write '%s': it %s", path, why) : 0;
+    if (rc == 0 && exists) rc = replaceable_at(dfd, path, base, &st, err);
+    file_sink *s = rc == 0 ? calloc(1, sizeof *s) : NULL;
+    if (rc == 0 && s) {
+        s->slot = -1;
+        s->dirfd = dfd;
+        s->made = made;
+        s->path = strdup(path);
+        s->target = strdup(path);
+        s->temp = malloc(plen + 64);
+    }
+    if (rc == 0 && (!s || !s->path || !s->target || !s->temp)) rc = amph_errf(err, "out of memory opening '%s'", path);
+    if (rc != 0) {
+        if (s) fs_free(s); /* closes dfd */
+        else {
+            close(dfd);
+            if (made) rmdir(made);
+            free(made);
+        }
+        return -1;
+    }
+    const size_t dirlen = (size_t)(base - path);
+    s->base = s->target + dirlen;
+    int fd = -1;
+    for (int tries = 0; tries < 100 && fd < 0; tries++) {
+        temp_name(s->temp, plen + 64, path, dirlen, base);
+        s->tbase = s->temp + dirlen;
+        const int slot = temp_register(s->temp, s->made);
+        fd = openat(dfd, s->tbase, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+        if (fd < 0) temp_unregister(slot);
+        else s->slot = slot;
+        if (fd < 0 && errno != EEXIST) break;
+    }
+    if (fd < 0 || (exists && keep_mode(fd, &st) != 0) || !(s->f = fdopen(fd, "wb"))) {
+        const int e = errno;
+        if (fd >= 0) {
+            close(fd);
+            unlinkat(dfd, s->tbase, 0);
+        }
+        if (s->made) rmdir(s->made);
+        fs_free(s);
+        return amph_errf(err, "cannot write '%s': %s", path, strerror(e));
+    }
+    out->write = fs_write;
+    out->seek = fs_seek;
+    out->why = fs_why;
+    out->finish = fs_finish;
+    out->ctx = s;
+    return 0;
+}
+
 int amph_file_sink_open(amph_sink *out, const char *path, amph_err *err) {
     memset(out, 0, sizeof *out);
     if (!path || !path[0]) return amph_errf(err, "no output file name given");
     if (!strcmp(path, "-")) return open_stream(out, path, stdout, 0, err);
+    if (t_root[0]) return open_beneath(out, path, err);
     size_t plen = strlen(path);
     if (path[plen - 1] == '/') return amph_errf(err, "'%s' names a folder, not a file", path);
     struct stat st;
@@ -350,7 +497,7 @@ int amph_file_sink_open(amph_sink *out, const char *path, amph_err *err) {
     size_t dirlen = slash ? (size_t)(slash - target) + 1 : 0; // keeps the '/'
     const char *base = slash ? slash + 1 : target;
     file_sink *s = calloc(1, sizeof *s);
-    if (s) s->slot = -1;
+    if (s) s->slot = -1, s->dirfd = -1;
     if (s) s->target = target;
     else free(target);
     if (s) s->path = strdup(path);

@@ -60,6 +60,15 @@ typedef struct amph_sink {
 /// finish(ok=0) or any failure removes it.
 int amph_file_sink_open(amph_sink *out, const char *path, amph_err *err);
 
+/// Confines the sinks this thread opens from now to the folder root (NULL:
+/// lifts it): a path must be "ROOT/REL"; each folder of REL is opened from
+/// root's descriptor without following a symbolic link (the last one made if
+/// missing); the file itself must be a plain file or new, never a link; the
+/// temporary is made, checked again and renamed inside that folder's
+/// descriptor, so a link put in the way at any moment cannot lead the bytes
+/// out of root. Live mode's page writes this way (amph_console_set_output_root).
+void amph_file_sink_confine(const char *root);
+
 /// A file's name says what it holds: 0 when path ends in ext (any case,
 /// ".csv"), is "-" (standard output), or names what exists and is not a
 /// regular file (a device, a FIFO); otherwise -1 with "'PATH': WHAT, so its

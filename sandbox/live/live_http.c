@@ -15,17 +15,40 @@
 #include <strings.h>
 
 #include <microhttpd.h>
+#include <pthread.h>
+#include <sys/socket.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "amph_clock.h"
 
 #include "live_internal.h"
 
 /// Largest request body (a command line, a foot outline), bytes.
 #define MAX_BODY (64u << 10)
-/// Most connections at once, and from one address.
+/// Most connections at once.
 #define MAX_CONNECTIONS 64
-#define MAX_PER_IP 40
+/// Most connections at once that have not yet shown the token: a new one
+/// past it closes the oldest of them, so a client that holds sockets open
+/// with requests that never end (slowloris) cannot keep a real one out.
+#define MAX_PENDING 16
+/// Seconds a connection has to show the token (a whole request's headers)
+/// from when it opened; MHD's own timeout counts idle time only, which a
+/// byte every few seconds resets.
+#define REQUEST_DEADLINE_S 5.0
 
 /// The page (assets/live/index.html, embedded at build time).
 extern const char amph_live_page[];
+
+/// One open connection, from accept to close (MHD's socket context).
+typedef struct conn_rec {
+    int fd;
+    double opened;  ///< s, amph_clock_seconds
+    int authed;     ///< 1 once a request on it carried the token
+    int dropped;    ///< 1 once shut down by us (past the deadline, or the oldest pending)
+    int linked;     ///< in the list
+    struct conn_rec *prev, *next;
+} conn_rec;
 
 struct live_http {
     struct MHD_Daemon *d;
@@ -36,6 +59,14 @@ struct live_http {
     char ifaddrs[16][64]; ///< bound to 0.0.0.0: the machine's IPv4 addresses when it started
     int nifaddrs;
     volatile int stopping;
+    /* the connections (under mu), oldest first, and the reaper that drops
+       those past REQUEST_DEADLINE_S without the token */
+    pthread_mutex_t mu;
+    pthread_cond_t cv;
+    conn_rec *head, *tail;
+    int npending, reaper_stop, reaper_started;
+    pthread_t reaper;
+    long dropped;   ///< connections dropped without the token, so far
 };
 
 typedef struct request {
@@ -136,6 +167,95 @@ static unsigned check(live_http *H, struct MHD_Connection *conn, const char **wh
         return MHD_HTTP_FORBIDDEN;
     }
     return 0;
+}
+
+/* ---------------------------------------------------------------- connections */
+
+/* Shuts a pending connection down (its own thread then sees the end and
+   closes it); under H->mu. MHD tells us it closed before it closes the
+   socket, so the descriptor is still this connection's. */
+static void drop(live_http *H, conn_rec *r) {
+    if (r->dropped || r->authed) return;
+    r->dropped = 1;
+    H->npending--;
+    H->dropped++;
+    shutdown(r->fd, SHUT_RDWR);
+}
+
+static void on_connection(void *cls, struct MHD_Connection *conn, void **socket_context,
+                          enum MHD_ConnectionNotificationCode code) {
+    live_http *H = cls;
+    if (code == MHD_CONNECTION_NOTIFY_STARTED) {
+        const union MHD_ConnectionInfo *fi = MHD_get_connection_info(conn, MHD_CONNECTION_INFO_CONNECTION_FD);
+        conn_rec *r = calloc(1, sizeof *r);
+        *socket_context = r;
+        if (!r || !fi) return;
+        r->fd = fi->connect_fd;
+        r->opened = amph_clock_seconds();
+        pthread_mutex_lock(&H->mu);
+        /* too many without the token: the oldest of them goes */
+        for (conn_rec *o = H->head; o && H->npending >= MAX_PENDING; o = o->next) drop(H, o);
+        r->prev = H->tail;
+        if (H->tail)
+            H->tail->next = r;
+        else
+            H->head = r;
+        H->tail = r;
+        r->linked = 1;
+        H->npending++;
+        pthread_mutex_unlock(&H->mu);
+    } else if (code == MHD_CONNECTION_NOTIFY_CLOSED) {
+        conn_rec *r = *socket_context;
+        *socket_context = NULL;
+        if (!r) return;
+        if (r->linked) {
+            pthread_mutex_lock(&H->mu);
+            if (!r->authed && !r->dropped) H->npending--;
+            if (r->prev)
+                r->prev->next = r->next;
+            else if (H->head == r)
+                H->head = r->next;
+            if (r->next)
+                r->next->prev = r->prev;
+            else if (H->tail == r)
+                H->tail = r->prev;
+            pthread_mutex_unlock(&H->mu);
+        }
+        free(r);
+    }
+}
+
+/* A request on conn carried the token: it is no longer pending. */
+static void authed(live_http *H, struct MHD_Connection *conn) {
+    const union MHD_ConnectionInfo *ci = MHD_get_connection_info(conn, MHD_CONNECTION_INFO_SOCKET_CONTEXT);
+    conn_rec *r = ci ? ci->socket_context : NULL;
+    if (!r) return;
+    pthread_mutex_lock(&H->mu);
+    if (!r->authed && !r->dropped) H->npending--;
+    r->authed = 1;
+    pthread_mutex_unlock(&H->mu);
+}
+
+/* Every 0.2 s: a connection open longer than REQUEST_DEADLINE_S without
+   the token is dropped. */
+static void *reaper_main(void *arg) {
+    live_http *H = arg;
+    pthread_mutex_lock(&H->mu);
+    while (!H->reaper_stop) {
+        const double now = amph_clock_seconds();
+        for (conn_rec *r = H->head; r; r = r->next)
+            if (!r->authed && !r->dropped && now - r->opened > REQUEST_DEADLINE_S) drop(H, r);
+        struct timespec ts;
+        clock_gettime(CLOCK_REALTIME, &ts);
+        ts.tv_nsec += 200000000L;
+        if (ts.tv_nsec >= 1000000000L) {
+            ts.tv_sec++;
+            ts.tv_nsec -= 1000000000L;
+        }
+        pthread_cond_timedwait(&H->cv, &H->mu, &ts);
+    }
+    pthread_mutex_unlock(&H->mu);
+    return NULL;
 }
 
 /* ---------------------------------------------------------------- stream */
@@ -315,6 +435,7 @@ static enum MHD_Result handler(void *cls, struct MHD_Connection *conn, const cha
         const char *why = "";
         unsigned st = check(H, conn, &why);
         if (st) return send_error(conn, st, why);
+        authed(H, conn);
         rq = calloc(1, sizeof *rq);
         if (!rq) return MHD_NO;
         live_buf_init(&rq->body, MAX_BODY + 1);
@@ -345,6 +466,18 @@ static void completed(void *cls, struct MHD_Connection *conn, void **con_cls, en
     *con_cls = NULL;
 }
 
+static void stop_reaper(live_http *H) {
+    if (!H->reaper_started) return;
+    pthread_mutex_lock(&H->mu);
+    H->reaper_stop = 1;
+    pthread_cond_signal(&H->cv);
+    pthread_mutex_unlock(&H->mu);
+    pthread_join(H->reaper, NULL);
+    H->reaper_started = 0;
+    pthread_cond_destroy(&H->cv);
+    pthread_mutex_destroy(&H->mu);
+}
+
 int live_http_start(live_http **out, struct amph_live *L, const char *addr, const char *host, int port, amph_err *err) {
     *out = NULL;
     struct sockaddr_in sa;
@@ -371,20 +504,44 @@ int live_http_start(live_http **out, struct amph_live *L, const char *addr, cons
             freeifaddrs(ifs);
         }
     }
+    pthread_mutex_init(&H->mu, NULL);
+    pthread_cond_init(&H->cv, NULL);
+    if (pthread_create(&H->reaper, NULL, reaper_main, H) != 0) {
+        pthread_cond_destroy(&H->cv);
+        pthread_mutex_destroy(&H->mu);
+        free(H);
+        return amph_errf(err, "cannot start the connection reaper's thread");
+    }
+    H->reaper_started = 1;
+    /* the socket is ours, bound and listening before any connection's thread
+       starts, so that the port those threads check the Host against is
+       known (port 0: the one the system gave) before the first request */
+    int ls = socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    const int one = 1;
+    socklen_t sl = sizeof sa;
+    if (ls < 0 || setsockopt(ls, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one) != 0 ||
+        bind(ls, (struct sockaddr *)&sa, sizeof sa) != 0 || listen(ls, 64) != 0 ||
+        getsockname(ls, (struct sockaddr *)&sa, &sl) != 0) {
+        int e = errno;
+        if (ls >= 0) close(ls);
+        stop_reaper(H);
+        free(H);
+        return amph_errf(err, "cannot listen on %s:%d: %s", addr, port, strerror(e));
+    }
+    H->port = ntohs(sa.sin_port);
     errno = 0;
     H->d = MHD_start_daemon(MHD_USE_THREAD_PER_CONNECTION | MHD_USE_INTERNAL_POLLING_THREAD | MHD_USE_ERROR_LOG,
-                            (uint16_t)port, NULL, NULL, handler, H, MHD_OPTION_SOCK_ADDR, (struct sockaddr *)&sa,
-                            MHD_OPTION_CONNECTION_LIMIT, (unsigned)MAX_CONNECTIONS, MHD_OPTION_PER_IP_CONNECTION_LIMIT,
-                            (unsigned)MAX_PER_IP, MHD_OPTION_CONNECTION_TIMEOUT, (unsigned)60,
-                            MHD_OPTION_NOTIFY_COMPLETED, completed, NULL, MHD_OPTION_EXTERNAL_LOGGER, quiet_log, NULL,
-                            MHD_OPTION_END);
+                            (uint16_t)H->port, NULL, NULL, handler, H, MHD_OPTION_LISTEN_SOCKET, ls,
+                            MHD_OPTION_CONNECTION_LIMIT, (unsigned)MAX_CONNECTIONS, MHD_OPTION_CONNECTION_TIMEOUT,
+                            (unsigned)60, MHD_OPTION_NOTIFY_COMPLETED, completed, NULL, MHD_OPTION_NOTIFY_CONNECTION,
+                            on_connection, H, MHD_OPTION_EXTERNAL_LOGGER, quiet_log, NULL, MHD_OPTION_END);
     if (!H->d) {
         int e = errno;
+        close(ls);
+        stop_reaper(H);
         free(H);
-        return amph_errf(err, "cannot listen on %s:%d: %s", addr, port, e ? strerror(e) : "refused");
+        return amph_errf(err, "cannot serve on %s:%d: %s", addr, port, e ? strerror(e) : "refused");
     }
-    const union MHD_DaemonInfo *info = MHD_get_daemon_info(H->d, MHD_DAEMON_INFO_BIND_PORT);
-    H->port = info ? info->port : port;
     *out = H;
     return 0;
 }
@@ -395,5 +552,6 @@ void live_http_stop(live_http *h) {
     if (!h) return;
     h->stopping = 1;
     MHD_stop_daemon(h->d);
+    stop_reaper(h);
     free(h);
 }

@@ -531,7 +531,8 @@ AMPH_TEST(live, bound_to_every_address_the_host_must_name_this_machine) {
 AMPH_TEST(live, page_files_never_leave_the_live_folder_through_a_link) {
     /* with live.allow_files 1, a page's file goes under the live folder: a
        symbolic link in it, to a folder or to a file outside, is refused,
-       and nothing is written outside */
+       and nothing is written outside; what the page reads comes from under
+       the folder too */
     char top[] = "/tmp/amph_live_links_XXXXXX";
     ENSURE(mkdtemp(top) != NULL);
     char live[128], outside[128], link1[160], link2[160], cmd[256];
@@ -562,12 +563,39 @@ AMPH_TEST(live, page_files_never_leave_the_live_folder_through_a_link) {
     ENSURE(request(&sv, "POST", "/api/cmd", NULL, NULL, 1, "trace ok.csv 0.01", &b) == 200);
     ENSURE(answer_says(b, "\"ok\":true"));
     free(b);
+    /* and files are read from under it only, no link followed: a foot
+       outline, a script, a CSV */
+    char path[256];
+    snprintf(path, sizeof path, "%s/rect.foot", outside);
+    FILE *ff = fopen(path, "w");
+    ENSURE(ff && fputs("0 -10\n6 -10\n6 10\n0 10\n0 -10\n", ff) >= 0 && fclose(ff) == 0);
+    snprintf(path, sizeof path, "%s/rect.foot", live);
+    ff = fopen(path, "w");
+    ENSURE(ff && fputs("0 -10\n6 -10\n6 10\n0 10\n0 -10\n", ff) >= 0 && fclose(ff) == 0);
+    const char *reads[][2] = {
+        {"set foot.shape linkdir/rect.foot", "symbolic link"},
+        {"source /etc/hostname", "read from under"},
+        {"source ../outside/rect.foot", "'..' is not allowed"},
+        {"plot linkdir/none.csv t x out p.png", "symbolic link"},
+    };
+    for (int k = 0; k < 4; k++) {
+        b = NULL;
+        ENSURE(request(&sv, "POST", "/api/cmd", NULL, NULL, 1, reads[k][0], &b) == 200);
+        if (!answer_says(b, reads[k][1])) fprintf(stderr, "  %s: %s\n", reads[k][0], b ? b : "");
+        ENSURE(answer_says(b, "\"ok\":false") && answer_says(b, reads[k][1]));
+        free(b);
+    }
+    b = NULL;
+    ENSURE(request(&sv, "POST", "/api/cmd", NULL, NULL, 1, "set foot.shape rect.foot", &b) == 200);
+    if (!answer_says(b, "\"ok\":true")) fprintf(stderr, "  rect.foot: %s\n", b ? b : "");
+    ENSURE(answer_says(b, "\"ok\":true"));
+    free(b);
     ENSURE(amph_console_exec(sv.c, "live stop", "repl") == 0);
     stop(&sv);
     int outside_files = 0;
     DIR *d = opendir(outside);
     struct dirent *e;
-    while (d && (e = readdir(d)) != NULL) outside_files += e->d_name[0] != '.';
+    while (d && (e = readdir(d)) != NULL) outside_files += e->d_name[0] != '.' && strcmp(e->d_name, "rect.foot");
     if (d) closedir(d);
     ENSURE(outside_files == 0);
     char rm[256];

@@ -81,7 +81,7 @@ struct amph_console {
     amph_command_guard_fn guard;
     amph_command_done_fn done;
     void *hook_ctx;
-    char out_root[1024];  ///< "" none: outputs anywhere; else relative paths under it only
+    char file_root[1024];  ///< "" none: outputs anywhere; else relative paths under it only
     char redirect[4096];  ///< "" none; else the one file every output goes to (amph_console_redirect_outputs)
     char redirected[4096];///< the path the first output asked for, "" before it
     /* the run in progress (amph_console_run_open .. _close) */
@@ -150,8 +150,8 @@ void amph_console_set_command_hooks(amph_console *c, amph_command_guard_fn guard
     c->hook_ctx = ctx;
 }
 
-void amph_console_set_output_root(amph_console *c, const char *dir) {
-    snprintf(c->out_root, sizeof c->out_root, "%s", dir ? dir : "");
+void amph_console_set_file_root(amph_console *c, const char *dir) {
+    snprintf(c->file_root, sizeof c->file_root, "%s", dir ? dir : "");
     /* and every file the outputs open on this thread is opened beneath it */
     amph_file_sink_confine(dir && dir[0] ? dir : NULL);
 }
@@ -174,26 +174,26 @@ int amph_console_output_path(amph_console *c, const char *path, char *buf, size_
         if (snprintf(buf, cap, "%s", c->redirect) >= (int)cap) return amph_errf(err, "the file name is too long");
         return 0;
     }
-    if (!c->out_root[0] || strcmp(path, "-") == 0) {
+    if (!c->file_root[0] || strcmp(path, "-") == 0) {
         if (snprintf(buf, cap, "%s", path) >= (int)cap) return amph_errf(err, "the file name is too long");
         return 0;
     }
     /* under the root only: relative, no ".." component */
     if (path[0] == '/' || path[0] == '\0')
-        return amph_errf(err, "'%s': files go under %s/ here: give a relative name", path, c->out_root);
+        return amph_errf(err, "'%s': files go under %s/ here: give a relative name", path, c->file_root);
     for (const char *q = path; *q;) {
         size_t n = strcspn(q, "/");
         if (n == 2 && q[0] == '.' && q[1] == '.')
-            return amph_errf(err, "'%s': files go under %s/ here: '..' is not allowed", path, c->out_root);
+            return amph_errf(err, "'%s': files go under %s/ here: '..' is not allowed", path, c->file_root);
         q += n;
         while (*q == '/') q++;
     }
-    if (mkdir(c->out_root, 0777) != 0 && errno != EEXIST)
-        return amph_errf(err, "cannot make the output folder '%s': %s", c->out_root, strerror(errno));
+    if (mkdir(c->file_root, 0777) != 0 && errno != EEXIST)
+        return amph_errf(err, "cannot make the output folder '%s': %s", c->file_root, strerror(errno));
     /* and no symbolic link on the way, which would lead out of the root:
        each component that exists is looked at itself (not followed) */
-    int dfd = open(c->out_root, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-    if (dfd < 0) return amph_errf(err, "cannot open the output folder '%s': %s", c->out_root, strerror(errno));
+    int dfd = open(c->file_root, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (dfd < 0) return amph_errf(err, "cannot open the output folder '%s': %s", c->file_root, strerror(errno));
     for (const char *q = path; *q && dfd >= 0;) {
         size_t n = strcspn(q, "/");
         char comp[256];
@@ -210,7 +210,7 @@ int amph_console_output_path(amph_console *c, const char *path, char *buf, size_
         if (S_ISLNK(st.st_mode)) {
             close(dfd);
             return amph_errf(err, "'%s': '%s' is a symbolic link: files go under %s/ here, and links are not followed",
-                             path, comp, c->out_root);
+                             path, comp, c->file_root);
         }
         if (!*q) break; /* the file itself: not a link */
         int next = openat(dfd, comp, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
@@ -218,7 +218,7 @@ int amph_console_output_path(amph_console *c, const char *path, char *buf, size_
         dfd = next;
     }
     if (dfd >= 0) close(dfd);
-    if (snprintf(buf, cap, "%s/%s", c->out_root, path) >= (int)cap) return amph_errf(err, "the file name is too long");
+    if (snprintf(buf, cap, "%s/%s", c->file_root, path) >= (int)cap) return amph_errf(err, "the file name is too long");
     return 0;
 }
 FILE *amph_console_errout(const amph_console *c) { return c->errout; }
@@ -493,13 +493,16 @@ int amph_console_load_foot_file(amph_console *c, const amph_param *p, const char
     /* a relative path from the script that names it, else from here */
     const char *dir = NULL;
     for (int i = c->depth - 1; i >= 0 && !dir; i--) dir = c->frames[i].dir;
-    char name[512];
+    char name[PATH_MAX];
     if (path[0] != '/' && dir && strcmp(dir, ".") != 0)
         snprintf(name, sizeof name, "%s/%s", dir, path);
     else
         snprintf(name, sizeof name, "%s", path);
-    FILE *f = fopen(name, "rb");
-    if (!f) return amph_errf(err, "%s: cannot open foot outline '%s': %s", p->name, name, strerror(errno));
+    char shown[PATH_MAX];
+    amph_err why = {{0}};
+    FILE *f = amph_file_open_read(name, shown, sizeof shown, &why);
+    if (!f) return amph_errf(err, "%s: cannot open foot outline '%s': %s", p->name, name, why.msg);
+    snprintf(name, sizeof name, "%s", shown);
     char text[AMPH_CONSOLE_MAX_FOOT_FILE + 1];
     size_t got = fread(text, 1, sizeof text, f);
     int bad = ferror(f);
@@ -1159,12 +1162,13 @@ int amph_console_exec_forwarded(amph_console *c, const char *text, const char *w
 /// Reads a whole script (regular file or pipe, without NUL bytes). *missing is
 /// set to 1 when the file does not exist.
 static int read_script(const char *path, char **text, int *missing, amph_err *err) {
-    FILE *fp = fopen(path, "rb");
+    char shown[PATH_MAX];
+    amph_err why = {{0}};
+    FILE *fp = amph_file_open_read(path, shown, sizeof shown, &why);
     *missing = 0;
     if (!fp) {
-        int e = errno;
-        *missing = e == ENOENT;
-        return amph_errf(err, "cannot open '%s': %s", path, strerror(e));
+        *missing = errno == ENOENT;
+        return amph_errf(err, "cannot open '%s': %s", path, why.msg);
     }
     struct stat st;
     if (fstat(fileno(fp), &st) == 0 && !S_ISREG(st.st_mode) && !S_ISFIFO(st.st_mode)) {

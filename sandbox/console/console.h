@@ -299,7 +299,7 @@ const char *amph_console_max_sim_why(const amph_console *c);
 void amph_console_set_streams(amph_console *c, FILE *out, FILE *errout);
 
 /// Where a command may write the file it was given: "-" and, with no output
-/// root, any path pass as they are; under a root (amph_console_set_output_root)
+/// root, any path pass as they are; under a root (amph_console_set_file_root)
 /// a relative path without ".." is put under it (the root folder is made
 /// when missing) and any other is refused. Refused too while writes are off.
 /// Every command that writes a file asks this first. 0 or negative.
@@ -314,7 +314,7 @@ int amph_console_redirecting(const amph_console *c);
 /// Keeps outputs under dir (NULL or "": anywhere): their names are checked
 /// by amph_console_output_path, and the files are opened beneath dir on the
 /// calling thread (amph_file_sink_confine), no link followed.
-void amph_console_set_output_root(amph_console *c, const char *dir);
+void amph_console_set_file_root(amph_console *c, const char *dir);
 
 /// Allows (1, the default) or forbids (0) commands that write files, such as
 /// `sweep ... out FILE`; a fuzzing harness forbids them.

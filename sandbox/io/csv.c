@@ -10,6 +10,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "file_sink.h"
+
 #include "amph_export.h"
 
 /* ---------------------------------------------------------------- provenance */
@@ -276,9 +278,11 @@ int amph_csv_parse(const char *text, size_t n, const char *path, amph_csv *out, 
 }
 
 char *amph_read_file(const char *path, size_t *n, amph_err *err) {
-    FILE *f = fopen(path, "rb");
+    char shown[4096];
+    amph_err why = {{0}};
+    FILE *f = amph_file_open_read(path, shown, sizeof shown, &why);
     if (!f) {
-        amph_errf(err, "cannot read '%s': %s", path, strerror(errno));
+        amph_errf(err, "cannot read '%s': %s", path, why.msg);
         return NULL;
     }
     size_t cap = 1 << 16, len = 0;

@@ -460,6 +460,82 @@ static int open_beneath(amph_sink *out, const char *path, amph_err *err) {
     return 0;
 }
 
+FILE *amph_file_open_read(const char *path, char *shown, size_t cap, amph_err *err) {
+    if (!t_root[0]) {
+        snprintf(shown, cap, "%s", path);
+        FILE *f = fopen(path, "rb");
+        const int e = errno;
+        if (!f) amph_errf(err, "%s", strerror(e));
+        errno = e;
+        return f;
+    }
+    snprintf(shown, cap, "%s/%s", t_root, path);
+    if (path[0] == '/' || !path[0]) {
+        amph_errf(err, "files are read from under %s/ here: give a relative name", t_root);
+        return NULL;
+    }
+    int dfd = open(t_root, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (dfd < 0) {
+        amph_errf(err, "cannot open the folder '%s': %s", t_root, strerror(errno));
+        return NULL;
+    }
+    for (const char *q = path;;) {
+        size_t n = strcspn(q, "/");
+        char comp[NAME_MAX + 1];
+        if (n > NAME_MAX) {
+            close(dfd);
+            amph_errf(err, "a part of the name is too long");
+            return NULL;
+        }
+        memcpy(comp, q, n);
+        comp[n] = '\0';
+        q += n;
+        while (*q == '/') q++;
+        if (!strcmp(comp, "..")) {
+            close(dfd);
+            amph_errf(err, "files are read from under %s/ here: '..' is not allowed", t_root);
+            return NULL;
+        }
+        if (n == 0 || !strcmp(comp, ".")) {
+            if (*q) continue;
+            close(dfd);
+            amph_errf(err, "it names a folder, not a file");
+            return NULL;
+        }
+        const int last = !*q;
+        int next = openat(dfd, comp, O_RDONLY | O_NOFOLLOW | O_CLOEXEC | (last ? O_NOCTTY | O_NONBLOCK : O_DIRECTORY));
+        if (next < 0) {
+            const int e = errno;
+            struct stat ls;
+            const int link = fstatat(dfd, comp, &ls, AT_SYMLINK_NOFOLLOW) == 0 && S_ISLNK(ls.st_mode);
+            close(dfd);
+            if (link)
+                amph_errf(err, "'%s' is a symbolic link: files are read from under %s/ here, and links are not followed",
+                          comp, t_root);
+            else
+                amph_errf(err, "%s", strerror(e));
+            errno = link ? ELOOP : e; /* ENOENT: missing, as fopen would say */
+            return NULL;
+        }
+        close(dfd);
+        dfd = next;
+        if (last) break;
+    }
+    struct stat st;
+    if (fstat(dfd, &st) != 0 || !S_ISREG(st.st_mode)) {
+        close(dfd);
+        amph_errf(err, "not a plain file");
+        return NULL;
+    }
+    (void)fcntl(dfd, F_SETFL, fcntl(dfd, F_GETFL) & ~O_NONBLOCK);
+    FILE *f = fdopen(dfd, "rb");
+    if (!f) {
+        close(dfd);
+        amph_errf(err, "%s", strerror(errno));
+    }
+    return f;
+}
+
 int amph_file_sink_open(amph_sink *out, const char *path, amph_err *err) {
     memset(out, 0, sizeof *out);
     if (!path || !path[0]) return amph_errf(err, "no output file name given");

@@ -60,14 +60,23 @@ typedef struct amph_sink {
 /// finish(ok=0) or any failure removes it.
 int amph_file_sink_open(amph_sink *out, const char *path, amph_err *err);
 
-/// Confines the sinks this thread opens from now to the folder root (NULL:
-/// lifts it): a path must be "ROOT/REL"; each folder of REL is opened from
+/// Confines the sinks this thread opens from now, and the files it reads
+/// with amph_file_open_read, to the folder root (NULL: lifts it): a sink's
+/// path must be "ROOT/REL"; each folder of REL is opened from
 /// root's descriptor without following a symbolic link (the last one made if
 /// missing); the file itself must be a plain file or new, never a link; the
 /// temporary is made, checked again and renamed inside that folder's
 /// descriptor, so a link put in the way at any moment cannot lead the bytes
-/// out of root. Live mode's page writes this way (amph_console_set_output_root).
+/// out of root. Live mode's page writes this way (amph_console_set_file_root).
 void amph_file_sink_confine(const char *root);
+
+/// Opens path to read ("rb"). Confined (amph_file_sink_confine), path is
+/// relative to the root, without "..", and opened beneath it as a sink is:
+/// no link followed on any part, a plain file only. shown gets the name to
+/// print (ROOT/path when confined). NULL with errno (ENOENT: it does not
+/// exist) and why in *err, without the name ("No such file or directory",
+/// "'d' is a symbolic link: ..."), for the caller to name the file.
+FILE *amph_file_open_read(const char *path, char *shown, size_t cap, amph_err *err);
 
 /// A file's name says what it holds: 0 when path ends in ext (any case,
 /// ".csv"), is "-" (standard output), or names what exists and is not a

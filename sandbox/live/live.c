@@ -261,7 +261,7 @@ static char *page_exec(amph_live *L, const char *text, int *ok) {
     int rc = -1;
     if (mo && me) {
         amph_console_set_streams(L->c, mo, me);
-        amph_console_set_output_root(L->c, L->dir);
+        amph_console_set_file_root(L->c, L->dir);
         const int files = amph_console_view(L->c)->live_allow_files;
         amph_console_allow_writes(L->c, files);
         /* the page's context: it may not ask, and its live.* settings stay
@@ -293,7 +293,7 @@ static char *page_exec(amph_live *L, const char *text, int *ok) {
             rc = -1; /* the change stands, but the world cannot be built from it */
         }
         amph_console_allow_writes(L->c, 1);
-        amph_console_set_output_root(L->c, NULL);
+        amph_console_set_file_root(L->c, NULL);
         amph_console_set_streams(L->c, out, errout);
     }
     if (mo) fclose(mo);

@@ -30,7 +30,12 @@
 // quit, or start and stop live mode; commands from it that write files are
 // refused unless live.allow_files was set to 1 at the console, and then
 // write under the live folder (`dir`, default live-out) only; commands that
-// read files by name are refused from it unless live.allow_files is 1.
+// read files by name are refused from it unless live.allow_files is 1, and
+// then read from under the live folder only; every such file is opened
+// beneath the folder by descriptor, no symbolic link followed. A connection
+// has 5 s to send a whole request with the token and at most 16 wait for it
+// at once (a new one closes the oldest), so half-sent requests cannot lock
+// the page out.
 //
 // Error contract: functions returning int give 0 on success and a negative
 // value on error, with a one-line message in *err.

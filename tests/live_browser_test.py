@@ -174,6 +174,35 @@ def main():
             time.sleep(0.1)
         check("motor.omega 20 rad/s" in out, "a command typed in the box gets its answer")
 
+        # a long command shows in the status line, and Stop ends it
+        srv.stdin.write("set live.max_run 100000\n")
+        srv.stdin.flush()
+        time.sleep(0.3)
+        box.send_keys("run 50000", Keys.ENTER)
+        stop = drv.find_element(By.ID, "stop")
+        job = ""
+        for _ in range(50):
+            job = drv.find_element(By.ID, "job").text
+            if stop.is_enabled() and "run 50000" in job:
+                break
+            time.sleep(0.1)
+        check(stop.is_enabled() and "run 50000" in job and "from page" in job,
+              "the status line names the running command and Stop is enabled (%r)" % job)
+        stop.click()
+        t_stop = time.time()
+        out = ""
+        for _ in range(100):
+            out = drv.find_element(By.ID, "cmd-out").text
+            if "interrupted at t" in out:
+                break
+            time.sleep(0.1)
+        check("interrupted at t" in out, "Stop ends the page's run and the page says so (%.1f s)" % (time.time() - t_stop))
+        for _ in range(30):
+            if not stop.is_enabled():
+                break
+            time.sleep(0.1)
+        check(not stop.is_enabled(), "Stop is disabled again once nothing runs")
+
         errors = [e for e in drv.get_log("browser") if e.get("level") == "SEVERE" and "favicon" not in e.get("message", "")]
         check(not errors, "no errors in the browser's console (%s)" % errors[:3])
         st = state()

@@ -484,7 +484,7 @@ AMPH_TEST(live, the_console_waits_for_the_page_and_keeps_its_own_output) {
 
 AMPH_TEST(live, page_commands_are_capped_by_live_max_run) {
     /* a page command may ask for live.max_run simulated seconds at most (600
-       by default): a longer run, step or sweep is refused before it starts,
+       by default): a longer run, step, sweep or optimisation is refused before it starts,
        naming the setting; the console's own commands are not capped */
     server sv;
     ENSURE(start(&sv) == 0);
@@ -494,6 +494,12 @@ AMPH_TEST(live, page_commands_are_capped_by_live_max_run) {
     free(b);
     ENSURE(request(&sv, "POST", "/api/cmd", NULL, NULL, 1, "sweep motor.omega 10 50 1 settle 10 measure 10", &b) == 200);
     ENSURE(answer_says(b, "\"ok\":false") && answer_says(b, "820 s of simulation") && answer_says(b, "live.max_run"));
+    free(b);
+    /* an optimisation: its evaluations times their length (40 of 30 s) */
+    ENSURE(request(&sv, "POST", "/api/cmd", NULL, NULL, 1, "optimize speed[BL/s] max over motor.omega 20 40 evals 40", &b) ==
+           200);
+    ENSURE(answer_says(b, "\"ok\":false") && answer_says(b, "40 evaluations of 30 s are 1200 s") &&
+           answer_says(b, "live.max_run"));
     free(b);
     ENSURE(amph_console_exec(sv.c, "set live.max_run 1000", "repl") == 0);
     ENSURE(request(&sv, "POST", "/api/cmd", NULL, NULL, 1, "set motor.omega 0; run 700", &b) == 200);

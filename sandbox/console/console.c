@@ -243,6 +243,12 @@ int amph_console_confirm(amph_console *c, const char *question) {
 }
 double amph_console_max_sim_seconds(const amph_console *c) { return c->max_sim_seconds; }
 
+int amph_console_check_sim(const amph_console *c, double seconds, const char *what, amph_err *err) {
+    if (!(seconds > c->max_sim_seconds)) return 0;
+    return amph_errf(err, "%s are %g s of simulation, more than %s of %g s", what, seconds, amph_console_max_sim_why(c),
+                     c->max_sim_seconds);
+}
+
 void amph_console_allow_writes(amph_console *c, int allowed) { c->writes_allowed = allowed != 0; }
 int amph_console_writes_allowed(const amph_console *c) { return c->writes_allowed; }
 

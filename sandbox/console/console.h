@@ -288,6 +288,10 @@ FILE *amph_console_errout(const amph_console *c);
 void amph_console_set_max_sim_seconds(amph_console *c, double seconds);
 /// The limit set by amph_console_set_max_sim_seconds, s.
 double amph_console_max_sim_seconds(const amph_console *c);
+/// 0 when a command may simulate `seconds` in all, else -1 with "WHAT are
+/// S s of simulation, more than LIMIT of L s" (what: "41 points of 30 s").
+/// Every command that simulates a known total asks before it starts.
+int amph_console_check_sim(const amph_console *c, double seconds, const char *what, amph_err *err);
 /// Names where the limit comes from in its messages ("live.max_run, the
 /// page's limit"; NULL: "this console's limit"). The text must outlive it.
 void amph_console_set_max_sim_why(amph_console *c, const char *why);

@@ -157,11 +157,9 @@ static int cmd_sweep(amph_console *c, int argc, char **argv, amph_err *err) {
     amph_sweep_axis axes[AMPH_SWEEP_MAX_AXES];
     size_t n;
     if (amph_sweep_axes(&def, axes, &n, err) < 0) return -1;
-    double sim_s = (double)n * (def.settle + def.measure);
-    double limit = amph_console_max_sim_seconds(c);
-    if (sim_s > limit)
-        return amph_errf(err, "%zu points of %g s are %g s of simulation, more than %s of %g s", n,
-                         def.settle + def.measure, sim_s, amph_console_max_sim_why(c), limit);
+    char cost[96];
+    snprintf(cost, sizeof cost, "%zu points of %g s", n, def.settle + def.measure);
+    if (amph_console_check_sim(c, (double)n * (def.settle + def.measure), cost, err) != 0) return -1;
 
     /* no out: the console's data stream, unless outputs are redirected (a
        record replayed), where it is the sweep's one output */

@@ -421,6 +421,9 @@ static int cmd_optimize(amph_console *c, int argc, char **argv, amph_err *err) {
                       "the evaluations are written as CSV", err))
         goto done;
     if (evals == 0) evals = search == SEARCH_LOCAL ? LOCAL_EVALS : GLOBAL_EVALS_PER_VAR * o->n;
+    char what[96];
+    snprintf(what, sizeof what, "%d evaluations of %g s", evals, o->settle + o->measure);
+    if (amph_console_check_sim(c, evals * (o->settle + o->measure), what, err) != 0) goto done;
     double u[MAX_VARS], x0[MAX_VARS];
     start_point(o, u, x0);
     if (check_reads(o, x0, err) != 0) goto done;
@@ -633,6 +636,9 @@ static int cmd_fit(amph_console *c, int argc, char **argv, amph_err *err) {
                       err))
         goto done;
     if (read_measurements(f, data, err) != 0) goto done;
+    char what[128];
+    snprintf(what, sizeof what, "%d evaluations of %d points of %g s", evals, f->npts, f->settle + f->measure);
+    if (amph_console_check_sim(c, (double)evals * f->npts * (f->settle + f->measure), what, err) != 0) goto done;
     f->data = data;
     f->cancel = amph_console_stop_flag(c);
     f->opt = nlopt_create(NLOPT_LN_BOBYQA, (unsigned)f->n);

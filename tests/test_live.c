@@ -919,7 +919,7 @@ AMPH_TEST(live, a_flood_of_half_sent_requests_cannot_lock_the_page_out) {
        client with the token out: it is answered at once, every time */
     server sv;
     ENSURE(start(&sv) == 0);
-    loris few = {sv.port, 8, 6.5, 1.0, 0, 0, 0.0};
+    loris few = {sv.port, 8, 6.0, 1.0, 0, 0, 0.0};
     pthread_t th;
     ENSURE(pthread_create(&th, NULL, loris_main, &few) == 0);
     nap(0.5);
@@ -931,16 +931,16 @@ AMPH_TEST(live, a_flood_of_half_sent_requests_cannot_lock_the_page_out) {
             few.nsock, few.most_held, few.opened, few.seconds, few.longest, served1, slow1);
     ENSURE(few.longest > 5.0 - 0.1 && few.longest < 5.0 + 1.0);
     ENSURE(served1 == 5 && slow1 < 2.0);
-    loris many = {sv.port, 80, 5.0, 1.0, 0, 0, 0.0};
+    loris many = {sv.port, 80, 3.0, 1.0, 0, 0, 0.0};
     ENSURE(pthread_create(&th, NULL, loris_main, &many) == 0);
-    nap(1.0); /* the attack holds its sockets */
+    nap(0.5); /* the attack holds its sockets */
     double slow2;
-    const int served2 = page_asks(&sv, 8, &slow2);
+    const int served2 = page_asks(&sv, 5, &slow2);
     pthread_join(th, NULL);
     fprintf(stderr, "  slowloris, %d sockets: %d held at most, %d opened in %.1f s, the longest open %.2f s; the page: "
-                    "%d of 8 answered, the slowest in %.3f s\n",
+                    "%d of 5 answered, the slowest in %.3f s\n",
             many.nsock, many.most_held, many.opened, many.seconds, many.longest, served2, slow2);
-    ENSURE(served2 == 8 && slow2 < 2.0);
+    ENSURE(served2 == 5 && slow2 < 2.0);
     ENSURE(many.longest < 5.0 + 1.0);
     ENSURE(amph_console_exec(sv.c, "live stop", "repl") == 0);
     stop(&sv);

@@ -496,9 +496,10 @@ static int png_rgb(const char *path, int *w, int *h, uint8_t **rgb) {
 
 AMPH_TEST(film, side_by_side_tiles_are_the_worlds_alone) {
     /* Two worlds stacked in a 640x360 still: each tile (640x180) holds what a
-       snapshot of that world alone, at that size and with its label as the
-       caption, holds, pixel for pixel (trails and HUD off: their history
-       starts where each began), and a dark line parts them. */
+       snapshot of that world alone (built afresh, run as long), at that size
+       and with its label as the caption, holds, pixel for pixel (trails and
+       HUD off: their history starts where each began), and a dark line
+       parts them. */
     char dir[] = "/tmp/amph_side_XXXXXX";
     ENSURE(mkdtemp(dir) != NULL);
     FILE *out = tmpfile(), *err = tmpfile();
@@ -512,7 +513,8 @@ AMPH_TEST(film, side_by_side_tiles_are_the_worlds_alone) {
              "set render.trail 0; set render.hud 0; set render.width 640; set render.height 360;"
              "side %s 1 settle 1 \"still: motor.omega 0\" \"swimming: motor.omega 34\";"
              "set render.height 180; caption still; set motor.omega 0; run 2; snapshot %s;"
-             "reset motor.omega; set motor.omega 34; caption swimming; run 2; snapshot %s",
+             "reset; set render.trail 0; set render.hud 0; set render.width 640; set render.height 180;"
+             "set motor.omega 34; caption swimming; run 2; snapshot %s",
              side, alone[0], alone[1]);
     int rc = amph_console_exec(c, cmd, "-c");
     if (rc != 0) fprintf(stderr, "%s", slurp(err));
@@ -605,5 +607,89 @@ AMPH_TEST(film, side_case_without_a_colon_is_refused) {
     fclose(err);
     snprintf(cmd, sizeof cmd, "%s/ok.png", dir);
     remove(cmd);
+    rmdir(dir);
+}
+
+/* Pixels of tile (x0, y0, w, h) of img (RGB, width iw) near colour c
+   (tolerance tol): how many, and their bounding box. */
+typedef struct pix_box {
+    long n;
+    int x0, y0, x1, y1;
+} pix_box;
+
+static pix_box colour_box(const uint8_t *img, int iw, int x0, int y0, int w, int h, amph_rgba c, int tol) {
+    pix_box b = {0, 1 << 30, 1 << 30, -1, -1};
+    const int r = (int)lround(c.r * 255), g = (int)lround(c.g * 255), bl = (int)lround(c.b * 255);
+    for (int y = y0; y < y0 + h; y++)
+        for (int x = x0; x < x0 + w; x++) {
+            const uint8_t *p = img + 3 * ((size_t)y * (size_t)iw + (size_t)x);
+            if (abs(p[0] - r) > tol || abs(p[1] - g) > tol || abs(p[2] - bl) > tol) continue;
+            b.n++;
+            if (x < b.x0) b.x0 = x;
+            if (y < b.y0) b.y0 = y;
+            if (x > b.x1) b.x1 = x;
+            if (y > b.y1) b.y1 = y;
+        }
+    return b;
+}
+
+AMPH_TEST(film, every_tile_frames_its_robot_and_the_water) {
+    /* side by side in landscape (two tiles 1280x360), portrait (two tiles
+       720x640) and a grid (four tiles 640x360): in every tile the water
+       shows, and the robot's pixels (the beam, the motor, the eccentric,
+       both feet) lie inside it with a margin, none under a panel */
+    char dir[] = "/tmp/amph_frame_XXXXXX";
+    ENSURE(mkdtemp(dir) != NULL);
+    FILE *out = tmpfile(), *err = tmpfile();
+    amph_console *c = amph_console_create(out, err);
+    ENSURE(c != NULL && amph_film_register(c, NULL) == 0);
+    static const struct {
+        int w, h, n;
+        const char *layout;
+    } looks[] = {{1280, 720, 2, "stack"}, {720, 1280, 2, "stack"}, {1280, 720, 4, "grid"}};
+    const amph_rgba foot = {0.96f, 0.90f, 0.55f, 1}, rotor = {0.80f, 0.12f, 0.12f, 1}, motor = {0.85f, 0.55f, 0.15f, 1},
+                    steel = {0.30f, 0.32f, 0.36f, 1}, water = {0.20f, 0.45f, 0.75f, 1};
+    for (size_t l = 0; l < sizeof looks / sizeof looks[0]; l++) {
+        char cmd[1024], path[160];
+        snprintf(path, sizeof path, "%s/t%zu.png", dir, l);
+        snprintf(cmd, sizeof cmd,
+                 "set render.trail 0; set render.forces 0; set render.width %d; set render.height %d; side %s 2 %s "
+                 "\"a: motor.omega 20\" \"b: motor.omega 34\" \"c: motor.omega 40\" \"d: motor.omega 50\"",
+                 looks[l].w, looks[l].h, path, looks[l].layout);
+        if (looks[l].n == 2) *strstr(cmd, " \"c: ") = '\0';
+        int rc = amph_console_exec(c, cmd, "-c");
+        if (rc != 0) fprintf(stderr, "%s", slurp(err));
+        ENSURE(rc == 0);
+        int w, h;
+        uint8_t *img = NULL;
+        ENSURE(png_rgb(path, &w, &h, &img) == 0 && w == looks[l].w && h == looks[l].h);
+        const int cols = looks[l].n == 4 ? 2 : 1, rows = looks[l].n / cols, tw = w / cols, th = h / rows;
+        for (int t = 0; t < looks[l].n; t++) {
+            const int x0 = (t % cols) * tw, y0 = (t / cols) * th, m = 4;
+            const pix_box f = colour_box(img, w, x0, y0, tw, th, foot, 12), r = colour_box(img, w, x0, y0, tw, th, rotor, 12),
+                          mo = colour_box(img, w, x0, y0, tw, th, motor, 12), st = colour_box(img, w, x0, y0, tw, th, steel, 8),
+                          wa = colour_box(img, w, x0, y0, tw, th, water, 8);
+            /* the robot's extent: the eccentric and the motor on top, the feet below */
+            const int rx0 = f.x0 < r.x0 ? f.x0 : r.x0, rx1 = f.x1 > r.x1 ? f.x1 : r.x1;
+            const int ry0 = r.y0 < mo.y0 ? r.y0 : mo.y0, ry1 = f.y1;
+            const int in = rx0 >= x0 + m && rx1 < x0 + tw - m && ry0 >= y0 + m && ry1 < y0 + th - m;
+            /* both feet: foot pixels on either side of the motor */
+            const int mid = (mo.x0 + mo.x1) / 2;
+            const pix_box fl = colour_box(img, w, x0, y0, mid - x0, th, foot, 12),
+                          fr = colour_box(img, w, mid, y0, x0 + tw - mid, th, foot, 12);
+            fprintf(stderr, "  %dx%d %s tile %d: robot x %d..%d y %d..%d of %dx%d, feet %ld+%ld px, eccentric %ld, "
+                            "motor %ld, water %.0f %%\n",
+                    w, h, looks[l].layout, t, rx0 - x0, rx1 - x0, ry0 - y0, ry1 - y0, tw, th, fl.n, fr.n, r.n, mo.n,
+                    100.0 * (double)wa.n / ((double)tw * th));
+            ENSURE(in);
+            ENSURE(fl.n > 40 && fr.n > 40 && r.n > 20 && mo.n > 20 && st.n > 100);
+            ENSURE(wa.n > (long)tw * th / 20);
+        }
+        free(img);
+        remove(path);
+    }
+    amph_console_destroy(c);
+    fclose(out);
+    fclose(err);
     rmdir(dir);
 }

@@ -149,6 +149,8 @@ void amph_scene_copy(amph_scene *dst, const amph_scene *src) {
     dst->omega = src->omega;
     dst->speed_bl = src->speed_bl;
     dst->focus = src->focus;
+    dst->frame_lo = src->frame_lo;
+    dst->frame_hi = src->frame_hi;
     dst->water_y = src->water_y;
     dst->water = src->water, dst->sky = src->sky, dst->ground = src->ground;
     copy_polys(dst->water_poly, &dst->nwater, dst->caps.water, src->water_poly, src->nwater);
@@ -323,6 +325,52 @@ static int thin_next(thinning *t, size_t *ring) {
 
 /* ---------------------------------------------------------------- fill */
 
+/* The top of the ground or the water at x: the surface the robot stands or
+   floats on there (continuous along x: a shore meets the waterline). */
+static double surface_at(const amph_terrain *t, double x) {
+    double g = -INFINITY;
+    if (t->nprofile >= 1) {
+        g = t->profile[0][1];
+        for (int k = 1; k < t->nprofile; k++) {
+            const double x0 = t->profile[k - 1][0], x1 = t->profile[k][0];
+            if (x < x0) break;
+            g = t->profile[k][1];
+            if (x <= x1 && x1 > x0) {
+                g = t->profile[k - 1][1] + (x - x0) / (x1 - x0) * (t->profile[k][1] - t->profile[k - 1][1]);
+                break;
+            }
+        }
+    }
+    for (int i = 0; i < t->nwater; i++) {
+        double lo = INFINITY, hi = -INFINITY;
+        for (int k = 0; k < t->water[i].n; k++) lo = fmin(lo, t->water[i].p[k][0]), hi = fmax(hi, t->water[i].p[k][0]);
+        if (x >= lo && x <= hi && t->water_y > g) g = t->water_y;
+    }
+    return isfinite(g) ? g : 0.0;
+}
+
+/* The box a camera must show to hold the robot whole, whatever its pitch:
+   from a foot's height below the surface under it to the top of the
+   eccentric's circle above the legs, and the spine with the feet along x,
+   each with a margin. The surface, not the robot, sets its height, so a
+   camera that keeps it in view holds steady as the robot heaves. */
+static void frame_box(const amph_model *m, double com_x, amph_scene *sc) {
+    const amph_robot_geom *g = &m->geom;
+    double foot_h = 0.0, foot_w = 0.0; /* the larger foot's half height and its width */
+    for (int i = 0; i < 2; i++) {
+        double y0 = INFINITY, y1 = -INFINITY, x0 = INFINITY, x1 = -INFINITY;
+        for (int k = 0; k < g->foot[i].n_outline; k++) {
+            y0 = fmin(y0, g->foot[i].outline[k][1]), y1 = fmax(y1, g->foot[i].outline[k][1]);
+            x0 = fmin(x0, g->foot[i].outline[k][0]), x1 = fmax(x1, g->foot[i].outline[k][0]);
+        }
+        if (y1 > y0) foot_h = fmax(foot_h, 0.5 * (y1 - y0)), foot_w = fmax(foot_w, x1 - x0);
+    }
+    const double y = surface_at(&m->terrain, com_x), margin = 0.1 * m->frame.L_v;
+    const double top = m->frame.L_v + foot_h + g->r_rotor + kRotorRadius + kMotorRadius;
+    sc->frame_lo = (amph_vec2){com_x - 0.5 * m->frame.L_h - foot_w - margin, y - 2.0 * foot_h - margin};
+    sc->frame_hi = (amph_vec2){com_x + 0.5 * m->frame.L_h + foot_w + margin, y + top + margin};
+}
+
 void amph_scene_fill(const amph_sim *s, const amph_scene_history *h, const amph_scene_opts *opts,
                      amph_scene *sc) {
     const amph_model *m = &s->cm;
@@ -334,6 +382,7 @@ void amph_scene_fill(const amph_sim *s, const amph_scene_history *h, const amph_
     /* the camera follows along x only, so that heave shows against the
        waterline */
     sc->focus = (amph_vec2){st.com_x, opts ? opts->focus_y : 0.0};
+    frame_box(m, st.com_x, sc);
     amph_scene_clear(sc);
 
     /* the terrain: its water and its ground pieces, as polygons */
@@ -479,6 +528,8 @@ void amph_scene_lerp(const amph_scene *a, const amph_scene *b, double u, amph_sc
     out->omega = mix(a->omega, b->omega, u);
     out->speed_bl = mix(a->speed_bl, b->speed_bl, u);
     out->focus = mix2(a->focus, b->focus, u);
+    out->frame_lo = mix2(a->frame_lo, b->frame_lo, u);
+    out->frame_hi = mix2(a->frame_hi, b->frame_hi, u);
     if (a->npolys == b->npolys)
         for (int i = 0; i < out->npolys; i++)
             if (a->poly[i].n == b->poly[i].n)

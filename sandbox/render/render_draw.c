@@ -156,14 +156,30 @@ int amph_render_config_check(const amph_render_config *c, amph_err *err) {
 
 double amph_render_frame_dt(const amph_render_config *c) { return c->record_speed / (double)c->fps; }
 
+/// Px kept clear of the robot at the top and bottom of a frame that has to
+/// be framed to hold it (the "forward" panel above, the caption or the
+/// scale bar below): a fraction of the height, at least a panel's.
+static double frame_band(const amph_render_config *c) { return fmax(0.09 * c->height, 34.0); }
+
 static void camera_of(const amph_render_config *c, const amph_scene *s, double *cx, double *cy, double *scale) {
     *cx = c->camera_x;
     *cy = c->camera_y;
-    if (c->camera_follow && isfinite(s->focus.x) && isfinite(s->focus.y)) {
-        *cx = s->focus.x;
-        *cy = s->focus.y;
-    }
     *scale = (double)c->width / c->camera_width;
+    if (!c->camera_follow || !isfinite(s->focus.x) || !isfinite(s->focus.y)) return;
+    *cx = s->focus.x;
+    *cy = s->focus.y;
+    /* where camera.width would cut the robot or the surface under it (a
+       wide, short frame: a tile of a side-by-side), the camera widens and
+       centres on them, the bands above and below kept for the panels */
+    const amph_vec2 lo = s->frame_lo, hi = s->frame_hi;
+    if (!(hi.x > lo.x && hi.y > lo.y && isfinite(lo.x + lo.y + hi.x + hi.y))) return;
+    const double band = frame_band(c), free_h = c->height - 2.0 * band;
+    if (!(free_h > 0.0)) return;
+    const double top = 0.5 * c->height - (hi.y - *cy) * *scale, bottom = 0.5 * c->height - (lo.y - *cy) * *scale;
+    const double half_w = fmax(hi.x - *cx, *cx - lo.x) * *scale;
+    if (top >= band && bottom <= c->height - band && half_w <= 0.5 * c->width) return; /* it fits as it is */
+    *scale = fmin(*scale, fmin(free_h / (hi.y - lo.y), c->width / (2.0 * fmax(hi.x - *cx, *cx - lo.x))));
+    *cy = 0.5 * (lo.y + hi.y);
 }
 
 void amph_render_world_to_px(const amph_render_config *c, const amph_scene *s, double x, double y, double *px,

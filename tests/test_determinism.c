@@ -19,7 +19,9 @@
 // performance work): results moved in their last digits, the demo sweep's
 // columns by 5e-6 relative at most, and no other suite noticed; the
 // state's once more when the frame's angle's cos and sin were turned from
-// the last step's instead of taken afresh (the sweep's printed digits stayed).
+// the last step's instead of taken afresh (the sweep's printed digits stayed);
+// and the state's when amph_foot_forces gained the ground's normal push and
+// friction on each foot (its bytes: zeros afloat; the sweep's hash stayed).
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
@@ -56,8 +58,8 @@ static uint64_t state_hash(void) {
 
 AMPH_TEST(determinism, state_of_a_fixed_run) {
     uint64_t h = state_hash();
-    if (h != 0x45c99e8e9c26dc9eull) fprintf(stderr, "  state hash 0x%016llx\n", (unsigned long long)h);
-    ENSURE(h == 0x45c99e8e9c26dc9eull);
+    if (h != 0x46318b8ff204681eull) fprintf(stderr, "  state hash 0x%016llx\n", (unsigned long long)h);
+    ENSURE(h == 0x46318b8ff204681eull);
 }
 
 /* Collects written bytes into a hash. */

@@ -693,3 +693,62 @@ AMPH_TEST(film, every_tile_frames_its_robot_and_the_water) {
     fclose(err);
     rmdir(dir);
 }
+
+AMPH_TEST(film, a_resting_robot_charts_no_force) {
+    /* afloat with the motor still, the feet's water forces left after 3 s
+       are rounding noise (about 1e-12 N against a weight of 0.05 N): below
+       a millionth of the weight they are charted and drawn as zero, so the
+       chart is a flat line at 0 on its smallest scale, not noise blown up.
+       On the ground the chart shows what moves the robot there instead:
+       each foot's normal push (their sum the weight, at rest) and friction. */
+    amph_spec m;
+    amph_spec_default(&m);
+    m.motor_omega = 0.0;
+    amph_err e;
+    amph_model cm;
+    amph_sim *s = sim_from(&m, &cm, &e);
+    ENSURE(s != NULL);
+    amph_scene_history *h = calloc(1, sizeof *h);
+    ENSURE(h != NULL);
+    for (int k = 0; k < 3000; k++) {
+        ENSURE(amph_sim_step(s, &e) == 0);
+        amph_scene_history_push(h, s);
+    }
+    amph_scene *sc = amph_scene_create(NULL);
+    amph_scene_opts o = {1, 0.0, 1.0, 0.045};
+    amph_scene_fill(s, h, &o, sc);
+    double raw = 0.0, shown = 0.0;
+    amph_state st;
+    amph_sim_state(s, &st);
+    raw = fmax(fabs(st.front.fx), fabs(st.hind.fx));
+    ENSURE(sc->nseries == 2);
+    for (int k = 0; k < sc->nseries; k++)
+        for (int i = 0; i < sc->series[k].n; i++) shown = fmax(shown, fabs(sc->series[k].v[i]));
+    fprintf(stderr, "  at rest: |Fx| up to %.3g N in the world, %.3g N charted\n", raw, shown);
+    ENSURE(shown == 0.0);
+    for (int i = 0; i < sc->narrows; i++) ENSURE(sc->arrow[i].kind != AMPH_ARROW_DRAG_X); /* no drag drawn either */
+    amph_sim_destroy(s);
+    /* on the ground: four series, the normal pushes holding the weight */
+    amph_spec_default(&m);
+    m.motor_omega = 0.0;
+    m.start = AMPH_START_GROUND;
+    m.bank = 10.0, m.x0 = 10.5; /* on the bank, as lesson 6 puts it */
+    s = sim_from(&m, &cm, &e);
+    if (!s) fprintf(stderr, "  %s\n", e.msg);
+    ENSURE(s != NULL);
+    amph_scene_history_reset(h);
+    for (int k = 0; k < 3000; k++) {
+        ENSURE(amph_sim_step(s, &e) == 0);
+        amph_scene_history_push(h, s);
+    }
+    amph_scene_fill(s, h, &o, sc);
+    ENSURE(sc->nseries == 4 && strstr(sc->chart_title, "ground") && strstr(sc->series[0].name, "normal") &&
+           strstr(sc->series[2].name, "friction"));
+    const double weight = cm.geom.m_tot * fabs(cm.opt.g);
+    const double n_sum = sc->series[0].v[sc->series[0].n - 1] + sc->series[1].v[sc->series[1].n - 1];
+    fprintf(stderr, "  on the ground at rest: normal pushes %.4g N, weight %.4g N\n", n_sum, weight);
+    ENSURE(fabs(n_sum - weight) < 0.01 * weight);
+    amph_scene_destroy(sc);
+    free(h);
+    amph_sim_destroy(s);
+}

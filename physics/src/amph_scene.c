@@ -17,6 +17,9 @@ static const amph_rgba kSteel = {0.30f, 0.32f, 0.36f, 1.0f};
 static const amph_rgba kMotor = {0.85f, 0.55f, 0.15f, 1.0f};
 static const amph_rgba kRotor = {0.80f, 0.12f, 0.12f, 1.0f};
 static const amph_rgba kFoot = {0.96f, 0.90f, 0.55f, 1.0f};
+static const amph_rgba kFootWet = {0.66f, 0.60f, 0.34f, 1.0f}; /* out of the water, still wet */
+/* the friction series, lighter than their foot's trail colour */
+static const amph_rgba kTrailLight[2] = {{0.98f, 0.68f, 0.52f, 1.0f}, {0.78f, 0.62f, 0.94f, 1.0f}};
 static const amph_rgba kOutline = {0.10f, 0.10f, 0.10f, 1.0f};
 /* one colour per force kind (amph_arrow_kind) and per foot trail */
 static const amph_rgba kArrow[AMPH_ARROW_KINDS] = {
@@ -229,6 +232,8 @@ void amph_scene_history_push(amph_scene_history *h, const amph_sim *s) {
     for (int i = 0; i < 2; i++) {
         foot_mid(s, i, &h->foot_x[i][k], &h->foot_y[i][k]);
         h->fx[i][k] = s->foot[i].fx;
+        h->ground_n[i][k] = s->foot[i].ground_n;
+        h->ground_t[i][k] = s->foot[i].ground_t;
     }
     h->n++;
 }
@@ -259,7 +264,14 @@ static void disc(amph_scene *sc, double x, double y, double r, amph_rgba c) {
     sc->circle[sc->ncircles++] = (amph_scene_circle){{x, y}, r, c};
 }
 
-static void arrow(amph_scene *sc, double x, double y, double fx, double fy, int kind) {
+/* Forces smaller than this part of the robot's weight are rounding noise
+   (a robot at rest feels +-5e-12 N): drawn and charted as zero. */
+#define NOISE_OF_WEIGHT 1e-6
+
+static double denoise(double f, double floor_n) { return fabs(f) < floor_n ? 0.0 : f; }
+
+static void arrow(amph_scene *sc, double x, double y, double fx, double fy, int kind, double floor_n) {
+    fx = denoise(fx, floor_n), fy = denoise(fy, floor_n);
     if (sc->narrows >= sc->caps.arrows || (fx == 0.0 && fy == 0.0)) return;
     sc->arrow[sc->narrows++] = (amph_scene_arrow){{x, y}, {fx, fy}, kind, kArrow[kind]};
 }
@@ -428,7 +440,8 @@ void amph_scene_fill(const amph_sim *s, const amph_scene_history *h, const amph_
         amph_scene_poly *p = poly(sc);
         if (p) {
             for (int k = 0; k < fg->n_outline; k++) put(s, p, b, lx + fg->outline[k][0], s->foot_dy + fg->outline[k][1]);
-            p->fill = kFoot;
+            /* a foot out of the water but still wet (its friction the wet one) is darker */
+            p->fill = s->foot[i].wet > 0.0 && s->foot[i].y_low >= 0.0 ? kFootWet : kFoot;
             p->outline = kOutline;
             p->convex = 0; /* a foot's outline may be any simple polygon */
         }
@@ -456,13 +469,14 @@ void amph_scene_fill(const amph_sim *s, const amph_scene_history *h, const amph_
     disc(sc, mx, my, 0.8e-3, kOutline);
 
     /* water forces at their point of application */
+    const double floor_n = NOISE_OF_WEIGHT * g->m_tot * fabs(m->opt.g);
     if (opts && opts->forces) {
         for (int i = 0; i < 2; i++) {
             const amph_foot_forces *f = &s->foot[i];
-            arrow(sc, f->px, f->py, f->fx_drag, 0.0, AMPH_ARROW_DRAG_X);
-            arrow(sc, f->px, f->py, f->fx_lift, 0.0, AMPH_ARROW_LIFT);
-            arrow(sc, f->px, f->py, 0.0, f->fy_buoy, AMPH_ARROW_BUOY);
-            arrow(sc, f->px, f->py, 0.0, f->fy_drag, AMPH_ARROW_DRAG_Y);
+            arrow(sc, f->px, f->py, f->fx_drag, 0.0, AMPH_ARROW_DRAG_X, floor_n);
+            arrow(sc, f->px, f->py, f->fx_lift, 0.0, AMPH_ARROW_LIFT, floor_n);
+            arrow(sc, f->px, f->py, 0.0, f->fy_buoy, AMPH_ARROW_BUOY, floor_n);
+            arrow(sc, f->px, f->py, 0.0, f->fy_drag, AMPH_ARROW_DRAG_Y, floor_n);
         }
     }
 
@@ -496,21 +510,30 @@ void amph_scene_fill(const amph_sim *s, const amph_scene_history *h, const amph_
         }
     }
     size_t nc = within(h, have, last, sc->chart_span);
-    static const char *names[2] = {"front Fx", "hind Fx"};
-    snprintf(sc->chart_title, sizeof sc->chart_title, "foot Fx");
+    /* in the water the feet's horizontal water force; where a foot touched
+       the ground in the window, what moves the robot there: each foot's
+       normal push and friction */
+    int on_ground = 0;
+    for (size_t j = 0; j <= nc && !on_ground; j++)
+        on_ground = h->ground_n[0][back(last, j)] > floor_n || h->ground_n[1][back(last, j)] > floor_n;
+    static const char *water_names[2] = {"front Fx", "hind Fx"};
+    static const char *ground_names[4] = {"front normal", "hind normal", "front friction", "hind friction"};
+    snprintf(sc->chart_title, sizeof sc->chart_title, on_ground ? "ground on the feet" : "foot Fx");
     snprintf(sc->chart_unit, sizeof sc->chart_unit, "N");
-    for (int i = 0; i < 2 && sc->nseries < sc->caps.series; i++) {
+    for (int q = 0; q < (on_ground ? 4 : 2) && sc->nseries < sc->caps.series; q++) {
+        const int i = q % 2;
         amph_scene_series *se = &sc->series[sc->nseries++];
-        se->color = kTrail[i];
-        snprintf(se->name, sizeof se->name, "%s", names[i]);
+        se->color = q < 2 ? kTrail[i] : kTrailLight[i];
+        snprintf(se->name, sizeof se->name, "%s", on_ground ? ground_names[q] : water_names[q]);
         snprintf(se->unit, sizeof se->unit, "N");
         se->n = 0;
+        const double *v = !on_ground ? h->fx[i] : q < 2 ? h->ground_n[i] : h->ground_t[i];
         thinning th;
         size_t k;
         thin_begin(&th, last, nc, se->cap);
         while (thin_next(&th, &k)) {
             se->t[se->n] = h->t[k];
-            se->v[se->n] = h->fx[i][k];
+            se->v[se->n] = denoise(v[k], floor_n);
             se->n++;
         }
     }

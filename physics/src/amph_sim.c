@@ -222,6 +222,7 @@ static void water_on_foot(const amph_model *cm, int i, double dx, const posed *p
 static void foot_foam(amph_sim *s, const amph_model *cm, int i, const posed *p, int fresh) {
     s->foam_touch[i] = s->foam_slip[i] = 0;
     s->foam_slide[i] = 0.0;
+    s->foot[i].ground_n = s->foot[i].ground_t = 0.0; /* this sub-step's, summed over the edges below */
     const amph_terrain *t = &cm->terrain;
     const int n = s->nhull[i];
     const double (*hull)[2] = (const double(*)[2])s->hull[i];
@@ -314,6 +315,8 @@ static void foot_foam(amph_sim *s, const amph_model *cm, int i, const posed *p, 
         s->foam_slip[i] |= slips;
         if (mean > deepest) deepest = mean, s->foam_slide[i] = v[0] * nrm[1] - v[1] * nrm[0];
         if (f[0] != 0.0 || f[1] != 0.0) amph_bw_apply_force(s->w, s->foot_body[i], f[0], f[1], pt[0], pt[1]);
+        s->foot[i].ground_n += f[0] * nrm[0] + f[1] * nrm[1];
+        s->foot[i].ground_t += f[0] * nrm[1] - f[1] * nrm[0];
     }
 }
 

@@ -42,6 +42,8 @@ typedef struct amph_foot_forces {
     double contact;  ///< amph_contact_state: 0 flight, 1 stick, 2 slip (a double, as a trace's channel)
     double slide;    ///< m/s, the foot's sliding speed along the ground where it touches (0 off it)
     double wet;      ///< 1 while the foot is wet (in the water, or less than its dry time out of it)
+    double ground_n; ///< N, the ground's push on the foot normal to it (foam contact; 0 off the ground)
+    double ground_t; ///< N, its push along the ground, forward positive: the friction (foam contact)
 } amph_foot_forces;
 
 /// A foot's contact with the ground.
@@ -184,6 +186,7 @@ typedef struct amph_scene_history {
     double t[AMPH_HISTORY_LEN];
     double foot_x[2][AMPH_HISTORY_LEN], foot_y[2][AMPH_HISTORY_LEN]; ///< m, middle of each flat face
     double fx[2][AMPH_HISTORY_LEN];                                  ///< N, horizontal water force
+    double ground_n[2][AMPH_HISTORY_LEN], ground_t[2][AMPH_HISTORY_LEN]; ///< N, the ground's normal push and friction
     double com_x[AMPH_HISTORY_LEN];                                  ///< m
 } amph_scene_history;
 

@@ -130,6 +130,25 @@ def main():
             time.sleep(0.05)
         check(ok, "the motor slider at 20 rad/s reaches the server within 1 s (%.2f s)" % (time.time() - t_move))
 
+        # the motor slider spans the typical range (-60..60 rad/s), not the whole one (-500..500);
+        # a value past it, typed at the console, is still taken, and the slider widens to show it
+        span = drv.execute_script("""
+            const s = document.querySelector('input[type=range][data-param="motor.omega"]');
+            return [Number(s.min), Number(s.max)];""")
+        check(span == [-60, 60], "the motor slider spans the typical -60..60 rad/s (got %s)" % span)
+        srv.stdin.write("set motor.omega 150\n")
+        srv.stdin.flush()
+        wide = None
+        for _ in range(40):
+            time.sleep(0.1)
+            if abs(state()["omega"] - 150.0) < 0.5:
+                wide = True
+                break
+        check(wide is True, "a motor speed past the typical range is still taken (150 rad/s)")
+        srv.stdin.write("set motor.omega 20\n")
+        srv.stdin.flush()
+        time.sleep(0.3)
+
         # a rectangle drawn with the mouse becomes the front foot
         drv.execute_script("document.getElementById('foot-which').value='front';"
                            "document.getElementById('foot-which').dispatchEvent(new Event('change'))")

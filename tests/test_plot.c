@@ -115,8 +115,9 @@ AMPH_TEST(plot, by_splits_a_grid_sweep_into_curves) {
                                   INFINITY, &e) == 0);
     ENSURE(c.n == 3 && c.x[0] == 20 && c.x[1] == 25 && c.x[2] == 30);
     ENSURE(c.nseries == 3);
-    ENSURE(!strcmp(c.s[0].name, "d (any force_point)"));
-    ENSURE(!strcmp(c.s[1].name, "rect leg") && !strcmp(c.s[2].name, "rect centroid"));
+    ENSURE(!strcmp(c.s[0].name, "foot.shape = d, any water.force_point"));
+    ENSURE(!strcmp(c.s[1].name, "foot.shape = rect, water.force_point = leg") &&
+           !strcmp(c.s[2].name, "foot.shape = rect, water.force_point = centroid"));
     ENSURE(!strcmp(c.yname, "speed") && !c.s[0].shaded);
     for (int i = 0; i < 3; i++) {
         ENSURE_NEAR(c.s[0].y[i], 0.01 * c.x[i], 1e-15);
@@ -156,9 +157,14 @@ AMPH_TEST(plot, mean_averages_an_ensemble) {
     ENSURE(amph_chart_from_csv_over(&c, path, "motor.omega", ys, 1, "foot.shape", "rotor.angle0", -INFINITY,
                                     INFINITY, &e) == 0);
     ENSURE(c.n == 2 && c.nseries == 2);
-    ENSURE(!strcmp(c.s[0].name, "d, mean of 3 rotor.angle0"));
+    ENSURE(!strcmp(c.s[0].name, "foot.shape = d, mean of 3 rotor.angle0"));
     ENSURE_NEAR(c.s[0].y[0], 0.040 + 0.01, 1e-15);  /* (0 + 0.01 + 0.02) / 3 on top */
     ENSURE_NEAR(c.s[0].y[1], 0.050 + 0.005, 1e-15); /* the failed run left out */
+    /* standard errors by hand: 0.04, 0.05, 0.06 have s = 0.01, so 0.01 / sqrt(3);
+       0.05, 0.06 have s = 0.01 / sqrt(2), so 0.005 */
+    ENSURE(c.s[0].se != NULL);
+    ENSURE_NEAR(c.s[0].se[0], 0.01 / sqrt(3.0), 1e-15);
+    ENSURE_NEAR(c.s[0].se[1], 0.005, 1e-15);
     ENSURE_NEAR(c.s[1].y[1], 0.050 + 0.01 + 0.2, 1e-15);
     amph_chart_free(&c);
     /* without by: the two shapes averaged too, six runs a point */
@@ -427,4 +433,31 @@ AMPH_TEST(plot, lessons_run_and_say_what_their_readme_says) {
     }
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
     ENSURE(system(cmd) == 0);
+}
+
+AMPH_TEST(plot, a_split_curve_is_named_by_its_parameter_and_unit) {
+    /* by foot.r1 over a sweep of 4 and 7 mm: each curve's legend says
+       "foot.r1 = 4 mm", not a bare 0.004; a parameter's choice by its name */
+    const char *p = tmp_path("r1.csv");
+    ENSURE(p != NULL);
+    FILE *f = fopen(p, "w");
+    ENSURE(f != NULL);
+    fprintf(f, "motor.omega[rad/s],foot.r1[m],foot.m[kg],speed[BL/s],status\n");
+    for (int w = 20; w <= 30; w += 10)
+        for (int r = 4; r <= 7; r += 3) fprintf(f, "%d,%g,0.0004,%g,ok\n", w, r * 1e-3, 0.01 * w + r);
+    fclose(f);
+    char path[128];
+    snprintf(path, sizeof path, "%s", p);
+    amph_chart c;
+    amph_err e;
+    const char *ys[] = {"speed"};
+    ENSURE(amph_chart_from_csv_by(&c, path, "motor.omega", ys, 1, "foot.r1", -INFINITY, INFINITY, &e) == 0);
+    ENSURE(c.nseries == 2);
+    fprintf(stderr, "  legend: '%s', '%s'\n", c.s[0].name, c.s[1].name);
+    ENSURE(!strcmp(c.s[0].name, "foot.r1 = 4 mm") && !strcmp(c.s[1].name, "foot.r1 = 7 mm"));
+    amph_chart_free(&c);
+    ENSURE(amph_chart_from_csv_by(&c, path, "motor.omega", ys, 1, "foot.m", -INFINITY, INFINITY, &e) == 0);
+    ENSURE(c.nseries == 1 && !strcmp(c.s[0].name, "foot.m = 0.4 g"));
+    amph_chart_free(&c);
+    tmp_clear();
 }

@@ -26,32 +26,36 @@ int amph_errf(amph_err *err, const char *fmt, ...) {
 }
 
 #define REAL(...) AMPH_ROW_REAL(amph_spec, __VA_ARGS__)
+#define REAL_T(...) AMPH_ROW_REAL_T(amph_spec, __VA_ARGS__)
 #define INT(...) AMPH_ROW_INT(amph_spec, __VA_ARGS__)
 #define BOOL(...) AMPH_ROW_BOOL(amph_spec, __VA_ARGS__)
 #define ENUM(...) AMPH_ROW_ENUM(amph_spec, __VA_ARGS__)
 /* a real row that no world reads (see amph_param.no_world) */
 #define REAL_NO_WORLD(name, unit, f, def, lo, hi, doc) \
-    {name, unit, AMPH_REAL, offsetof(amph_spec, f), def, lo, hi, 0, NULL, doc, 0, 1}
+    {name, unit, AMPH_REAL, offsetof(amph_spec, f), def, lo, hi, 0, NULL, doc, 0, 1, 0, 0}
 
 /* A foot row three times: foot.X sets both feet (and reads the front one),
    foot.front.X and foot.hind.X one each. */
-#define FOOT_ROWS(fld, unit, kind, def, lo, hi, rb, choices, doc)                                                 \
+#define FOOT_ROWS(fld, unit, kind, def, lo, hi, tlo, thi, rb, choices, doc)                                      \
     {"foot." #fld, unit, kind, offsetof(amph_spec, foot[0].fld), def, lo, hi, rb, choices, doc " (both feet)",    \
-     offsetof(amph_spec, foot[1].fld), 0},                                                                       \
+     offsetof(amph_spec, foot[1].fld), 0, tlo, thi},                                                             \
         {"foot.front." #fld, unit, kind, offsetof(amph_spec, foot[0].fld), def, lo, hi, rb, choices,              \
-         doc " (front foot)", 0, 0},                                                                               \
+         doc " (front foot)", 0, 0, tlo, thi},                                                                     \
         {"foot.hind." #fld, unit, kind, offsetof(amph_spec, foot[1].fld), def, lo, hi, rb, choices,               \
-         doc " (hind foot)", 0, 0}
-#define FOOT_REAL(fld, unit, def, lo, hi, rb, doc) FOOT_ROWS(fld, unit, AMPH_REAL, def, lo, hi, rb, NULL, doc)
-#define FOOT_ENUM(fld, def, choices, n, rb, doc) FOOT_ROWS(fld, "-", AMPH_ENUM, def, 0, (n) - 1, rb, choices, doc)
+         doc " (hind foot)", 0, 0, tlo, thi}
+#define FOOT_REAL(fld, unit, def, lo, hi, rb, doc) FOOT_ROWS(fld, unit, AMPH_REAL, def, lo, hi, 0, 0, rb, NULL, doc)
+/* a foot row with its typical range */
+#define FOOT_REAL_T(fld, unit, def, lo, hi, tlo, thi, rb, doc) \
+    FOOT_ROWS(fld, unit, AMPH_REAL, def, lo, hi, tlo, thi, rb, NULL, doc)
+#define FOOT_ENUM(fld, def, choices, n, rb, doc) FOOT_ROWS(fld, "-", AMPH_ENUM, def, 0, (n) - 1, 0, 0, rb, choices, doc)
 
 static const amph_param k_params[] = {
     /* motor */
     ENUM("motor.mode", motor_mode, AMPH_MOTOR_SPEED, "speed|torque", 2, 0,
          "speed: constant eccentric speed motor.omega; torque: constant torque motor.torque"),
-    REAL("motor.omega", "rad/s", motor_omega, 24.0, -500.0, 500.0, 0,
+    REAL_T("motor.omega", "rad/s", motor_omega, 24.0, -500.0, 500.0, -60.0, 60.0, 0,
          "eccentric speed relative to the body in speed mode, + counterclockwise (front foot at +x)"),
-    REAL("motor.torque", "N*m", motor_torque, 5e-5, -0.01, 0.01, 0,
+    REAL_T("motor.torque", "N*m", motor_torque, 5e-5, -0.01, 0.01, -5e-4, 5e-4, 0,
          "constant motor torque in torque mode, + counterclockwise"),
     REAL("motor.omega0", "rad/s", motor_omega0, 0.0, -500.0, 500.0, 1,
          "initial eccentric speed relative to the body in torque mode"),
@@ -73,31 +77,31 @@ static const amph_param k_params[] = {
     REAL_NO_WORLD("robot.E", "Pa", beam_E, 200e9, 1e6, 1e13, "Young's modulus of the spring steel (Table 1)"),
     BOOL("robot.rigid", rigid, 1, 1, "1: beam, motor and feet are one rigid body (Section 4); 0: legs on soft joints"),
     /* rotor */
-    REAL("rotor.m", "kg", rotor_m, 0.7e-3, 0.0, 1.0, 1, "eccentric mass m_p (Table 1)"),
-    REAL("rotor.r", "m", rotor_r, 0.025, 0.0, 0.5, 1, "eccentricity r_p (Table 1)"),
+    REAL_T("rotor.m", "kg", rotor_m, 0.7e-3, 0.0, 1.0, 0.0, 3e-3, 1, "eccentric mass m_p (Table 1)"),
+    REAL_T("rotor.r", "m", rotor_r, 0.025, 0.0, 0.5, 0.0, 0.05, 1, "eccentricity r_p (Table 1)"),
     REAL("rotor.angle0", "rad", rotor_angle0, -M_PI / 2, -2 * M_PI, 2 * M_PI, 1,
          "initial eccentric angle from the body's +x axis (-pi/2: hanging down)"),
     /* feet: each row three times, both feet (foot.X), front, hind */
     FOOT_ENUM(shape, AMPH_SHAPE_D, AMPH_FOOT_SHAPE_CHOICES, AMPH_SHAPE_COUNT, 1,
               "outline: d (the paper's D, flat face backward), d_reversed, rect, wedge_fwd, wedge_back, ellipse, plate, "
               "a .foot file, or an outline \"x y, x y, ...\" in mm"),
-    FOOT_REAL(m, "kg", 0.4e-3, 1e-7, 1.0, 1, "mass m_f = m_h (Table 1)"),
-    FOOT_REAL(r1, "m", 0.010, 1e-4, 0.02, 1, "half-height of a built-in outline: the D's flat face is 2 r1 (Table 1)"),
-    FOOT_REAL(r2, "m", 0.007, 1e-4, 0.02, 1, "bulge of the D forward of its flat face; width of the other built-ins (Table 1)"),
-    FOOT_REAL(length, "m", 0.090, 1e-3, 1.0, 1, "axial length L_p, out of the plane (Table 1)"),
+    FOOT_REAL_T(m, "kg", 0.4e-3, 1e-7, 1.0, 0.05e-3, 2e-3, 1, "mass m_f = m_h (Table 1)"),
+    FOOT_REAL_T(r1, "m", 0.010, 1e-4, 0.02, 0.002, 0.02, 1, "half-height of a built-in outline: the D's flat face is 2 r1 (Table 1)"),
+    FOOT_REAL_T(r2, "m", 0.007, 1e-4, 0.02, 0.001, 0.02, 1, "bulge of the D forward of its flat face; width of the other built-ins (Table 1)"),
+    FOOT_REAL_T(length, "m", 0.090, 1e-3, 1.0, 0.02, 0.2, 1, "axial length L_p, out of the plane (Table 1)"),
     FOOT_REAL(attach, "-", 0.5, 0.0, 1.0, 1,
               "where the leg ends on a built-in outline, as a fraction of its height from the bottom"),
-    FOOT_REAL(cx_fwd, "-", 1.15, 0.0, 100.0, 0, "paper model: horizontal drag coefficient moving forward c_x,f (Section 4)"),
-    FOOT_REAL(cx_back, "-", 2.15, 0.0, 100.0, 0, "paper model: horizontal drag coefficient moving backward c_x,b (Section 4)"),
-    FOOT_REAL(cy_fwd, "-", 0.8, 0.0, 100.0, 0, "paper model: vertical drag coefficient moving up c_y,f (Section 4)"),
-    FOOT_REAL(cy_back, "-", 0.8, 0.0, 100.0, 0, "paper model: vertical drag coefficient moving down c_y,b (Section 4)"),
-    FOOT_REAL(cl, "-", 0.045, 0.0, 100.0, 0, "paper model: lift coefficient under vertical flow c_l (eq 40)"),
-    FOOT_REAL(friction, "-", 0.6, 0.0, 10.0, 1,
+    FOOT_REAL_T(cx_fwd, "-", 1.15, 0.0, 100.0, 0.0, 3.0, 0, "paper model: horizontal drag coefficient moving forward c_x,f (Section 4)"),
+    FOOT_REAL_T(cx_back, "-", 2.15, 0.0, 100.0, 0.0, 3.0, 0, "paper model: horizontal drag coefficient moving backward c_x,b (Section 4)"),
+    FOOT_REAL_T(cy_fwd, "-", 0.8, 0.0, 100.0, 0.0, 3.0, 0, "paper model: vertical drag coefficient moving up c_y,f (Section 4)"),
+    FOOT_REAL_T(cy_back, "-", 0.8, 0.0, 100.0, 0.0, 3.0, 0, "paper model: vertical drag coefficient moving down c_y,b (Section 4)"),
+    FOOT_REAL_T(cl, "-", 0.045, 0.0, 100.0, 0.0, 0.5, 0, "paper model: lift coefficient under vertical flow c_l (eq 40)"),
+    FOOT_REAL_T(friction, "-", 0.6, 0.0, 10.0, 0.0, 1.5, 1,
               "Coulomb friction of the dry foot; a contact's is sqrt(foot's x ground's), Box2D's rule"),
-    FOOT_REAL(wet_friction, "-", 0.3, 0.0, 10.0, 0, "friction of the foot while wet (in the water, and after)"),
+    FOOT_REAL_T(wet_friction, "-", 0.3, 0.0, 10.0, 0.0, 1.5, 0, "friction of the foot while wet (in the water, and after)"),
     FOOT_REAL(dry_time, "s", 60.0, 0.0, 1e4, 0, "how long a foot stays wet after leaving the water (the foam holds water)"),
     /* water */
-    REAL("water.rho", "kg/m^3", water_rho, 1000.0, 1.0, 2e4, 1, "water density"),
+    REAL_T("water.rho", "kg/m^3", water_rho, 1000.0, 1.0, 2e4, 700.0, 1400.0, 1, "water density"),
     ENUM("water.model", water_model, AMPH_WATER_PAPER, "paper|none|geometric", 3, 1,
          "paper: eqs 38-45 of Section 4; none: no water forces; geometric: the real outline cut at the waterline"),
     ENUM("water.force_point", force_point, AMPH_FORCE_LEG, "leg|centroid", 2, 1,
@@ -122,12 +126,12 @@ static const amph_param k_params[] = {
          "foam contact: the pressure's rate term over its depth term (and the stick spring's alike)"),
     REAL("ground.presliding", "m", presliding, 2e-5, 1e-7, 1e-2, 0,
          "foam contact: how far a contact moves before all its friction is used (then it slips)"),
-    REAL("world.friction", "-", friction, 0.6, 0.0, 10.0, 1,
+    REAL_T("world.friction", "-", friction, 0.6, 0.0, 10.0, 0.0, 1.5, 1,
          "Coulomb friction of the ground (a contact's is sqrt(ground's x the robot part's))"),
     REAL("world.pool_length", "m", pool_length, 10.0, 0.5, 1000.0, 1, "length of the pool ahead of the robot"),
     REAL("world.pool_depth", "m", pool_depth, 0.10, 0.03, 10.0, 1, "depth of the pool"),
     REAL("world.bank", "m", bank, 1.0, 0.2, 1000.0, 1, "length of the flat ground beyond each shore of the pool"),
-    REAL("shore.angle", "rad", shore_angle, M_PI / 2, 1.0 * M_PI / 180.0, M_PI / 2, 1,
+    REAL_T("shore.angle", "rad", shore_angle, M_PI / 2, 1.0 * M_PI / 180.0, M_PI / 2, 1.0 * M_PI / 180.0, 20.0 * M_PI / 180.0, 1,
          "slope of both shores of the pool (pi/2, 90 deg: a vertical step, which a swimming robot cannot climb)"),
     ENUM("robot.start", start, AMPH_START_WATER, "water|ground", 2, 1,
          "water: afloat at rest; ground: standing at rest on the ground at robot.x0"),
@@ -210,6 +214,17 @@ void amph_param_format_range(const amph_param *p, char *buf, size_t n) {
     char lo[32], hi[32];
     format_number(p->min, lo, sizeof lo);
     format_number(p->max, hi, sizeof hi);
+    snprintf(buf, n, "[%s, %s]", lo, hi);
+}
+
+void amph_param_format_typical(const amph_param *p, char *buf, size_t n) {
+    if (!(p->typ_hi > p->typ_lo)) {
+        snprintf(buf, n, "%s", "");
+        return;
+    }
+    char lo[32], hi[32];
+    format_number(p->typ_lo, lo, sizeof lo);
+    format_number(p->typ_hi, hi, sizeof hi);
     snprintf(buf, n, "[%s, %s]", lo, hi);
 }
 

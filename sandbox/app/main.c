@@ -117,18 +117,19 @@ typedef struct action {
 /* The parameter tables (physics, then view) as Markdown (assets/docs/reference.md
    holds a copy; a test checks that the two agree). */
 static void print_params_markdown(const amph_console *c, FILE *f) {
-    fprintf(f, "| name | default | unit | range | meaning |\n|---|---|---|---|---|\n");
+    fprintf(f, "| name | default | unit | range | typical | meaning |\n|---|---|---|---|---|---|\n");
     for (size_t i = 0; i < amph_console_param_count(c); i++) {
         const amph_param *p = amph_console_param_at(c, i);
         /* a foot's rows once, as foot.X; foot.front.X and foot.hind.X set one foot */
         if (amph_console_param_is_physics(p) && amph_param_foot_of(p) >= 0) continue;
-        char val[64], range[128];
+        char val[64], range[128], typical[80];
         amph_param_format_number(p, p->def, val, sizeof val);
         amph_param_format_range(p, range, sizeof range);
+        amph_param_format_typical(p, typical, sizeof typical);
         for (char *ch = range; *ch; ch++)
             if (*ch == '|') *ch = '/';
         const char *when = amph_param_takes_effect(p);
-        fprintf(f, "| `%s` | %s | %s | %s | %s%s%s%s%s |\n", p->name, val, p->unit, range, p->doc,
+        fprintf(f, "| `%s` | %s | %s | %s | %s | %s%s%s%s%s |\n", p->name, val, p->unit, range, typical, p->doc,
                 p->offset2 ? "; `foot.front.*`, `foot.hind.*` set one foot" : "", when[0] ? " (" : "", when,
                 when[0] ? ")" : "");
     }

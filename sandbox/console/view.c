@@ -37,7 +37,7 @@ static const amph_param k_view[] = {
          "x264 preset: ultrafast is quickest; slower ones make smaller files at the same record.crf"),
     AMPH_ROW_INT(amph_view, "record.crf", record_crf, 28, 0, 51, 0,
          "x264 constant rate factor: lower is closer to the picture and bigger (0: lossless)"),
-    AMPH_ROW_REAL(amph_view, "live.rate", "-", live_rate, 1.0, 0.01, 100.0, 0,
+    AMPH_ROW_REAL_T(amph_view, "live.rate", "-", live_rate, 1.0, 0.01, 100.0, 0.05, 4.0, 0,
          "live mode: simulated seconds per wall second (1: real time, 0.1: ten times slower)"),
     AMPH_ROW_INT(amph_view, "live.fps", live_fps, 30, 1, 60, 0, "live mode: frames per second drawn for the page"),
     AMPH_ROW_INT(amph_view, "live.quality", live_quality, 80, 10, 100, 0, "live mode: JPEG quality of the page's frames"),

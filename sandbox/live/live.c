@@ -356,6 +356,10 @@ static char *params_json(amph_live *L) {
         live_buf_json_num(&b, p->min);
         live_buf_puts(&b, ",\"max\":");
         live_buf_json_num(&b, p->max);
+        live_buf_puts(&b, ",\"typ_lo\":");
+        live_buf_json_num(&b, p->typ_hi > p->typ_lo ? p->typ_lo : NAN);
+        live_buf_puts(&b, ",\"typ_hi\":");
+        live_buf_json_num(&b, p->typ_hi > p->typ_lo ? p->typ_hi : NAN);
         live_buf_puts(&b, ",\"doc\":");
         live_buf_json(&b, p->doc);
         live_buf_printf(&b, ",\"rebuild\":%s,\"choices\":[", p->rebuild ? "true" : "false");

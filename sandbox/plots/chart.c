@@ -13,7 +13,7 @@
 
 void amph_chart_free(amph_chart *c) {
     free(c->x);
-    for (int i = 0; i < c->nseries; i++) free(c->s[i].y);
+    for (int i = 0; i < c->nseries; i++) free(c->s[i].y), free(c->s[i].se);
     memset(c, 0, sizeof *c);
 }
 
@@ -78,13 +78,34 @@ static int cmp_double(const void *a, const void *b) {
     return (x > y) - (x < y);
 }
 
-/* The value v of column `name` as text: a parameter's choice by its name. */
-static void value_label(char *buf, size_t n, const char *name, double v) {
-    const amph_param *p = amph_param_find(name);
-    if (p && p->kind == AMPH_ENUM && v == floor(v) && v >= p->min && v <= p->max)
-        amph_param_format_number(p, v, buf, n);
+/* v (SI, in unit) as a reader would write it: lengths under 10 cm in mm,
+   masses under 100 g in g, times under 0.1 s in ms; "4 mm", "0.7 g". */
+static void with_unit(char *buf, size_t n, double v, const char *unit) {
+    static const struct {
+        const char *si, *small;
+        double below, factor;
+    } k[] = {{"m", "mm", 0.1, 1e3}, {"kg", "g", 0.1, 1e3}, {"s", "ms", 0.1, 1e3}, {"N", "mN", 0.1, 1e3}};
+    for (size_t i = 0; i < sizeof k / sizeof k[0]; i++)
+        if (!strcmp(unit, k[i].si) && v != 0.0 && fabs(v) < k[i].below) {
+            snprintf(buf, n, "%.4g %s", v * k[i].factor, k[i].small);
+            return;
+        }
+    if (unit[0] && strcmp(unit, "-") != 0)
+        snprintf(buf, n, "%.4g %s", v, unit);
     else
-        snprintf(buf, n, "%g", v);
+        snprintf(buf, n, "%.4g", v);
+}
+
+/* "NAME = VALUE" for the value v of column `name` (its unit `unit`): a
+   parameter's choice by its name, a number with its unit. */
+static void value_label(char *buf, size_t n, const char *name, const char *unit, double v) {
+    const amph_param *p = amph_param_find(name);
+    char val[64];
+    if (p && p->kind == AMPH_ENUM && v == floor(v) && v >= p->min && v <= p->max)
+        amph_param_format_number(p, v, val, sizeof val);
+    else
+        with_unit(val, sizeof val, v, p ? p->unit : unit);
+    snprintf(buf, n, "%s = %s", name, val);
 }
 
 #define MAX_BY 3
@@ -96,8 +117,8 @@ static void value_label(char *buf, size_t n, const char *name, double v) {
    named in the earlier one's label. With mean, the rows of a group that
    share an x are averaged (NaN left out), and the label says over how many
    (`over`: the column they differ in); otherwise the last of them counts. */
-static int regroup(amph_chart *c, int ny, const double *g, int nby, char byname[][64], const char *over,
-                   amph_err *err) {
+static int regroup(amph_chart *c, int ny, const double *g, int nby, char byname[][64], char byunit[][64],
+                   const char *over, amph_err *err) {
     size_t first[AMPH_CHART_MAX_SERIES]; /* a row of each group */
     int ng = 0;
     for (size_t i = 0; i < c->n; i++) {
@@ -130,12 +151,12 @@ static int regroup(amph_chart *c, int ny, const double *g, int nby, char byname[
         for (int j = 0; j < ny && ok; j++) {
             amph_chart_series *o = &s[ns];
             snprintf(o->unit, sizeof o->unit, "%s", c->s[j].unit);
-            if (!(o->y = malloc(nx * sizeof *o->y))) {
+            if (!(o->y = malloc(nx * sizeof *o->y)) || (over && !(o->se = malloc(nx * sizeof *o->se)))) {
                 ok = 0;
                 break;
             }
             for (size_t i = 0; i < nx; i++) o->y[i] = over ? 0.0 : NAN;
-            for (size_t i = 0; i < nx && over; i++) cnt[i] = 0;
+            for (size_t i = 0; i < nx && over; i++) cnt[i] = 0, o->se[i] = 0.0;
             for (size_t i = 0; i < c->n; i++) {
                 if (memcmp(&g[first[k] * (size_t)nby], &g[i * (size_t)nby], (size_t)nby * sizeof *g) != 0) continue;
                 const size_t at = (size_t)((const double *)bsearch(&c->x[i], xs, nx, sizeof *xs, cmp_double) - xs);
@@ -150,6 +171,16 @@ static int regroup(amph_chart *c, int ny, const double *g, int nby, char byname[
                 o->y[i] = cnt[i] ? o->y[i] / (double)cnt[i] : NAN;
                 if (cnt[i] > runs) runs = cnt[i];
             }
+            /* the standard error of each mean, from the spread about it */
+            for (size_t i = 0; i < c->n && over; i++) {
+                if (memcmp(&g[first[k] * (size_t)nby], &g[i * (size_t)nby], (size_t)nby * sizeof *g) != 0) continue;
+                if (isnan(c->s[j].y[i])) continue;
+                const size_t at = (size_t)((const double *)bsearch(&c->x[i], xs, nx, sizeof *xs, cmp_double) - xs);
+                const double d = c->s[j].y[i] - o->y[at];
+                o->se[at] += d * d;
+            }
+            for (size_t i = 0; i < nx && over; i++)
+                o->se[i] = cnt[i] >= 2 ? sqrt(o->se[i] / (double)(cnt[i] - 1) / (double)cnt[i]) : NAN;
             int same = -1;
             for (int e = 0; e < ns && same < 0; e++)
                 if (col_of[e] == j && !memcmp(s[e].y, o->y, nx * sizeof *o->y)) same = e;
@@ -159,7 +190,8 @@ static int regroup(amph_chart *c, int ny, const double *g, int nby, char byname[
                     if (g[first[group_of[same]] * (size_t)nby + (size_t)b] != g[first[k] * (size_t)nby + (size_t)b])
                         any[same] |= 1u << b;
                 free(o->y);
-                o->y = NULL;
+                free(o->se);
+                o->y = o->se = NULL;
                 continue;
             }
             group_of[ns] = k, col_of[ns] = j, any[ns] = 0;
@@ -167,31 +199,31 @@ static int regroup(amph_chart *c, int ny, const double *g, int nby, char byname[
         }
     /* labels: the group's values, "(any NAME)" for a column that does not matter */
     for (int e = 0; e < ns; e++) {
-        char label[64] = "";
+        char label[128] = "";
         size_t len = 0;
         for (int b = 0; b < nby && len < sizeof label - 1; b++) {
-            char v[48];
-            const char *dot = strrchr(byname[b], '.');
-            if (any[e] & (1u << b))
-                snprintf(v, sizeof v, "(any %s)", dot ? dot + 1 : byname[b]);
-            else
-                value_label(v, sizeof v, byname[b], g[first[group_of[e]] * (size_t)nby + (size_t)b]);
-            len += (size_t)snprintf(label + len, sizeof label - len, "%s%s", b ? " " : "", v);
+            char v[96];
+            if (any[e] & (1u << b)) {
+                snprintf(v, sizeof v, "any %s", byname[b]);
+            } else {
+                value_label(v, sizeof v, byname[b], byunit[b], g[first[group_of[e]] * (size_t)nby + (size_t)b]);
+            }
+            len += (size_t)snprintf(label + len, sizeof label - len, "%s%s", b ? ", " : "", v);
         }
         if (nby == 0)
             snprintf(s[e].name, sizeof s[e].name, "%s", c->s[col_of[e]].name);
         else if (ny == 1)
             snprintf(s[e].name, sizeof s[e].name, "%s", label);
         else
-            snprintf(s[e].name, sizeof s[e].name, "%.30s, %.30s", c->s[col_of[e]].name, label);
+            snprintf(s[e].name, sizeof s[e].name, "%.30s, %.100s", c->s[col_of[e]].name, label);
         if (over) {
             const size_t at = strlen(s[e].name);
             snprintf(s[e].name + at, sizeof s[e].name - at, "%smean of %zu %s", at ? ", " : "", runs, over);
         }
     }
-    if (ny == 1) snprintf(c->yname, sizeof c->yname, "%s", c->s[0].name);
+    if (ny == 1) snprintf(c->yname, sizeof c->yname, "%.63s", c->s[0].name);
     free(cnt);
-    for (int j = 0; j < c->nseries; j++) free(c->s[j].y);
+    for (int j = 0; j < c->nseries; j++) free(c->s[j].y), free(c->s[j].se);
     memcpy(c->s, s, sizeof s);
     c->nseries = ns;
     free(c->x);
@@ -298,15 +330,13 @@ int amph_chart_from_csv_over(amph_chart *out, const char *path, const char *x, c
         goto done;
     }
     if (nby > 0) {
-        char byname[MAX_BY][64];
-        for (int b = 0; b < nby; b++) {
-            char u[64];
-            amph_csv_split_name(csv.names[kby[b]], byname[b], sizeof byname[b], u, sizeof u);
-        }
-        if (regroup(out, ny, theta, nby, byname, over, err) != 0) goto done;
+        char byname[MAX_BY][64], byunit[MAX_BY][64];
+        for (int b = 0; b < nby; b++)
+            amph_csv_split_name(csv.names[kby[b]], byname[b], sizeof byname[b], byunit[b], sizeof byunit[b]);
+        if (regroup(out, ny, theta, nby, byname, byunit, over, err) != 0) goto done;
         impulses(out, NULL);
     } else if (over) {
-        if (regroup(out, ny, theta, 0, NULL, over, err) != 0) goto done;
+        if (regroup(out, ny, theta, 0, NULL, NULL, over, err) != 0) goto done;
         impulses(out, NULL);
     } else {
         impulses(out, theta);

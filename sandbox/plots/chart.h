@@ -19,9 +19,14 @@
 
 /// One curve: y against the chart's x.
 typedef struct amph_chart_series {
-    char name[64];  ///< the CSV column's name, e.g. "front.fx"
+    char name[160]; ///< the CSV column's name, e.g. "front.fx"; split by a parameter, its name and value
+                    ///< ("foot.r1 = 4 mm")
     char unit[32];  ///< e.g. "N" ("" when the column names none)
     double *y;      ///< n values (NaN: a gap)
+    /// A mean over an ensemble (amph_chart_from_csv_over): each point's
+    /// standard error, s / sqrt(N) with s the sample standard deviation of
+    /// its N runs (NaN where N < 2); NULL otherwise.
+    double *se;
     /// A foot's horizontal force against time: its forward (> 0) and
     /// backward (< 0) parts are shaded, and these are their impulses, N*s,
     /// over the whole turns of the eccentric in the range (the integrals of
@@ -74,7 +79,8 @@ int amph_chart_from_csv_by(amph_chart *out, const char *path, const char *x, con
 /// As amph_chart_from_csv_by, with the rows of each series that share an x
 /// averaged into one point (NaN left out): an ensemble, such as a grid
 /// sweep over rotor.angle0, whose column `over` names (it must be in the
-/// file; NULL: no averaging). The series' names say over how many.
+/// file; NULL: no averaging). The series' names say over how many, and each
+/// point carries its standard error (se), drawn as an error bar.
 int amph_chart_from_csv_over(amph_chart *out, const char *path, const char *x, const char *const *ys, int ny,
                              const char *by, const char *over, double from, double to, amph_err *err);
 

@@ -20,8 +20,8 @@ static const int k_palette[][3] = {{230, 97, 1}, {94, 60, 153}, {0, 114, 178}, {
                                    {204, 121, 167}, {140, 86, 40}, {86, 180, 233}, {120, 120, 120}};
 
 static void axis_label(char *out, size_t cap, const char *name, const char *unit) {
-    if (unit[0]) snprintf(out, cap, "%.63s (%.39s)", name, unit);
-    else snprintf(out, cap, "%.63s", name);
+    if (unit[0]) snprintf(out, cap, "%.127s (%.39s)", name, unit);
+    else snprintf(out, cap, "%.127s", name);
 }
 
 /* A quantity in N*s written with an SI prefix that suits it. */
@@ -111,6 +111,80 @@ static void line_with_gaps(const double *x, const double *y, size_t n) {
     }
 }
 
+/* The mean's standard error at each point: a bar from y - se to y + se. */
+static void error_bars(const double *x, const double *y, const double *se, size_t n) {
+    for (size_t i = 0; i < n; i++) {
+        if (!isfinite(y[i]) || !isfinite(se[i]) || !(se[i] > 0.0)) continue;
+        PLFLT xi = x[i], lo = y[i] - se[i], hi = y[i] + se[i];
+        plerry(1, &xi, &lo, &hi);
+    }
+}
+
+/* Characters of the default size (plschr 1.0, a share of the height) that
+   fit across the plot's width (the viewport spans 0.85 of the page). */
+static double note_chars(int w, int h) { return 0.85 * w / (0.0201 * h); }
+
+static size_t utf8_chars(const char *s) {
+    size_t n = 0;
+    for (; *s; s++) n += ((unsigned char)*s & 0xC0) != 0x80;
+    return n;
+}
+
+/* The value of series s at x, between its points (NaN outside them). */
+static double curve_at(const amph_chart *c, int s, double x) {
+    for (size_t i = 0; i + 1 < c->n; i++)
+        if (x >= c->x[i] && x <= c->x[i + 1] && c->x[i + 1] > c->x[i])
+            return c->s[s].y[i] + (x - c->x[i]) / (c->x[i + 1] - c->x[i]) * (c->s[s].y[i + 1] - c->s[s].y[i]);
+    return NAN;
+}
+
+/* Where marker line l's label goes: beside the line (to its left near the
+   right edge), at the highest height from the top down where its box meets
+   no curve and no label placed before it; the top when there is none.
+   Text is about 0.0201 of the page's height a character across and 0.03
+   tall; the plot spans 0.85 of the width and `plot_h` of the height. */
+static void label_place(const amph_chart *c, int l, double xmin, double xmax, double ymin, double ymax, int w, int h,
+                        double plot_h, double placed[][4], double *lx, double *ly, int *just_right) {
+    const double xr = xmax - xmin, yr = ymax - ymin, x = c->line[l].x;
+    const double char_x = 0.0201 * h / (0.85 * w) * xr, tall = 0.030 / plot_h * yr;
+    const double width = (double)utf8_chars(c->line[l].label) * char_x * 0.9;
+    for (int side = 0; side < 2; side++) {
+        /* first the side that keeps it inside, then the other */
+        int left = x + 0.008 * xr + width > xmax;
+        if (side) left = !left;
+        if (left ? x - 0.008 * xr - width < xmin : x + 0.008 * xr + width > xmax) continue;
+        const double x0 = left ? x - 0.008 * xr - width : x + 0.008 * xr, x1 = x0 + width;
+        for (double y = ymax - 0.6 * tall; y > ymin + 0.6 * tall; y -= 0.25 * tall) {
+            const double y0 = y - 0.6 * tall, y1 = y + 0.6 * tall;
+            int clear = 1;
+            for (int k = 0; k < l && clear; k++)
+                clear = x1 < placed[k][0] || x0 > placed[k][1] || y1 < placed[k][2] || y0 > placed[k][3];
+            for (int k = 0; k < c->nlines && clear; k++) /* nor across another marker line */
+                clear = k == l || c->line[k].x < x0 || c->line[k].x > x1;
+            for (int s = 0; s < c->nseries && clear; s++) {
+                /* the curve across the box: at its ends and at every point within */
+                const double a = curve_at(c, s, x0), b = curve_at(c, s, x1);
+                clear = !(a >= y0 - 0.5 * tall && a <= y1 + 0.5 * tall) && !(b >= y0 - 0.5 * tall && b <= y1 + 0.5 * tall) &&
+                        !((a < y0) != (b < y0) && isfinite(a) && isfinite(b));
+                for (size_t i = 0; i < c->n && clear; i++)
+                    if (c->x[i] >= x0 && c->x[i] <= x1 && isfinite(c->s[s].y[i]))
+                        clear = c->s[s].y[i] < y0 - 0.5 * tall || c->s[s].y[i] > y1 + 0.5 * tall;
+            }
+            if (!clear) continue;
+            *lx = left ? x - 0.008 * xr : x + 0.008 * xr;
+            *ly = y;
+            *just_right = left;
+            placed[l][0] = x0, placed[l][1] = x1, placed[l][2] = y0, placed[l][3] = y1;
+            return;
+        }
+    }
+    /* nowhere clear: near the top, each a line lower than the last, as before */
+    *just_right = x > xmax - 0.2 * xr;
+    *lx = x + (*just_right ? -0.008 : 0.008) * xr;
+    *ly = ymax - (0.05 + 0.07 * l) * yr;
+    placed[l][0] = placed[l][1] = x, placed[l][2] = placed[l][3] = *ly;
+}
+
 static void draw(const amph_chart *c0, const char *device, const char *file, int w, int h) {
     /* the y values in the unit shown (a prefix for small SI values): a copy */
     amph_chart cc = *c0, *c = &cc;
@@ -122,8 +196,10 @@ static void draw(const amph_chart *c0, const char *device, const char *file, int
     const double scale = y_prefix(c0->s[0].unit, amax, yunit, sizeof yunit);
     for (int s = 0; s < c0->nseries; s++) {
         cc.s[s].y = malloc(c0->n * sizeof(double));
-        if (!cc.s[s].y) return;
+        cc.s[s].se = c0->s[s].se ? malloc(c0->n * sizeof(double)) : NULL;
+        if (!cc.s[s].y || (c0->s[s].se && !cc.s[s].se)) return;
         for (size_t i = 0; i < c0->n; i++) cc.s[s].y[i] = scale * c0->s[s].y[i];
+        for (size_t i = 0; i < c0->n && cc.s[s].se; i++) cc.s[s].se[i] = scale * c0->s[s].se[i];
     }
     plsdev(device);
     plsfnam(file);
@@ -149,8 +225,11 @@ static void draw(const amph_chart *c0, const char *device, const char *file, int
     for (size_t i = 0; i < c->n; i++) {
         xmin = fmin(xmin, c->x[i]);
         xmax = fmax(xmax, c->x[i]);
-        for (int s = 0; s < c->nseries; s++)
-            if (isfinite(c->s[s].y[i])) ymin = fmin(ymin, c->s[s].y[i]), ymax = fmax(ymax, c->s[s].y[i]);
+        for (int s = 0; s < c->nseries; s++) {
+            if (!isfinite(c->s[s].y[i])) continue;
+            const double e = c->s[s].se && isfinite(c->s[s].se[i]) ? c->s[s].se[i] : 0.0;
+            ymin = fmin(ymin, c->s[s].y[i] - e), ymax = fmax(ymax, c->s[s].y[i] + e);
+        }
     }
     for (int s = 0; s < c->nseries; s++) shaded |= c->s[s].shaded;
     if (shaded) ymin = fmin(ymin, 0.0), ymax = fmax(ymax, 0.0);
@@ -179,20 +258,25 @@ static void draw(const amph_chart *c0, const char *device, const char *file, int
     pllsty(2);
     plwidth(1.0);
     if (shaded && ymin < 0.0 && ymax > 0.0) pljoin(xmin, 0.0, xmax, 0.0);
+    double placed[AMPH_CHART_MAX_LINES][4]; /* the labels' boxes so far: x0, x1, y0, y1 */
     for (int l = 0; l < c->nlines; l++) {
         pljoin(c->line[l].x, ymin, c->line[l].x, ymax);
-        /* its label beside it, near the top, each a line lower than the last */
-        /* (to its left near the right edge, so that it stays inside) */
-        const int left = c->line[l].x > xmax - 0.2 * (xmax - xmin);
-        plptex(c->line[l].x + (left ? -0.008 : 0.008) * (xmax - xmin), ymax - (0.05 + 0.07 * l) * (ymax - ymin), 1.0,
-               0.0, left ? 1.0 : 0.0, c->line[l].label);
+        /* its label beside it, where no curve and no other label is */
+        double lx, ly;
+        int just_right;
+        label_place(c, l, xmin, xmax, ymin, ymax, w, h, top - 0.14, placed, &lx, &ly, &just_right);
+        plptex(lx, ly, 1.0, 0.0, just_right ? 1.0 : 0.0, c->line[l].label);
     }
     pllsty(1);
     plcol0(1);
     plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
-    char xl[128], yl[128]; /* name (63) and unit (39) at most */
+    char xl[192], yl[192]; /* name and unit */
     axis_label(xl, sizeof xl, c->xname, c->xunit);
-    axis_label(yl, sizeof yl, c->nseries == 1 ? c->s[0].name : c->yname, yunit);
+    /* the y axis names what is drawn: one series, the chart's y name, or two series by theirs */
+    char ynames[136];
+    snprintf(ynames, sizeof ynames, "%.63s", c->nseries == 1 ? c->s[0].name : c->yname);
+    if (!ynames[0] && c->nseries == 2) snprintf(ynames, sizeof ynames, "%.60s, %.60s", c->s[0].name, c->s[1].name);
+    axis_label(yl, sizeof yl, ynames, yunit);
     pllab(xl, yl, "");
     plmtex("t", 2.0 + 1.6 * notes + (legend ? 1.6 * lrows : 0.0), 0.5, 0.5, c->title);
     int line_no = 0;
@@ -207,14 +291,19 @@ static void draw(const amph_chart *c0, const char *device, const char *file, int
                      c->turns, f, b, net);
         else
             snprintf(text, sizeof text, "%s: forward %s, backward %s, net %s", c->s[s].name, f, b, net);
+        /* a note too long for the plot's width is written smaller, never past its edge */
+        const double fit = note_chars(w, h) / (double)utf8_chars(text);
         plcol0(series_colour(c, s));
+        if (fit < 1.0) plschr(0.0, fit);
         plmtex("t", 0.8 + 1.6 * (notes - 1 - line_no), 0.0, 0.0, text);
+        if (fit < 1.0) plschr(0.0, 1.0);
         line_no++;
     }
     plwidth(2.0);
     for (int s = 0; s < c->nseries; s++) {
         plcol0(series_colour(c, s));
         line_with_gaps(c->x, c->s[s].y, c->n);
+        if (c->s[s].se) error_bars(c->x, c->s[s].y, c->s[s].se, c->n);
     }
     if (legend) {
         PLINT opt[AMPH_CHART_MAX_SERIES], tcol[AMPH_CHART_MAX_SERIES], lcol[AMPH_CHART_MAX_SERIES],
@@ -235,7 +324,7 @@ static void draw(const amph_chart *c0, const char *device, const char *file, int
                  text, NULL, NULL, NULL, NULL, lcol, lsty, lwid, NULL, NULL, NULL, NULL);
     }
     plend();
-    for (int s = 0; s < c0->nseries; s++) free(cc.s[s].y);
+    for (int s = 0; s < c0->nseries; s++) free(cc.s[s].y), free(cc.s[s].se);
 }
 
 /* The provenance chunk or comment to put into the chart: a PNG's tEXt

@@ -198,17 +198,24 @@ typedef struct amph_param {
     /// metrics' settle time): changing it changes no run, only what
     /// `modes` or `metrics` report; 0 for every other row
     int no_world;
+    /// The range most studies use, SI (the live page's slider spans it; any
+    /// value in [min, max] is still accepted); typ_hi not above typ_lo: none
+    /// given (the page spans min..max, or around the value)
+    double typ_lo, typ_hi;
 } amph_param;
 
 /// Row makers for a table describing struct T (field f of T).
 #define AMPH_ROW_REAL(T, name, unit, f, def, lo, hi, rb, doc) \
-    {name, unit, AMPH_REAL, offsetof(T, f), def, lo, hi, rb, NULL, doc, 0, 0}
-#define AMPH_ROW_INT(T, name, f, def, lo, hi, rb, doc) {name, "-", AMPH_INT, offsetof(T, f), def, lo, hi, rb, NULL, doc, 0, 0}
+    {name, unit, AMPH_REAL, offsetof(T, f), def, lo, hi, rb, NULL, doc, 0, 0, 0, 0}
+/// A real row with its typical range [tlo, thi] (amph_param.typ_lo, typ_hi).
+#define AMPH_ROW_REAL_T(T, name, unit, f, def, lo, hi, tlo, thi, rb, doc) \
+    {name, unit, AMPH_REAL, offsetof(T, f), def, lo, hi, rb, NULL, doc, 0, 0, tlo, thi}
+#define AMPH_ROW_INT(T, name, f, def, lo, hi, rb, doc) {name, "-", AMPH_INT, offsetof(T, f), def, lo, hi, rb, NULL, doc, 0, 0, 0, 0}
 #define AMPH_ROW_INT_OF(T, name, f, def, lo, hi, values, rb, doc) \
-    {name, "-", AMPH_INT, offsetof(T, f), def, lo, hi, rb, values, doc, 0, 0}
-#define AMPH_ROW_BOOL(T, name, f, def, rb, doc) {name, "-", AMPH_BOOL, offsetof(T, f), def, 0, 1, rb, NULL, doc, 0, 0}
+    {name, "-", AMPH_INT, offsetof(T, f), def, lo, hi, rb, values, doc, 0, 0, 0, 0}
+#define AMPH_ROW_BOOL(T, name, f, def, rb, doc) {name, "-", AMPH_BOOL, offsetof(T, f), def, 0, 1, rb, NULL, doc, 0, 0, 0, 0}
 #define AMPH_ROW_ENUM(T, name, f, def, choices, nchoices, rb, doc) \
-    {name, "-", AMPH_ENUM, offsetof(T, f), def, 0, (nchoices) - 1, rb, choices, doc, 0, 0}
+    {name, "-", AMPH_ENUM, offsetof(T, f), def, 0, (nchoices) - 1, rb, choices, doc, 0, 0, 0, 0}
 
 /// Number of rows in the table.
 AMPH_API size_t amph_param_count(void);
@@ -239,6 +246,8 @@ AMPH_API void amph_param_format(const amph_spec *m, const amph_param *p, char *b
 AMPH_API const char *amph_param_takes_effect(const amph_param *p);
 /// Formats the range as text ("[0, 1]", "speed|torque") into buf.
 AMPH_API void amph_param_format_range(const amph_param *p, char *buf, size_t n);
+/// Formats the row's typical range as "[lo, hi]" (SI), or "" when it gives none.
+AMPH_API void amph_param_format_typical(const amph_param *p, char *buf, size_t n);
 
 /* ---------------------------------------------------------------- any table */
 

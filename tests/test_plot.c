@@ -157,7 +157,7 @@ AMPH_TEST(plot, mean_averages_an_ensemble) {
     ENSURE(amph_chart_from_csv_over(&c, path, "motor.omega", ys, 1, "foot.shape", "rotor.angle0", -INFINITY,
                                     INFINITY, &e) == 0);
     ENSURE(c.n == 2 && c.nseries == 2);
-    ENSURE(!strcmp(c.s[0].name, "foot.shape = d, mean of 3 rotor.angle0"));
+    ENSURE(!strcmp(c.s[0].name, "foot.shape = d, mean \u00b1 s.e. of 3 rotor.angle0"));
     ENSURE_NEAR(c.s[0].y[0], 0.040 + 0.01, 1e-15);  /* (0 + 0.01 + 0.02) / 3 on top */
     ENSURE_NEAR(c.s[0].y[1], 0.050 + 0.005, 1e-15); /* the failed run left out */
     /* standard errors by hand: 0.04, 0.05, 0.06 have s = 0.01, so 0.01 / sqrt(3);
@@ -170,7 +170,7 @@ AMPH_TEST(plot, mean_averages_an_ensemble) {
     /* without by: the two shapes averaged too, six runs a point */
     ENSURE(amph_chart_from_csv_over(&c, path, "motor.omega", ys, 1, NULL, "rotor.angle0", -INFINITY, INFINITY,
                                     &e) == 0);
-    ENSURE(c.n == 2 && c.nseries == 1 && !strcmp(c.s[0].name, "speed, mean of 6 rotor.angle0"));
+    ENSURE(c.n == 2 && c.nseries == 1 && !strcmp(c.s[0].name, "speed, mean \u00b1 s.e. of 6 rotor.angle0"));
     ENSURE_NEAR(c.s[0].y[0], 0.040 + 0.01 + 0.1, 1e-15);
     ENSURE_NEAR(c.s[0].y[1], (5 * 0.050 + 0.01 + 0.0 + 0.01 + 0.02 + 3 * 0.2) / 5.0, 1e-15);
     amph_chart_free(&c);

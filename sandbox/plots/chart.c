@@ -218,7 +218,7 @@ static int regroup(amph_chart *c, int ny, const double *g, int nby, char byname[
             snprintf(s[e].name, sizeof s[e].name, "%.30s, %.100s", c->s[col_of[e]].name, label);
         if (over) {
             const size_t at = strlen(s[e].name);
-            snprintf(s[e].name + at, sizeof s[e].name - at, "%smean of %zu %s", at ? ", " : "", runs, over);
+            snprintf(s[e].name + at, sizeof s[e].name - at, "%smean \u00b1 s.e. of %zu %s", at ? ", " : "", runs, over);
         }
     }
     if (ny == 1) snprintf(c->yname, sizeof c->yname, "%.63s", c->s[0].name);

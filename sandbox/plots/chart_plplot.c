@@ -148,7 +148,9 @@ static void label_place(const amph_chart *c, int l, double xmin, double xmax, do
     const double xr = xmax - xmin, yr = ymax - ymin, x = c->line[l].x;
     const double char_x = 0.0201 * h / (0.85 * w) * xr, tall = 0.030 / plot_h * yr;
     const double width = (double)utf8_chars(c->line[l].label) * char_x * 0.9;
-    for (int side = 0; side < 2; side++) {
+    /* first clear of every curve, label and marker line; then of curves and labels only */
+    for (int pass = 0; pass < 4; pass++) {
+        const int side = pass % 2, strict = pass < 2;
         /* first the side that keeps it inside, then the other */
         int left = x + 0.008 * xr + width > xmax;
         if (side) left = !left;
@@ -159,7 +161,7 @@ static void label_place(const amph_chart *c, int l, double xmin, double xmax, do
             int clear = 1;
             for (int k = 0; k < l && clear; k++)
                 clear = x1 < placed[k][0] || x0 > placed[k][1] || y1 < placed[k][2] || y0 > placed[k][3];
-            for (int k = 0; k < c->nlines && clear; k++) /* nor across another marker line */
+            for (int k = 0; k < c->nlines && clear && strict; k++) /* nor across another marker line */
                 clear = k == l || c->line[k].x < x0 || c->line[k].x > x1;
             for (int s = 0; s < c->nseries && clear; s++) {
                 /* the curve across the box: at its ends and at every point within */

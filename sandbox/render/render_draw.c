@@ -1075,8 +1075,9 @@ static void hud_panel(amph_renderer *r, const amph_scene *s, int at, double *pw,
     const char *units[3] = {"s", "rad/s", "BL/s"};
     char vals[3][64];
     num(vals[0], sizeof vals[0], 0, 3, s->time);
-    num(vals[1], sizeof vals[1], 0, 1, s->omega);
-    num(vals[2], sizeof vals[2], 0, 3, s->speed_bl);
+    /* a value that rounds to zero at the digits shown is 0, not -0 */
+    num(vals[1], sizeof vals[1], 0, 1, fabs(s->omega) < 0.05 ? 0.0 : s->omega);
+    num(vals[2], sizeof vals[2], 0, 3, fabs(s->speed_bl) < 5e-4 ? 0.0 : s->speed_bl);
     double wname = 0, wval = 0, wunit = 0;
     for (int i = 0; i < 3; i++) {
         wname = fmax(wname, text_width(r, FONT_HUD, names[i]));

@@ -931,7 +931,7 @@ AMPH_TEST(live, a_flood_of_half_sent_requests_cannot_lock_the_page_out) {
             few.nsock, few.most_held, few.opened, few.seconds, few.longest, served1, slow1);
     ENSURE(few.longest > 5.0 - 0.1 && few.longest < 5.0 + 1.0);
     ENSURE(served1 == 5 && slow1 < 2.0);
-    loris many = {sv.port, 80, 3.0, 1.0, 0, 0, 0.0};
+    loris many = {sv.port, 80, 2.5, 1.0, 0, 0, 0.0};
     ENSURE(pthread_create(&th, NULL, loris_main, &many) == 0);
     nap(0.5); /* the attack holds its sockets */
     double slow2;

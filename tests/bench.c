@@ -9,6 +9,7 @@
 //  5. walking on the bank (robot.rigid 0, 43 rad/s): CPU per simulated second
 //     at sim.ground_substeps 4, 8 (the default) and 16, interleaved.
 // Targets: per-step cost <= 10x the floor (aim 6x); the demo sweep under 5 s on 2 cores.
+#include <math.h>
 #include <stdio.h>
 #include <unistd.h>
 
@@ -127,8 +128,16 @@ int main(void) {
     /* 5. walking: 20 s after 5 s of settling, each substep count in turn,
        best of 3 */
     const int subs[3] = {4, 8, 16};
-    double best_walk[3] = {1e9, 1e9, 1e9};
-    for (int r = 0; r < 3; r++)
+    double best_walk[3] = {1e9, 1e9, 1e9}, best_swim = 1e9;
+    for (int r = 0; r < 3; r++) {
+        /* and swimming, in the same rounds, for the ratio side by side */
+        amph_model sw_cm;
+        amph_sim *sw = sim_from(&m, &sw_cm, &e);
+        if (!sw || amph_sim_run(sw, 5.0, NULL, &e) < 0) return fail("swim", &e);
+        const double t_s = amph_clock_seconds();
+        if (amph_sim_run(sw, 20.0, NULL, &e) < 0) return fail("swim", &e);
+        best_swim = fmin(best_swim, (amph_clock_seconds() - t_s) / 20.0);
+        amph_sim_destroy(sw);
         for (int k = 0; k < 3; k++) {
             amph_spec w;
             amph_spec_default(&w);
@@ -147,8 +156,37 @@ int main(void) {
             if (cost < best_walk[k]) best_walk[k] = cost;
             amph_sim_destroy(ws);
         }
+    }
+    const double swim_per_s = best_swim;
     printf("walking at 43 rad/s (best of 3 runs of 20 s): %.1f ms a simulated second at 4 ground substeps, "
-           "%.1f at 8 (the default), %.1f at 16\n",
-           1e3 * best_walk[0], 1e3 * best_walk[1], 1e3 * best_walk[2]);
+           "%.1f at 8 (the default), %.1f at 16; at 8, %.1f times swimming's %.2f ms (best of 3, the same rounds)\n",
+           1e3 * best_walk[0], 1e3 * best_walk[1], 1e3 * best_walk[2], best_walk[1] / swim_per_s, 1e3 * swim_per_s);
+
+    /* 6. a ground ensemble sweep, as the ground figures are made: motor.omega
+       40, 43, 46, 49 times 4 start angles (rotor.angle0), 5 s + 5 s each, on
+       1 thread and on 2; points a second of wall time, and the ratio */
+    double pps[2] = {0, 0};
+    for (int pass = 0; pass < 2; pass++) {
+        amph_spec g;
+        amph_spec_default(&g);
+        g.start = AMPH_START_GROUND;
+        g.rigid = 0;
+        g.bank = 10.0;
+        g.x0 = 10.5;
+        amph_sweep_def def = amph_sweep_default_def();
+        def.naxes = 2;
+        def.axis[0] = (amph_sweep_axis){amph_param_find("motor.omega"), 40.0, 49.0, 3.0, 0, {0}};
+        def.axis[1] = (amph_sweep_axis){amph_param_find("rotor.angle0"), 0.0, 4.5, 1.5, 0, {0}};
+        def.settle = 5.0;
+        def.measure = 5.0;
+        def.threads = pass + 1;
+        amph_sweep_result res = {0};
+        if (amph_sweep_run(&g, &def, &res, &e) < 0) return fail("ground sweep", &e);
+        pps[pass] = (double)res.n / res.wall_s;
+        printf("ground ensemble sweep (%zu points x %.0f s walking): %.2f s wall on %d thread%s: %.2f points a second\n",
+               res.n, def.settle + def.measure, res.wall_s, res.threads, res.threads == 1 ? "" : "s", pps[pass]);
+        amph_sweep_result_free(&res);
+    }
+    printf("ground ensemble sweep: 2 threads %.2f times 1 (%ld cores online)\n", pps[1] / pps[0], cores);
     return 0;
 }

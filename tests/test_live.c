@@ -725,6 +725,7 @@ AMPH_TEST(live, the_page_s_stop_ends_whatever_the_world_runs) {
 
 #ifdef AMPH_BINARY
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 
 /* Text the program has written to f so far (static buffer). */
@@ -743,11 +744,61 @@ static int wait_text(FILE *f, const char *want, double seconds) {
     return 0;
 }
 
+/* The part of the test below that talks to the program (pid, its standard
+   input `in`, its output in `out`); an ENSURE that fails returns here, and
+   the test ends the program whatever happened. */
+static void ctrl_c_session(pid_t pid, int in, FILE *out, int *amph_failed_) {
+    const char *start = "set live.max_run 100000\nlive start 0\nlive wait\n";
+    ENSURE(write(in, start, strlen(start)) == (ssize_t)strlen(start));
+    ENSURE(wait_text(out, "live: http://127.0.0.1:", 30.0));
+    int port = 0;
+    char token[64] = "";
+    ENSURE(sscanf(strstr(file_text(out), "http://127.0.0.1:"), "http://127.0.0.1:%d/?token=%63s", &port, token) == 2);
+    nap(0.3); /* live wait is waiting */
+    /* Ctrl-C stops the page's run; the wait goes on */
+    page_job pj = {port, token, LONG_RUN, 0, NULL, 0.0};
+    pthread_t th;
+    ENSURE(pthread_create(&th, NULL, page_job_main, &pj) == 0);
+    nap(0.8);
+    const int sent_ok = kill(pid, SIGINT) == 0;
+    const double sent = amph_clock_seconds();
+    pthread_join(th, NULL);
+    if (!answer_says(pj.body, "interrupted at t")) fprintf(stderr, "  page: %d %s\n", pj.status, pj.body);
+    const int stopped = answer_says(pj.body, "interrupted at t") && pj.done_at - sent < 5.0;
+    free(pj.body);
+    ENSURE(sent_ok && stopped);
+    char *b = NULL;
+    ENSURE(http_request(port, token, "GET", "/api/state", NULL, NULL, NULL, &b) == 200);
+    free(b);
+    /* the page's Stop ends the page's run, never the wait */
+    page_job pj2 = {port, token, LONG_RUN, 0, NULL, 0.0};
+    ENSURE(pthread_create(&th, NULL, page_job_main, &pj2) == 0);
+    nap(0.8);
+    b = NULL;
+    const int st = http_request(port, token, "POST", "/api/stop", NULL, NULL, "", &b);
+    const int told = st == 200 && answer_says(b, "\"stopped\":true");
+    free(b);
+    pthread_join(th, NULL);
+    const int stopped2 = answer_says(pj2.body, "interrupted at t");
+    free(pj2.body);
+    ENSURE(told && stopped2);
+    nap(0.3);
+    b = NULL;
+    ENSURE(http_request(port, token, "GET", "/api/state", NULL, NULL, NULL, &b) == 200);
+    free(b);
+    /* with nothing running, Ctrl-C ends the wait and live mode; the console goes on */
+    ENSURE(kill(pid, SIGINT) == 0);
+    ENSURE(wait_text(out, "live: stopped", 10.0));
+    const char *more = "echo still-here\n";
+    ENSURE(write(in, more, strlen(more)) == (ssize_t)strlen(more));
+    ENSURE(wait_text(out, "still-here", 10.0));
+}
+
 AMPH_TEST(live, ctrl_c_at_the_repl_stops_a_page_command_and_live_wait_goes_on) {
     /* the real program, its console reading a pipe: in `live wait`, SIGINT
        (Ctrl-C) stops the page's run and the page is told; the page's own
        Stop never ends the wait; a Ctrl-C with nothing running ends it, and
-       the console goes on */
+       the console goes on. The program ends with the test, passed or not. */
     signal(SIGPIPE, SIG_IGN);
     int p[2];
     ENSURE(pipe(p) == 0);
@@ -758,6 +809,7 @@ AMPH_TEST(live, ctrl_c_at_the_repl_stops_a_page_command_and_live_wait_goes_on) {
     pid_t pid = fork();
     ENSURE(pid >= 0);
     if (pid == 0) {
+        prctl(PR_SET_PDEATHSIG, SIGKILL); /* and with the test's process, should it end first */
         dup2(p[0], 0);
         dup2(fileno(out), 1);
         dup2(fileno(errf), 2);
@@ -769,57 +821,26 @@ AMPH_TEST(live, ctrl_c_at_the_repl_stops_a_page_command_and_live_wait_goes_on) {
         _exit(127);
     }
     close(p[0]);
-    const char *start = "set live.max_run 100000\nlive start 0\nlive wait\n";
-    ENSURE(write(p[1], start, strlen(start)) == (ssize_t)strlen(start));
-    ENSURE(wait_text(out, "live: http://127.0.0.1:", 30.0));
-    int port = 0;
-    char token[64] = "";
-    ENSURE(sscanf(strstr(file_text(out), "http://127.0.0.1:"), "http://127.0.0.1:%d/?token=%63s", &port, token) == 2);
-    nap(0.3); /* live wait is waiting */
-    /* Ctrl-C stops the page's run; the wait goes on */
-    page_job pj = {port, token, LONG_RUN, 0, NULL, 0.0};
-    pthread_t th;
-    ENSURE(pthread_create(&th, NULL, page_job_main, &pj) == 0);
-    nap(0.8);
-    ENSURE(kill(pid, SIGINT) == 0);
-    const double sent = amph_clock_seconds();
-    pthread_join(th, NULL);
-    if (!answer_says(pj.body, "interrupted at t")) fprintf(stderr, "  page: %d %s\n", pj.status, pj.body);
-    ENSURE(answer_says(pj.body, "interrupted at t") && pj.done_at - sent < 5.0);
-    free(pj.body);
-    char *b = NULL;
-    ENSURE(http_request(port, token, "GET", "/api/state", NULL, NULL, NULL, &b) == 200);
-    free(b);
-    /* the page's Stop ends the page's run, never the wait */
-    page_job pj2 = {port, token, LONG_RUN, 0, NULL, 0.0};
-    ENSURE(pthread_create(&th, NULL, page_job_main, &pj2) == 0);
-    nap(0.8);
-    b = NULL;
-    ENSURE(http_request(port, token, "POST", "/api/stop", NULL, NULL, "", &b) == 200 && answer_says(b, "\"stopped\":true"));
-    free(b);
-    pthread_join(th, NULL);
-    ENSURE(answer_says(pj2.body, "interrupted at t"));
-    free(pj2.body);
-    nap(0.3);
-    b = NULL;
-    ENSURE(http_request(port, token, "GET", "/api/state", NULL, NULL, NULL, &b) == 200);
-    free(b);
-    /* with nothing running, Ctrl-C ends the wait and live mode; the console goes on */
-    ENSURE(kill(pid, SIGINT) == 0);
-    ENSURE(wait_text(out, "live: stopped", 10.0));
-    const char *more = "echo still-here\n";
-    ENSURE(write(p[1], more, strlen(more)) == (ssize_t)strlen(more));
-    ENSURE(wait_text(out, "still-here", 10.0));
-    close(p[1]);
-    int status = 0;
-    ENSURE(waitpid(pid, &status, 0) == pid);
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) fprintf(stderr, "  stderr: %s\n", file_text(errf));
-    ENSURE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    int failed = 0;
+    ctrl_c_session(pid, p[1], out, &failed);
+    close(p[1]); /* the end of its input: it quits */
+    int status = 0, done = 0;
+    for (int i = 0; i < 200 && !done; i++) {
+        done = waitpid(pid, &status, WNOHANG) == pid;
+        if (!done) nap(0.05);
+    }
+    if (!done) {
+        kill(pid, SIGKILL);
+        waitpid(pid, &status, 0);
+    }
+    if (!failed && (!WIFEXITED(status) || WEXITSTATUS(status) != 0)) fprintf(stderr, "  stderr: %s\n", file_text(errf));
     fclose(out);
     fclose(errf);
     char rm[128];
     snprintf(rm, sizeof rm, "rm -rf '%s'", home);
     ENSURE(system(rm) == 0);
+    ENSURE(!failed);
+    ENSURE(done && WIFEXITED(status) && WEXITSTATUS(status) == 0);
 }
 #endif
 

@@ -348,16 +348,19 @@ AMPH_TEST(film, view_rows_of_the_explanations) {
 
 AMPH_TEST(film, robot_frames_are_explained_at_four_sizes) {
     /* The real robot, swimming, at 640x360, 1280x720, 1920x1080 and
-       720x1280 with every explanation on: the panels, the feet's names and
-       the marks' numbers all inside the frame and clear of each other. */
+       720x1280, and at 1280x360 and 640x180 (a side-by-side's tiles), with
+       every explanation on: the panels, the feet's names and the marks'
+       numbers all inside the frame and clear of each other, and no panel
+       over the robot. */
     FILE *out = tmpfile(), *err = tmpfile();
     amph_console *c = amph_console_create(out, err);
     ENSURE(c != NULL && amph_film_register(c, NULL) == 0);
     char dir[] = "/tmp/amph_film_XXXXXX", cmd[512];
     ENSURE(mkdtemp(dir) != NULL);
     ENSURE(exec_ok(c, err, "set motor.omega 34; run 1.5; set render.rel_velocity 1; caption the feet push back") == 0);
-    static const int sizes[4][2] = {{640, 360}, {1280, 720}, {1920, 1080}, {720, 1280}};
-    for (int i = 0; i < 4; i++) {
+    /* and the short, wide frames of a side-by-side's tiles */
+    static const int sizes[6][2] = {{640, 360}, {1280, 720}, {1920, 1080}, {720, 1280}, {1280, 360}, {640, 180}};
+    for (int i = 0; i < 6; i++) {
         snprintf(cmd, sizeof cmd, "set render.width %d; set render.height %d; snapshot %s/f.png", sizes[i][0],
                  sizes[i][1], dir);
         ENSURE(exec_ok(c, err, cmd) == 0);
@@ -373,6 +376,17 @@ AMPH_TEST(film, robot_frames_are_explained_at_four_sizes) {
         }
         ENSURE(boxes_of(c, AMPH_BOX_FOOT_LABEL) == 2 && boxes_of(c, AMPH_BOX_MARK_LABEL) >= 2);
         ENSURE(boxes_of(c, AMPH_BOX_SPEED) == 0); /* a still */
+        /* and no panel covers the robot */
+        double rb[4];
+        ENSURE(amph_renderer_robot_box(amph_film_renderer(amph_console_module_ctx(c, "film")), rb) == 0);
+        for (int k = 0; k < n; k++) {
+            if (b[k].parent >= 0 || b[k].kind > AMPH_BOX_CAPTION) continue;
+            const int meets = b[k].x0 < rb[2] && rb[0] < b[k].x1 && b[k].y0 < rb[3] && rb[1] < b[k].y1;
+            if (meets)
+                fprintf(stderr, "  %dx%d: the %s covers the robot\n", sizes[i][0], sizes[i][1],
+                        amph_render_box_name(b[k].kind));
+            ENSURE(!meets);
+        }
     }
     amph_console_destroy(c);
     fclose(out);

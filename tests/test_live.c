@@ -640,6 +640,20 @@ static void *repl_job_main(void *p) {
     return NULL;
 }
 
+/* Waits (up to 10 s) until the world runs a command holding `want`, as
+   /api/state says: a stop sent before it began would find nothing to stop. */
+static int job_running(int port, const char *token, const char *want) {
+    for (int i = 0; i < 500; i++) {
+        char *b = NULL;
+        const int ok = http_request(port, token, "GET", "/api/state", NULL, NULL, NULL, &b) == 200 && b &&
+                       !strstr(b, "\"job\":\"\"") && strstr(b, want);
+        free(b);
+        if (ok) return 1;
+        nap(0.02);
+    }
+    return 0;
+}
+
 /* The state's "job" field holds want (NULL: is empty). */
 static int job_is(const server *sv, const char *want, const char *from) {
     char *b = NULL;
@@ -678,7 +692,7 @@ AMPH_TEST(live, the_page_s_stop_ends_whatever_the_world_runs) {
     page_job pj = {sv.port, sv.token, LONG_RUN, 0, NULL, 0.0};
     pthread_t th;
     ENSURE(pthread_create(&th, NULL, page_job_main, &pj) == 0);
-    nap(0.5);
+    ENSURE(job_running(sv.port, sv.token, "run 50000"));
     ENSURE(job_is(&sv, "run 50000", "page"));
     b = NULL;
     ENSURE(request(&sv, "POST", "/api/stop", NULL, NULL, 1, "", &b) == 200);
@@ -697,7 +711,7 @@ AMPH_TEST(live, the_page_s_stop_ends_whatever_the_world_runs) {
     /* a console's run, stopped from the page */
     repl_job rj = {sv.c, "run 50000", 0, 0.0};
     ENSURE(pthread_create(&th, NULL, repl_job_main, &rj) == 0);
-    nap(0.5);
+    ENSURE(job_running(sv.port, sv.token, "run 50000"));
     ENSURE(job_is(&sv, "run 50000", "repl"));
     b = NULL;
     ENSURE(request(&sv, "POST", "/api/stop", NULL, NULL, 1, "", &b) == 200 && answer_says(b, "\"stopped\":true"));
@@ -708,7 +722,7 @@ AMPH_TEST(live, the_page_s_stop_ends_whatever_the_world_runs) {
     /* a page's run, stopped as Ctrl-C at the console stops it */
     page_job pj2 = {sv.port, sv.token, LONG_RUN, 0, NULL, 0.0};
     ENSURE(pthread_create(&th, NULL, page_job_main, &pj2) == 0);
-    nap(0.5);
+    ENSURE(job_running(sv.port, sv.token, "run 50000"));
     ENSURE(amph_console_request_stop(sv.c) == 1);
     const double stopped3 = amph_clock_seconds();
     pthread_join(th, NULL);
@@ -759,21 +773,21 @@ static void ctrl_c_session(pid_t pid, int in, FILE *out, int *amph_failed_) {
     page_job pj = {port, token, LONG_RUN, 0, NULL, 0.0};
     pthread_t th;
     ENSURE(pthread_create(&th, NULL, page_job_main, &pj) == 0);
-    nap(0.8);
+    const int began = job_running(port, token, "run 50000");
     const int sent_ok = kill(pid, SIGINT) == 0;
     const double sent = amph_clock_seconds();
     pthread_join(th, NULL);
     if (!answer_says(pj.body, "interrupted at t")) fprintf(stderr, "  page: %d %s\n", pj.status, pj.body);
     const int stopped = answer_says(pj.body, "interrupted at t") && pj.done_at - sent < 5.0;
     free(pj.body);
-    ENSURE(sent_ok && stopped);
+    ENSURE(began && sent_ok && stopped);
     char *b = NULL;
     ENSURE(http_request(port, token, "GET", "/api/state", NULL, NULL, NULL, &b) == 200);
     free(b);
     /* the page's Stop ends the page's run, never the wait */
     page_job pj2 = {port, token, LONG_RUN, 0, NULL, 0.0};
     ENSURE(pthread_create(&th, NULL, page_job_main, &pj2) == 0);
-    nap(0.8);
+    const int began2 = job_running(port, token, "run 50000");
     b = NULL;
     const int st = http_request(port, token, "POST", "/api/stop", NULL, NULL, "", &b);
     const int told = st == 200 && answer_says(b, "\"stopped\":true");
@@ -781,7 +795,7 @@ static void ctrl_c_session(pid_t pid, int in, FILE *out, int *amph_failed_) {
     pthread_join(th, NULL);
     const int stopped2 = answer_says(pj2.body, "interrupted at t");
     free(pj2.body);
-    ENSURE(told && stopped2);
+    ENSURE(began2 && told && stopped2);
     nap(0.3);
     b = NULL;
     ENSURE(http_request(port, token, "GET", "/api/state", NULL, NULL, NULL, &b) == 200);

@@ -69,6 +69,7 @@ struct amph_renderer {
     // Camera of the frame being drawn: px = w/2 + (x - cx) * s, py = h/2 - (y - cy) * s.
     double cx, cy, s;
     double wy;     ///< px row of the waterline
+    double robot[4]; ///< px box (x0, y0, x1, y1) of the robot's parts, which panels keep off; x1 < x0: none
     double sub[4]; ///< px box (x0, y0, x1, y1) of what is drawn below the waterline
     // Work arrays sized to the largest scene drawn so far (grown, never shrunk):
     // polylines (trails, chart) and polygon tessellation.
@@ -156,29 +157,30 @@ int amph_render_config_check(const amph_render_config *c, amph_err *err) {
 
 double amph_render_frame_dt(const amph_render_config *c) { return c->record_speed / (double)c->fps; }
 
-/// Px kept clear of the robot at the top and bottom of a frame that has to
-/// be framed to hold it (the "forward" panel above, the caption or the
-/// scale bar below): a fraction of the height, at least a panel's.
+/// Px kept clear of the robot at the top and bottom of a frame whose camera
+/// is moved to hold it (the "forward" panel above, the caption or the scale
+/// bar below): a fraction of the height, at least a panel's.
 static double frame_band(const amph_render_config *c) { return fmax(0.09 * c->height, 34.0); }
 
 static void camera_of(const amph_render_config *c, const amph_scene *s, double *cx, double *cy, double *scale) {
     *cx = c->camera_x;
     *cy = c->camera_y;
-    *scale = (double)c->width / c->camera_width;
+    /* camera.width is the view's width in a 16:9 frame; a frame shorter
+       than that (a tile of a side-by-side stacked in landscape) keeps the
+       16:9 view's height and shows more to each side, so what a 16:9 frame
+       holds it holds too; a taller one (portrait) keeps the width */
+    *scale = fmin((double)c->width / c->camera_width, (double)c->height / (c->camera_width * 9.0 / 16.0));
     if (!c->camera_follow || !isfinite(s->focus.x) || !isfinite(s->focus.y)) return;
     *cx = s->focus.x;
     *cy = s->focus.y;
-    /* where camera.width would cut the robot or the surface under it (a
-       wide, short frame: a tile of a side-by-side), the camera widens and
-       centres on them, the bands above and below kept for the panels */
+    /* where the robot or the surface under it would leave the frame's
+       height (or the bands kept for the panels), the camera moves up or down
+       to centre on them, at the same scale */
     const amph_vec2 lo = s->frame_lo, hi = s->frame_hi;
     if (!(hi.x > lo.x && hi.y > lo.y && isfinite(lo.x + lo.y + hi.x + hi.y))) return;
-    const double band = frame_band(c), free_h = c->height - 2.0 * band;
-    if (!(free_h > 0.0)) return;
+    const double band = frame_band(c);
     const double top = 0.5 * c->height - (hi.y - *cy) * *scale, bottom = 0.5 * c->height - (lo.y - *cy) * *scale;
-    const double half_w = fmax(hi.x - *cx, *cx - lo.x) * *scale;
-    if (top >= band && bottom <= c->height - band && half_w <= 0.5 * c->width) return; /* it fits as it is */
-    *scale = fmin(*scale, fmin(free_h / (hi.y - lo.y), c->width / (2.0 * fmax(hi.x - *cx, *cx - lo.x))));
+    if (top >= band && bottom <= c->height - band) return; /* it fits as it is */
     *cy = 0.5 * (lo.y + hi.y);
 }
 
@@ -819,15 +821,58 @@ static int claim(amph_renderer *r, int kind, box b) {
 // 0) or up (dir < 0) past each panel it would overlap: its index, or -1 when
 // it leaves the frame first.
 static int place(amph_renderer *r, int kind, double x, double y, double w, double h, int dir) {
-    box b = {x, y, x + w, y + h};
-    for (int i = 0; i <= AMPH_RENDER_MAX_BOXES; i++) {
-        if (!box_inside(r, b)) return -1;
-        int k = blocker(r, b);
-        if (k < 0) return add_box(r, kind, -1, b);
-        b.y0 = dir > 0 ? r->boxes[k].y1 + spacing(r) : r->boxes[k].y0 - spacing(r) - h;
-        b.y1 = b.y0 + h;
+    /* off the robot too, where there is room: where it was asked, else on
+       the frame's other side; else where it was asked, as if the robot were
+       not there */
+    for (int pass = r->robot[2] >= r->robot[0] ? 0 : 2; pass < 3; pass++) {
+        const double px = pass == 1 ? r->w - x - w : x;
+        if (pass == 1 && fabs(px - x) < 1.0) continue;
+        box b = {px, y, px + w, y + h};
+        const box rb = {r->robot[0], r->robot[1], r->robot[2], r->robot[3]};
+        for (int i = 0; i <= AMPH_RENDER_MAX_BOXES + 1; i++) {
+            if (!box_inside(r, b)) break;
+            int k = blocker(r, b);
+            const int on_robot = pass < 2 && b.x0 < rb.x1 && rb.x0 < b.x1 && b.y0 < rb.y1 && rb.y0 < b.y1;
+            if (k < 0 && !on_robot) return add_box(r, kind, -1, b);
+            const double past0 = k >= 0 ? r->boxes[k].y0 : rb.y0, past1 = k >= 0 ? r->boxes[k].y1 : rb.y1;
+            b.y0 = dir > 0 ? past1 + spacing(r) : past0 - spacing(r) - h;
+            b.y1 = b.y0 + h;
+        }
     }
     return -1;
+}
+
+/* The px box of the robot's parts (its polygons and circles), a little
+   larger, for the panels to keep off: in a scene of the robot, which gives
+   the box a camera keeps in view (amph_scene_fill). */
+static void robot_box(amph_renderer *r, const amph_scene *s) {
+    double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+    r->robot[0] = 1, r->robot[2] = 0; /* none */
+    /* only a scene of the robot (one that says what to keep in view) has
+       parts that are the robot; a drawing of shapes has none */
+    if (!(s->frame_hi.x > s->frame_lo.x && s->frame_hi.y > s->frame_lo.y)) return;
+    const int np = count_of(s->npolys, s->caps.polys), nc = count_of(s->ncircles, s->caps.circles);
+    for (int i = 0; i < np; i++)
+        for (int k = 0; k < s->poly[i].n && k < s->poly[i].cap; k++) {
+            p2 q = to_px(r, s->poly[i].p[k]);
+            if (!isfinite(q.x) || !isfinite(q.y)) continue;
+            x0 = fmin(x0, q.x), y0 = fmin(y0, q.y), x1 = fmax(x1, q.x), y1 = fmax(y1, q.y);
+        }
+    for (int i = 0; i < nc; i++) {
+        p2 q = to_px(r, s->circle[i].c);
+        const double rad = s->circle[i].r * r->s;
+        if (!isfinite(q.x) || !isfinite(q.y) || !isfinite(rad)) continue;
+        x0 = fmin(x0, q.x - rad), y0 = fmin(y0, q.y - rad), x1 = fmax(x1, q.x + rad), y1 = fmax(y1, q.y + rad);
+    }
+    if (!(x1 >= x0)) return;
+    const double g = 4.0 * r->tu;
+    r->robot[0] = x0 - g, r->robot[1] = y0 - g, r->robot[2] = x1 + g, r->robot[3] = y1 + g;
+}
+
+int amph_renderer_robot_box(const amph_renderer *r, double out[4]) {
+    if (!(r->robot[2] >= r->robot[0])) return -1;
+    memcpy(out, r->robot, sizeof r->robot);
+    return 0;
 }
 
 static box box_at(const amph_renderer *r, int i) {
@@ -1706,6 +1751,7 @@ int amph_renderer_draw(amph_renderer *r, const amph_scene *s, amph_err *err) {
     // The panels are measured and placed first, so that the scene's texts
     // can keep clear of them.
     r->nboxes = 0;
+    robot_box(r, s);
     chart_plan cp;
     const int chart = r->cfg.show_chart && r->cfg.show_hud && s->nseries > 0;
     if (chart) chart_prepare(r, s, &cp);

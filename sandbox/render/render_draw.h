@@ -188,6 +188,11 @@ typedef struct amph_render_box {
 /// overlapping no other such box, and the texts within each panel.
 const amph_render_box *amph_renderer_boxes(const amph_renderer *r, int *n);
 
+/// The px box (x0, y0, x1, y1) of the robot in the last frame drawn, with a
+/// small margin: panels are placed off it where the frame has room (else
+/// as if it were not there). 0, or -1 before a frame with a robot.
+int amph_renderer_robot_box(const amph_renderer *r, double out[4]);
+
 /// A kind's name ("hud", "chart", "legend", ...), for messages.
 const char *amph_render_box_name(int kind);
 

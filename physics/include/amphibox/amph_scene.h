@@ -119,9 +119,10 @@ typedef struct amph_scene {
     double omega;         ///< rad/s, eccentric speed relative to the body
     double speed_bl;      ///< BL/s, current mean speed (for the HUD)
     amph_vec2 focus;      ///< m, the point a following camera centres on
-    amph_vec2 frame_lo, frame_hi; ///< m, the box a following camera keeps whole in view where the frame's
-                                  ///< shape would cut it: the robot at any pitch over the surface under it
-                                  ///< (water or ground), steady as it heaves; hi not above lo: none
+    amph_vec2 frame_lo, frame_hi; ///< m, the box a following camera keeps in the frame's height (moving up
+                                  ///< or down): the robot at any pitch over the surface under it (water
+                                  ///< or ground), steady as it heaves; its robot's parts are what panels
+                                  ///< keep off; hi not above lo: none (a drawing of shapes)
     double water_y;       ///< m, the waterline: sky above it; NaN: nothing but sky
     amph_rgba water, sky, ground; ///< colours of the water, the sky, and the ground below the waterline
     int nwater;   amph_scene_poly *water_poly;  ///< bodies of water (their own fill is not used)

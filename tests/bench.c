@@ -25,6 +25,15 @@ static int fail(const char *what, const amph_err *e) {
     return 1;
 }
 
+/* The robot standing on the bank, legs on springs, as lesson 6 puts it. */
+static void ground_spec(amph_spec *g) {
+    amph_spec_default(g);
+    g->start = AMPH_START_GROUND;
+    g->rigid = 0;
+    g->bank = 10.0;
+    g->x0 = 10.5;
+}
+
 int main(void) {
     amph_sim_global_init();
     amph_err e;
@@ -140,11 +149,7 @@ int main(void) {
         amph_sim_destroy(sw);
         for (int k = 0; k < 3; k++) {
             amph_spec w;
-            amph_spec_default(&w);
-            w.start = AMPH_START_GROUND;
-            w.rigid = 0;
-            w.bank = 10.0;
-            w.x0 = 10.5;
+            ground_spec(&w);
             w.motor_omega = 43.0;
             w.ground_substeps = subs[k];
             amph_model w_cm;
@@ -168,11 +173,7 @@ int main(void) {
     double pps[2] = {0, 0};
     for (int pass = 0; pass < 2; pass++) {
         amph_spec g;
-        amph_spec_default(&g);
-        g.start = AMPH_START_GROUND;
-        g.rigid = 0;
-        g.bank = 10.0;
-        g.x0 = 10.5;
+        ground_spec(&g);
         amph_sweep_def def = amph_sweep_default_def();
         def.naxes = 2;
         def.axis[0] = (amph_sweep_axis){amph_param_find("motor.omega"), 40.0, 49.0, 3.0, 0, {0}};

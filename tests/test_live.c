@@ -176,44 +176,52 @@ AMPH_TEST(live, refuses_what_it_must_and_keeps_running) {
     stop(&sv);
 }
 
-/* One page command sent on a thread of its own; its HTTP status is stored
-   atomically, so that the test's thread may look at it before the join. */
-typedef struct page_cmd_arg {
-    const server *sv;
-    const char *cmd;
+/* One page command sent on a thread of its own, with its answer and when
+   it came; its HTTP status is stored atomically, so that the test's thread
+   may look at it before the join. */
+typedef struct page_job {
+    int port;
+    const char *token, *cmd;
     int status;
-} page_cmd_arg;
+    char *body;
+    double done_at;
+} page_job;
 
-static void *page_cmd_one(void *p) {
-    page_cmd_arg *a = p;
-    __atomic_store_n(&a->status, request(a->sv, "POST", "/api/cmd", NULL, NULL, 1, a->cmd, NULL), __ATOMIC_SEQ_CST);
+static void *page_job_main(void *p) {
+    page_job *a = p;
+    char *body = NULL;
+    const int st = http_request(a->port, a->token, "POST", "/api/cmd", NULL, NULL, a->cmd, &body);
+    a->body = body;
+    a->done_at = amph_clock_seconds();
+    __atomic_store_n(&a->status, st, __ATOMIC_SEQ_CST);
     return NULL;
 }
 
 /* Starts n threads, each sending cmd (the first: first, when not NULL). */
-static int page_cmds_start(const server *sv, pthread_t *th, page_cmd_arg *args, int n, const char *first,
+static int page_cmds_start(const server *sv, pthread_t *th, page_job *args, int n, const char *first,
                            const char *cmd) {
     for (int i = 0; i < n; i++) {
-        args[i] = (page_cmd_arg){sv, i == 0 && first ? first : cmd, 0};
-        if (pthread_create(&th[i], NULL, page_cmd_one, &args[i]) != 0) return -1;
+        args[i] = (page_job){sv->port, sv->token, i == 0 && first ? first : cmd, 0, NULL, 0.0};
+        if (pthread_create(&th[i], NULL, page_job_main, &args[i]) != 0) return -1;
         if (i == 0 && first) nap(0.1); /* it runs first */
     }
     return 0;
 }
 
 AMPH_TEST(live, a_flood_of_commands_is_refused_in_part) {
-    /* 38 slow commands at once (fewer than the 40 connections one address may
-       hold), each 30 s of simulation: 32 wait (one more may be running),
+    /* 38 slow commands at once (fewer than the 64 connections the server
+       holds), each 30 s of simulation: 32 wait (one more may be running),
        the rest get 429, and the world and the console come through */
     server sv;
     ENSURE(start(&sv) == 0);
     enum { N = 38 };
     pthread_t th[N];
-    page_cmd_arg args[N];
+    page_job args[N];
     ENSURE(page_cmds_start(&sv, th, args, N, NULL, "step 30000") == 0);
     int ok = 0, refused = 0, late = 0;
     for (int i = 0; i < N; i++) {
         pthread_join(th[i], NULL);
+        free(args[i].body);
         ok += args[i].status == 200;
         refused += args[i].status == 429;
         late += args[i].status == 504; /* still running after 30 s (a slow sanitizer build) */
@@ -406,7 +414,7 @@ AMPH_TEST(live, a_full_queue_refuses_the_repl_and_runs_nothing_beside_the_world)
     ENSURE(amph_console_exec(sv.c, "set live.max_run 1e6; set motor.omega 0", "repl") == 0);
     enum { N = 36 };
     pthread_t th[N];
-    page_cmd_arg args[N];
+    page_job args[N];
     ENSURE(page_cmds_start(&sv, th, args, N, "step 3000000", "step 150000") == 0);
     /* until one of them is refused for a full queue (while the first still
        holds the world's thread, nothing leaves the queue), then the console */
@@ -424,26 +432,12 @@ AMPH_TEST(live, a_full_queue_refuses_the_repl_and_runs_nothing_beside_the_world)
         refused_repl = rc != 0 && !printed;
         if (!refused_repl) fprintf(stderr, "  the console's echo: rc %d, printed %d\n", rc, printed);
     }
-    for (int i = 0; i < N; i++) pthread_join(th[i], NULL);
+    for (int i = 0; i < N; i++) pthread_join(th[i], NULL), free(args[i].body);
     fprintf(stderr, "  %d page commands refused for a full queue; the console refused: %d\n", full, refused_repl);
     ENSURE(full >= 1 && refused_repl);
     ENSURE(amph_console_exec(sv.c, "echo after", "repl") == 0);
     ENSURE(amph_console_exec(sv.c, "live stop", "repl") == 0);
     stop(&sv);
-}
-
-typedef struct page_run_arg {
-    const server *sv;
-    int status;
-    char *body;
-    double done_at;
-} page_run_arg;
-
-static void *page_run(void *p) {
-    page_run_arg *a = p;
-    a->status = request(a->sv, "POST", "/api/cmd", NULL, NULL, 1, "set motor.omega 0; step 550000; echo page-side", &a->body);
-    a->done_at = amph_clock_seconds();
-    return NULL;
 }
 
 AMPH_TEST(live, the_console_waits_for_the_page_and_keeps_its_own_output) {
@@ -453,9 +447,9 @@ AMPH_TEST(live, the_console_waits_for_the_page_and_keeps_its_own_output) {
        makes lands after the page's run, not in the middle of it */
     server sv;
     ENSURE(start(&sv) == 0);
-    page_run_arg a = {&sv, 0, NULL, 0.0};
+    page_job a = {sv.port, sv.token, "set motor.omega 0; step 550000; echo page-side", 0, NULL, 0.0};
     pthread_t th;
-    ENSURE(pthread_create(&th, NULL, page_run, &a) == 0);
+    ENSURE(pthread_create(&th, NULL, page_job_main, &a) == 0);
     nap(0.3); /* the page's command is running */
     fflush(sv.out);
     const size_t before = sv.outn;
@@ -607,23 +601,6 @@ AMPH_TEST(live, page_files_never_leave_the_live_folder_through_a_link) {
     char rm[256];
     snprintf(rm, sizeof rm, "rm -rf '%s'", top);
     ENSURE(system(rm) == 0);
-}
-
-/* A command sent from the page on a thread of its own, with its answer and
-   when it came. */
-typedef struct page_job {
-    int port;
-    const char *token, *cmd;
-    int status;
-    char *body;
-    double done_at;
-} page_job;
-
-static void *page_job_main(void *p) {
-    page_job *a = p;
-    a->status = http_request(a->port, a->token, "POST", "/api/cmd", NULL, NULL, a->cmd, &a->body);
-    a->done_at = amph_clock_seconds();
-    return NULL;
 }
 
 typedef struct repl_job {

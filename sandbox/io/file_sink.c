@@ -317,6 +317,16 @@ static char *follow_links(const char *path, int *magic) {
     return NULL;
 }
 
+/* The callbacks of file sink s into *out (seekable or not); 0. */
+static int sink_of(amph_sink *out, file_sink *s, int seekable) {
+    out->write = fs_write;
+    out->seek = seekable ? fs_seek : NULL;
+    out->why = fs_why;
+    out->finish = fs_finish;
+    out->ctx = s;
+    return 0;
+}
+
 /* A sink written in place: f is standard output (own = 0) or a device or FIFO
    opened here (own = 1). Seekable only where the file is (/dev/null is). */
 static int open_stream(amph_sink *out, const char *path, FILE *f, int own, amph_err *err) {
@@ -332,12 +342,7 @@ static int open_stream(amph_sink *out, const char *path, FILE *f, int own, amph_
     s->dirfd = -1;
     s->stream = 1;
     s->own_f = own;
-    out->write = fs_write;
-    out->seek = own && lseek(fileno(f), 0, SEEK_CUR) >= 0 ? fs_seek : NULL;
-    out->why = fs_why;
-    out->finish = fs_finish;
-    out->ctx = s;
-    return 0;
+    return sink_of(out, s, own && lseek(fileno(f), 0, SEEK_CUR) >= 0);
 }
 
 /* The sink for path = ROOT/REL beneath t_root: every folder of REL opened
@@ -452,12 +457,7 @@ static int open_beneath(amph_sink *out, const char *path, amph_err *err) {
         fs_free(s);
         return amph_errf(err, "cannot write '%s': %s", path, strerror(e));
     }
-    out->write = fs_write;
-    out->seek = fs_seek;
-    out->why = fs_why;
-    out->finish = fs_finish;
-    out->ctx = s;
-    return 0;
+    return sink_of(out, s, 1);
 }
 
 FILE *amph_file_open_read(const char *path, char *shown, size_t cap, amph_err *err) {
@@ -634,12 +634,7 @@ int amph_file_sink_open(amph_sink *out, const char *path, amph_err *err) {
         fs_free(s);
         return amph_errf(err, "cannot write '%s': %s", path, strerror(e));
     }
-    out->write = fs_write;
-    out->seek = fs_seek;
-    out->why = fs_why;
-    out->finish = fs_finish;
-    out->ctx = s;
-    return 0;
+    return sink_of(out, s, 1);
 }
 
 /* ---------------------------------------------------------------- stdio */

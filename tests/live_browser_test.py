@@ -194,7 +194,8 @@ def main():
         check("motor.omega 20 rad/s" in out, "a command typed in the box gets its answer")
 
         # a long command shows in the status line, and Stop ends it
-        srv.stdin.write("set live.max_run 100000\n")
+        # (a still robot: a swimming one reaches the pool's end within a second or two)
+        srv.stdin.write("set live.max_run 100000; set motor.omega 0\n")
         srv.stdin.flush()
         time.sleep(0.3)
         box.send_keys("run 50000", Keys.ENTER)
@@ -216,6 +217,8 @@ def main():
                 break
             time.sleep(0.1)
         check("interrupted at t" in out, "Stop ends the page's run and the page says so (%.1f s)" % (time.time() - t_stop))
+        if "interrupted at t" not in out:
+            print("     the command box said %r; the page %r" % (out[-300:], drv.find_element(By.ID, "action-msg").text))
         for _ in range(30):
             if not stop.is_enabled():
                 break

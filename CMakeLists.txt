@@ -53,6 +53,8 @@ add_library(amph_physics STATIC
   physics/src/amph_metrics.c
   physics/src/amph_channels.c
   physics/src/amph_scene.c
+  physics/src/amph_units.c
+  physics/src/amph_sweep.c
   physics/water/amph_hydro_paper.c
   physics/water/amph_hydro_geometric.c
   physics/world/amph_terrain.c
@@ -83,7 +85,6 @@ target_link_libraries(amph_io PUBLIC amph_physics)
 # ---------------------------------------------------------------- console
 # The console, its core commands, sweeps and the view settings: no GL, no libav.
 add_library(amph_console STATIC
-  sandbox/console/units.c
   sandbox/console/lexer.c
   sandbox/console/view.c
   sandbox/console/console.c

@@ -19,7 +19,7 @@
 #include "ensure.h"
 #include "lexer.h"
 #include "sweep.h"
-#include "units.h"
+#include "amph_units.h"
 
 #ifndef AMPH_BINARY
 #error "AMPH_BINARY must name the amphibox program"

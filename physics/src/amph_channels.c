@@ -2,6 +2,7 @@
 // amphibox — the channel table: every quantity of a state a trace writes.
 #include "amph_channels.h"
 
+#include <stdio.h>
 #include <string.h>
 
 #include "amph_sim.h"
@@ -52,4 +53,46 @@ const amph_channel *amph_channel_find(const char *name) {
 
 double amph_channel_value(const amph_state *st, const amph_channel *ch) {
     return *(const double *)((const char *)st + ch->offset);
+}
+
+const char *amph_column_label(const char *name, const char *unit, char *buf, size_t cap) {
+    snprintf(buf, cap, "%s[%s]", name, unit);
+    return buf;
+}
+
+double amph_channel_lerp(const amph_state *a, const amph_state *b, double u, const amph_channel *ch) {
+    const double vb = amph_channel_value(b, ch);
+    if (u >= 1.0) return vb;
+    const double va = amph_channel_value(a, ch);
+    return va + u * (vb - va);
+}
+
+void amph_sampler_begin(amph_sampler *g, double rate) {
+    memset(g, 0, sizeof *g);
+    g->rate = rate > 0.0 ? rate : 0.0;
+}
+
+int amph_sampler_add(amph_sampler *g, const amph_state *st, amph_row_fn row, void *ctx, amph_err *err) {
+    if (!g->have_prev) {
+        /* the first state is a row, and the rate's grid starts there */
+        g->t_origin = st->t;
+        g->k_next = 1;
+        g->prev = *st;
+        g->have_prev = 1;
+        return row(ctx, st, st, 1.0, err);
+    }
+    if (g->rate <= 0.0) {
+        g->prev = *st;
+        return row(ctx, st, st, 1.0, err);
+    }
+    /* rows at exact times on the grid, each between the two steps around it */
+    for (;;) {
+        const double t = g->t_origin + (double)g->k_next / g->rate;
+        if (t > st->t + 1e-9 * (st->t - g->prev.t)) break;
+        const double u = (t - g->prev.t) / (st->t - g->prev.t);
+        if (row(ctx, &g->prev, st, u < 1.0 ? u : 1.0, err) < 0) return -1;
+        g->k_next++;
+    }
+    g->prev = *st;
+    return 0;
 }

@@ -438,6 +438,44 @@ static int collidable(const amph_outline *o, const char *file, amph_err *err) {
     return amph_errf(err, "%.48s%s: %s", file, strlen(file) > 48 ? "..." : "", e.msg);
 }
 
+/* 1 when p is a shape row (foot.shape, foot.front.shape, foot.hind.shape):
+   its values may be outlines. */
+int amph_param_is_shape_row(const amph_param *p) {
+    const char *dot = strrchr(p->name, '.');
+    return p->kind == AMPH_ENUM && dot && !strcmp(dot, ".shape") && amph_param_find(p->name) == p;
+}
+
+int amph_outline_text_is_inline(const char *text) {
+    while (*text == ' ' || *text == '\t') text++;
+    return strchr("+-.0123456789", *text) && *text && strchr(text, ',') && !strpbrk(text, "/\n");
+}
+
+/* An outline written inline, "x y, x y, ..." (mm, closed or not), as a
+   .foot file's text: a vertex a line, the first repeated at the end. */
+int amph_outline_parse_inline(const char *text, const char *name, amph_outline *o, amph_err *err) {
+    char buf[AMPH_FOOT_FILE_MAX + 64];
+    size_t len = 0, n = strlen(text);
+    if (n >= AMPH_FOOT_FILE_MAX)
+        return amph_errf(err, "%s: an outline written inline is at most %d characters (use a .foot file)", name,
+                         AMPH_FOOT_FILE_MAX - 1);
+    const char *first_end = strchr(text, ',');
+    for (const char *q = text; *q; q++) buf[len++] = *q == ',' ? '\n' : *q;
+    buf[len] = '\0';
+    /* closed unless the last vertex already repeats the first */
+    double x0, y0, x1, y1;
+    const char *last = strrchr(text, ',');
+    int closed = sscanf(text, "%lf %lf", &x0, &y0) == 2 && last && sscanf(last + 1, "%lf %lf", &x1, &y1) == 2 &&
+                 x0 == x1 && y0 == y1;
+    if (!closed) {
+        buf[len++] = '\n';
+        memcpy(buf + len, text, (size_t)(first_end - text));
+        len += (size_t)(first_end - text);
+        buf[len] = '\0';
+    }
+    /* messages name the row and the vertex ("foot.front.shape:3: ...") */
+    return amph_outline_parse(buf, name, o, err);
+}
+
 int amph_spec_set_foot_outline(amph_spec *m, int foot, const amph_outline *o, const char *file, amph_err *err) {
     if (foot < -1 || foot > 1) return amph_errf(err, "model: foot %d is neither front (0) nor hind (1)", foot);
     if (amph_outline_check(o, file, err) != 0) return -1;

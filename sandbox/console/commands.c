@@ -13,7 +13,7 @@
 #include "amph_hydro.h"
 #include "amph_modes.h"
 #include "console.h"
-#include "units.h"
+#include "amph_units.h"
 
 /* ---------------------------------------------------------------- helpers */
 
@@ -30,12 +30,6 @@ static void format_value(const amph_console *c, const amph_param *p, char *buf, 
     amph_console_param_text(c, p, 0, buf, n);
 }
 
-/// 1 when p is a foot's shape row.
-static int is_shape_row(const amph_param *p) {
-    const char *dot = strrchr(p->name, '.');
-    return p->kind == AMPH_ENUM && strncmp(p->name, "foot.", 5) == 0 && dot && strcmp(dot, ".shape") == 0;
-}
-
 /// Looks up a parameter, failing with a suggestion.
 static const amph_param *find_param(const amph_console *c, const char *name, amph_err *err) {
     const amph_param *p = amph_console_param_find(c, name);
@@ -46,25 +40,6 @@ static const amph_param *find_param(const amph_console *c, const char *name, amp
     else
         amph_errf(err, "unknown parameter '%s' (list shows them all)", name);
     return NULL;
-}
-
-int amph_console_parse_value(const amph_param *p, const char *text, double *value, amph_err *err) {
-    if (p->kind == AMPH_ENUM) {
-        int k = amph_param_choice(p, text);
-        if (k < 0) return amph_errf(err, "%s: '%s' is not one of %s", p->name, text, p->choices);
-        *value = k;
-        return 0;
-    }
-    if (p->kind == AMPH_BOOL) {
-        static const char *const yes[] = {"1", "on", "true", "yes"};
-        static const char *const no[] = {"0", "off", "false", "no"};
-        for (size_t i = 0; i < sizeof yes / sizeof yes[0]; i++) {
-            if (strcasecmp(text, yes[i]) == 0) return *value = 1.0, 0;
-            if (strcasecmp(text, no[i]) == 0) return *value = 0.0, 0;
-        }
-        return amph_errf(err, "%s: '%s' is not a boolean (0/1, on/off, true/false)", p->name, text);
-    }
-    return amph_value_parse(text, p->name, p->unit, value, err);
 }
 
 static void put_metric(FILE *out, const char *name, double v, const char *unit) {
@@ -79,11 +54,11 @@ static void put_metric(FILE *out, const char *name, double v, const char *unit) 
 static int cmd_set(amph_console *c, int argc, char **argv, amph_err *err) {
     const amph_param *p = find_param(c, argv[1], err);
     if (!p) return -1;
-    if (is_shape_row(p) && amph_param_choice(p, argv[2]) < 0) return amph_console_set_foot_file(c, p, argv[2], err);
-    if (is_shape_row(p) && amph_param_choice(p, argv[2]) == AMPH_SHAPE_FILE)
+    if (amph_param_is_shape_row(p) && amph_param_choice(p, argv[2]) < 0) return amph_console_set_foot_file(c, p, argv[2], err);
+    if (amph_param_is_shape_row(p) && amph_param_choice(p, argv[2]) == AMPH_SHAPE_FILE)
         return amph_errf(err, "%s: give the outline's .foot file instead of 'file'", p->name);
     double v;
-    if (amph_console_parse_value(p, argv[2], &v, err) != 0) return -1;
+    if (amph_param_parse(p, argv[2], &v, err) != 0) return -1;
     return amph_console_set_param(c, p, v, err);
 }
 

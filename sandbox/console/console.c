@@ -457,43 +457,12 @@ int amph_console_set_param(amph_console *c, const amph_param *p, double value, a
     return 0;
 }
 
-int amph_console_inline_outline(const char *text) {
-    while (*text == ' ' || *text == '\t') text++;
-    return strchr("+-.0123456789", *text) && *text && strchr(text, ',') && !strpbrk(text, "/\n");
-}
-
-/* An outline written inline, "x y, x y, ..." (mm, closed or not), as a
-   .foot file's text: a vertex a line, the first repeated at the end. */
-static int inline_outline(const amph_param *p, const char *text, amph_outline *o, amph_err *err) {
-    char buf[AMPH_FOOT_FILE_MAX + 64];
-    size_t len = 0, n = strlen(text);
-    if (n >= AMPH_FOOT_FILE_MAX)
-        return amph_errf(err, "%s: an outline written inline is at most %d characters (use a .foot file)", p->name,
-                         AMPH_FOOT_FILE_MAX - 1);
-    const char *first_end = strchr(text, ',');
-    for (const char *q = text; *q; q++) buf[len++] = *q == ',' ? '\n' : *q;
-    buf[len] = '\0';
-    /* closed unless the last vertex already repeats the first */
-    double x0, y0, x1, y1;
-    const char *last = strrchr(text, ',');
-    int closed = sscanf(text, "%lf %lf", &x0, &y0) == 2 && last && sscanf(last + 1, "%lf %lf", &x1, &y1) == 2 &&
-                 x0 == x1 && y0 == y1;
-    if (!closed) {
-        buf[len++] = '\n';
-        memcpy(buf + len, text, (size_t)(first_end - text));
-        len += (size_t)(first_end - text);
-        buf[len] = '\0';
-    }
-    /* messages name the row and the vertex ("foot.front.shape:3: ...") */
-    return amph_outline_parse(buf, p->name, o, err);
-}
-
 int amph_console_load_foot_file(amph_console *c, const amph_param *p, const char *path, amph_spec *into,
                                 amph_err *err) {
     const int foot = amph_param_foot_of(p); /* -1: both */
-    if (amph_console_inline_outline(path)) {
+    if (amph_outline_text_is_inline(path)) {
         amph_outline o;
-        if (inline_outline(p, path, &o, err) != 0) return -1;
+        if (amph_outline_parse_inline(path, p->name, &o, err) != 0) return -1;
         return amph_spec_set_foot_outline(into, foot, &o, path, err);
     }
     /* a relative path from the script that names it, else from here */

@@ -30,6 +30,7 @@
 #include "amph_model.h"
 #include "amph_error.h"
 #include "amph_spec.h"
+#include "amph_units.h"
 #include "amph_sim.h"
 #include "view.h"
 
@@ -178,11 +179,10 @@ int amph_console_set_param(amph_console *c, const amph_param *p, double value, a
 /// running (else from the current directory). Bad outlines are refused with
 /// the file and line. 0 or negative.
 int amph_console_set_foot_file(amph_console *c, const amph_param *p, const char *path, amph_err *err);
-/// 1 when a shape row's value is an outline written inline rather than a
-/// file: "x y, x y, ..." in mm (the page's foot editor sends these), the
-/// first vertex repeated at the end or not. `set foot.front.shape "0 -10, 6
-/// -10, 6 10, 0 10"` sets one; `get` and the record show it as written.
-int amph_console_inline_outline(const char *text);
+/// A shape row's value may be an outline written inline (amph_spec.h:
+/// amph_outline_text_is_inline), "x y, x y, ..." in mm (the page's foot editor
+/// sends these): `set foot.front.shape "0 -10, 6 -10, 6 10, 0 10"` sets one;
+/// `get` and the record show it as written.
 /// As amph_console_set_foot_file, into the spec `into` (a copy the caller
 /// keeps) instead of the console's.
 int amph_console_load_foot_file(amph_console *c, const amph_param *p, const char *path, amph_spec *into,
@@ -447,10 +447,6 @@ typedef void (*amph_command_done_fn)(void *ctx, int argc, char **argv, int rc);
 void amph_console_set_command_hooks(amph_console *c, amph_command_guard_fn guard, amph_command_done_fn done,
                                     void *ctx);
 
-/// Parses VALUE for parameter p: a choice name for enums, 0/1/on/off/true/false
-/// for bools, otherwise a number with an optional unit of p's dimension
-/// (units.h). Does not range-check (amph_param_set does).
-int amph_console_parse_value(const amph_param *p, const char *text, double *value, amph_err *err);
 
 /// At the end of the program, successful or not: runs every module's finish
 /// hook (the film finalises a clip left recording, keeps it and says so).

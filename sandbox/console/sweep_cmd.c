@@ -13,7 +13,7 @@
 #include "lexer.h"
 #include "file_sink.h"
 #include "sweep.h"
-#include "units.h"
+#include "amph_units.h"
 
 /* ---------------------------------------------------------------- sweep */
 
@@ -95,8 +95,8 @@ static int parse_axis(amph_console *c, amph_sweep_def *def, int argc, char **arg
         return amph_sweep_parse_list(c, def, ax, argc, argv, i, err);
     }
     if (*i + 3 >= argc) return amph_errf(err, "%s needs FROM TO STEP or a list V1,V2,...", ax->param->name);
-    if (amph_console_parse_value(ax->param, argv[*i + 1], &ax->from, err) != 0) return -1;
-    if (amph_console_parse_value(ax->param, argv[*i + 2], &ax->to, err) != 0) return -1;
+    if (amph_param_parse(ax->param, argv[*i + 1], &ax->from, err) != 0) return -1;
+    if (amph_param_parse(ax->param, argv[*i + 2], &ax->to, err) != 0) return -1;
     int numeric = ax->param->kind == AMPH_REAL || ax->param->kind == AMPH_INT;
     if (amph_value_parse(argv[*i + 3], "STEP", numeric ? ax->param->unit : "-", &ax->step, err) != 0) return -1;
     *i += 4;

@@ -13,7 +13,7 @@
 #include "console.h"
 #include "file_sink.h"
 #include "trace_cmd.h"
-#include "units.h"
+#include "amph_units.h"
 
 #define TRACE_BUF 65536
 
@@ -22,10 +22,7 @@ typedef struct tracer {
     amph_sink sink;
     char path[4096];
     double rate;         /* Hz; 0: every step */
-    double t_origin;     /* s, time of the first sample on the rate's grid */
-    long k_next;         /* next grid index: t = t_origin + k / rate */
-    int have_prev;       /* prev is the state after the last step seen */
-    amph_state prev;
+    amph_sampler smp;    /* the rows due: the first state, then the rate's grid */
     long rows;
     double t_first, t_last;
     size_t len;
@@ -60,8 +57,8 @@ static int put(tracer *tr, const char *text, size_t n, amph_err *err) {
 static int write_header(tracer *tr, amph_err *err) {
     for (size_t i = 0; i < amph_channel_count(); i++) {
         const amph_channel *ch = amph_channel_at(i);
-        char cell[96];
-        int n = snprintf(cell, sizeof cell, "%s%s[%s]", i ? "," : "", ch->name, ch->unit);
+        char cell[96], label[80];
+        int n = snprintf(cell, sizeof cell, "%s%s", i ? "," : "", amph_column_label(ch->name, ch->unit, label, sizeof label));
         if (put(tr, cell, (size_t)n, err) != 0) return -1;
     }
     return put(tr, "\n", 1, err);
@@ -69,13 +66,12 @@ static int write_header(tracer *tr, amph_err *err) {
 
 /* One row: the state a + u (b - a) (u = 1: b itself). Times get 12
    significant digits (a microsecond after 10^5 s), the rest 9. */
-static int write_row(tracer *tr, const amph_state *a, const amph_state *b, double u, amph_err *err) {
+static int write_row(void *ctx, const amph_state *a, const amph_state *b, double u, amph_err *err) {
+    tracer *tr = ctx;
     char line[64 * 48];
     size_t len = 0;
     for (size_t i = 0; i < amph_channel_count(); i++) {
-        const amph_channel *ch = amph_channel_at(i);
-        double vb = amph_channel_value(b, ch);
-        double v = u >= 1.0 ? vb : amph_channel_value(a, ch) + u * (vb - amph_channel_value(a, ch));
+        const double v = amph_channel_lerp(a, b, u, amph_channel_at(i));
         int n = snprintf(line + len, sizeof line - len, i == 0 ? "%.12g" : ",%.9g", v);
         if (n < 0 || (size_t)n >= sizeof line - len) return amph_errf(err, "trace: a row is too long");
         len += (size_t)n;
@@ -94,15 +90,10 @@ static int tracer_run_begin(void *ctx, amph_console *c, const amph_sim *s, amph_
     if (!tr->on || tr->failed) return 0;
     amph_state st;
     amph_sim_state(s, &st);
-    if (!tr->have_prev) {
-        /* the first run since `trace start` or since the world was rebuilt:
-           its starting state is a row, and the rate's grid starts there */
-        tr->t_origin = st.t;
-        tr->k_next = 1;
-        if (write_row(tr, &st, &st, 1.0, err) != 0) return -1;
-    }
-    tr->prev = st;
-    tr->have_prev = 1;
+    /* the first run since `trace start` or since the world was rebuilt:
+       its starting state is a row, and the rate's grid starts there */
+    if (!tr->smp.have_prev) return amph_sampler_add(&tr->smp, &st, write_row, tr, err) < 0 ? -1 : 0;
+    tr->smp.prev = st;
     return 0;
 }
 
@@ -111,26 +102,12 @@ static int tracer_step(void *ctx, const amph_sim *s, amph_err *err) {
     if (!tr->on || tr->failed) return 0;
     amph_state st;
     amph_sim_state(s, &st);
-    if (tr->rate <= 0.0) {
-        if (write_row(tr, &st, &st, 1.0, err) != 0) return -1;
-    } else {
-        /* rows at exact times on the grid, each interpolated between the
-           two steps around it */
-        for (;;) {
-            double t = tr->t_origin + (double)tr->k_next / tr->rate;
-            if (t > st.t + 1e-9 * (st.t - tr->prev.t)) break;
-            double u = (t - tr->prev.t) / (st.t - tr->prev.t);
-            if (write_row(tr, &tr->prev, &st, u < 1.0 ? u : 1.0, err) != 0) return -1;
-            tr->k_next++;
-        }
-    }
-    tr->prev = st;
-    return 0;
+    return amph_sampler_add(&tr->smp, &st, write_row, tr, err) < 0 ? -1 : 0;
 }
 
 static void tracer_world_changed(void *ctx) {
     tracer *tr = ctx;
-    tr->have_prev = 0; /* the new world's time starts at 0: a new grid */
+    tr->smp.have_prev = 0; /* the new world's time starts at 0: a new grid */
 }
 
 static void discard(tracer *tr) {
@@ -221,7 +198,7 @@ static int trace_start(amph_console *c, const char *path, double rate, const cha
     tr->on = 1;
     tr->failed = 0;
     tr->rate = rate;
-    tr->have_prev = 0;
+    amph_sampler_begin(&tr->smp, rate);
     tr->rows = 0;
     tr->len = 0;
     tr->oneshot = oneshot_then != NULL;

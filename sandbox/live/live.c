@@ -213,7 +213,7 @@ static int page_guard(void *ctx, int argc, char **argv, amph_err *err) {
         return amph_errf(err, "it reads files: not from the page unless live.allow_files is 1 at the console");
     if (!files && !strcmp(cmd, "set") && argc > 2 && starts(argv[1], "foot.") && strstr(argv[1], ".shape")) {
         const amph_param *p = amph_console_param_find(L->c, argv[1]);
-        if (p && amph_param_choice(p, argv[2]) < 0 && !amph_console_inline_outline(argv[2]))
+        if (p && amph_param_choice(p, argv[2]) < 0 && !amph_outline_text_is_inline(argv[2]))
             return amph_errf(err, "a foot read from a file: not from the page unless live.allow_files is 1 at the "
                                   "console (draw it in the foot editor)");
     }

@@ -13,7 +13,7 @@
 #include "chart_plplot.h"
 #include "console.h"
 #include "file_sink.h"
-#include "units.h"
+#include "amph_units.h"
 
 static int is_option(const char *w) {
     return !strcmp(w, "from") || !strcmp(w, "to") || !strcmp(w, "out") || !strcmp(w, "title") ||

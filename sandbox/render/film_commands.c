@@ -10,7 +10,7 @@
 #include "film.h"
 #include "montage.h"
 #include "png_write.h"
-#include "units.h"
+#include "amph_units.h"
 
 static amph_film *film_of(amph_console *c) { return amph_console_module_ctx(c, "film"); }
 
@@ -208,7 +208,7 @@ static int parse_case(amph_console *c, const char *text, amph_montage_case *out,
             continue;
         }
         double v;
-        if (amph_console_parse_value(p, words[1], &v, &e) != 0 ||
+        if (amph_param_parse(p, words[1], &v, &e) != 0 ||
             amph_param_store(amph_console_param_is_physics(p) ? (void *)m : (void *)&out->view, p, v, &e) != 0)
             return amph_errf(err, "case '%s': %s", out->label, e.msg);
     }

@@ -14,7 +14,7 @@
 #include "csv.h"
 #include "file_sink.h"
 #include "sweep.h"
-#include "units.h"
+#include "amph_units.h"
 
 #define MAX_VARS AMPH_SWEEP_MAX_AXES
 #define MAX_EVALS 2000
@@ -365,8 +365,8 @@ static int parse_vars(amph_console *c, opt_ctx *o, int argc, char **argv, int *i
         const amph_param *p = opt_param(c, argv[*i], err);
         if (!p || check_named_once(o, p, err) != 0) return -1;
         if (*i + 2 >= argc) return amph_errf(err, "%s needs LO HI", p->name);
-        if (amph_console_parse_value(p, argv[*i + 1], &o->lo[o->n], err) != 0 ||
-            amph_console_parse_value(p, argv[*i + 2], &o->hi[o->n], err) != 0)
+        if (amph_param_parse(p, argv[*i + 1], &o->lo[o->n], err) != 0 ||
+            amph_param_parse(p, argv[*i + 2], &o->hi[o->n], err) != 0)
             return -1;
         if (!(o->lo[o->n] < o->hi[o->n]) || o->lo[o->n] < p->min || o->hi[o->n] > p->max)
             return amph_errf(err, "%s: LO < HI within its range [%g, %g] %s, got %g..%g", p->name, p->min, p->max,

@@ -32,6 +32,14 @@ AMPH_API const amph_channel *amph_channel_find(const char *name);
 /// The value of channel ch in st.
 AMPH_API double amph_channel_value(const struct amph_state *st, const amph_channel *ch);
 
+/// A column's name in every CSV and array of channels or metrics:
+/// "NAME[UNIT]" ("front.fx[N]", "speed[BL/s]"), into buf. Returns buf.
+AMPH_API const char *amph_column_label(const char *name, const char *unit, char *buf, size_t cap);
+
+/// Channel ch of the row a + u (b - a) (u >= 1: b's value exactly).
+AMPH_API double amph_channel_lerp(const struct amph_state *a, const struct amph_state *b, double u,
+                                  const amph_channel *ch);
+
 #ifdef __cplusplus
 }
 #endif

@@ -154,6 +154,28 @@ typedef int (*amph_step_fn)(void *ctx, const amph_sim *s, amph_err *err);
 AMPH_API int amph_sim_run_observed(amph_sim *s, double seconds, amph_trace *tr,
                                    amph_step_fn observe, void *ctx, amph_err *err);
 
+/* ---------------------------------------------------------------- sampling */
+
+/// Called with each row a sampler gives: the state a + u (b - a), u in
+/// (0, 1] (u = 1: b itself). A negative return stops the sampling.
+typedef int (*amph_row_fn)(void *ctx, const amph_state *a, const amph_state *b, double u, amph_err *err);
+
+/// The rows of a trace: the first state it is given, then, at rate Hz, the
+/// states at exact times on a grid from it (t0 + k / rate), each
+/// interpolated between the two steps around it; at rate 0, every state.
+typedef struct amph_sampler {
+    double rate;      ///< Hz; 0: every step
+    double t_origin;  ///< s, time of the first row
+    long k_next;      ///< the next grid index
+    int have_prev;    ///< 0: the next state is a first row
+    amph_state prev;  ///< the last state given
+} amph_sampler;
+
+/// Starts a sampler at rate Hz (0: every step).
+AMPH_API void amph_sampler_begin(amph_sampler *g, double rate);
+/// Gives the sampler the state after a step (or a first state), calling
+/// row() for each row due up to it. 0, or row()'s negative return.
+AMPH_API int amph_sampler_add(amph_sampler *g, const amph_state *st, amph_row_fn row, void *ctx, amph_err *err);
 /* ---------------------------------------------------------------- experiments */
 
 /// Runs one experiment point in a fresh world: settle, then measure, and fills

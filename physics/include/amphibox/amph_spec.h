@@ -150,6 +150,18 @@ AMPH_API void amph_spec_default(amph_spec *m);
 AMPH_API int amph_spec_set_foot_outline(amph_spec *m, int foot, const amph_outline *o, const char *file,
                                          amph_err *err);
 
+struct amph_param;
+/// 1 when p is a shape row (foot.shape, foot.front.shape, foot.hind.shape):
+/// its values may be outlines as well as built-in shapes.
+AMPH_API int amph_param_is_shape_row(const struct amph_param *p);
+/// 1 when text is an outline written inline rather than a file's name:
+/// "x y, x y, ..." in mm (a number first, a comma, no slash or line break).
+AMPH_API int amph_outline_text_is_inline(const char *text);
+/// Parses an outline written inline (mm, closed or not: the first vertex is
+/// repeated at the end when the last is not it) as a `.foot` file's text;
+/// messages name `name` and the vertex ("foot.shape:3: ..."). 0 or negative.
+AMPH_API int amph_outline_parse_inline(const char *text, const char *name, amph_outline *o, amph_err *err);
+
 /// The outline of foot i as the spec gives it (built-in or from a file),
 /// m, foot frame. 0 or negative.
 AMPH_API int amph_spec_foot_outline(const amph_spec *m, int i, amph_outline *out, amph_err *err);

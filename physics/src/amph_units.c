@@ -1,12 +1,15 @@
 // SPDX-License-Identifier: MIT
 // amphibox — the unit parser: SI prefixes, a few base units, products,
 // one quotient and integer powers, converted to SI and checked by dimension.
-#include "units.h"
+#include "amph_units.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
+
+#include "amph_spec.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -274,4 +277,23 @@ int amph_value_parse(const char *text, const char *name, const char *want, doubl
     /* The table's units are SI: their factor is 1 (a bare number is SI). */
     *si = has_unit ? v / wu.factor : v;
     return 0;
+}
+
+int amph_param_parse(const amph_param *p, const char *text, double *value, amph_err *err) {
+    if (p->kind == AMPH_ENUM) {
+        int k = amph_param_choice(p, text);
+        if (k < 0) return amph_errf(err, "%s: '%s' is not one of %s", p->name, text, p->choices);
+        *value = k;
+        return 0;
+    }
+    if (p->kind == AMPH_BOOL) {
+        static const char *const yes[] = {"1", "on", "true", "yes"};
+        static const char *const no[] = {"0", "off", "false", "no"};
+        for (size_t i = 0; i < sizeof yes / sizeof yes[0]; i++) {
+            if (strcasecmp(text, yes[i]) == 0) return *value = 1.0, 0;
+            if (strcasecmp(text, no[i]) == 0) return *value = 0.0, 0;
+        }
+        return amph_errf(err, "%s: '%s' is not a boolean (0/1, on/off, true/false)", p->name, text);
+    }
+    return amph_value_parse(text, p->name, p->unit, value, err);
 }

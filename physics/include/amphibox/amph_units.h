@@ -17,6 +17,7 @@
 #include <stddef.h>
 
 #include "amph_error.h"
+#include "amph_export.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -34,27 +35,35 @@ typedef struct amph_unit {
 } amph_unit;
 
 /// Parses a unit expression ("g*mm^2", "rad/s", "-" or "" for dimensionless).
-int amph_unit_parse(const char *text, amph_unit *out, amph_err *err);
+AMPH_API int amph_unit_parse(const char *text, amph_unit *out, amph_err *err);
 
 /// Parses a number followed by an optional unit ("10mm", "2.5", "3 ms") into
 /// its SI value. *unit (may be NULL) receives the unit; has_unit (may be NULL)
 /// is set to 0 for a bare number. "abc" fails with "'abc' is not a number".
-int amph_quantity_parse(const char *text, double *si, amph_unit *unit, int *has_unit,
+AMPH_API int amph_quantity_parse(const char *text, double *si, amph_unit *unit, int *has_unit,
                         amph_err *err);
 
 /// Parses a value for the quantity `name` (may be NULL) whose SI unit is
 /// `want` (a table unit string such as "m", "N*m/rad", "-"): a bare number is
 /// taken as SI; a unit must have want's dimension, else the error reads
 /// "foot.r1 wants m, got g (mass)"; other errors read "foot.r1: ...".
-int amph_value_parse(const char *text, const char *name, const char *want, double *si,
+AMPH_API int amph_value_parse(const char *text, const char *name, const char *want, double *si,
                      amph_err *err);
 
 /// 1 when the two dimensions are the same.
-int amph_dim_equal(amph_dim a, amph_dim b);
+struct amph_param;
+/// Parses text as a value of row p, as `set` takes it: a choice's name
+/// (its index), a boolean (1/0, on/off, true/false, yes/no), or a number
+/// with an optional unit of the row's dimension (amph_value_parse), into
+/// *value (SI). Does not range-check (amph_param_set does). 0, or negative
+/// with a message naming the row.
+AMPH_API int amph_param_parse(const struct amph_param *p, const char *text, double *value, amph_err *err);
+
+AMPH_API int amph_dim_equal(amph_dim a, amph_dim b);
 
 /// Describes a dimension in words ("mass", "torque or energy") or, when it has
 /// no common name, as SI base units ("kg^2*m^-1"), into buf. Returns buf.
-const char *amph_dim_describe(amph_dim d, char *buf, size_t n);
+AMPH_API const char *amph_dim_describe(amph_dim d, char *buf, size_t n);
 
 #ifdef __cplusplus
 }

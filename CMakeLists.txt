@@ -43,7 +43,7 @@ pkg_check_modules(READLINE REQUIRED IMPORTED_TARGET readline)
 # ---------------------------------------------------------------- physics
 # Public headers in physics/include/amphibox; the Box2D bridge and the sim's
 # internals are private to the library (and to its tests).
-add_library(amph_physics STATIC
+set(AMPH_PHYSICS_SOURCES
   physics/src/amph_clock.c
   physics/src/amph_params.c
   physics/src/amph_compile.c
@@ -62,14 +62,32 @@ add_library(amph_physics STATIC
   physics/world/amph_outline.c
   physics/bridge/amph_bridge.cpp
 )
-target_include_directories(amph_physics
+# compiled once, position-independent: the static library and the shared one
+# (for the Python package) are made of the same objects
+add_library(amph_physics_objects OBJECT ${AMPH_PHYSICS_SOURCES})
+set_target_properties(amph_physics_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(amph_physics_objects
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/physics/include/amphibox>
-         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/amphibox>
   PRIVATE physics/src physics/bridge)
 # only what the public headers mark AMPH_API is exported (a shared build)
-target_compile_options(amph_physics PRIVATE ${AMPH_WARNINGS} -fvisibility=hidden)
-target_compile_definitions(amph_physics PRIVATE AMPH_VERSION_STRING="${PROJECT_VERSION}")
+target_compile_options(amph_physics_objects PRIVATE ${AMPH_WARNINGS} -fvisibility=hidden)
+target_compile_definitions(amph_physics_objects PRIVATE AMPH_VERSION_STRING="${PROJECT_VERSION}")
+target_link_libraries(amph_physics_objects PRIVATE box2d::box2d)
+
+add_library(amph_physics STATIC $<TARGET_OBJECTS:amph_physics_objects>)
+target_include_directories(amph_physics
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/physics/include/amphibox>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/amphibox>)
 target_link_libraries(amph_physics PRIVATE box2d::box2d PUBLIC Threads::Threads m)
+
+# libamph_physics.so: the same library, shared (its API the AMPH_API declarations)
+add_library(amph_physics_shared SHARED $<TARGET_OBJECTS:amph_physics_objects>)
+set_target_properties(amph_physics_shared PROPERTIES OUTPUT_NAME amph_physics VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+target_include_directories(amph_physics_shared
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/physics/include/amphibox>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/amphibox>)
+target_link_libraries(amph_physics_shared PRIVATE box2d::box2d PUBLIC Threads::Threads m)
 # what the physics library's own tests and benchmarks may include
 add_library(amph_physics_private INTERFACE)
 target_include_directories(amph_physics_private INTERFACE physics/src physics/bridge)
@@ -230,14 +248,17 @@ add_custom_target(amphibox_man ALL DEPENDS ${AMPH_MAN})
 
 # ---------------------------------------------------------------- install
 # The program, its scripts and man page; the physics library (static) with
-# its public headers, a pkg-config file and a CMake package (amphibox::physics).
+# its public headers, a pkg-config file and a CMake package (amphibox::physics),
+# the same library shared (amphibox::physics_shared, libamph_physics.so) and the Python package.
 include(CMakePackageConfigHelpers)
 install(TARGETS amphibox RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY assets/scripts assets/lessons assets/feet DESTINATION ${CMAKE_INSTALL_DATADIR}/amphibox)
 install(FILES ${AMPH_MAN} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 
 set_target_properties(amph_physics PROPERTIES EXPORT_NAME physics)
-install(TARGETS amph_physics EXPORT amphiboxTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+set_target_properties(amph_physics_shared PROPERTIES EXPORT_NAME physics_shared)
+install(TARGETS amph_physics amph_physics_shared EXPORT amphiboxTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY physics/include/amphibox DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
   FILES_MATCHING PATTERN "*.h")
 
@@ -269,6 +290,50 @@ foreach(dir LIBDIR INCLUDEDIR)
 endforeach()
 configure_file(physics/amphibox.pc.in ${PROJECT_BINARY_DIR}/amphibox.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/amphibox.pc DESTINATION ${AMPH_PC_DIR})
+
+# ---------------------------------------------------------------- python
+# The Python package `amphibox` (physics/python): a cffi extension over
+# libamph_physics.so, importable from the build tree with
+# PYTHONPATH=<build>/python and installed into the Python site folder.
+# Not with the sanitizers: the interpreter is not instrumented.
+option(AMPHIBOX_PYTHON "Build the Python package amphibox (cffi, numpy) over libamph_physics.so" ON)
+set(AMPH_BUILD_PYTHON OFF)
+if(AMPHIBOX_PYTHON AND (AMPH_SANITIZE OR AMPH_TSAN))
+  message(STATUS "amphibox: the Python package is left out of a sanitizer build")
+elseif(AMPHIBOX_PYTHON)
+  # Debian's interpreter, where apt puts python3-cffi and python3-numpy
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import cffi, numpy" RESULT_VARIABLE AMPH_PY_RC
+    OUTPUT_QUIET ERROR_QUIET)
+  if(AMPH_PY_RC)
+    message(FATAL_ERROR "amphibox: ${Python3_EXECUTABLE} cannot import cffi and numpy: run `sh .ci/setup.sh` "
+      "(python3-cffi, python3-numpy) or configure with -DAMPHIBOX_PYTHON=OFF")
+  endif()
+  set(AMPH_BUILD_PYTHON ON)
+  set(AMPH_PY_OUT ${PROJECT_BINARY_DIR}/python/amphibox)
+  set(AMPH_PY_C ${PROJECT_BINARY_DIR}/python/_amphibox.c)
+  add_custom_command(OUTPUT ${AMPH_PY_C}
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/physics/python/build_ffi.py
+            ${PROJECT_SOURCE_DIR}/physics/python/amphibox_py.h ${AMPH_PY_C}
+    DEPENDS physics/python/build_ffi.py physics/python/amphibox_py.h
+    COMMENT "Writing the cffi source of amphibox._amphibox"
+    VERBATIM)
+  Python3_add_library(amph_python MODULE WITH_SOABI ${AMPH_PY_C} physics/python/amphibox_py.c)
+  set_source_files_properties(physics/python/amphibox_py.c PROPERTIES COMPILE_OPTIONS "${AMPH_WARNINGS}")
+  target_include_directories(amph_python PRIVATE physics/python)
+  target_link_libraries(amph_python PRIVATE amph_physics_shared)
+  set(AMPH_PYTHON_DIR "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages" CACHE STRING
+    "where `cmake --install` puts the Python package, under the prefix")
+  file(RELATIVE_PATH AMPH_PY_TO_LIB "/p/${AMPH_PYTHON_DIR}/amphibox" "/p/${CMAKE_INSTALL_LIBDIR}")
+  set_target_properties(amph_python PROPERTIES OUTPUT_NAME _amphibox LIBRARY_OUTPUT_DIRECTORY ${AMPH_PY_OUT}
+    BUILD_RPATH "$<TARGET_FILE_DIR:amph_physics_shared>" INSTALL_RPATH "$ORIGIN/${AMPH_PY_TO_LIB}")
+  configure_file(physics/python/amphibox/__init__.py ${AMPH_PY_OUT}/__init__.py COPYONLY)
+  install(TARGETS amph_python LIBRARY DESTINATION ${AMPH_PYTHON_DIR}/amphibox)
+  install(FILES physics/python/amphibox/__init__.py DESTINATION ${AMPH_PYTHON_DIR}/amphibox)
+endif()
 
 # ---------------------------------------------------------------- tests
 enable_testing()

@@ -131,7 +131,7 @@ typedef enum amph_point_status {
 } amph_point_status;
 
 /// The word a CSV's status column holds for s ("ok", "blew_up", ...).
-const char *amph_point_status_name(int s);
+AMPH_API const char *amph_point_status_name(int s);
 
 /// A finished sweep: point i swept x[i * naxes + a] (axis a) and measured
 /// m[i]; a point that failed has status[i] != OK, its message in why[i] and

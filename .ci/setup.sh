@@ -13,7 +13,8 @@ set -eu
 # optimisation and fitting: NLopt; a single-node Slurm for the job-array test;
 # live mode: libmicrohttpd (its server) and libturbojpeg (its frames), and for
 # its test headless Chromium driven by Selenium; the benchmark beside
-# another engine: Chipmunk2D
+# another engine: Chipmunk2D; the Python package: Debian's python3 with its
+# headers, cffi and numpy, pytest for its tests, matplotlib for its examples
 PACKAGES="
 cmake make gcc g++ pkg-config
 libbox2d-dev
@@ -30,6 +31,7 @@ slurmctld slurmd slurm-client munge
 libmicrohttpd-dev libturbojpeg0-dev
 chromium chromium-driver python3-selenium
 libchipmunk-dev
+python3-dev python3-cffi python3-numpy python3-pytest python3-matplotlib
 "
 
 missing=""

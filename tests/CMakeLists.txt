@@ -82,6 +82,13 @@ add_test(NAME install COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh
   "$<$<BOOL:${AMPH_SANITIZE}>:-fsanitize=address,undefined>")
 set_tests_properties(install PROPERTIES LABELS install TIMEOUT 600)
 
+# ---- Python: the package against the program (pytest), from the build tree
+if(AMPH_BUILD_PYTHON)
+  add_test(NAME python COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python PROPERTIES LABELS "fast;python" TIMEOUT 300
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;AMPHIBOX=$<TARGET_FILE:amphibox>;PYTHONDONTWRITEBYTECODE=1")
+endif()
+
 # ---- Slurm: a sweep as a job array on a single-node Slurm started by the
 # test (slurm_test.sh), merged and compared with the unsharded sweep
 add_test(NAME slurm COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:amphibox> ${PROJECT_SOURCE_DIR})

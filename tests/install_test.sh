@@ -155,6 +155,24 @@ echo "install: speed (CMake): $(cat "$tmp/speed2.txt")"
 cmp -s "$tmp/speed.txt" "$tmp/speed2.txt" || fail "the two builds print different speeds"
 ok "find_package(amphibox) and amphibox::physics: the same speed"
 
+pkg=$(find "$prefix" -path '*/dist-packages/amphibox/__init__.py' | head -n 1)
+if [ -n "$pkg" ]; then
+    site=$(dirname "$(dirname "$pkg")")
+    [ -f "$(dirname "$lib")/libamph_physics.so" ] || fail "no libamph_physics.so beside libamph_physics.a"
+    # the installed package, and the installed shared library under it (its rpath, not the build's)
+    PYTHONPATH=$site /usr/bin/python3 -c '
+import sys, amphibox
+s = amphibox.Sim(); s.set("motor.omega", "34rad/s"); s.run(30)
+maps = open("/proc/self/maps").read()
+lib = [l.split()[-1] for l in maps.splitlines() if "/libamph_physics.so" in l]
+print("speed %.3g m/s %s %s" % (s.metrics()["speed[m/s]"], amphibox.__file__, lib[0] if lib else "?"))
+' >"$tmp/py.txt" 2>&1 || { cat "$tmp/py.txt"; fail "import amphibox from $site"; }
+    echo "install: python: $(cat "$tmp/py.txt")"
+    grep -q "^speed 0\.0423 m/s $site/amphibox/__init__.py $prefix/" "$tmp/py.txt" ||
+        fail "the installed package did not give 0.0423 m/s from the installed library"
+    ok "import amphibox from ${site#"$prefix"/}: speed 0.0423 m/s at 34 rad/s, libamph_physics.so from the prefix"
+fi
+
 rm -rf -- "$tmp"
 [ ! -e "$tmp" ] || fail "cannot remove $tmp"
 ok "temporary prefix removed"

@@ -22,6 +22,7 @@
 // the last step's instead of taken afresh (the sweep's printed digits stayed);
 // and the state's when amph_foot_forces gained the ground's normal push and
 // friction on each foot (its bytes: zeros afloat; the sweep's hash stayed).
+#include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
@@ -29,6 +30,7 @@
 #include "compiled.h"
 #include "ensure.h"
 #include "file_sink.h"
+#include "amph_units.h"
 #include "sweep.h"
 
 /* 10 s at 34 rad/s, default model: every sample of the trace and the final
@@ -98,4 +100,49 @@ AMPH_TEST(determinism, sweep_csv_on_one_and_three_threads) {
                 (unsigned long long)three);
     ENSURE(three == one);
     ENSURE(one == 0xd02fc38f65bcf977ull);
+}
+
+/* A rectangle foot fallen on the pool's floor (no water), three of its four
+   corners in the foam: its com_x after 0.5 s. The stack under the step is
+   filled with `fill` first, so that a contact that read a point it never
+   computed would differ from fill to fill (it did: the level floor's quick
+   path left one corner unset when all corners but one were under). */
+static __attribute__((noinline)) void poison_stack(unsigned char fill) {
+    volatile unsigned char junk[1 << 16];
+    for (size_t i = 0; i < sizeof junk; i++) junk[i] = (unsigned char)(fill + i * 131u);
+}
+
+static double fallen_rectangle(unsigned char fill, amph_err *e) {
+    amph_spec m;
+    amph_spec_default(&m);
+    amph_outline o;
+    double none;
+    if (amph_param_parse(amph_param_find("water.model"), "none", &none, e) != 0 ||
+        amph_param_set(&m, amph_param_find("water.model"), none, e) != 0 ||
+        amph_outline_parse_inline("0 -10, 6 -10, 6 10, 0 10", "rect", &o, e) != 0 ||
+        amph_spec_set_foot_outline(&m, 0, &o, "0 -10, 6 -10, 6 10, 0 10", e) != 0)
+        return NAN;
+    amph_model cm;
+    if (amph_compile(&m, &cm, e) != 0) return NAN;
+    amph_sim *s = amph_sim_create(&cm, e);
+    if (!s) return NAN;
+    double x = NAN;
+    poison_stack(fill);
+    if (amph_sim_run(s, 0.5, NULL, e) == 0) {
+        amph_state st;
+        amph_sim_state(s, &st);
+        x = st.com_x;
+    }
+    amph_sim_destroy(s);
+    return x;
+}
+
+AMPH_TEST(determinism, a_foot_in_the_foam_reads_only_what_it_computed) {
+    amph_err e = {{0}};
+    const double a = fallen_rectangle(0x00, &e), b = fallen_rectangle(0x5a, &e), c = fallen_rectangle(0xff, &e);
+    if (!(a == b && b == c)) fprintf(stderr, "  com_x %.17g, %.17g, %.17g (%s)\n", a, b, c, e.msg);
+    ENSURE(isfinite(a));
+    ENSURE(a == b && b == c);
+    /* on the floor, left of where it started (it fell over backward) */
+    ENSURE(a < -0.1);
 }

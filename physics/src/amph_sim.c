@@ -265,9 +265,11 @@ static void foot_foam(amph_sim *s, const amph_model *cm, int i, const posed *p, 
             d[k] = (amph_surface_line_y(&ln, w[k][0]) - w[k][1]) * ln.n[1];
             k = k + 1 == n ? 0 : k + 1;
         } while (d[k == 0 ? n - 1 : k - 1] > 0.0 && ++run < n);
-        const int stop = k; /* the first point forward of the run not under */
+        /* the last point found forward (the first not under, or the point
+           before k_low when the run went all the way round) */
+        const int last = k == 0 ? n - 1 : k - 1;
         k = k_low == 0 ? n - 1 : k_low - 1;
-        for (run = 0; d[k_low] > 0.0 && k != stop && run < n; run++) {
+        for (run = 0; d[k_low] > 0.0 && k != last && run < n; run++) {
             w[k][0] = p->b.x + p->c * hull[k][0] - p->sn * hull[k][1];
             w[k][1] = p->b.y + p->sn * hull[k][0] + p->c * hull[k][1];
             d[k] = (amph_surface_line_y(&ln, w[k][0]) - w[k][1]) * ln.n[1];

@@ -14,13 +14,16 @@ are named as the program's CSV files name them ("NAME[unit]"). Errors raise
 amphibox.Error with the console's one-line message. A Sim is not to be used
 from two threads at once; separate Sims run in parallel threads.
 """
+import os as _os
+import shutil as _shutil
+import subprocess as _subprocess
 from collections import namedtuple
 
 import numpy as _np
 
 from ._amphibox import ffi as _ffi, lib as _lib
 
-__all__ = ["Error", "Param", "Sim", "sweep", "params", "version", "channels", "metric_names"]
+__all__ = ["Error", "Param", "Sim", "sweep", "params", "version", "channels", "metric_names", "program"]
 
 _lib.amphpy_init()
 
@@ -103,6 +106,7 @@ def _param_rows():
 
 
 _PARAMS = _param_rows()
+_KIND_OF = {r["name"]: r["kind"] for r in _PARAMS}
 
 
 def params():
@@ -122,6 +126,7 @@ class Sim:
         if p == _ffi.NULL:
             _raise(err)
         self._p = _ffi.gc(p, _lib.amphpy_free)
+        self._record = []
 
     def copy(self):
         """A new Sim set up as this one (its world is not copied: it starts at t = 0)."""
@@ -131,6 +136,7 @@ class Sim:
             _raise(err)
         s = Sim.__new__(Sim)
         s._p = _ffi.gc(p, _lib.amphpy_free)
+        s._record = [c for c in self._record if not c.startswith("run ")]
         return s
 
     # ------------------------------------------------------------ parameters
@@ -149,7 +155,19 @@ class Sim:
             raise Error("%s: a value is a number (SI) or a string with a unit, got %s" % (name, type(value).__name__))
         if rc != 0:
             _raise(err)
+        self._record.append("set %s %s" % (name, self._word(name, value)))
         return self
+
+    def _word(self, name, value):
+        """value of row name as the console's `set` takes it back."""
+        kind = _KIND_OF.get(name)
+        if kind == "choice":
+            return _quote(self.get(name))
+        if isinstance(value, str):
+            return _quote(value)
+        if kind in ("int", "bool"):
+            return str(int(value))
+        return repr(float(value))
 
     def get(self, name):
         """Parameter name's value: a float (SI), or a choice's name (a shape
@@ -165,6 +183,7 @@ class Sim:
         err = _err()
         if _lib.amphpy_reset(self._p, name.encode() if name else _ffi.NULL, err) != 0:
             _raise(err)
+        self._record.append("reset %s" % name if name else "reset")
         return self
 
     def params(self):
@@ -190,7 +209,9 @@ class Sim:
         from metrics.settle after its start, as the console's `run`."""
         err = _err()
         if _lib.amphpy_run(self._p, float(seconds), 0.0, _ffi.NULL, 0, _ffi.NULL, err) != 0:
+            self._failed(seconds)
             _raise(err)
+        self._record.append("run %r" % float(seconds))
         return self
 
     def trace(self, seconds, rate=None):
@@ -207,7 +228,9 @@ class Sim:
         err, n = _err(), _ffi.new("size_t *")
         rc = _lib.amphpy_run(self._p, float(seconds), r, _ffi.cast("double *", buf.ctypes.data), cap, n, err)
         if rc != 0:
+            self._failed(seconds)
             _raise(err)
+        self._record.append("run %r" % float(seconds))
         rows = _np.ascontiguousarray(buf[: n[0]])
         return rows.view(_np.dtype([(c, _np.float64) for c in _CHANNELS])).reshape(n[0])
 
@@ -232,6 +255,63 @@ class Sim:
         if _lib.amphpy_state(self._p, row, err) != 0:
             _raise(err)
         return dict(zip(_CHANNELS, row))
+
+
+    def _failed(self, seconds):
+        # the console's record of a run that failed: the world is built again
+        self._record.append("run %r" % float(seconds))
+        self._record = ["# " + c if c.startswith("run ") else c for c in self._record]
+
+    def script(self):
+        """The console commands that make this Sim's world again, from a
+        fresh start: every set, reset and run in order (a run that failed
+        commented out). amphibox -c "SCRIPT" reaches the same state."""
+        return "; ".join(c for c in self._record if not c.startswith("#"))
+
+    def snapshot(self, path, view=None):
+        """Draws the world now into the PNG path with the program's
+        renderer (the program replays script(), which gives the same world
+        bit for bit). view: console view settings, {"render.width": 1280}."""
+        self._film(path, "snapshot %s" % _quote(_os.path.abspath(path)), view)
+
+    def record(self, path, seconds, view=None):
+        """Runs seconds more (as run()) and films them into the MP4 path with
+        the program's renderer (record.speed, render.* from view)."""
+        before = self.script()
+        self.run(seconds)
+        self._film(path, "record %s %r" % (_quote(_os.path.abspath(path)), float(seconds)), view, before)
+
+    def _film(self, path, command, view, script=None):
+        exe = program()
+        sets = "".join("set %s %s; " % (k, _quote(v) if isinstance(v, str) else repr(v)) for k, v in (view or {}).items())
+        text = "; ".join(x for x in (self.script() if script is None else script, sets + command) if x)
+        r = _subprocess.run([exe, "-c", text], capture_output=True, text=True)
+        if r.returncode != 0:
+            lines = [l for l in r.stderr.splitlines() if l.strip()]
+            raise Error(lines[-1] if lines else "%s failed (exit %d)" % (exe, r.returncode))
+
+
+def _quote(text):
+    """A word as the console reads it: in double quotes when it holds a blank or a ;."""
+    t = str(text)
+    if t and not any(c in t for c in ' \t;"#'):
+        return t
+    return '"%s"' % t.replace("\\", "\\\\").replace('"', '\\"')
+
+
+def program():
+    """The amphibox program that draws stills and clips: $AMPHIBOX, else the
+    one beside this package (the build tree's, or the installed one), else
+    the one on PATH. Raises Error when there is none."""
+    here = _os.path.dirname(_os.path.abspath(__file__))
+    cands = [_os.environ.get("AMPHIBOX", ""),
+             _os.path.join(here, "..", "..", "amphibox"),                       # <build>/python/amphibox
+             _os.path.join(here, "..", "..", "..", "..", "bin", "amphibox"),    # <prefix>/lib/python3.x/dist-packages
+             _shutil.which("amphibox") or ""]
+    for c in cands:
+        if c and _os.path.isfile(c) and _os.access(c, _os.X_OK):
+            return _os.path.realpath(c)
+    raise Error("no amphibox program to draw with (set AMPHIBOX to its path)")
 
 
 # ---------------------------------------------------------------- sweeps

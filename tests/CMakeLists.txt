@@ -86,7 +86,7 @@ set_tests_properties(install PROPERTIES LABELS install TIMEOUT 600)
 if(AMPH_BUILD_PYTHON)
   add_test(NAME python COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(python PROPERTIES LABELS "fast;python" TIMEOUT 300
-    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;AMPHIBOX=$<TARGET_FILE:amphibox>;PYTHONDONTWRITEBYTECODE=1")
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;AMPHIBOX=$<TARGET_FILE:amphibox>;PYTHON=${Python3_EXECUTABLE};PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg")
 endif()
 
 # ---- Slurm: a sweep as a job array on a single-node Slurm started by the

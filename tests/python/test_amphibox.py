@@ -255,3 +255,58 @@ def test_a_sweep_refused_raises():
         amphibox.sweep({"motor.omega": [20, 30]}, settle=1, measure=0)
     with pytest.raises(amphibox.Error):
         amphibox.sweep({})
+
+
+# ---------------------------------------------------------------- the README
+
+README = os.path.join(HERE, "..", "..", "README.md")
+
+
+def readme_blocks(lang):
+    text = open(README, encoding="utf-8").read()
+    sec = text[text.index("\n## Python\n"):]
+    sec = sec[: sec.index("\n## ", 5)]
+    blocks, i = [], 0
+    while True:
+        i = sec.find("```" + lang + "\n", i)
+        if i < 0:
+            return sec, blocks
+        j = sec.index("\n```", i + 4)
+        blocks.append(sec[i + len(lang) + 4: j])
+        i = j + 4
+
+
+def test_the_readme_s_example_runs_and_prints_what_it_says(tmp_path, monkeypatch):
+    if not EXE:
+        pytest.skip("AMPHIBOX not given")
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setenv("AMPHIBOX", EXE)
+    _, (code,) = readme_blocks("python")
+    ns = {}
+    exec(compile(code, "README.md", "exec"), ns)
+    assert "%.4f" % ns["speed"] == "0.4977"
+    assert "# 0.4977:" in code
+    assert len(ns["grid"]) == 2 * 21 and set(ns["grid"]["status"]) == {"ok"}
+    assert ns["rows"].dtype.names[0] == "t[s]" and len(ns["rows"]) == 201
+    with open(tmp_path / "out" / "now.png", "rb") as f:
+        assert f.read(8) == b"\x89PNG\r\n\x1a\n"
+
+
+def test_fig9_py_prints_the_readme_s_peak(tmp_path):
+    sec, _ = readme_blocks("python")
+    i = sec.index("```\nsweep: 81 points") + 4
+    printed = sec[i: sec.index("\n```", i)]
+    script = os.path.join(HERE, "..", "..", "assets", "python", "fig9.py")
+    out = tmp_path / "fig9.png"
+    env = dict(os.environ)
+    r = subprocess.run([os.environ.get("PYTHON", "python3"), script, str(out)], capture_output=True, text=True,
+                       env=env, timeout=300)
+    assert r.returncode == 0, r.stderr
+    got = r.stdout.splitlines()
+    want = printed.splitlines()
+    # the sweep's wall time varies; its points, its peak and the file do not
+    assert got[0].split(" in ")[0] == want[0].split(" in ")[0] and got[0].endswith("(0 not ok)")
+    assert got[1] == want[1]
+    assert got[2] == "wrote %s" % out and want[2] == "wrote out/fig9_python.png"
+    with open(out, "rb") as f:
+        assert f.read(8) == b"\x89PNG\r\n\x1a\n"

@@ -194,6 +194,54 @@ def test_state_names_the_trace_s_columns():
     assert s.state()["t[s]"] == pytest.approx(0.1, abs=1e-12)
 
 
+@pytest.mark.parametrize("setup", [
+    [("motor.omega", "30rad/s")],
+    [("water.model", "geometric"), ("foot.shape", "wedge_fwd")],
+    # fallen on the floor, three of four corners in the foam (a contact that
+    # read a corner it never computed gave each process its own answer)
+    [("water.model", "none"), ("foot.front.shape", "0 -10, 6 -10, 6 10, 0 10")],
+])
+def test_script_makes_the_same_world_in_the_program(tmp_path, setup):
+    s = amphibox.Sim()
+    for k, v in setup:
+        s.set(k, v)
+    s.run(0.7)
+    s.set("motor.omega", 36)  # taken over between two runs
+    s.run(0.3)
+    st = s.state()
+    console(tmp_path, s.script() + "; trace end.csv 0.001")
+    with open(tmp_path / "end.csv") as f:
+        lines = [l for l in f.read().splitlines() if not l.startswith("#")]
+    first = dict(zip(lines[0].split(","), lines[1].split(",")))
+    assert first["t[s]"] == "%.12g" % st["t[s]"] == "1"
+    for k in ("com_x[m]", "com_y[m]", "pitch[rad]", "front.x[m]", "hind.fy[N]", "rotor_angle[rad]"):
+        assert first[k] == g9(st[k]), k
+
+
+def test_snapshot_and_record_draw_this_world(tmp_path):
+    if not EXE:
+        pytest.skip("AMPHIBOX not given")
+    probe = subprocess.run([EXE, "-c", "snapshot probe.png"], cwd=tmp_path, capture_output=True, text=True)
+    s = amphibox.Sim().set("motor.omega", 34)
+    s.run(1)
+    view = {"render.width": 320, "render.height": 180}
+    if "without a renderer" in probe.stderr:
+        with pytest.raises(amphibox.Error, match="built without a renderer"):
+            s.snapshot(str(tmp_path / "a.png"), view=view)
+        return
+    s.snapshot(str(tmp_path / "a.png"), view=view)
+    with open(tmp_path / "a.png", "rb") as f:
+        head = f.read(24)
+    assert head[:8] == b"\x89PNG\r\n\x1a\n"
+    assert int.from_bytes(head[16:20], "big") == 320 and int.from_bytes(head[20:24], "big") == 180
+    s.record(str(tmp_path / "b.mp4"), 0.5, view=view)
+    assert s.time == pytest.approx(1.5, abs=1e-9)
+    assert (tmp_path / "b.mp4").stat().st_size > 1000
+    assert s.script() == "set motor.omega 34.0; run 1.0; run 0.5"
+    with pytest.raises(amphibox.Error, match=r"\.png"):
+        s.snapshot(str(tmp_path / "a.jpg"))
+
+
 # ---------------------------------------------------------------- sweeps
 
 def test_a_sweep_is_the_console_s_csv(tmp_path):
@@ -283,6 +331,14 @@ def test_the_readme_s_example_runs_and_prints_what_it_says(tmp_path, monkeypatch
     monkeypatch.setenv("AMPHIBOX", EXE)
     _, (code,) = readme_blocks("python")
     ns = {}
+    probe = subprocess.run([EXE, "-c", "snapshot probe.png"], capture_output=True, text=True)
+    if "without a renderer" in probe.stderr:
+        # a build without the renderer: the still is refused with the program's reason
+        with pytest.raises(amphibox.Error, match="built without a renderer"):
+            exec(compile(code, "README.md", "exec"), ns)
+        assert "%.4f" % ns["speed"] == "0.4977"
+        return
+    assert probe.returncode == 0, probe.stderr
     exec(compile(code, "README.md", "exec"), ns)
     assert "%.4f" % ns["speed"] == "0.4977"
     assert "# 0.4977:" in code

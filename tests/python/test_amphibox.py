@@ -294,6 +294,32 @@ def test_threads_give_the_same_numbers():
     assert together == alone
 
 
+def test_the_gil_is_released_while_c_runs():
+    # Python code in this thread goes on while another thread's run is in C
+    s = amphibox.Sim().set("motor.omega", 0)  # still: it never reaches the pool's end
+    inside = threading.Event()
+    done = threading.Event()
+
+    def work():
+        inside.set()
+        try:
+            s.run(600)  # a few tenths of a second in C
+        finally:
+            done.set()
+
+    t = threading.Thread(target=work)
+    t.start()
+    inside.wait()
+    n = 0
+    while not done.is_set():
+        n += 1
+    t.join()
+    # held, this loop could run only around the call (some 1e5 turns were
+    # counted so around a libc call made holding it); released, all through
+    # it (several millions)
+    assert n > 1000000, n
+
+
 def test_a_sweep_refused_raises():
     with pytest.raises(amphibox.Error, match="unknown parameter"):
         amphibox.sweep({"motor.omegaa": [1, 2]})

@@ -329,6 +329,12 @@ def test_a_sweep_refused_raises():
         amphibox.sweep({"motor.omega": [20, 30]}, settle=1, measure=0)
     with pytest.raises(amphibox.Error):
         amphibox.sweep({})
+    with pytest.raises(amphibox.Error, match="foot.shape takes built-in outlines here"):
+        amphibox.sweep({"foot.shape": ["d", "0 -10, 7 0, 0 10"]})
+    # a built-in one by its name: the CSV's cell is its index
+    rows = amphibox.sweep({"foot.shape": ["d", "wedge_fwd"]}, settle=1, measure=2, base=amphibox.Sim().set(
+        "water.model", "geometric"))
+    assert list(rows["foot.shape[-]"]) == [0, 3]
 
 
 # ---------------------------------------------------------------- the README

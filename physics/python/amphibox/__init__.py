@@ -321,7 +321,12 @@ def _axis_values(sim, name, values):
     if isinstance(values, (str, bytes)) or not hasattr(values, "__iter__"):
         values = [values]
     out = []
+    row = next((r for r in _PARAMS if r["name"] == name), None)
     for v in values:
+        if row and name.endswith(".shape") and row["choices"] and (
+                (isinstance(v, str) and v not in row["choices"][:-1]) or (not isinstance(v, str) and v == len(row["choices"]) - 1)):
+            raise Error("sweep: %s takes built-in outlines here (%s); sweep outlines from files with the console's "
+                        "sweep" % (name, ", ".join(row["choices"][:-1])))
         if isinstance(v, str):
             scratch = sim.copy()
             scratch.set(name, v)

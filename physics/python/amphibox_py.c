@@ -162,6 +162,15 @@ int amphpy_set_text(amphpy_sim *s, const char *name, const char *text, char *err
 int amphpy_get(const amphpy_sim *s, const char *name, double *v, char *text, size_t cap, char *err) {
     const amph_param *p = row(name, err);
     if (!p) return -1;
+    if (amph_param_feet_differ(&s->spec, p)) {
+        /* a both-feet row whose feet differ has no one value */
+        char msg[AMPHPY_ERR], a[300], b[300];
+        amph_param_format(&s->spec, amph_param_foot_row(p, AMPH_FOOT_FRONT), a, sizeof a);
+        amph_param_format(&s->spec, amph_param_foot_row(p, AMPH_FOOT_HIND), b, sizeof b);
+        snprintf(msg, sizeof msg, "%s: the feet differ (front %.100s, hind %.100s): get %s or %s", p->name, a, b,
+                 amph_param_foot_row(p, AMPH_FOOT_FRONT)->name, amph_param_foot_row(p, AMPH_FOOT_HIND)->name);
+        return fail(err, msg);
+    }
     *v = amph_param_get(&s->spec, p);
     if (p->kind != AMPH_ENUM) return 0;
     const char *file = amph_spec_foot_file(&s->spec, p);

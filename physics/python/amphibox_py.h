@@ -40,7 +40,8 @@ int amphpy_set_number(amphpy_sim *s, const char *name, double v, char *err);
 /// inline ("x y, x y, ..." mm) or a .foot file.
 int amphpy_set_text(amphpy_sim *s, const char *name, const char *text, char *err);
 /// Row `name`'s value: 0 and *v (SI) for a number; 1 and text (a choice's
-/// name, or a shape row's outline file or inline text) for a choice.
+/// name, or a shape row's outline file or inline text) for a choice. A
+/// both-feet row whose feet differ fails, naming the two one-foot rows.
 int amphpy_get(const amphpy_sim *s, const char *name, double *v, char *text, size_t cap, char *err);
 /// Row `name` back to its default (NULL: every row).
 int amphpy_reset(amphpy_sim *s, const char *name, char *err);

@@ -72,8 +72,15 @@ def test_set_takes_units_choices_and_outlines():
     foot = os.path.join(FEET, sorted(f for f in os.listdir(FEET) if f.endswith(".foot"))[0])
     s.set("foot.hind.shape", foot)
     assert s.get("foot.hind.shape") == os.path.realpath(foot)
+    with pytest.raises(amphibox.Error, match="foot.shape: the feet differ .*: get foot.front.shape or foot.hind.shape"):
+        s.get("foot.shape")
+    assert {p.name: p.value for p in s.params()}["foot.shape"] is None
     s.reset("foot.hind.shape")
     assert s.get("foot.hind.shape") == "d"
+    s.set("foot.hind.r1", "12mm")
+    with pytest.raises(amphibox.Error, match=r"foot.r1: the feet differ \(front 0.01, hind 0.012\)"):
+        s.get("foot.r1")
+    assert s.get("foot.front.r1") == 0.01 and s.get("foot.hind.r1") == pytest.approx(0.012, rel=1e-15)
     s.reset()
     assert s.get("foot.front.shape") == "d" and s.get("foot.r2") == 0.007
     assert s.sets() == ""

@@ -171,7 +171,9 @@ class Sim:
 
     def get(self, name):
         """Parameter name's value: a float (SI), or a choice's name (a shape
-        row's outline file or inline text) for a choice row."""
+        row's outline file or inline text) for a choice row. A both-feet row
+        (foot.r1) whose feet differ raises Error: get foot.front.r1 or
+        foot.hind.r1."""
         err, v, text = _err(), _ffi.new("double *"), _ffi.new("char[]", 4096)
         rc = _lib.amphpy_get(self._p, name.encode(), v, text, 4096, err)
         if rc < 0:
@@ -187,8 +189,14 @@ class Sim:
         return self
 
     def params(self):
-        """Every parameter as a Param row with this Sim's value."""
-        return [Param(value=self.get(r["name"]), **r) for r in _PARAMS]
+        """Every parameter as a Param row with this Sim's value (None for a
+        both-feet row whose feet differ: its one-foot rows hold the values)."""
+        def value(name):
+            try:
+                return self.get(name)
+            except Error:
+                return None
+        return [Param(value=value(r["name"]), **r) for r in _PARAMS]
 
     def sets(self):
         """The console commands that set this Sim up from the defaults ("set NAME VALUE; ...")."""

@@ -342,6 +342,10 @@ def test_a_sweep_refused_raises():
     rows = amphibox.sweep({"foot.shape": ["d", "wedge_fwd"]}, settle=1, measure=2, base=amphibox.Sim().set(
         "water.model", "geometric"))
     assert list(rows["foot.shape[-]"]) == [0, 3]
+    # an outline of one's own: on the base
+    own = amphibox.Sim().set("water.model", "geometric").set("foot.shape", "0 -10, 7 0, 0 10")
+    rows = amphibox.sweep({"motor.omega": [30, 34]}, settle=1, measure=2, base=own)
+    assert set(rows["status"]) == {"ok"}
 
 
 # ---------------------------------------------------------------- the README

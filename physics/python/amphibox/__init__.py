@@ -333,8 +333,9 @@ def _axis_values(sim, name, values):
     for v in values:
         if row and name.endswith(".shape") and row["choices"] and (
                 (isinstance(v, str) and v not in row["choices"][:-1]) or (not isinstance(v, str) and v == len(row["choices"]) - 1)):
-            raise Error("sweep: %s takes built-in outlines here (%s); sweep outlines from files with the console's "
-                        "sweep" % (name, ", ".join(row["choices"][:-1])))
+            raise Error("sweep: %s takes built-in outlines here (%s); for an outline of your own, set it on the "
+                        "base Sim (base.set(%r, OUTLINE)) and sweep the rest, or use the console's sweep"
+                        % (name, ", ".join(row["choices"][:-1]), name))
         if isinstance(v, str):
             scratch = sim.copy()
             scratch.set(name, v)

@@ -209,15 +209,19 @@ static int page_cmds_start(const server *sv, pthread_t *th, page_job *args, int 
 }
 
 AMPH_TEST(live, a_flood_of_commands_is_refused_in_part) {
-    /* 38 slow commands at once (fewer than the 64 connections the server
-       holds), each 30 s of simulation: 32 wait (one more may be running),
-       the rest get 429, and the world and the console come through */
+    /* 38 commands at once (fewer than the 64 connections the server
+       holds): a long one first, which holds the world while the others
+       come (1000 s of a still robot: most of a second or more, however loaded the
+       machine; short ones alone were sometimes all answered before the
+       queue filled), then 37 of 30 s each: 32 wait, the rest get 429, and
+       the world and the console come through */
     server sv;
     ENSURE(start(&sv) == 0);
+    ENSURE(amph_console_exec(sv.c, "set live.max_run 1e6; set motor.omega 0", "repl") == 0);
     enum { N = 38 };
     pthread_t th[N];
     page_job args[N];
-    ENSURE(page_cmds_start(&sv, th, args, N, NULL, "step 30000") == 0);
+    ENSURE(page_cmds_start(&sv, th, args, N, "step 1000000", "step 30000") == 0);
     int ok = 0, refused = 0, late = 0;
     for (int i = 0; i < N; i++) {
         pthread_join(th[i], NULL);

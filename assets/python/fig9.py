@@ -50,6 +50,9 @@ def main():
     try:
         with os.fdopen(fd, "wb") as f:
             fig.savefig(f, format="png")
+        mask = os.umask(0)
+        os.umask(mask)
+        os.chmod(tmp, 0o666 & ~mask)  # as a plain open would make it (mkstemp's is 0600)
         os.replace(tmp, out)
     except BaseException:
         os.unlink(tmp)

@@ -409,3 +409,7 @@ def test_fig9_py_prints_the_readme_s_peak(tmp_path):
     assert got[2] == "wrote %s" % out and want[2] == "wrote out/fig9_python.png"
     with open(out, "rb") as f:
         assert f.read(8) == b"\x89PNG\r\n\x1a\n"
+    mask = os.umask(0)
+    os.umask(mask)
+    assert os.stat(out).st_mode & 0o777 == 0o666 & ~mask
+    assert os.listdir(tmp_path) == ["fig9.png"]  # no temporary file left

@@ -1,14 +1,16 @@
 // SPDX-License-Identifier: MIT
 // amphibox benchmark (run by hand: ./build/tests/amph_bench). Prints:
 //  1. simulated seconds per wall second for one world (default model, 34 rad/s);
-//  2. the cost of one amph_sim_step beside a bare Box2D step of the same
+//  2. the cost of one amph_sim_step beside a bare b2World::Step of the same
 //     bodies and joints (no water forces, no probes), interleaved in one run;
 //  3. the cost of one amph_sim_step beside the floor: the same rigid robot in
-//     the same water stepped in plain C with no engine (ref_integrator.c);
+//     the same water stepped in plain C with no engine (ref_integrator.c),
+//     and beside itself with every step b2World::Step (the free step off);
 //  4. the wall time of the demo sweep (81 points x 30 s) on all cores and on one;
 //  5. walking on the bank (robot.rigid 0, 43 rad/s): CPU per simulated second
 //     at sim.ground_substeps 4, 8 (the default) and 16, interleaved.
-// Targets: per-step cost <= 10x the floor (aim 6x); the demo sweep under 5 s on 2 cores.
+// Targets: per-step cost <= 6x the floor; the demo sweep under 5 s on 2 cores;
+// walking at most 3x swimming's cost per simulated second.
 #include <math.h>
 #include <stdio.h>
 #include <unistd.h>
@@ -58,6 +60,7 @@ int main(void) {
     if (!bare) return fail("create bare", &e);
     const amph_option *bare_m = &bare_cm.opt;
     struct amph_bw *bw = amph_sim_bridge(bare);
+    amph_bw_set_free_steps(bw, 0); /* Box2D's own step, b2World::Step */
     const int block = 20000, rounds = 7;
     double best_full = 1e9, best_bare = 1e9;
     for (int r = 0; r < rounds; r++) {
@@ -90,7 +93,7 @@ int main(void) {
        C with no engine (tests/ref_integrator.c), against amph_sim_step, in
        interleaved blocks of 30 s (settle 15 s, measure 15 s) each; their
        speeds side by side say that the two are the same robot. */
-    double best_floor = 1e9, best_sim = 1e9, v_floor = 0.0, v_sim = 0.0;
+    double best_floor = 1e9, best_sim = 1e9, best_box2d = 1e9, v_floor = 0.0, v_sim = 0.0;
     for (int r = 0; r < 5; r++) {
         ref_result fr;
         double fw;
@@ -107,13 +110,25 @@ int main(void) {
         double sw = amph_clock_seconds() - a0;
         amph_sim_destroy(w);
         if (sw / 30000.0 < best_sim) best_sim = sw / 30000.0;
+        /* and with every step b2World::Step (no free step), as before it */
+        w = sim_from(&m, &s_cm, &e);
+        if (!w) return fail("create", &e);
+        amph_bw_set_free_steps(amph_sim_bridge(w), 0);
+        a0 = amph_clock_seconds();
+        if (amph_sim_run(w, 30.0, NULL, &e) < 0) return fail("run", &e);
+        sw = amph_clock_seconds() - a0;
+        amph_sim_destroy(w);
+        if (sw / 30000.0 < best_box2d) best_box2d = sw / 30000.0;
         amph_metrics mt;
         if (amph_experiment_point(&s_cm, 15.0, 15.0, &mt, &e) != 0) return fail("point", &e);
         v_sim = mt.speed_bl;
     }
     printf("floor (best of 5 runs of 30000 steps): plain C, no engine %.3f us a step, amph_sim_step %.3f us: "
-           "ratio %.1f (target <= 10, aim 6); speed at 34 rad/s %.3f BL/s (plain C) and %.3f (amphibox)\n",
+           "ratio %.1f (target <= 6); speed at 34 rad/s %.3f BL/s (plain C) and %.3f (amphibox)\n",
            1e6 * best_floor, 1e6 * best_sim, best_sim / best_floor, v_floor, v_sim);
+    printf("the same runs with every Box2D step b2World::Step (the free step off): %.3f us a step, ratio %.1f to "
+           "the floor; the free step saves %.0f %%\n",
+           1e6 * best_box2d, best_box2d / best_floor, 100.0 * (1.0 - best_sim / best_box2d));
 
     /* 4. the demo sweep */
     amph_spec d;

@@ -8,6 +8,8 @@
 #include <box2d/box2d.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <new>
 
 namespace {
@@ -22,6 +24,38 @@ constexpr int kMaxShapes = 128;
 
 }  // namespace
 
+/* Box2D 2.4.1 keeps a body's swept pose, its accumulated force, a fixture's
+   broad-phase proxies and two of the world's step flags private; the free
+   step below (amph_bw_step) must read and write exactly those. A pointer to
+   a private member may be named in an explicit template instantiation
+   ([temp.explicit]: access checking does not apply to the names in it), and
+   the friend function defined there hands it out. Nothing else uses them. */
+template <typename Tag, typename Tag::type Member> struct expose {
+    friend typename Tag::type member(Tag) { return Member; }
+};
+#define AMPH_EXPOSE(NAME, CLASS, TYPE, FIELD)                                                                     \
+    struct NAME {                                                                                                   \
+        using type = TYPE;                                                                                          \
+        friend type member(NAME);                                                                                   \
+    };                                                                                                              \
+    template struct expose<NAME, &CLASS::FIELD>
+AMPH_EXPOSE(body_xf, b2Body, b2Transform b2Body::*, m_xf);
+AMPH_EXPOSE(body_sweep, b2Body, b2Sweep b2Body::*, m_sweep);
+AMPH_EXPOSE(body_v, b2Body, b2Vec2 b2Body::*, m_linearVelocity);
+AMPH_EXPOSE(body_w, b2Body, float b2Body::*, m_angularVelocity);
+AMPH_EXPOSE(body_force, b2Body, b2Vec2 b2Body::*, m_force);
+AMPH_EXPOSE(body_torque, b2Body, float b2Body::*, m_torque);
+AMPH_EXPOSE(body_inv_mass, b2Body, float b2Body::*, m_invMass);
+AMPH_EXPOSE(body_inv_I, b2Body, float b2Body::*, m_invI);
+AMPH_EXPOSE(body_flags, b2Body, uint16 b2Body::*, m_flags);
+AMPH_EXPOSE(fixture_proxies, b2Fixture, b2FixtureProxy *b2Fixture::*, m_proxies);
+AMPH_EXPOSE(fixture_nproxies, b2Fixture, int32 b2Fixture::*, m_proxyCount);
+AMPH_EXPOSE(world_solve_toi, b2World, void (b2World::*)(const b2TimeStep &), SolveTOI);
+AMPH_EXPOSE(world_inv_dt0, b2World, float b2World::*, m_inv_dt0);
+AMPH_EXPOSE(world_new_contacts, b2World, bool b2World::*, m_newContacts);
+AMPH_EXPOSE(world_step_complete, b2World, bool b2World::*, m_stepComplete);
+#undef AMPH_EXPOSE
+
 struct amph_bw {
     b2World world;
     b2Body *body[kMaxBodies];
@@ -31,6 +65,12 @@ struct amph_bw {
     int nshape = 0;
     b2Fixture *shape[kMaxShapes];
     double ox = 0.0;  // world x (m) of Box2D's origin
+    bool free_steps = true; // amph_bw_step may take the free step
+    long free_taken = 0;    // free steps taken
+    // each shape's box at the pose it was last synchronised at (free step)
+    b2Transform box_xf[kMaxShapes];
+    b2AABB box[kMaxShapes];
+    bool box_known[kMaxShapes] = {};
     explicit amph_bw(b2Vec2 g) : world(g) {}
 };
 
@@ -136,6 +176,7 @@ static int attach_shape(amph_bw *w, int body, const b2Shape *shape, double frict
     fd.density = 0.0f;
     fd.friction = (float)friction;
     fd.filter.groupIndex = (int16)group;
+    fd.userData.pointer = (uintptr_t)w->nshape + 1; // the shape's index, for the free step's boxes
     if (w->nshape == kMaxShapes) return -1;
     b2Fixture *f = b->CreateFixture(&fd);
     if (b->GetType() == b2_dynamicBody) b->SetMassData(&keep);
@@ -250,9 +291,135 @@ void amph_bw_set_velocity(amph_bw *w, int body, double vx, double vy, double av)
     w->body[body]->SetAngularVelocity((float)av);
 }
 
+/* The free step: b2World::Step where there is nothing to solve (no joints,
+   no contacts and none pending), without the island solver's machinery
+   (its stack allocations, constraint set-up and position iterations), in
+   the same float operations in the same order, so that the world after it
+   is bit for bit the one Box2D's step leaves (the determinism test holds
+   its hash). b2World::Step's contact update has no contact to update; each
+   moving body is then an island of one, integrated as b2Island::Solve and
+   b2Body::SynchronizeTransform do it (gravity, force and torque, damping,
+   Box2D's speed clamps, the pose); the rest is Box2D's own code, called
+   as b2World::Step calls it: the bodies' fixtures synchronised with the
+   broad phase, new contacts found, time of impact solved for them, the
+   forces cleared and 1/dt kept for warm starting. */
+namespace {
+
+/* b2Body::SynchronizeFixtures and b2Fixture::Synchronize, for an awake
+   body: each proxy's box over the step (its boxes at the pose before and
+   after), moved in the broad phase where Box2D's rules say. The box at the
+   pose before is the one found at the last step's end when that pose is
+   the same, bit for bit (it is, but after b2World::ShiftOrigin). */
+void synchronize_fixtures(amph_bw *w, b2Body *b, b2BroadPhase *bp) {
+    const b2Sweep &sw = b->*member(body_sweep{});
+    b2Transform xf1;
+    xf1.q.Set(sw.a0);
+    xf1.p = sw.c0 - b2Mul(xf1.q, sw.localCenter);
+    const b2Transform &xf2 = b->GetTransform();
+    for (b2Fixture *f = b->GetFixtureList(); f; f = f->GetNext()) {
+        b2FixtureProxy *px = f->*member(fixture_proxies{});
+        const uintptr_t id = f->GetUserData().pointer;
+        for (int32 i = 0; i < f->*member(fixture_nproxies{}); i++) {
+            b2AABB a1, a2;
+            const int k = id > 0 && id <= (uintptr_t)w->nshape && px[i].childIndex == 0 ? (int)id - 1 : -1;
+            if (k >= 0 && w->box_known[k] && std::memcmp(&w->box_xf[k], &xf1, sizeof xf1) == 0) a1 = w->box[k];
+            else f->GetShape()->ComputeAABB(&a1, xf1, px[i].childIndex);
+            f->GetShape()->ComputeAABB(&a2, xf2, px[i].childIndex);
+            if (k >= 0) w->box_xf[k] = xf2, w->box[k] = a2, w->box_known[k] = true;
+            px[i].aabb.Combine(a1, a2);
+            const b2Vec2 displacement = a2.GetCenter() - a1.GetCenter();
+            bp->MoveProxy(px[i].proxyId, px[i].aabb, displacement);
+        }
+    }
+}
+
+bool free_step(amph_bw *w, float h, int vel_iters, int pos_iters) {
+    b2World &world = w->world;
+    if (world.GetJointCount() != 0 || world.GetContactCount() != 0 || world.*member(world_new_contacts{}) ||
+        !(world.*member(world_step_complete{})) || world.GetSubStepping() || !(h > 0.0f))
+        return false;
+    for (b2Body *b = world.GetBodyList(); b; b = b->GetNext())
+        if (b->GetType() == b2_kinematicBody || (b->GetType() == b2_dynamicBody && (!b->IsAwake() || !b->IsEnabled())))
+            return false;
+    b2TimeStep step;
+    step.dt = h;
+    step.velocityIterations = vel_iters;
+    step.positionIterations = pos_iters;
+    step.inv_dt = 1.0f / h;
+    step.dtRatio = world.*member(world_inv_dt0{}) * h;
+    step.warmStarting = world.GetWarmStarting();
+    const b2Vec2 gravity = world.GetGravity();
+    for (b2Body *b = world.GetBodyList(); b; b = b->GetNext()) {
+        if (b->GetType() != b2_dynamicBody) continue;
+        b2Sweep &sw = b->*member(body_sweep{});
+        b2Vec2 v = b->*member(body_v{});
+        float om = b->*member(body_w{});
+        sw.c0 = sw.c;
+        sw.a0 = sw.a;
+        // b2Island::Solve: integrate the velocities, damp them
+        v += h * (b->*member(body_inv_mass{})) * (b->GetGravityScale() * b->GetMass() * gravity + b->*member(body_force{}));
+        om += h * (b->*member(body_inv_I{})) * (b->*member(body_torque{}));
+        v *= 1.0f / (1.0f + h * b->GetLinearDamping());
+        om *= 1.0f / (1.0f + h * b->GetAngularDamping());
+        // integrate the positions, within Box2D's clamps
+        const b2Vec2 translation = h * v;
+        if (b2Dot(translation, translation) > b2_maxTranslationSquared) {
+            const float ratio = b2_maxTranslation / translation.Length();
+            v *= ratio;
+        }
+        const float rotation = h * om;
+        if (rotation * rotation > b2_maxRotationSquared) {
+            const float ratio = b2_maxRotation / b2Abs(rotation);
+            om *= ratio;
+        }
+        b2Vec2 c = sw.c;
+        float a = sw.a;
+        c += h * v;
+        a += h * om;
+        sw.c = c;
+        sw.a = a;
+        b->*member(body_v{}) = v;
+        b->*member(body_w{}) = om;
+        // b2Body::SynchronizeTransform
+        b2Transform &xf = b->*member(body_xf{});
+        xf.q.Set(sw.a);
+        xf.p = sw.c - b2Mul(xf.q, sw.localCenter);
+    }
+    // b2World::Solve's end: the broad phase follows the bodies, and new
+    // contacts are found; then b2World::Step's end
+    b2ContactManager &cm = const_cast<b2ContactManager &>(world.GetContactManager());
+    for (b2Body *b = world.GetBodyList(); b; b = b->GetNext())
+        if (b->GetType() == b2_dynamicBody) synchronize_fixtures(w, b, &cm.m_broadPhase);
+    cm.FindNewContacts();
+    if (world.GetContactCount() == 0) {
+        /* b2World::SolveTOI over no contacts: it clears each body's island
+           flag (b2Body::e_islandFlag, 0x0001 in b2_body.h) and time of
+           impact, and finds nothing */
+        for (b2Body *b = world.GetBodyList(); b; b = b->GetNext()) {
+            b->*member(body_flags{}) &= (uint16)~0x0001u;
+            (b->*member(body_sweep{})).alpha0 = 0.0f;
+        }
+    } else if (world.GetContinuousPhysics()) {
+        (world.*member(world_solve_toi{}))(step);
+    }
+    world.*member(world_inv_dt0{}) = step.inv_dt;
+    if (world.GetAutoClearForces()) world.ClearForces();
+    return true;
+}
+
+}  // namespace
+
 void amph_bw_step(amph_bw *w, double dt, int vel_iters, int pos_iters) {
+    if (w->free_steps && free_step(w, (float)dt, vel_iters, pos_iters)) {
+        w->free_taken++;
+        return;
+    }
     w->world.Step((float)dt, vel_iters, pos_iters);
 }
+
+void amph_bw_set_free_steps(amph_bw *w, int on) { w->free_steps = on != 0; }
+
+long amph_bw_free_step_count(const amph_bw *w) { return w->free_taken; }
 
 double amph_bw_profile_step_ms(const amph_bw *w) {
     const b2Profile &p = w->world.GetProfile();

@@ -79,8 +79,16 @@ void amph_bw_apply_impulse(amph_bw *w, int body, double jx, double jy, double px
 void amph_bw_apply_torque(amph_bw *w, int body, double t);
 /// Sets a body's velocity: linear at its centre of mass (m/s) and angular (rad/s).
 void amph_bw_set_velocity(amph_bw *w, int body, double vx, double vy, double av);
-/// Advances the world by dt seconds.
+/// Advances the world by dt seconds. Where there is nothing to solve (no
+/// joints, no contacts, and no contact about to begin) the step is done
+/// without Box2D's solver, in the same float operations, so that the world
+/// after it is bit for bit the one b2World::Step leaves.
 void amph_bw_step(amph_bw *w, double dt, int vel_iters, int pos_iters);
+/// 0: every step is b2World::Step (benchmarks and the test of the free
+/// step compare the two); 1, the default: the free step where it applies.
+void amph_bw_set_free_steps(amph_bw *w, int on);
+/// How many of the world's steps were free steps.
+long amph_bw_free_step_count(const amph_bw *w);
 /// Box2D's own profile of the last step (step + collide + solve + TOI, ms):
 /// zero while the bridge's no-op b2Timer is in effect.
 double amph_bw_profile_step_ms(const amph_bw *w);

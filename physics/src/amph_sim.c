@@ -593,11 +593,16 @@ static void static_pose(const amph_model *cm, double *y0, double *phi) {
     }
 }
 
-/* Collision: the outline's convex pieces (amph_outline_collision_pieces:
-   Box2D 2.4 takes at most 8 vertices a polygon). The water models keep the
-   fine outline. */
+/* Collision under ground.contact box2d: the outline's convex pieces
+   (amph_outline_collision_pieces: Box2D 2.4 takes at most 8 vertices a
+   polygon). The water models keep the fine outline. Under the foam contact
+   the feet meet the ground through foot_foam and nothing else can reach
+   them, so they have no Box2D shape: one would cost the broad phase a
+   fifth of a water step (amph_bench) and change nothing. */
 static int add_foot_shape(amph_sim *s, int foot, int body, double dx, double friction, amph_err *err) {
     const amph_foot_geom *g = &s->cm.geom.foot[foot];
+    s->foot_nshapes[foot] = 0;
+    if (s->cm.grip.contact == AMPH_CONTACT_FOAM) return 0;
     /* the outline in its foot's frame (the leg's end at the origin) */
     amph_outline o;
     const double Lv = s->cm.frame.L_v;
@@ -612,10 +617,7 @@ static int add_foot_shape(amph_sim *s, int foot, int body, double dx, double fri
     if (n <= 0) return -1;
     for (int k = 0; k < n; k++) {
         for (int j = 0; j < piece[k].n; j++) piece[k].p[j][0] += dx, piece[k].p[j][1] -= Lv;
-        /* under the foam contact the feet meet the ground through
-           foot_foam, not Box2D: the two share a group that never collides */
-        int id = amph_bw_add_polygon(s->w, body, (const double(*)[2])piece[k].p, piece[k].n, friction,
-                                     s->cm.grip.contact == AMPH_CONTACT_FOAM ? AMPH_GROUP_FOAM : -1);
+        int id = amph_bw_add_polygon(s->w, body, (const double(*)[2])piece[k].p, piece[k].n, friction, -1);
         if (id < 0) return amph_errf(err, "sim: Box2D refused a piece of the %s foot (thinner than its resolution)",
                                      foot == AMPH_FRONT ? "front" : "hind");
         if (k == 0) s->foot_shape0[foot] = id;
@@ -668,8 +670,7 @@ static int build_terrain(amph_sim *s) {
     int b = amph_bw_add_static_body(s->w);
     if (b < 0) return -1;
     for (int i = 0; i < t->npieces; i++)
-        if (amph_bw_add_polygon(s->w, b, (const double(*)[2])t->piece[i].p, t->piece[i].n, t->friction,
-                                s->cm.grip.contact == AMPH_CONTACT_FOAM ? AMPH_GROUP_FOAM : 0) < 0)
+        if (amph_bw_add_polygon(s->w, b, (const double(*)[2])t->piece[i].p, t->piece[i].n, t->friction, 0) < 0)
             return -1;
     return 0;
 }

@@ -12,9 +12,6 @@
 /* Visual and collision sizes that the paper does not give (m). */
 static const double kMotorRadius = 0.004;
 static const double kRotorRadius = 0.0025;
-/* Box2D collision group of the feet and the ground under the foam contact
-   (shapes of one negative group never collide). */
-#define AMPH_GROUP_FOAM (-2)
 
 
 struct amph_sim {
@@ -31,8 +28,8 @@ struct amph_sim {
        the lowest point is found by walking from there */
     int nhull[2], low_k[2];
     double hull_r[2]; /* m, the farthest hull point from its body's origin */
-    /* each foot's collision shapes, and whether it is wet (in the water, or
-       left it less than its dry time ago) */
+    /* each foot's collision shapes (none under the foam contact), and
+       whether it is wet (in the water, or left it less than its dry time ago) */
     int foot_shape0[2], foot_nshapes[2];
     int wet[2];
     double in_water_t[2];  /* s, the last time the foot was in the water (-inf: never); wet dry_time after */

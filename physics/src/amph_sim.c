@@ -242,6 +242,7 @@ static void foot_foam(amph_sim *s, const amph_model *cm, int i, const posed *p, 
     if (!s->foam_near[i]) {
         if (was_near) /* it has just left the ground: every anchor let go */
             for (int k = 0; k < n; k++) s->anchor[i][k].on = 0;
+        s->foam_ne[i] = 0;
         return;
     }
     const double mu = sqrt((s->wet[i] > 0 ? cm->grip.wet_friction[i] : cm->grip.friction[i]) * t->friction);
@@ -252,12 +253,14 @@ static void foot_foam(amph_sim *s, const amph_model *cm, int i, const posed *p, 
        terrain point by point, which is done where a point lies beyond it) */
     amph_surface_line ln;
     int on_line = amph_terrain_line(t, s->seg[i], &ln);
+    /* the edges to look at: from edge lo, ne of them round the hull */
+    int lo = 0, ne = n;
     if (on_line && ln.slope == 0.0 && p->b.x - s->hull_r[i] >= ln.x0 && p->b.x + s->hull_r[i] <= ln.x1) {
         /* on one level segment: the depth is the height under the surface,
            and the points under it are a run of the convex hull round its
            lowest point. Only that run and the point past each of its ends
-           are found (the rest lie above: their edges hold nothing) */
-        for (int k = 0; k < n; k++) d[k] = -1.0;
+           are found, and only the edges between them looked at (the rest
+           lie above: they hold nothing) */
         int k = k_low, run = 0;
         do {
             w[k][0] = p->b.x + p->c * hull[k][0] - p->sn * hull[k][1];
@@ -268,14 +271,22 @@ static void foot_foam(amph_sim *s, const amph_model *cm, int i, const posed *p, 
         /* the last point found forward (the first not under, or the point
            before k_low when the run went all the way round) */
         const int last = k == 0 ? n - 1 : k - 1;
+        int found = run < n ? run + 1 : n; /* points found so far, k_low first */
+        lo = k_low;
         k = k_low == 0 ? n - 1 : k_low - 1;
         for (run = 0; d[k_low] > 0.0 && k != last && run < n; run++) {
             w[k][0] = p->b.x + p->c * hull[k][0] - p->sn * hull[k][1];
             w[k][1] = p->b.y + p->sn * hull[k][0] + p->c * hull[k][1];
             d[k] = (amph_surface_line_y(&ln, w[k][0]) - w[k][1]) * ln.n[1];
+            lo = k;
+            found++;
             if (!(d[k] > 0.0)) break;
             k = k == 0 ? n - 1 : k - 1;
         }
+        /* every edge when all the points were found, else those between
+           two found points */
+        ne = found >= n ? n : found - 1;
+        if (found >= n) lo = 0;
     } else for (int k = 0; k < n; k++) {
         w[k][0] = p->b.x + p->c * hull[k][0] - p->sn * hull[k][1];
         w[k][1] = p->b.y + p->sn * hull[k][0] + p->c * hull[k][1];
@@ -286,8 +297,20 @@ static void foot_foam(amph_sim *s, const amph_model *cm, int i, const posed *p, 
             on_line = amph_terrain_line(t, s->seg[i], &ln);
         }
     }
+    /* the anchors of the edges looked at last and not now let go (an edge
+       not looked at holds nothing) */
+    for (int e = 0; e < s->foam_ne[i]; e++) {
+        const int k = (s->foam_lo[i] + e) % n, off = (k - lo + n) % n;
+        if (off >= ne) s->anchor[i][k].on = 0;
+    }
+    s->foam_lo[i] = lo;
+    s->foam_ne[i] = ne;
+    /* the edges in the order of their index (the forces add up in it) */
+    const int wraps = lo + ne > n;
+    const int range[2][2] = {{wraps ? 0 : lo, wraps ? lo + ne - n : lo + ne}, {wraps ? lo : 0, wraps ? n : 0}};
     double deepest = 0.0;
-    for (int k = 0; k < n; k++) {
+    for (int r = 0; r < 2; r++)
+    for (int k = range[r][0]; k < range[r][1]; k++) {
         const int j = k + 1 == n ? 0 : k + 1;
         if (!(d[k] > 0.0) && !(d[j] > 0.0)) {
             s->anchor[i][k].on = 0;

@@ -39,6 +39,9 @@ struct amph_sim {
     /* foam contact: each hull edge's anchor */
     amph_ground_anchor anchor[2][AMPH_FOOT_MAX_PTS];
     int foam_touch[2], foam_slip[2], foam_near[2];
+    /* the hull edges foot_foam looked at last (from edge foam_lo, foam_ne
+       of them, round the hull): no anchor outside them is on */
+    int foam_lo[2], foam_ne[2];
     double low_x[2];       /* m, x of each foot's lowest point at the last water step */
     int seg[2];            /* the terrain profile segment under each foot at the last look */
     double foot_torque[2]; /* N*m, the geometric water model's edge pressure about each foot's force point */

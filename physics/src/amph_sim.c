@@ -12,6 +12,7 @@
 #include "amph_clock.h"
 #include "amph_hydro.h"
 #include "amph_sim_internal.h"
+#include "amph_turn.h"
 
 /* Past these the state is a numerical runaway, not motion (m/s, rad/s, rad). */
 static const double kRunawaySpeed = 2.0;
@@ -442,20 +443,6 @@ static void ecc_velocity(double a, double w, double theta, double theta_dot, dou
     *uy = r * (sin(ph + turn) - sin(ph)) / dt;
 }
 
-/* cos and sin of an angle x that is a step's turn of the eccentric:
-   Taylor series to x^10 for |x| < 0.3 (error below 5e-14 there; 34 rad/s at
-   1 ms turns 0.034 rad a step), libm beyond. */
-static inline void small_turn(double x, double *c, double *sn) {
-    if (!(fabs(x) < 0.3)) {
-        *c = cos(x);
-        *sn = sin(x);
-        return;
-    }
-    const double x2 = x * x;
-    *c = 1.0 + x2 * (-1.0 / 2 + x2 * (1.0 / 24 + x2 * (-1.0 / 720 + x2 * (1.0 / 40320 + x2 * (-1.0 / 3628800)))));
-    *sn = x * (1.0 + x2 * (-1.0 / 6 + x2 * (1.0 / 120 + x2 * (-1.0 / 5040 + x2 * (1.0 / 362880)))));
-}
-
 /* Velocity of the motor axis (the top body's origin), m/s, the top body's
    angle and angular velocity, and its state into *b (NULL: not wanted).
    The axis's velocity is the bridge's point velocity, worked out from the
@@ -479,11 +466,8 @@ static void eccentric_step(amph_sim *s, const amph_model *cm) {
        the rounding a step adds, 1e-16, does not build up) */
     double ct, st;
     s->theta += s->theta_dot * dt;
-    small_turn(s->theta_dot * dt, &ct, &st);
-    const double c0 = s->ctheta * ct - s->stheta * st, s0 = s->stheta * ct + s->ctheta * st;
-    const double unit = 1.5 - 0.5 * (c0 * c0 + s0 * s0);
-    s->ctheta = c0 * unit;
-    s->stheta = s0 * unit;
+    amph_small_turn(s->theta_dot * dt, &ct, &st);
+    amph_turn_by(&s->ctheta, &s->stheta, ct, st);
     double v[2], a, w;
     amph_body_state b;
     axis_motion(s, v, &a, &w, &b);
@@ -493,11 +477,8 @@ static void eccentric_step(amph_sim *s, const amph_model *cm) {
     const double turn = a - s->top_angle;
     if (fabs(turn) < 0.3) {
         double tc, ts;
-        small_turn(turn, &tc, &ts);
-        const double c1 = s->top_c * tc - s->top_s * ts, s1 = s->top_s * tc + s->top_c * ts;
-        const double k = 1.5 - 0.5 * (c1 * c1 + s1 * s1);
-        s->top_c = c1 * k;
-        s->top_s = s1 * k;
+        amph_small_turn(turn, &tc, &ts);
+        amph_turn_by(&s->top_c, &s->top_s, tc, ts);
     } else { /* the first step (top_angle NaN), or a turn too large for the series */
         s->top_c = cos(a);
         s->top_s = sin(a);
@@ -542,7 +523,7 @@ static void eccentric_step(amph_sim *s, const amph_model *cm) {
        linear form is exact to 1e-12); the chord's end from the angle sum,
        its turn in one step being small */
     double cd, sd;
-    small_turn((w0 + s->theta_dot) * dt, &cd, &sd);
+    amph_small_turn((w0 + s->theta_dot) * dt, &cd, &sd);
     const double cend = cph * cd - sph * sd, send = sph * cd + cph * sd;
     const double ux = rr * (cend - cph) / dt, uy = rr * (send - sph) / dt;
     const double dux = -rr * send, duy = rr * cend;

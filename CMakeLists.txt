@@ -50,6 +50,7 @@ set(AMPH_PHYSICS_SOURCES
   physics/src/amph_robot.c
   physics/src/amph_modes.c
   physics/src/amph_sim.c
+  physics/src/amph_chain.c
   physics/src/amph_metrics.c
   physics/src/amph_channels.c
   physics/src/amph_scene.c

@@ -13,6 +13,7 @@ add_executable(amph_tests
   test_terrain.c
   test_outline.c
   test_determinism.c
+  test_chain.c
   test_metrics.c
   test_oscillation.c
   test_reference.c
@@ -34,7 +35,7 @@ target_compile_definitions(amph_tests PRIVATE
   AMPH_HAS_RENDER=$<BOOL:${AMPHIBOX_RENDER}>)
 add_dependencies(amph_tests amphibox)
 
-foreach(suite hydro model modes sim terrain determinism outline metrics oscillation reference paper console interrupt
+foreach(suite hydro model modes sim terrain determinism chain outline metrics oscillation reference paper console interrupt
         progress outputs trace study csv rerun)
   add_test(NAME ${suite} COMMAND amph_tests ${suite}.)
 endforeach()
@@ -62,7 +63,7 @@ set_tests_properties(paper reference docs docs_guide ground ground_40 ground_43 
 # and figures), `ground` (the walking ensembles and the crossings; the three
 # ensembles also `ensemble`, which the asan preset leaves out), `live` and
 # `install` (set where those tests are made).
-set_tests_properties(hydro model modes sim terrain outline determinism metrics oscillation paper console
+set_tests_properties(hydro model modes sim terrain outline determinism chain metrics oscillation paper console
   interrupt progress trace csv rerun PROPERTIES LABELS fast)
 set_tests_properties(reference outputs plot plot_lesson_6 study PROPERTIES LABELS slow)
 set_tests_properties(docs docs_guide PROPERTIES LABELS docs)

@@ -62,7 +62,8 @@ static const takeover_case k_cases[] = {
     {"ground.damping", BANK, "2e-3", 0},
     {"ground.presliding", BANK, "1e-4", 0},
     {"sim.dt", AFLOAT, "5e-4", 0},
-    {"sim.vel_iters", AFLOAT "; " JOINTED, "30", 0},
+    {"sim.vel_iters", AFLOAT "; " JOINTED "; sim.hinges box2d", "30", 0},
+    {"sim.hinges", AFLOAT "; " JOINTED, "box2d", 0},
     {"sim.pos_iters", BANK "; ground.contact box2d", "1", 0},
     {"sim.ground_substeps", BANK, "4", 0},
 };

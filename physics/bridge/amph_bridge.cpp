@@ -433,6 +433,22 @@ void amph_bw_follow(amph_bw *w, int focus_body, double reach) {
     w->ox += x;
 }
 
+void amph_bw_set_body(amph_bw *w, int body, double x, double y, double a, double vx, double vy, double av) {
+    b2Body *b = w->body[body];
+    b->SetTransform(to_b2(w, x, y), (float)a);
+    b->SetLinearVelocity(b2Vec2((float)(vx * L), (float)(vy * L)));
+    b->SetAngularVelocity((float)av);
+}
+
+void amph_bw_update_contacts(amph_bw *w) {
+    b2World &world = w->world;
+    if (!(world.*member(world_new_contacts{}))) return;
+    const_cast<b2ContactManager &>(world.GetContactManager()).FindNewContacts();
+    world.*member(world_new_contacts{}) = false;
+}
+
+int amph_bw_contact_count(const amph_bw *w) { return w->world.GetContactCount(); }
+
 void amph_bw_body(const amph_bw *w, int body, amph_body_state *o) {
     const b2Body *b = w->body[body];
     b2Vec2 p = b->GetPosition(), c = b->GetWorldCenter(), v = b->GetLinearVelocity();

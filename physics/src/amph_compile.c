@@ -47,6 +47,7 @@ int amph_compile(const amph_spec *m, amph_model *c, amph_err *err) {
     c->opt.dt = m->dt;
     c->opt.vel_iters = m->vel_iters;
     c->opt.pos_iters = m->pos_iters;
+    c->opt.hinges = m->hinges;
     c->opt.ground_substeps = m->ground_substeps;
     c->opt.g = m->g;
     c->opt.settle = m->settle;

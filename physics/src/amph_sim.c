@@ -59,10 +59,77 @@ typedef struct posed {
     double c, sn;
 } posed;
 
+/* ---------------------------------------------------------------- bodies */
+
+/* The robot's bodies live in Box2D; while s->chain_on the chain holds the
+   legged robot's through a step's sub-steps. These read them and push on
+   them wherever they are. */
+static int chain_slot(const amph_sim *s, int body) {
+    return body == s->top ? 0 : body == s->foot_body[0] ? 1 : 2;
+}
+
+static void body_read(const amph_sim *s, int body, amph_body_state *o) {
+    if (!s->chain_on) {
+        amph_bw_body(s->w, body, o);
+        return;
+    }
+    const amph_chain_body *B = &s->chain.b[chain_slot(s, body)];
+    o->x = B->x - (B->c * B->lx - B->s * B->ly);
+    o->y = B->y - (B->s * B->lx + B->c * B->ly);
+    o->angle = B->a;
+    o->cx = B->x;
+    o->cy = B->y;
+    o->vx = B->vx;
+    o->vy = B->vy;
+    o->w = B->w;
+}
+
+static void push_force(amph_sim *s, int body, double fx, double fy, double px, double py) {
+    if (s->chain_on) amph_chain_force(&s->chain, chain_slot(s, body), fx, fy, px, py);
+    else amph_bw_apply_force(s->w, body, fx, fy, px, py);
+}
+
+static void push_torque(amph_sim *s, int body, double t) {
+    if (s->chain_on) amph_chain_torque(&s->chain, chain_slot(s, body), t);
+    else amph_bw_apply_torque(s->w, body, t);
+}
+
+/* The legged robot from Box2D into the chain, at a step's start. */
+static void chain_load(amph_sim *s) {
+    for (int k = 0; k < 3; k++) {
+        const int body = k == 0 ? s->top : s->foot_body[k - 1];
+        amph_body_state b;
+        amph_bw_body(s->w, body, &b);
+        amph_chain_body *B = &s->chain.b[k];
+        B->x = b.cx, B->y = b.cy, B->a = b.angle;
+        B->vx = b.vx, B->vy = b.vy, B->w = b.w;
+        if (k == 0 && b.angle == s->top_angle) B->c = s->top_c, B->s = s->top_s;
+        else B->c = cos(b.angle), B->s = sin(b.angle);
+        B->fx = B->fy = B->t = 0.0;
+    }
+    s->chain_on = 1;
+}
+
+/* ... and back into Box2D at its end. */
+static void chain_store(amph_sim *s) {
+    s->chain_on = 0;
+    for (int k = 0; k < 3; k++) {
+        const int body = k == 0 ? s->top : s->foot_body[k - 1];
+        const amph_chain_body *B = &s->chain.b[k];
+        amph_bw_set_body(s->w, body, B->x - (B->c * B->lx - B->s * B->ly), B->y - (B->s * B->lx + B->c * B->ly), B->a,
+                         B->vx, B->vy, B->w);
+    }
+    amph_bw_update_contacts(s->w);
+}
+
 static posed pose_of(const amph_sim *s, int body) {
     posed p;
-    amph_bw_body(s->w, body, &p.b);
-    if (body == s->top && p.b.angle == s->top_angle) {
+    body_read(s, body, &p.b);
+    if (s->chain_on) {
+        const amph_chain_body *B = &s->chain.b[chain_slot(s, body)];
+        p.c = B->c;
+        p.sn = B->s;
+    } else if (body == s->top && p.b.angle == s->top_angle) {
         /* the angle eccentric_step found after the last step: its cos and sin are known */
         p.c = s->top_c;
         p.sn = s->top_s;
@@ -326,7 +393,12 @@ static void foot_foam(amph_sim *s, const amph_model *cm, int i, const posed *p, 
             else b[0] = x, b[1] = y, db = 0.0;
         }
         const double mid[2] = {0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])};
-        amph_terrain_surface_near(t, mid[0], nrm, &s->seg[i]);
+        if (on_line && mid[0] >= ln.x0 && mid[0] <= ln.x1) {
+            nrm[0] = ln.n[0], nrm[1] = ln.n[1]; /* what amph_terrain_surface_near gives there */
+        } else {
+            amph_terrain_surface_near(t, mid[0], nrm, &s->seg[i]);
+            on_line = amph_terrain_line(t, s->seg[i], &ln);
+        }
         const double width = fabs((b[0] - a[0]) * nrm[1] - (b[1] - a[1]) * nrm[0]);
         const double mean = 0.5 * (da + db);
         const double u = mean > 0.0 ? (da + 2.0 * db) / (3.0 * (da + db)) : 0.5;
@@ -340,7 +412,7 @@ static void foot_foam(amph_sim *s, const amph_model *cm, int i, const posed *p, 
         s->foam_touch[i] = 1;
         s->foam_slip[i] |= slips;
         if (mean > deepest) deepest = mean, s->foam_slide[i] = v[0] * nrm[1] - v[1] * nrm[0];
-        if (f[0] != 0.0 || f[1] != 0.0) amph_bw_apply_force(s->w, s->foot_body[i], f[0], f[1], pt[0], pt[1]);
+        if (f[0] != 0.0 || f[1] != 0.0) push_force(s, s->foot_body[i], f[0], f[1], pt[0], pt[1]);
         s->foot[i].ground_n += f[0] * nrm[0] + f[1] * nrm[1];
         s->foot[i].ground_t += f[0] * nrm[1] - f[1] * nrm[0];
     }
@@ -405,8 +477,8 @@ static void foot_forces(amph_sim *s, const amph_model *cm, int i, const posed *p
 /* Foot i's water forces, as last found, for the next Box2D step. */
 static void apply_water(amph_sim *s, int i) {
     const amph_foot_forces *f = &s->foot[i];
-    if (f->fx != 0.0 || f->fy != 0.0) amph_bw_apply_force(s->w, s->foot_body[i], f->fx, f->fy, f->px, f->py);
-    if (s->foot_torque[i] != 0.0) amph_bw_apply_torque(s->w, s->foot_body[i], s->foot_torque[i]);
+    if (f->fx != 0.0 || f->fy != 0.0) push_force(s, s->foot_body[i], f->fx, f->fy, f->px, f->py);
+    if (s->foot_torque[i] != 0.0) push_torque(s, s->foot_body[i], s->foot_torque[i]);
 }
 
 /* ---------------------------------------------------------------- eccentric */
@@ -724,7 +796,18 @@ static int build_robot(amph_sim *s, amph_err *err) {
             r |= add_box_shape(s, b, -a, -fr->L_v, a, 0.0, mu);
             if (add_foot_shape(s, i, b, 0.0, cm->grip.friction[i], err) < 0) return -1;
             if (amph_bw_add_hinge(s->w, s->top, b, ox, oy) < 0) return -1;
+            /* the same body and hinge for the chain (amph_chain.h) */
+            amph_chain_body *B = &s->chain.b[1 + i];
+            B->m = g->m_leg_part[i], B->I = g->I_leg_part[i], B->lx = g->leg_com_dx[i], B->ly = g->leg_com_y[i];
+            amph_chain_hinge *h = &s->chain.h[i];
+            h->a = 0, h->b = 1 + i;
+            h->pa[0] = g->foot[i].x, h->pa[1] = 0.0; /* the top's centre of mass is its origin */
+            h->pb[0] = -g->leg_com_dx[i], h->pb[1] = -g->leg_com_y[i];
         }
+        s->chain.b[0].m = s->top_mass, s->chain.b[0].I = s->top_inertia, s->chain.b[0].lx = s->chain.b[0].ly = 0.0;
+        s->chain.nb = 3;
+        s->chain.nh = 2;
+        if (amph_chain_prepare(&s->chain) < 0) return -1;
         s->foot_dy = 0.0;
     }
     r |= amph_bw_add_circle(s->w, s->top, 0.0, 0.0, kMotorRadius, mu, -1);
@@ -838,12 +921,12 @@ static int check_state(amph_sim *s, const amph_model *cm, amph_err *err);
    twice c_theta), and the walking speed moved with the step because of it. */
 static void leg_springs(amph_sim *s, const amph_frame *fr) {
     amph_body_state top, leg;
-    amph_bw_body(s->w, s->top, &top);
+    body_read(s, s->top, &top);
     for (int i = 0; i < 2; i++) {
-        amph_bw_body(s->w, s->foot_body[i], &leg);
+        body_read(s, s->foot_body[i], &leg);
         const double tau = -fr->k_theta * (leg.angle - top.angle) - fr->c_theta * (leg.w - top.w);
-        amph_bw_apply_torque(s->w, s->foot_body[i], tau);
-        amph_bw_apply_torque(s->w, s->top, -tau);
+        push_torque(s, s->foot_body[i], tau);
+        push_torque(s, s->top, -tau);
     }
 }
 
@@ -874,12 +957,14 @@ int amph_sim_step(amph_sim *s, amph_err *err) {
     int near = 0;
     for (int i = 0; i < 2 && foam; i++) near |= s->foam_near[i];
     const int n = near ? o->ground_substeps : 1;
+    /* the legged robot with no Box2D contact to solve: the chain steps it */
+    if (!s->rigid && o->hinges == AMPH_HINGES_EXACT && amph_bw_contact_count(s->w) == 0) chain_load(s);
     for (int sub = 0; sub < n; sub++) {
         for (int i = 0; i < 2; i++) apply_water(s, i);
         if (cm->tether.on) {
             amph_body_state b;
-            amph_bw_body(s->w, s->top, &b);
-            amph_bw_apply_force(s->w, s->top, s->tether_fx, 0.0, b.cx, b.cy);
+            body_read(s, s->top, &b);
+            push_force(s, s->top, s->tether_fx, 0.0, b.cx, b.cy);
         }
         if (foam) {
             /* the first sub-step's poses are the water's */
@@ -889,13 +974,23 @@ int amph_sim_step(amph_sim *s, amph_err *err) {
             foot_foam(s, cm, 1, &pose[1], sub == 0);
         }
         if (!s->rigid) leg_springs(s, &cm->frame);
-        if (s->profile) {
+        if (s->chain_on) {
+            if (amph_chain_step(&s->chain, 0.0, -o->g, o->dt / n) < 0) {
+                chain_store(s);
+                return amph_errf(err, "sim: at t = %.4f s the legs' hinges cannot be solved (a body of no mass or "
+                                      "inertia)", s->t);
+            }
+        } else if (s->profile) {
             double t0 = amph_clock_seconds();
             amph_bw_step(s->w, o->dt / n, o->vel_iters, o->pos_iters);
             s->box2d_s += amph_clock_seconds() - t0;
         } else {
             amph_bw_step(s->w, o->dt / n, o->vel_iters, o->pos_iters);
         }
+    }
+    if (s->chain_on) {
+        amph_chain_correct(&s->chain);
+        chain_store(s);
     }
     s->t += o->dt;
     amph_bw_follow(s->w, s->top, 0.2);

@@ -5,6 +5,7 @@
 #define AMPH_SIM_INTERNAL_H
 
 #include "amph_bridge.h"
+#include "amph_chain.h"
 #include "amph_model.h"
 #include "amph_ground.h"
 #include "amph_sim.h"
@@ -68,6 +69,10 @@ struct amph_sim {
     int pool_check;        /* 1: stop at the ends of the pool the robot starts in */
     double pool_x0, pool_x1;      /* m, its ends */
     double reach;          /* m, how far the feet reach from the axis */
+    /* the legged robot's bodies (top, front leg, hind leg) while the
+       chain steps them (chain_on: through one step's sub-steps) */
+    amph_chain chain;
+    int chain_on;
     int profile;           /* time the Box2D step (benchmarks) */
     double box2d_s;
 };

@@ -71,6 +71,13 @@ typedef enum amph_ground_contact {
     AMPH_CONTACT_BOX2D = 1, ///< Box2D's rigid contact
 } amph_ground_contact;
 
+/// How the legs' hinges (robot.rigid 0) are solved while Box2D has no
+/// contact to solve (the feet on the foam, afloat, in flight).
+typedef enum amph_hinge_solver {
+    AMPH_HINGES_EXACT = 0, ///< amphibox's own stepper: every hinge at once, exactly (amph_chain)
+    AMPH_HINGES_BOX2D = 1, ///< Box2D's iterations (sim.vel_iters, sim.pos_iters) at every step
+} amph_hinge_solver;
+
 /// Where the robot starts.
 typedef enum amph_start { AMPH_START_WATER = 0, AMPH_START_GROUND = 1 } amph_start;
 
@@ -136,6 +143,7 @@ typedef struct amph_spec {
     double dt;     ///< s, time step
     int vel_iters; ///< Box2D velocity iterations
     int pos_iters; ///< Box2D position iterations
+    int hinges;    ///< amph_hinge_solver
     int ground_substeps; ///< Box2D steps a step while a foot is near the ground
     /* metrics */
     double settle; ///< s, skipped at the start of a run by `metrics`

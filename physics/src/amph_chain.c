@@ -102,20 +102,22 @@ static void effective_mass(const amph_chain *ch, const double r[][2], double K[]
    body has mass and inertia): L below the diagonal, 1/D on it. 0, or -1 if
    K is not positive definite. */
 static inline int factor(double K[][kMaxRows], int n) {
+    double inv_d[kMaxRows];
     for (int c = 0; c < n; c++) {
         double d = K[c][c];
         for (int k = 0; k < c; k++) d -= K[c][k] * K[c][k] * K[k][k];
         if (!(d > 0.0)) return -1;
         /* column c of L, from the rows of K before they are overwritten:
            L[r][k] K[k][k] stands for L[r][k] D[k] until K[k][k] holds 1/D */
+        inv_d[c] = 1.0 / d;
         for (int r = c + 1; r < n; r++) {
             double e = K[r][c];
             for (int k = 0; k < c; k++) e -= K[r][k] * K[c][k] * K[k][k];
-            K[r][c] = e / d;
+            K[r][c] = e * inv_d[c];
         }
         K[c][c] = d;
     }
-    for (int c = 0; c < n; c++) K[c][c] = 1.0 / K[c][c];
+    for (int c = 0; c < n; c++) K[c][c] = inv_d[c];
     return 0;
 }
 

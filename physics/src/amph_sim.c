@@ -305,8 +305,19 @@ static void foot_foam(amph_sim *s, const amph_model *cm, int i, const posed *p, 
         low = hull_lowest(p, hull, n, &k_low);
         lx = p->b.x + p->c * hull[k_low][0] - p->sn * hull[k_low][1];
     }
+    /* the segment the foot stands on (the same numbers as asking the
+       terrain point by point, which is done where a point lies beyond it) */
+    amph_surface_line ln;
+    int on_line = amph_terrain_line(t, s->seg[i], &ln);
+    double ground;
+    if (on_line && lx >= ln.x0 && lx <= ln.x1) {
+        ground = amph_surface_line_y(&ln, lx);
+    } else {
+        ground = amph_terrain_surface_near(t, lx, nrm, &s->seg[i]);
+        on_line = amph_terrain_line(t, s->seg[i], &ln);
+    }
     const int was_near = s->foam_near[i];
-    s->foam_near[i] = !(low > amph_terrain_surface_near(t, lx, nrm, &s->seg[i]) + 2e-3);
+    s->foam_near[i] = !(low > ground + 2e-3);
     if (!s->foam_near[i]) {
         if (was_near) /* it has just left the ground: every anchor let go */
             for (int k = 0; k < n; k++) s->anchor[i][k].on = 0;
@@ -317,10 +328,6 @@ static void foot_foam(amph_sim *s, const amph_model *cm, int i, const posed *p, 
     const amph_ground_law law = {cm->grip.k, cm->grip.damping, cm->grip.presliding, mu, cm->geom.foot[i].length};
     /* each hull point in the world and its depth under the surface */
     double w[AMPH_FOOT_MAX_PTS][2], d[AMPH_FOOT_MAX_PTS];
-    /* the segment the foot stands on, once (the same numbers as asking the
-       terrain point by point, which is done where a point lies beyond it) */
-    amph_surface_line ln;
-    int on_line = amph_terrain_line(t, s->seg[i], &ln);
     /* the edges to look at: from edge lo, ne of them round the hull */
     int lo = 0, ne = n;
     if (on_line && ln.slope == 0.0 && p->b.x - s->hull_r[i] >= ln.x0 && p->b.x + s->hull_r[i] <= ln.x1) {

@@ -67,6 +67,7 @@ struct amph_bw {
     double ox = 0.0;  // world x (m) of Box2D's origin
     bool free_steps = true; // amph_bw_step may take the free step
     long free_taken = 0;    // free steps taken
+    bool moved = false;     // amph_bw_set_body moved a body: contacts to find
     // each shape's box at the pose it was last synchronised at (free step)
     b2Transform box_xf[kMaxShapes];
     b2AABB box[kMaxShapes];
@@ -434,17 +435,29 @@ void amph_bw_follow(amph_bw *w, int focus_body, double reach) {
 }
 
 void amph_bw_set_body(amph_bw *w, int body, double x, double y, double a, double vx, double vy, double av) {
+    /* as a step leaves a body (b2Island::Solve, b2Body::SynchronizeTransform,
+       b2Body::SynchronizeFixtures): the sweep from the pose before to this
+       one, and the broad phase told of the move; the new contacts are found
+       by amph_bw_update_contacts */
     b2Body *b = w->body[body];
-    b->SetTransform(to_b2(w, x, y), (float)a);
-    b->SetLinearVelocity(b2Vec2((float)(vx * L), (float)(vy * L)));
-    b->SetAngularVelocity((float)av);
+    b2Sweep &sw = b->*member(body_sweep{});
+    b2Transform &xf = b->*member(body_xf{});
+    sw.c0 = sw.c;
+    sw.a0 = sw.a;
+    xf.q.Set((float)a);
+    xf.p = to_b2(w, x, y);
+    sw.a = (float)a;
+    sw.c = b2Mul(xf, sw.localCenter);
+    b->*member(body_v{}) = b2Vec2((float)(vx * L), (float)(vy * L));
+    b->*member(body_w{}) = (float)av;
+    synchronize_fixtures(w, b, &const_cast<b2ContactManager &>(w->world.GetContactManager()).m_broadPhase);
+    w->moved = true;
 }
 
 void amph_bw_update_contacts(amph_bw *w) {
-    b2World &world = w->world;
-    if (!(world.*member(world_new_contacts{}))) return;
-    const_cast<b2ContactManager &>(world.GetContactManager()).FindNewContacts();
-    world.*member(world_new_contacts{}) = false;
+    if (!w->moved) return;
+    const_cast<b2ContactManager &>(w->world.GetContactManager()).FindNewContacts();
+    w->moved = false;
 }
 
 int amph_bw_contact_count(const amph_bw *w) { return w->world.GetContactCount(); }

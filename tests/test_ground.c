@@ -20,14 +20,14 @@
 #include "ensure.h"
 
 /* one thread an ensemble: ctest runs the three speeds side by side */
-enum { kPhases = 16, kThreads = 1 };
+enum { kPhases = 32, kThreads = 1 };
 
 /* One ensemble: the runs on the bank (10 m of flat ground ahead) at omega,
    the eccentric starting at kPhases angles spread evenly round the turn,
    each measured over `measure` s after 5 s of settling. */
 typedef struct ensemble {
     double omega, dt, measure;
-    int vel_iters;
+    int hinges, substeps; /* sim.hinges, sim.ground_substeps */
     double speed[kPhases]; /* m/s */
     int failed;
 } ensemble;
@@ -49,7 +49,8 @@ static void *run_phases(void *arg) {
         m.x0 = 10.5;
         m.motor_omega = en->omega;
         m.dt = en->dt;
-        m.vel_iters = en->vel_iters;
+        m.hinges = en->hinges;
+        m.ground_substeps = en->substeps;
         m.rotor_angle0 = 2.0 * M_PI * k / kPhases;
         amph_model cm;
         amph_err e;
@@ -65,8 +66,9 @@ static void *run_phases(void *arg) {
 }
 
 /* The ensemble's mean speed (m/s) and its standard error. */
-static int ensemble_speed(double omega, double dt, int vel_iters, double measure, double *mean, double *se) {
-    ensemble en = {omega, dt, measure, vel_iters, {0}, 0};
+static int ensemble_speed(double omega, double dt, int hinges, int substeps, double measure, double *mean,
+                          double *se) {
+    ensemble en = {omega, dt, measure, hinges, substeps, {0}, 0};
     worker w[kThreads];
     pthread_t th[kThreads];
     amph_sim_global_init(); /* Box2D's lazy globals, before the threads */
@@ -86,25 +88,28 @@ static int ensemble_speed(double omega, double dt, int vel_iters, double measure
 
 /* At one motor speed in the walking range (nothing walks below 35 rad/s),
    the ensemble mean speed at the default step (1 ms, cut into
-   sim.ground_substeps 8 while a foot is near the ground) against half of
-   it, and against 30 velocity iterations instead of 8: each within 5 %.
-   Sixteen 30 s runs give each mean a standard error of 1-1.5 % at these
-   speeds (printed); the difference of two is then resolved to about 2 %.
-   The speeds with a wider spread from run to run (45-58 rad/s) need more
-   runs: the guide's sweep gives them. One test a speed, so that ctest can
-   run them side by side. */
+   sim.ground_substeps 5 while a foot is near the ground, the legs' hinges
+   solved exactly) against half of it, and against Box2D solving the
+   hinges by its iterations at 8 sub-steps (the default before the exact
+   hinges): each within 5 %. Thirty-two 30 s runs give each mean a
+   standard error of about 0.8 % at these speeds (printed); the difference
+   of two is then resolved to about 1.2 %. (Over 96 runs the half step
+   moves the mean by +2.3 % at 40 rad/s, -0.4 % at 43 and +3.8 % at 60,
+   Box2D's hinges alike: the step's water and eccentric, not the sub-steps.) The speeds with a wider spread from run to
+   run (45-58 rad/s) need more runs: the guide's sweep gives them. One test
+   a speed, so that ctest can run them side by side. */
 static void converges_at(int *amph_failed_, double omega) {
-    double v1, e1, vh, eh, v30, e30;
-    ENSURE(ensemble_speed(omega, 1e-3, 8, 30.0, &v1, &e1) == 0);
-    ENSURE(ensemble_speed(omega, 5e-4, 8, 30.0, &vh, &eh) == 0);
-    ENSURE(ensemble_speed(omega, 1e-3, 30, 30.0, &v30, &e30) == 0);
+    double v1, e1, vh, eh, vb, eb;
+    ENSURE(ensemble_speed(omega, 1e-3, AMPH_HINGES_EXACT, 5, 30.0, &v1, &e1) == 0);
+    ENSURE(ensemble_speed(omega, 5e-4, AMPH_HINGES_EXACT, 5, 30.0, &vh, &eh) == 0);
+    ENSURE(ensemble_speed(omega, 1e-3, AMPH_HINGES_BOX2D, 8, 30.0, &vb, &eb) == 0);
     fprintf(stderr,
             "  %.0f rad/s: %.5f m/s (se %.5f) at 1 ms; %.5f (se %.5f) at 0.5 ms, %+.1f %%; %.5f (se %.5f) "
-            "with 30 iterations, %+.1f %%\n",
-            omega, v1, e1, vh, eh, 100.0 * (vh - v1) / v1, v30, e30, 100.0 * (v30 - v1) / v1);
+            "with Box2D's hinges at 8 sub-steps, %+.1f %%\n",
+            omega, v1, e1, vh, eh, 100.0 * (vh - v1) / v1, vb, eb, 100.0 * (vb - v1) / v1);
     ENSURE(v1 > 0.02); /* it walks: 0.025-0.034 m/s at these speeds */
     ENSURE_NEAR(vh, v1, 0.05 * v1);
-    ENSURE_NEAR(v30, v1, 0.05 * v1);
+    ENSURE_NEAR(vb, v1, 0.05 * v1);
 }
 
 AMPH_TEST(ground, speed_converges_at_40) { converges_at(amph_failed_, 40.0); }

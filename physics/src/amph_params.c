@@ -143,8 +143,8 @@ static const amph_param k_params[] = {
     INT("sim.pos_iters", pos_iters, 3, 1, 500, 0, "Box2D position iterations per step"),
     ENUM("sim.hinges", hinges, AMPH_HINGES_EXACT, "exact|box2d", 2, 0,
          "legs' hinges (robot.rigid 0) while Box2D has no contact to solve: exact (all at once) or box2d (its iterations)"),
-    INT("sim.ground_substeps", ground_substeps, 8, 1, 64, 0,
-        "Box2D steps a step while a foot is near the ground (foam contact: sim.dt / this resolves it)"),
+    INT("sim.ground_substeps", ground_substeps, 5, 1, 64, 0,
+        "sub-steps a step while a foot is near the ground (foam contact: sim.dt / this resolves it)"),
     /* metrics */
     REAL_NO_WORLD("metrics.settle", "s", settle, 5.0, 0.0, 1e5, "time skipped at the start of a run by `metrics`"),
 };

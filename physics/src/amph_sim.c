@@ -956,15 +956,18 @@ int amph_sim_step(amph_sim *s, amph_err *err) {
         s->tether_fx = 0.0;
         s->tether_held = 0;
     }
-    /* On the ground the foam contact is stiffer than the water: the Box2D
-       step is cut into sim.ground_substeps while a foot is near it, the
-       contact found again before each, the water's and the tether's forces
-       held (the eccentric is stepped once, after all of them). */
+    /* On the ground the foam contact is stiffer than the water: the step
+       is cut into sim.ground_substeps while a foot is near it, the contact
+       found again before each, the water's and the tether's forces held
+       (the eccentric is stepped once, after all of them). Each sub-step is
+       Box2D's where it has a contact to solve, else the chain's (the legged
+       robot, sim.hinges exact) or the free step (the rigid one). */
     const int foam = cm->terrain.ground && cm->grip.contact == AMPH_CONTACT_FOAM;
     int near = 0;
     for (int i = 0; i < 2 && foam; i++) near |= s->foam_near[i];
     const int n = near ? o->ground_substeps : 1;
-    /* the legged robot with no Box2D contact to solve: the chain steps it */
+    /* the legged robot with no Box2D contact to solve: the chain steps it
+       (a contact that begins in the step is Box2D's from the next) */
     if (!s->rigid && o->hinges == AMPH_HINGES_EXACT && amph_bw_contact_count(s->w) == 0) chain_load(s);
     for (int sub = 0; sub < n; sub++) {
         for (int i = 0; i < 2; i++) apply_water(s, i);

@@ -37,7 +37,7 @@ typedef struct amph_option {
     int vel_iters;   ///< Box2D velocity iterations
     int pos_iters;   ///< Box2D position iterations
     int hinges;      ///< amph_hinge_solver
-    int ground_substeps; ///< Box2D steps a step while a foot is near the ground (foam contact)
+    int ground_substeps; ///< sub-steps a step while a foot is near the ground (foam contact)
     double g;        ///< m/s^2, gravitational acceleration (down)
     double settle;   ///< s, skipped at the start of a run by the metrics
 } amph_option;

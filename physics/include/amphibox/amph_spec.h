@@ -144,7 +144,7 @@ typedef struct amph_spec {
     int vel_iters; ///< Box2D velocity iterations
     int pos_iters; ///< Box2D position iterations
     int hinges;    ///< amph_hinge_solver
-    int ground_substeps; ///< Box2D steps a step while a foot is near the ground
+    int ground_substeps; ///< sub-steps a step while a foot is near the ground
     /* metrics */
     double settle; ///< s, skipped at the start of a run by `metrics`
 } amph_spec;

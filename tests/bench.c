@@ -8,7 +8,9 @@
 //     and beside itself with every step b2World::Step (the free step off);
 //  4. the wall time of the demo sweep (81 points x 30 s) on all cores and on one;
 //  5. walking on the bank (robot.rigid 0, 43 rad/s): CPU per simulated second
-//     at sim.ground_substeps 4, 8 (the default) and 16, interleaved.
+//     at the default (the legs' hinges exact) and with Box2D's hinges at 8
+//     sub-steps (as before the exact hinges), interleaved, beside swimming;
+//  6. a ground ensemble sweep on 1 thread and on 2.
 // Targets: per-step cost <= 6x the floor; the demo sweep under 5 s on 2 cores;
 // walking at most 3x swimming's cost per simulated second.
 #include <math.h>
@@ -149,10 +151,10 @@ int main(void) {
         amph_sweep_result_free(&res);
     }
 
-    /* 5. walking: 20 s after 5 s of settling, each substep count in turn,
-       best of 3 */
-    const int subs[3] = {4, 8, 16};
-    double best_walk[3] = {1e9, 1e9, 1e9}, best_swim = 1e9;
+    /* 5. walking: 20 s after 5 s of settling, the default (the legs'
+       hinges exact, sim.ground_substeps 5) and Box2D's hinges at 8 sub-steps
+       (the default before the exact hinges) in turn, best of 3 */
+    double best_walk[2] = {1e9, 1e9}, best_swim = 1e9;
     for (int r = 0; r < 3; r++) {
         /* and swimming, in the same rounds, for the ratio side by side */
         amph_model sw_cm;
@@ -162,25 +164,25 @@ int main(void) {
         if (amph_sim_run(sw, 20.0, NULL, &e) < 0) return fail("swim", &e);
         best_swim = fmin(best_swim, (amph_clock_seconds() - t_s) / 20.0);
         amph_sim_destroy(sw);
-        for (int k = 0; k < 3; k++) {
+        for (int k = 0; k < 2; k++) {
             amph_spec w;
             ground_spec(&w);
             w.motor_omega = 43.0;
-            w.ground_substeps = subs[k];
+            if (k == 1) w.hinges = AMPH_HINGES_BOX2D, w.ground_substeps = 8;
             amph_model w_cm;
             amph_sim *ws = sim_from(&w, &w_cm, &e);
             if (!ws || amph_sim_run(ws, 5.0, NULL, &e) < 0) return fail("walk", &e);
             const double t_a = amph_clock_seconds();
             if (amph_sim_run(ws, 20.0, NULL, &e) < 0) return fail("walk", &e);
-            const double cost = (amph_clock_seconds() - t_a) / 20.0;
-            if (cost < best_walk[k]) best_walk[k] = cost;
+            best_walk[k] = fmin(best_walk[k], (amph_clock_seconds() - t_a) / 20.0);
             amph_sim_destroy(ws);
         }
     }
-    const double swim_per_s = best_swim;
-    printf("walking at 43 rad/s (best of 3 runs of 20 s): %.1f ms a simulated second at 4 ground substeps, "
-           "%.1f at 8 (the default), %.1f at 16; at 8, %.1f times swimming's %.2f ms (best of 3, the same rounds)\n",
-           1e3 * best_walk[0], 1e3 * best_walk[1], 1e3 * best_walk[2], best_walk[1] / swim_per_s, 1e3 * swim_per_s);
+    printf("walking at 43 rad/s (best of 3 runs of 20 s): %.2f ms a simulated second (the legs' hinges exact, "
+           "%d sub-steps), %.2f with Box2D's hinges at 8 sub-steps: %.1f times cheaper; %.1f times swimming's "
+           "%.2f ms (target <= 3; the same rounds)\n",
+           1e3 * best_walk[0], (int)amph_param_find("sim.ground_substeps")->def,
+           1e3 * best_walk[1], best_walk[1] / best_walk[0], best_walk[0] / best_swim, 1e3 * best_swim);
 
     /* 6. a ground ensemble sweep, as the ground figures are made: motor.omega
        40, 43, 46, 49 times 4 start angles (rotor.angle0), 5 s + 5 s each, on

@@ -41,6 +41,12 @@ int main(void) {
     if (!bare) return fail("create bare", &e);
     const amph_option *bm = &bcm.opt;
     struct amph_bw *bw = amph_sim_bridge(bare);
+    amph_bw_set_free_steps(bw, 0); /* b2World::Step */
+    /* the same world again, stepped by the free step */
+    amph_model fcm;
+    amph_sim *bare_free = bare_sim_from(&m, &fcm, &e);
+    if (!bare_free) return fail("create bare", &e);
+    struct amph_bw *fw = amph_sim_bridge(bare_free);
     amph_body_state st;
     amph_bw_body(bw, 0, &st);
 
@@ -79,7 +85,7 @@ int main(void) {
 
     const int block = 20000, rounds = 7;
     const double dt = bm->dt;
-    double best_full = 1e9, best_b2 = 1e9, best_cp = 1e9;
+    double best_full = 1e9, best_b2 = 1e9, best_cp = 1e9, best_free = 1e9;
     for (int r = 0; r < rounds; r++) {
         double t0 = amph_clock_seconds();
         for (int k = 0; k < block; k++)
@@ -89,20 +95,28 @@ int main(void) {
         double t2 = amph_clock_seconds();
         for (int k = 0; k < block; k++) cpSpaceStep(sp, dt);
         double t3 = amph_clock_seconds();
+        for (int k = 0; k < block; k++) amph_bw_step(fw, dt, bm->vel_iters, bm->pos_iters);
+        double t4 = amph_clock_seconds();
         if ((t1 - t0) / block < best_full) best_full = (t1 - t0) / block;
         if ((t2 - t1) / block < best_b2) best_b2 = (t2 - t1) / block;
         if ((t3 - t2) / block < best_cp) best_cp = (t3 - t2) / block;
+        if ((t4 - t3) / block < best_free) best_free = (t4 - t3) / block;
     }
     cpVect p = cpBodyGetPosition(b);
     amph_bw_body(bw, 0, &st);
+    amph_body_state fst;
+    amph_bw_body(fw, 0, &fst);
     printf("bare step, same body and shapes (best of %d blocks of %d): Box2D %.3f us, Chipmunk2D %.3f us, "
            "Box2D / Chipmunk %.2f\n",
            rounds, block, 1e6 * best_b2, 1e6 * best_cp, best_b2 / best_cp);
+    printf("the same Box2D world by the free step (bit for bit b2World::Step's): %.3f us, %.2f x Chipmunk2D's\n",
+           1e6 * best_free, best_free / best_cp);
     printf("amph_sim_step %.3f us: %.2f x the bare Box2D step, %.2f x the bare Chipmunk2D step; amphibox's own "
-           "work %.3f us a step (the step less bare Box2D's)\n",
-           1e6 * best_full, best_full / best_b2, best_full / best_cp, 1e6 * (best_full - best_b2));
-    printf("after %d steps: Box2D's body at (%.5f, %.5f) m, Chipmunk's at (%.5f, %.5f) m\n", rounds * block, st.x,
-           st.y, p.x, p.y);
+           "work %.3f us a step (the step less the free step)\n",
+           1e6 * best_full, best_full / best_b2, best_full / best_cp, 1e6 * (best_full - best_free));
+    printf("after %d steps: Box2D's body at (%.5f, %.5f) m, Chipmunk's at (%.5f, %.5f) m; the free step's %s\n",
+           rounds * block, st.x, st.y, p.x, p.y,
+           fst.x == st.x && fst.y == st.y && fst.angle == st.angle ? "at Box2D's, to the bit" : "ELSEWHERE");
     for (int k = 0; k < ns; k++) {
         cpSpaceRemoveShape(sp, shape[k]);
         cpShapeFree(shape[k]);
@@ -111,6 +125,7 @@ int main(void) {
     cpBodyFree(b);
     cpSpaceFree(sp);
     amph_sim_destroy(bare);
+    amph_sim_destroy(bare_free);
     amph_sim_destroy(s);
     return 0;
 }

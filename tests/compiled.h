@@ -38,13 +38,16 @@ static inline void bench_model(amph_spec *m) {
 }
 
 /* The benchmarks' bare world: m with no gravity, no water and no ground
-   (so no contacts, as the floating robot has none), compiled into *cm,
-   built, and stepped once so that the motor is on. NULL as sim_from. */
+   (so no contacts, as the floating robot has none), its feet's shapes in
+   Box2D as ground.contact box2d gives them (six shapes in all), compiled
+   into *cm, built, and stepped once so that the motor is on. NULL as
+   sim_from. */
 static inline amph_sim *bare_sim_from(const amph_spec *m, amph_model *cm, amph_err *e) {
     amph_spec bm = *m;
     bm.g = 0.0;
     bm.water_model = AMPH_WATER_NONE;
     bm.ground = 0;
+    bm.contact = AMPH_CONTACT_BOX2D;
     amph_sim *s = sim_from(&bm, cm, e);
     if (s && amph_sim_step(s, e) < 0) {
         amph_sim_destroy(s);

@@ -27,7 +27,6 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "amph_bridge.h"
 #include "compiled.h"
 #include "ensure.h"
 #include "file_sink.h"
@@ -146,71 +145,4 @@ AMPH_TEST(determinism, a_foot_in_the_foam_reads_only_what_it_computed) {
     ENSURE(a == b && b == c);
     /* on the floor, left of where it started (it fell over backward) */
     ENSURE(a < -0.1);
-}
-
-/* The free step (amph_bw_step where nothing is to be solved) against
-   b2World::Step itself: a world of spec m run `seconds` with it and without
-   it gives the same trace and the same state, bit for bit. *share gets the
-   fraction of the steps that were free (the Box2D steps of the sub-steps
-   on the ground included). */
-static int free_step_matches(const amph_spec *m, double seconds, double *share, amph_err *e) {
-    uint64_t h[2] = {0, 0};
-    *share = 0.0;
-    for (int pass = 0; pass < 2; pass++) {
-        amph_model cm;
-        amph_sim *s = sim_from(m, &cm, e);
-        if (!s) return -1;
-        amph_bw_set_free_steps(amph_sim_bridge(s), pass == 0);
-        amph_trace tr = {0};
-        h[pass] = 1469598103934665603ull;
-        amph_bw *w = amph_sim_bridge(s);
-        int rc = amph_trace_reserve(&tr, (size_t)(seconds / cm.opt.dt) + 2, e);
-        for (double t = 0.0; rc == 0 && t < seconds - 0.5 * cm.opt.dt; t += cm.opt.dt) {
-            rc = amph_sim_step(s, e);
-            amph_sim_sample(s, &tr.s[tr.n++]);
-        }
-        if (rc == 0) {
-            amph_state st;
-            amph_sim_state(s, &st);
-            h[pass] = fnv(fnv(h[pass], tr.s, tr.n * sizeof tr.s[0]), &st, sizeof st);
-        }
-        if (pass == 0) *share = (double)amph_bw_free_step_count(w);
-        else if (amph_bw_free_step_count(w) != 0) rc = -1;
-        amph_trace_free(&tr);
-        amph_sim_destroy(s);
-        if (rc != 0) return -1;
-    }
-    return h[0] == h[1] ? 0 : 1;
-}
-
-AMPH_TEST(determinism, the_free_step_is_box2ds_step_bit_for_bit) {
-    amph_err e = {{0}};
-    double free_steps;
-    /* afloat: every step free but the first (Box2D finds the new
-       fixtures' pairs in it), the origin shifted as the robot swims on */
-    amph_spec m;
-    amph_spec_default(&m);
-    m.motor_omega = 34.0;
-    ENSURE(free_step_matches(&m, 10.0, &free_steps, &e) == 0);
-    if (free_steps != 9999.0) fprintf(stderr, "  %g free steps of 10000\n", free_steps);
-    ENSURE(free_steps == 9999.0);
-    /* no water, the feet colliding in Box2D: free while it falls to the
-       pool's floor, Box2D's own step once the feet's contacts begin */
-    amph_spec_default(&m);
-    m.water_model = AMPH_WATER_NONE;
-    m.contact = AMPH_CONTACT_BOX2D;
-    ENSURE(free_step_matches(&m, 1.0, &free_steps, &e) == 0);
-    if (!(free_steps > 50.0 && free_steps < 500.0)) fprintf(stderr, "  %g free steps of 1000\n", free_steps);
-    ENSURE(free_steps > 50.0 && free_steps < 500.0);
-    /* the rigid robot walking on the foam: every Box2D step free, the
-       sub-steps' shorter ones among them (1/dt kept for warm starting) */
-    amph_spec_default(&m);
-    m.start = AMPH_START_GROUND;
-    m.bank = 10.0;
-    m.x0 = 10.5;
-    m.motor_omega = 43.0;
-    ENSURE(free_step_matches(&m, 3.0, &free_steps, &e) == 0);
-    if (!(free_steps > 3000.0)) fprintf(stderr, "  %g free steps in 3000 steps\n", free_steps);
-    ENSURE(free_steps > 3000.0);
-    if (e.msg[0]) fprintf(stderr, "  %s\n", e.msg);
 }

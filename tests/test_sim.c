@@ -1028,3 +1028,140 @@ AMPH_TEST(sim, geometric_pressure_moment_reaches_the_frame) {
     fprintf(stderr, "  moment %.7g N*m (by hand -1.850491e-4)\n", M);
     ENSURE_NEAR(M, -1.850491e-4, 1e-3 * 1.850491e-4);
 }
+
+/* The free step (amph_bw_step where nothing is to be solved) against
+   b2World::Step itself: a world of spec m run `seconds` with it and without
+   it gives the same trace and the same state, bit for bit. *share gets the
+   fraction of the steps that were free (the Box2D steps of the sub-steps
+   on the ground included). */
+static int free_step_matches(const amph_spec *m, double seconds, double *share, amph_err *e) {
+    uint64_t h[2] = {0, 0};
+    *share = 0.0;
+    for (int pass = 0; pass < 2; pass++) {
+        amph_model cm;
+        amph_sim *s = sim_from(m, &cm, e);
+        if (!s) return -1;
+        amph_bw_set_free_steps(amph_sim_bridge(s), pass == 0);
+        amph_trace tr = {0};
+        h[pass] = 1469598103934665603ull;
+        amph_bw *w = amph_sim_bridge(s);
+        int rc = amph_trace_reserve(&tr, (size_t)(seconds / cm.opt.dt) + 2, e);
+        for (double t = 0.0; rc == 0 && t < seconds - 0.5 * cm.opt.dt; t += cm.opt.dt) {
+            rc = amph_sim_step(s, e);
+            amph_sim_sample(s, &tr.s[tr.n++]);
+        }
+        if (rc == 0) {
+            amph_state st;
+            amph_sim_state(s, &st);
+            h[pass] = fnv(fnv(h[pass], tr.s, tr.n * sizeof tr.s[0]), &st, sizeof st);
+        }
+        if (pass == 0) *share = (double)amph_bw_free_step_count(w);
+        else if (amph_bw_free_step_count(w) != 0) rc = -1;
+        amph_trace_free(&tr);
+        amph_sim_destroy(s);
+        if (rc != 0) return -1;
+    }
+    return h[0] == h[1] ? 0 : 1;
+}
+
+AMPH_TEST(sim, the_free_step_is_box2ds_step_bit_for_bit) {
+    amph_err e = {{0}};
+    double free_steps;
+    /* afloat: every step free but the first (Box2D finds the new
+       fixtures' pairs in it), the origin shifted as the robot swims on */
+    amph_spec m;
+    amph_spec_default(&m);
+    m.motor_omega = 34.0;
+    ENSURE(free_step_matches(&m, 10.0, &free_steps, &e) == 0);
+    if (free_steps != 9999.0) fprintf(stderr, "  %g free steps of 10000\n", free_steps);
+    ENSURE(free_steps == 9999.0);
+    /* no water, the feet colliding in Box2D: free while it falls to the
+       pool's floor, Box2D's own step once the feet's contacts begin */
+    amph_spec_default(&m);
+    m.water_model = AMPH_WATER_NONE;
+    m.contact = AMPH_CONTACT_BOX2D;
+    ENSURE(free_step_matches(&m, 1.0, &free_steps, &e) == 0);
+    if (!(free_steps > 50.0 && free_steps < 500.0)) fprintf(stderr, "  %g free steps of 1000\n", free_steps);
+    ENSURE(free_steps > 50.0 && free_steps < 500.0);
+    /* the rigid robot walking on the foam: every Box2D step free, the
+       sub-steps' shorter ones among them (1/dt kept for warm starting) */
+    amph_spec_default(&m);
+    m.start = AMPH_START_GROUND;
+    m.bank = 10.0;
+    m.x0 = 10.5;
+    m.motor_omega = 43.0;
+    ENSURE(free_step_matches(&m, 3.0, &free_steps, &e) == 0);
+    if (!(free_steps > 3000.0)) fprintf(stderr, "  %g free steps in 3000 steps\n", free_steps);
+    ENSURE(free_steps > 3000.0);
+    if (e.msg[0]) fprintf(stderr, "  %s\n", e.msg);
+}
+
+/* The foam's push on a rectangle foot sunk with three of its corners under
+   the level ground, the lowest in the middle of them (so the quick path
+   must scan both ways round the hull from it): ground_n, the sum of the
+   edges' pushes K (width x L_p) (mean depth) at rest, against that sum
+   worked out here over every edge of the outline as the law states it. */
+AMPH_TEST(sim, the_foam_presses_every_edge_under_a_level_ground) {
+    amph_spec m;
+    amph_spec_default(&m);
+    amph_err e = {{0}};
+    amph_outline o;
+    ENSURE(amph_outline_parse_inline("0 -10, 6 -10, 6 10, 0 10", "rect", &o, &e) == 0);
+    for (int i = 0; i < 2; i++) ENSURE(amph_spec_set_foot_outline(&m, i, &o, "0 -10, 6 -10, 6 10, 0 10", &e) == 0);
+    m.water_model = AMPH_WATER_NONE;
+    m.start = AMPH_START_GROUND;
+    m.bank = 10.0;
+    m.x0 = 10.5;
+    m.motor_omega = 0.0;
+    m.ground_substeps = 1;
+    amph_model cm;
+    amph_sim *s = sim_from(&m, &cm, &e);
+    ENSURE(s != NULL);
+    /* tilted nose down by 1.3 rad (the front foot nearly on its long side),
+       its third lowest corner 1 mm deep */
+    const double th = -1.3, c = cos(th), sn = sin(th);
+    double h[4];
+    ENSURE(s->nhull[0] == 4); /* the rectangle's four corners (a hull of three lost one) */
+    for (int k = 0; k < 4; k++) h[k] = sn * s->hull[0][k][0] + c * s->hull[0][k][1];
+    for (int a = 0; a < 4; a++) /* sort the corners' heights */
+        for (int b = a + 1; b < 4; b++)
+            if (h[b] < h[a]) { double t = h[a]; h[a] = h[b]; h[b] = t; }
+    const double bx = 10.5, by = -1e-3 - h[2];
+    amph_bw_set_body(s->w, s->top, bx, by, th, 0.0, 0.0, 0.0);
+    amph_bw_update_contacts(s->w);
+    s->top_angle = NAN; /* the pose's cos and sin afresh */
+    /* the pose as Box2D's floats hold it */
+    amph_body_state b;
+    amph_bw_body(s->w, s->top, &b);
+    const double pc = cos(b.angle), ps = sin(b.angle);
+    /* the law over every edge: each foot's hull in the world, each edge's
+       part under y = 0, its width along the ground and its mean depth */
+    double want[2] = {0.0, 0.0};
+    int under[2] = {0, 0};
+    for (int i = 0; i < 2; i++) {
+        const int n = s->nhull[i];
+        for (int k = 0; k < n; k++) {
+            const double *p = s->hull[i][k], *q = s->hull[i][(k + 1) % n];
+            const double ax = b.x + pc * p[0] - ps * p[1], ay = b.y + ps * p[0] + pc * p[1];
+            const double qx = b.x + pc * q[0] - ps * q[1], qy = b.y + ps * q[0] + pc * q[1];
+            under[i] += ay < 0.0;
+            double da = -ay, db = -qy, x0 = ax, x1 = qx;
+            if (!(da > 0.0) && !(db > 0.0)) continue;
+            if (da < 0.0) x0 = ax + da / (da - db) * (qx - ax), da = 0.0;
+            if (db < 0.0) x1 = ax + da / (da - db) * (qx - ax), db = 0.0;
+            want[i] += cm.grip.k * fabs(x1 - x0) * cm.geom.foot[i].length * 0.5 * (da + db);
+        }
+    }
+    fprintf(stderr, "  front: %d corners under, push %.6g N by the law; hind: %d under\n", under[0], want[0], under[1]);
+    ENSURE(under[0] == 3 && under[1] == 0);
+    /* the step finds the foam's push at the pose it starts from (then the
+       push, tens of newtons on a few grams, throws the robot: the step may
+       well call that a blow-up; the forces it found are kept) */
+    (void)amph_sim_step(s, &e);
+    amph_state st;
+    amph_sim_state(s, &st);
+    fprintf(stderr, "  the step's foam: front %.6g N, hind %.6g N\n", st.front.ground_n, st.hind.ground_n);
+    ENSURE_NEAR(st.front.ground_n, want[0], 1e-9 * want[0]);
+    ENSURE(st.hind.ground_n == 0.0);
+    amph_sim_destroy(s);
+}

@@ -165,10 +165,12 @@ static int convex_hull(const double (*pts)[2], int n, double (*hull)[2]) {
         }
     int h[2 * AMPH_FOOT_MAX_PTS + 1], m = 0;
     for (int pass = 0; pass < 2; pass++) {
-        const int start = m + 1;
+        /* the upper chain starts at the lower one's last point, which it
+           must keep: it pops only what it pushed after that point */
+        const int start = pass == 0 ? 2 : m + 2;
         for (int k = 0; k < n; k++) {
             const int i = idx[pass == 0 ? k : n - 1 - k];
-            while (m >= start && m >= 2) {
+            while (m >= start) {
                 const double *a = pts[h[m - 2]], *b = pts[h[m - 1]], *c = pts[i];
                 if ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]) > 0.0) break;
                 m--;

@@ -1342,7 +1342,7 @@ static long find_row(const amph_csv *csv, int kx, int ky, double x, double y) {
 }
 
 AMPH_TEST(docs, ground_sweep_is_the_committed_csv) {
-    /* assets/scripts/ground_sweep.amph costs about 170 CPU-s, so the suite
+    /* assets/scripts/ground_sweep.amph costs about 22 CPU-s, so the suite
        does not run it whole; assets/data/ground.csv is its output. (1) The
        copy's provenance is the script's set-up and sweep: the set-up run
        again writes the same record; (2) six of its points, run again now

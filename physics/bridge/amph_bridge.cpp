@@ -455,12 +455,21 @@ void amph_bw_set_body(amph_bw *w, int body, double x, double y, double a, double
 }
 
 void amph_bw_update_contacts(amph_bw *w) {
-    if (!w->moved) return;
-    const_cast<b2ContactManager &>(w->world.GetContactManager()).FindNewContacts();
+    b2ContactManager &cm = const_cast<b2ContactManager &>(w->world.GetContactManager());
+    if (w->moved) cm.FindNewContacts();
     w->moved = false;
+    /* each contact's manifold at the bodies' poses (b2World::Step's first
+       act): which of them touch */
+    if (w->world.GetContactCount() > 0) cm.Collide();
 }
 
 int amph_bw_contact_count(const amph_bw *w) { return w->world.GetContactCount(); }
+
+int amph_bw_touching_count(const amph_bw *w) {
+    int n = 0;
+    for (const b2Contact *c = w->world.GetContactList(); c; c = c->GetNext()) n += c->IsTouching() && c->IsEnabled();
+    return n;
+}
 
 void amph_bw_body(const amph_bw *w, int body, amph_body_state *o) {
     const b2Body *b = w->body[body];

@@ -100,12 +100,14 @@ void amph_bw_follow(amph_bw *w, int focus_body, double reach);
 /// Puts a body at origin (x, y), angle a (m, rad), moving at (vx, vy) at
 /// its centre of mass and turning at w (m/s, rad/s).
 void amph_bw_set_body(amph_bw *w, int body, double x, double y, double a, double vx, double vy, double av);
-/// Finds the contacts that bodies put by amph_bw_set_body begin (as a step
-/// does first).
+/// Finds the contacts that bodies put by amph_bw_set_body begin, and which
+/// of the world's contacts touch (what a step does first).
 void amph_bw_update_contacts(amph_bw *w);
 /// How many contacts the world has (pairs of shapes whose boxes overlap,
 /// touching or not).
 int amph_bw_contact_count(const amph_bw *w);
+/// How many of them touch (Box2D would solve them).
+int amph_bw_touching_count(const amph_bw *w);
 
 /// Reads a body's state.
 void amph_bw_body(const amph_bw *w, int body, amph_body_state *out);

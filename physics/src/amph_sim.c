@@ -968,9 +968,11 @@ int amph_sim_step(amph_sim *s, amph_err *err) {
     int near = 0;
     for (int i = 0; i < 2 && foam; i++) near |= s->foam_near[i];
     const int n = near ? o->ground_substeps : 1;
-    /* the legged robot with no Box2D contact to solve: the chain steps it
-       (a contact that begins in the step is Box2D's from the next) */
-    if (!s->rigid && o->hinges == AMPH_HINGES_EXACT && amph_bw_contact_count(s->w) == 0) chain_load(s);
+    /* the legged robot with no Box2D contact to solve (none touching: one
+       that does not touch only waits in Box2D's broad phase), the chain
+       steps it; a contact that begins to touch in the step is Box2D's
+       from the next */
+    if (!s->rigid && o->hinges == AMPH_HINGES_EXACT && amph_bw_touching_count(s->w) == 0) chain_load(s);
     for (int sub = 0; sub < n; sub++) {
         for (int i = 0; i < 2; i++) apply_water(s, i);
         if (cm->tether.on) {

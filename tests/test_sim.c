@@ -1165,3 +1165,40 @@ AMPH_TEST(sim, the_foam_presses_every_edge_under_a_level_ground) {
     ENSURE(st.hind.ground_n == 0.0);
     amph_sim_destroy(s);
 }
+
+/* The legged robot (its hinges stepped by the chain while Box2D has no
+   contact to solve) dropped on its back onto the bank from 6 mm: once its
+   motor's disc touches the ground, Box2D's contact holds it, and the hand
+   over from the chain lets it sink no deeper than Box2D's slop. */
+AMPH_TEST(sim, the_legged_robot_on_its_back_lands_on_box2ds_contact) {
+    amph_spec m;
+    amph_spec_default(&m);
+    m.rigid = 0;
+    m.water_model = AMPH_WATER_NONE;
+    m.start = AMPH_START_GROUND;
+    m.bank = 10.0;
+    m.x0 = 10.5;
+    m.motor_omega = 0.0;
+    amph_model cm;
+    amph_err e = {{0}};
+    amph_sim *s = sim_from(&m, &cm, &e);
+    ENSURE(s != NULL);
+    /* upside down: the top turned by pi about its origin (the motor's
+       axis) 10 mm above the ground, each leg hanging up from its pin */
+    const double y0 = 0.010;
+    amph_bw_set_body(s->w, s->top, 10.5, y0, M_PI, 0.0, 0.0, 0.0);
+    for (int i = 0; i < 2; i++)
+        amph_bw_set_body(s->w, s->foot_body[i], 10.5 - cm.geom.foot[i].x, y0, M_PI, 0.0, 0.0, 0.0);
+    amph_bw_update_contacts(s->w);
+    s->top_angle = NAN;
+    ENSURE(amph_bw_touching_count(s->w) == 0);
+    ENSURE(amph_sim_run(s, 1.0, NULL, &e) == 0);
+    amph_body_state top;
+    amph_bw_body(s->w, s->top, &top);
+    const double rest = kMotorRadius; /* the disc on the ground */
+    fprintf(stderr, "  on its back after 1 s: the axis %.4f mm above the ground (the disc's radius %.1f mm), %d "
+                    "contacts touching\n", 1e3 * top.y, 1e3 * rest, amph_bw_touching_count(s->w));
+    ENSURE(amph_bw_touching_count(s->w) > 0);
+    ENSURE(top.y > rest - 1e-4 && top.y < rest + 1e-3);
+    amph_sim_destroy(s);
+}

@@ -139,8 +139,10 @@ static const amph_param k_params[] = {
          "where along the terrain the robot starts (the pool runs from -2 m to world.pool_length)"),
     /* simulation */
     REAL("sim.dt", "s", dt, 1e-3, 1e-5, 1e-2, 0, "time step"),
-    INT("sim.vel_iters", vel_iters, 8, 1, 500, 0, "Box2D velocity iterations per step"),
-    INT("sim.pos_iters", pos_iters, 3, 1, 500, 0, "Box2D position iterations per step"),
+    INT("sim.vel_iters", vel_iters, 8, 1, 500, 0,
+        "Box2D velocity iterations per step, where Box2D solves (its contacts; the hinges under sim.hinges box2d)"),
+    INT("sim.pos_iters", pos_iters, 3, 1, 500, 0,
+        "Box2D position iterations per step, where Box2D solves (its contacts; the hinges under sim.hinges box2d)"),
     ENUM("sim.hinges", hinges, AMPH_HINGES_EXACT, "exact|box2d", 2, 0,
          "legs' hinges (robot.rigid 0) while Box2D has no contact to solve: exact (all at once) or box2d (its iterations)"),
     INT("sim.ground_substeps", ground_substeps, 5, 1, 64, 0,

@@ -68,14 +68,19 @@ static int chain_slot(const amph_sim *s, int body) {
     return body == s->top ? 0 : body == s->foot_body[0] ? 1 : 2;
 }
 
+/* A chain body's origin (its centre of mass less its offset, turned). */
+static void chain_origin(const amph_chain_body *B, double *x, double *y) {
+    *x = B->x - (B->c * B->lx - B->s * B->ly);
+    *y = B->y - (B->s * B->lx + B->c * B->ly);
+}
+
 static void body_read(const amph_sim *s, int body, amph_body_state *o) {
     if (!s->chain_on) {
         amph_bw_body(s->w, body, o);
         return;
     }
     const amph_chain_body *B = &s->chain.b[chain_slot(s, body)];
-    o->x = B->x - (B->c * B->lx - B->s * B->ly);
-    o->y = B->y - (B->s * B->lx + B->c * B->ly);
+    chain_origin(B, &o->x, &o->y);
     o->angle = B->a;
     o->cx = B->x;
     o->cy = B->y;
@@ -116,8 +121,9 @@ static void chain_store(amph_sim *s) {
     for (int k = 0; k < 3; k++) {
         const int body = k == 0 ? s->top : s->foot_body[k - 1];
         const amph_chain_body *B = &s->chain.b[k];
-        amph_bw_set_body(s->w, body, B->x - (B->c * B->lx - B->s * B->ly), B->y - (B->s * B->lx + B->c * B->ly), B->a,
-                         B->vx, B->vy, B->w);
+        double x, y;
+        chain_origin(B, &x, &y);
+        amph_bw_set_body(s->w, body, x, y, B->a, B->vx, B->vy, B->w);
     }
     amph_bw_update_contacts(s->w);
 }

@@ -21,7 +21,11 @@
 // state's once more when the frame's angle's cos and sin were turned from
 // the last step's instead of taken afresh (the sweep's printed digits stayed);
 // and the state's when amph_foot_forces gained the ground's normal push and
-// friction on each foot (its bytes: zeros afloat; the sweep's hash stayed).
+// friction on each foot (its bytes: zeros afloat; the sweep's hash stayed);
+// and the state's when it gained the shallows' fields (in_water, gap,
+// bottom_factor: 1, inf, 1 afloat) and amph_sample its `crossed` (0
+// afloat): a 10 s trace at 1 kHz was the same to
+// every digit, and the sweep's hash stayed).
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -60,8 +64,8 @@ static uint64_t state_hash(void) {
 
 AMPH_TEST(determinism, state_of_a_fixed_run) {
     uint64_t h = state_hash();
-    if (h != 0x46318b8ff204681eull) fprintf(stderr, "  state hash 0x%016llx\n", (unsigned long long)h);
-    ENSURE(h == 0x46318b8ff204681eull);
+    if (h != 0x1394455389847f86ull) fprintf(stderr, "  state hash 0x%016llx\n", (unsigned long long)h);
+    ENSURE(h == 0x1394455389847f86ull);
 }
 
 /* Collects written bytes into a hash. */

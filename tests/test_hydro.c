@@ -3,6 +3,8 @@
 // hand, one case per branch. Table 1 and Section 4 coefficients:
 // rho 1000, L_p 0.09, r1 0.01, r2 0.007, r2,eq = pi*0.007/4 = 5.4977871e-3.
 #include <math.h>
+#include <stdio.h>
+#include <string.h>
 
 #include "amph_hydro.h"
 #include "ensure.h"
@@ -240,4 +242,169 @@ AMPH_TEST(hydro, geometric_calibration_and_symmetry) {
     const double plate[4][2] = {{-0.001, -0.01}, {0.001, -0.01}, {0.001, 0.01}, {-0.001, 0.01}};
     amph_hydro_calibrate(&c, plate, 4, 0.03, &cal);
     ENSURE_NEAR(cal.cx_fwd * kx, 1.98, 0.15 * 1.98);
+}
+
+/* ---------------------------------------------------------------- shallows */
+
+/* A rectangle w wide, from y = -D (its bottom) to H, counterclockwise. */
+static int rect_pts(double w, double D, double H, double p[4][2]) {
+    const double r[4][2] = {{0.0, -D}, {w, -D}, {w, H}, {0.0, H}};
+    memcpy(p, r, sizeof r);
+    return 4;
+}
+
+AMPH_TEST(hydro, the_shallows_cut_a_rectangle_as_its_closed_form) {
+    /* A rectangle w = 7 mm wide, its bottom D = 6 mm under the waterline,
+       over a bottom that slopes up across it. By hand:
+       - the line y = -D + d0 + m x (d0 = 1 mm, m = 0.2) lies inside the
+         rectangle all across it: the ground holds a trapezoid of heights d0
+         and d0 + m w, area w (2 d0 + m w) / 2, and the water the rest of
+         w D;
+       - the line y = -D - 1 mm + m x (m = 0.4) enters it at x* = 2.5 mm: the
+         ground holds a triangle (w - x*) (m w - 1 mm) / 2;
+       - a bottom under the whole rectangle cuts nothing (w D). */
+    const double w = 0.007, D = 0.006, H = 0.01;
+    double p[4][2], cx, cy;
+    rect_pts(w, D, H, p);
+    amph_hydro_bottom b = {2, {{-0.01, -D + 0.001 - 0.2 * 0.01}, {0.02, -D + 0.001 + 0.2 * 0.02}}};
+    double A = amph_hydro_cut((const double(*)[2])p, 4, 0.0, &b, &cx, &cy);
+    const double trap = w * (2.0 * 0.001 + 0.2 * w) / 2.0;
+    ENSURE_NEAR(A, w * D - trap, 1e-15);
+    /* the centroid: the whole's moments less the trapezoid's (two
+       triangles and a rectangle, by hand) */
+    const double y_lo = -D, h0 = 0.001, h1 = 0.001 + 0.2 * w;
+    const double rx = w / 2.0 * w * h0, ry = (y_lo + h0 / 2.0) * w * h0; /* the rectangle under h0 */
+    const double tA = w * (h1 - h0) / 2.0, tx = 2.0 * w / 3.0 * tA, ty = (y_lo + h0 + (h1 - h0) / 3.0) * tA;
+    ENSURE_NEAR(cx, (w / 2.0 * w * D - rx - tx) / A, 1e-12);
+    ENSURE_NEAR(cy, (-D / 2.0 * w * D - ry - ty) / A, 1e-12);
+    amph_hydro_bottom b2 = {2, {{0.0, -D - 0.001}, {0.01, -D - 0.001 + 0.4 * 0.01}}};
+    A = amph_hydro_cut((const double(*)[2])p, 4, 0.0, &b2, &cx, &cy);
+    ENSURE_NEAR(A, w * D - (w - 0.0025) * (0.4 * w - 0.001) / 2.0, 1e-15);
+    amph_hydro_bottom deep = {2, {{-1.0, -0.1}, {1.0, -0.1}}};
+    ENSURE_NEAR(amph_hydro_cut((const double(*)[2])p, 4, 0.0, &deep, &cx, &cy), w * D, 1e-15);
+    /* a kinked bottom (a shore meeting a level bank at the waterline, as
+       the pool's far end): 2 mm deep at x = 0, up at m = 0.5 to the
+       waterline at x = 4 mm, level beyond: water over the first 4 mm only,
+       a triangle 4 mm x 2 mm (the rectangle's bottom lies under the ground
+       there from x = 0: D = 6 mm > 2 mm) */
+    amph_hydro_bottom k = {3, {{-0.001, -0.0025}, {0.004, 0.0}, {0.012, 0.0}}};
+    ENSURE_NEAR(amph_hydro_cut((const double(*)[2])p, 4, 0.0, &k, &cx, &cy), 0.004 * 0.002 / 2.0, 1e-15);
+    ENSURE_NEAR(cx, 0.004 / 3.0, 1e-12);
+    ENSURE_NEAR(cy, -0.002 / 3.0, 1e-12);
+}
+
+/* The part of a polygon under y = 0 and above a bottom, by counting the
+   points of an N x N grid over its box (independent of the clipping). */
+static double grid_cut(const double (*w)[2], int n, const amph_hydro_bottom *b, int N) {
+    double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+    for (int k = 0; k < n; k++)
+        x0 = fmin(x0, w[k][0]), x1 = fmax(x1, w[k][0]), y0 = fmin(y0, w[k][1]), y1 = fmax(y1, w[k][1]);
+    const double hx = (x1 - x0) / N, hy = (y1 - y0) / N;
+    long in = 0;
+    for (int i = 0; i < N; i++) {
+        const double x = x0 + (i + 0.5) * hx;
+        /* the ground's height at x: its segment's line */
+        double g = -INFINITY;
+        for (int s = 0; s + 1 < b->n; s++)
+            if ((x >= b->p[s][0] || s == 0) && (x <= b->p[s + 1][0] || s + 2 == b->n) && b->p[s + 1][0] > b->p[s][0])
+                g = b->p[s][1] + (x - b->p[s][0]) * (b->p[s + 1][1] - b->p[s][1]) / (b->p[s + 1][0] - b->p[s][0]);
+        for (int j = 0; j < N; j++) {
+            const double y = y0 + (j + 0.5) * hy;
+            if (!(y < 0.0) || !(y > g)) continue;
+            int c = 0; /* crossings of a ray to +x */
+            for (int k = 0; k < n; k++) {
+                const double *p = w[k], *q = w[(k + 1) % n];
+                if ((p[1] > y) != (q[1] > y) && x < p[0] + (y - p[1]) / (q[1] - p[1]) * (q[0] - p[0])) c ^= 1;
+            }
+            in += c;
+        }
+    }
+    return (double)in * hx * hy;
+}
+
+AMPH_TEST(hydro, the_shallows_cut_a_tilted_d_as_a_grid_counts_it) {
+    /* The D tilted 12 degrees nose down, 6 mm deep at its lowest point, on
+       a shore rising at 8 degrees whose line crosses it, with the bank's
+       kink over it: the clipped area against a 1500 x 1500 grid's count,
+       to 0.2 % (the grid's error at the outline: 0.13 % of the whole part
+       under water, which falls to 0.04 % at 4500). */
+    double pts[AMPH_OUTLINE_MAX][2], w[AMPH_OUTLINE_MAX][2];
+    const int n = outline_pts(AMPH_SHAPE_D, pts);
+    const double phi = -12.0 * M_PI / 180.0, c = cos(phi), s = sin(phi);
+    double low = INFINITY;
+    for (int k = 0; k < n; k++) {
+        w[k][0] = c * pts[k][0] - s * pts[k][1];
+        w[k][1] = s * pts[k][0] + c * pts[k][1];
+        low = fmin(low, w[k][1]);
+    }
+    for (int k = 0; k < n; k++) w[k][1] += -0.006 - low;
+    const double m = tan(8.0 * M_PI / 180.0);
+    amph_hydro_bottom b = {3, {{-0.02, -0.0045 - m * 0.02}, {0.005, -0.0045 + m * 0.005}, {0.03, -0.0045 + m * 0.005}}};
+    double cx, cy;
+    const double A = amph_hydro_cut((const double(*)[2])w, n, 0.0, &b, &cx, &cy);
+    const double G = grid_cut((const double(*)[2])w, n, &b, 1500);
+    const amph_hydro_bottom none = {0, {{0.0}}};
+    const double whole = grid_cut((const double(*)[2])w, n, &none, 1500);
+    double ex, ey;
+    const double A0 = amph_hydro_cut((const double(*)[2])w, n, 0.0, NULL, &ex, &ey);
+    ENSURE(A > 0.2 * whole && A < 0.9 * whole);
+    ENSURE_NEAR(A, G, 0.002 * G);
+    /* the part the bottom takes away, which the grid's first-order error at
+       the outline (0.13 % of the whole here, a third of it at 4500) leaves
+       out: to 0.05 % */
+    ENSURE_NEAR(A0 - A, whole - G, 0.0005 * (whole - G));
+}
+
+AMPH_TEST(hydro, the_near_bottom_law_at_its_limits) {
+    /* factor = 1 + s^2, s = (w / 2)(1/g - 1/w): exactly 1 from g = w on (and
+       for any g without a width), 1.25 at g = w / 2 (s = 1/2), 3.25 at w / 4
+       (s = 3/2) and held there nearer (on the bottom, in it); it joins 1 at
+       g = w with no step and no kink (s ~ (w - g) / 2w there). */
+    const double w = 0.007;
+    ENSURE(amph_hydro_bottom_factor(w, w) == 1.0);
+    ENSURE(amph_hydro_bottom_factor(0.1, w) == 1.0);
+    ENSURE(amph_hydro_bottom_factor(INFINITY, w) == 1.0);
+    ENSURE(amph_hydro_bottom_factor(0.001, 0.0) == 1.0);
+    ENSURE_NEAR(amph_hydro_bottom_factor(w / 2.0, w), 1.25, 1e-12);
+    ENSURE_NEAR(amph_hydro_bottom_factor(w / 4.0, w), 3.25, 1e-12);
+    ENSURE_NEAR(amph_hydro_bottom_factor(0.0, w), 3.25, 1e-12);
+    ENSURE_NEAR(amph_hydro_bottom_factor(-0.001, w), 3.25, 1e-12);
+    const double e = 1e-4;
+    ENSURE_NEAR(amph_hydro_bottom_factor(w * (1.0 - e), w), 1.0 + 0.25 * e * e / ((1 - e) * (1 - e)), 1e-15);
+    /* it grows as the gap closes */
+    double prev = 1.0;
+    for (int k = 1; k <= 20; k++) {
+        const double f = amph_hydro_bottom_factor(w * (1.0 - 0.0375 * k), w);
+        ENSURE(f > prev);
+        prev = f;
+    }
+}
+
+AMPH_TEST(hydro, the_geometric_model_over_a_bottom) {
+    /* Over a bottom that cuts nothing the geometric model is what it is in
+       deep water, to the bit; over one that cuts the D its buoyancy is
+       rho g L_p times the cut (amph_hydro_cut), and the edges' pressure
+       acts on their parts above the bottom only: sinking onto a bottom
+       that hides the D's lower half, its vertical drag is less. */
+    amph_hydro_coef c = coef();
+    double pts[AMPH_OUTLINE_MAX][2];
+    const int n = outline_pts(AMPH_SHAPE_D, pts);
+    const double y0 = 0.01 - 0.008; /* the lowest point 8 mm deep */
+    amph_hydro_body body = {0.0, y0, 1.0, 0.0, 0.003, y0, 0.01, -0.05, 0.0};
+    amph_hydro_out deep, over, cutb;
+    amph_hydro_geometric(&c, (const double(*)[2])pts, n, &body, 0.0, &deep);
+    amph_hydro_bottom far = {2, {{-0.02, -0.0081}, {0.02, -0.0081}}};
+    amph_hydro_geometric_over(&c, (const double(*)[2])pts, n, &body, 0.0, &far, &over);
+    ENSURE(memcmp(&deep.fy_drag, &over.fy_drag, sizeof deep.fy_drag) == 0);
+    ENSURE(memcmp(&deep.fx_drag, &over.fx_drag, sizeof deep.fx_drag) == 0);
+    ENSURE_NEAR(over.fy_buoy, deep.fy_buoy, 1e-15);
+    amph_hydro_bottom half = {2, {{-0.02, -0.004}, {0.02, -0.004}}};
+    amph_hydro_geometric_over(&c, (const double(*)[2])pts, n, &body, 0.0, &half, &cutb);
+    double w[AMPH_OUTLINE_MAX][2], cx, cy;
+    for (int k = 0; k < n; k++) w[k][0] = pts[k][0], w[k][1] = pts[k][1] + y0;
+    const double A = amph_hydro_cut((const double(*)[2])w, n, 0.0, &half, &cx, &cy);
+    ENSURE_NEAR(cutb.fy_buoy, c.rho * c.g * c.length * A, 1e-12);
+    ENSURE_NEAR(cutb.area, A, 1e-15);
+    ENSURE(A > 0.5 * deep.area && A < 0.75 * deep.area);
+    ENSURE(cutb.fy_drag > 0.0 && cutb.fy_drag < deep.fy_drag);
 }

@@ -434,12 +434,12 @@ int amphpy_sweep(const amphpy_sim *base, int naxes, const char **names, const in
         return fail(err, "sweep: more points than room for them");
     }
     size_t width = (size_t)naxes;
-    for (size_t k = 0; k < amph_metric_count(); k++) width += amph_metric_at(k)->in_csv ? 1 : 0;
+    for (size_t k = 0; k < amph_metric_count(); k++) width += amph_metric_at(k)->in_csv == 1 ? 1 : 0;
     for (size_t i = 0; i < r.n; i++) {
         double *o = out + i * width;
         for (int a = 0; a < naxes; a++) *o++ = r.x[i * (size_t)naxes + (size_t)a];
         for (size_t k = 0; k < amph_metric_count(); k++)
-            if (amph_metric_at(k)->in_csv) *o++ = amph_metric_value(&r.m[i], amph_metric_at(k));
+            if (amph_metric_at(k)->in_csv == 1) *o++ = amph_metric_value(&r.m[i], amph_metric_at(k));
         status[i] = r.status[i];
     }
     *n = r.n;

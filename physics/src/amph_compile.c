@@ -3,6 +3,7 @@
 // model that building and stepping use (amph_model.h).
 #include "amph_model.h"
 
+#include <math.h>
 #include <string.h>
 
 /* A copy with the parts that the modes in force leave unused cleared. */
@@ -19,7 +20,7 @@ static void effective(const amph_model *in, amph_model *out) {
     if (out->frame.rigid) out->frame.k_theta = out->frame.c_theta = 0.0;
     if (!out->water.added_mass) out->water.m_add[0] = out->water.m_add[1] = 0.0;
     if (out->water.model == AMPH_WATER_NONE) memset(&out->water.foot, 0, sizeof out->water.foot);
-    if (out->water.model != AMPH_WATER_PAPER) out->water.force_point = 0;
+    if (out->water.model != AMPH_WATER_PAPER) out->water.force_point = out->water.buoyancy = 0;
     if (out->water.model == AMPH_WATER_GEOMETRIC)
         for (int i = 0; i < 2; i++) {
             /* the paper's coefficients do not act */
@@ -70,6 +71,17 @@ int amph_compile(const amph_spec *m, amph_model *c, amph_err *err) {
     c->water.model = m->water_model;
     c->water.force_point = m->force_point;
     c->water.added_mass = m->added_mass;
+    c->water.buoyancy = m->buoyancy;
+    for (int i = 0; i < 2; i++) {
+        const amph_foot_geom *fg = &c->geom.foot[i];
+        double r2 = 0.0;
+        for (int j = 0; j < fg->n_outline; j++) {
+            const double ex = fg->outline[j][0], ey = fg->outline[j][1] - fg->bottom_y;
+            if (ex * ex + ey * ey > r2) r2 = ex * ex + ey * ey;
+        }
+        c->water.reach[i] = sqrt(r2);
+        c->water.width[i] = fg->xmax - fg->xmin;
+    }
     for (int i = 0; i < 2; i++) {
         amph_hydro_coef_of_foot(m, i, &c->geom.foot[i], &c->water.foot[i]);
         c->water.m_add[i] = amph_hydro_added_mass(&c->water.foot[i], m->water_cv);

@@ -24,6 +24,10 @@ static const amph_metric_def k_metrics[] = {
         "first-harmonic phase of the front foot's vertical water force minus the hind foot's"),
     {"thrust", "N", "mean pull of the robot on its tether (tether.on): its thrust at zero mean speed",
      offsetof(amph_metrics, thrust), 0, 1},
+    {"cross_t", "s",
+     "first time the hind foot was past the shore line ahead of the start, out of the water (from the water) or "
+     "afloat (from the ground); nan if never",
+     offsetof(amph_metrics, cross_t), 2, 1},
 };
 
 size_t amph_metric_count(void) { return sizeof k_metrics / sizeof k_metrics[0]; }
@@ -58,6 +62,7 @@ struct amph_meter {
     double psum, pmin, pmax, tsum;
     double complex hf, hh;
     double seg_min, seg_max; /* pitch since the newest kept sample */
+    double cross_t;          /* the first measured sample's t that had crossed (NaN: none yet) */
     kept cand;               /* the newest measured sample, ready to be kept */
     int cand_kept;           /* 1 when it was */
     kept *keep;
@@ -90,6 +95,7 @@ void amph_meter_begin(amph_meter *m, double t_begin) {
     m->pmin = m->seg_min = INFINITY;
     m->pmax = m->seg_max = -INFINITY;
     m->cand_kept = 0;
+    m->cross_t = NAN;
 }
 
 size_t amph_meter_count(const amph_meter *m) { return m->count; }
@@ -180,6 +186,7 @@ int amph_meter_add(amph_meter *m, const amph_sample *s, amph_err *err) {
     m->pmax = fmax(m->pmax, s->pitch);
     m->psum += s->motor_power;
     m->tsum += s->tether_fx;
+    if (s->crossed && isnan(m->cross_t)) m->cross_t = s->t;
     /* first harmonic against the eccentric's own angle, so that it holds in
        torque mode too; the direction is applied when read (conjugate) */
     double complex e = cexp(-I * s->rotor_angle);
@@ -257,6 +264,7 @@ int amph_meter_read(const amph_meter *m, const amph_model *cm, amph_metrics *out
     /* the robot pulls on the tether with minus the tether's pull on it */
     out->thrust = cm->tether.on ? -(m->tsum - tsum0) / (double)n : NAN;
     double weight = cm->geom.m_tot * cm->opt.g;
+    out->cross_t = m->cross_t;
     out->cot = out->speed > 0.0 && weight > 0.0 ? out->power / (weight * out->speed) : NAN;
     if (periods > 0 && cabs(hf) > 0.0 && cabs(hh) > 0.0) { /* no turn, no first harmonic */
         double ph = (carg(hf) - carg(hh)) * 180.0 / M_PI;

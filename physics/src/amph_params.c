@@ -106,6 +106,8 @@ static const amph_param k_params[] = {
          "paper: eqs 38-45 of Section 4; none: no water forces; geometric: the real outline cut at the waterline"),
     ENUM("water.force_point", force_point, AMPH_FORCE_LEG, "leg|centroid", 2, 1,
          "paper model: each foot's forces act on its leg line (Sections 3.2, 4) or at the submerged cuboid's centroid"),
+    ENUM("water.buoyancy", buoyancy, AMPH_BUOYANCY_CUBOID, "cuboid|outline", 2, 1,
+         "paper model: buoyancy of eqs 42-43's equivalent cuboid, or of the outline's own part under water (both cut by the bottom)"),
     BOOL("water.added_mass", added_mass, 0, 0, "1: each foot carries the added mass of eq 22 times L_p (off in Section 4)"),
     REAL("water.cv", "-", water_cv, 1.4, 0.0, 10.0, 0, "added-mass coefficient c_V (eq 22)"),
     BOOL("water.fixed_area", fixed_area, 0, 0,

@@ -441,7 +441,7 @@ void amph_scene_fill(const amph_sim *s, const amph_scene_history *h, const amph_
         if (p) {
             for (int k = 0; k < fg->n_outline; k++) put(s, p, b, lx + fg->outline[k][0], s->foot_dy + fg->outline[k][1]);
             /* a foot out of the water (no buoyancy, as `where` says) but still wet (its friction the wet one) is darker */
-            p->fill = s->foot[i].wet > 0.0 && !(s->foot[i].fy_buoy > 0.0) ? kFootWet : kFoot;
+            p->fill = s->foot[i].wet > 0.0 && !s->foot[i].in_water ? kFootWet : kFoot;
             p->outline = kOutline;
             p->convex = 0; /* a foot's outline may be any simple polygon */
         }

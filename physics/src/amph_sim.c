@@ -242,6 +242,8 @@ static void water_on_foot(const amph_model *cm, int i, double dx, const posed *p
        that a trace and `where` still say where the foot is */
     point_of(p, dx, fg->bottom_y, &f->px, &f->py, &f->vx, &f->vy);
     amph_hydro_out o;
+    f->gap = INFINITY;
+    f->bottom_factor = 1.0;
     if (cm->water.model == AMPH_WATER_NONE) return;
     /* no water where the ground stands at or above the waterline (a bank) */
     if (cm->terrain.nprofile > 0) {
@@ -251,12 +253,39 @@ static void water_on_foot(const amph_model *cm, int i, double dx, const posed *p
                              : amph_terrain_surface_near(&cm->terrain, low_x, nrm, &any);
         if (h >= water_y) return;
     }
+    f->in_water = low < water_y;
+    /* the bottom, where it comes within the foot's width of it: the ground
+       over every x the foot can reach from its leg's end */
+    amph_hydro_bottom bottom = {0, {{0.0}}};
+    const int outline_buoyancy = cm->water.model == AMPH_WATER_PAPER && cm->water.buoyancy == AMPH_BUOYANCY_OUTLINE;
+    double w[AMPH_FOOT_MAX_PTS][2]; /* the outline in the world, when it is needed */
+    int have_w = 0;
+    if (cm->terrain.nprofile > 0) {
+        const double R = cm->water.reach[i];
+        double top;
+        bottom.n = amph_terrain_span(&cm->terrain, f->px - R, f->px + R, bottom.p, AMPH_HYDRO_BOTTOM_MAX, &top);
+        if (!(low - top < cm->water.width[i])) {
+            bottom.n = 0; /* deep water */
+        } else {
+            for (int j = 0; j < fg->n_outline; j++) {
+                const double lx = dx + fg->outline[j][0], ly = fg->outline[j][1];
+                w[j][0] = p->b.x + p->c * lx - p->sn * ly;
+                w[j][1] = p->b.y + p->sn * lx + p->c * ly;
+                const double g = w[j][1] - amph_terrain_height(&cm->terrain, w[j][0]);
+                if (g < f->gap) f->gap = g;
+            }
+            have_w = 1;
+            if (!(f->gap < cm->water.width[i])) f->gap = INFINITY;
+            f->bottom_factor = amph_hydro_bottom_factor(f->gap, cm->water.width[i]);
+            if (!(low < top)) bottom.n = 0; /* the bottom is under every point: it cuts nothing */
+        }
+    }
     if (cm->water.model == AMPH_WATER_GEOMETRIC) {
         amph_hydro_body hb = {p->b.x, p->b.y, p->c, p->sn, p->b.cx, p->b.cy, p->b.vx, p->b.vy, p->b.w};
         /* the outline in the body's frame: its leg at dx */
         double pts[AMPH_FOOT_MAX_PTS][2];
         for (int j = 0; j < fg->n_outline; j++) pts[j][0] = dx + fg->outline[j][0], pts[j][1] = fg->outline[j][1];
-        amph_hydro_geometric(hc, (const double(*)[2])pts, fg->n_outline, &hb, water_y, &o);
+        amph_hydro_geometric_over(hc, (const double(*)[2])pts, fg->n_outline, &hb, water_y, &bottom, &o);
         /* the forces act at the submerged centroid (at the lowest point when
            none is under water) */
         const amph_body_state *b = &p->b;
@@ -281,6 +310,26 @@ static void water_on_foot(const amph_model *cm, int i, double dx, const posed *p
         point_of(p, dx + cub, fg->bottom_y + 0.5 * depth, &f->px, &f->py, &f->vx, &f->vy);
         amph_hydro_paper(hc, f->y_low, f->vx, f->vy, &o);
     }
+    if (cm->water.model == AMPH_WATER_PAPER && o.fy_buoy > 0.0) {
+        if (outline_buoyancy) {
+            /* the outline's own part under the surface and above the bottom */
+            if (!have_w)
+                for (int j = 0; j < fg->n_outline; j++) {
+                    const double lx = dx + fg->outline[j][0], ly = fg->outline[j][1];
+                    w[j][0] = p->b.x + p->c * lx - p->sn * ly;
+                    w[j][1] = p->b.y + p->sn * lx + p->c * ly;
+                }
+            double cx, cy;
+            o.fy_buoy = hc->rho * hc->g * hc->length *
+                        amph_hydro_cut((const double(*)[2])w, fg->n_outline, water_y, &bottom, &cx, &cy);
+        } else if (bottom.n > 0) {
+            /* the cuboid stands on the foot's lowest point: the bottom cuts
+               off what lies under the ground there */
+            const double g = amph_terrain_height(&cm->terrain, low_x);
+            if (g > low) o.fy_buoy *= fmax(0.0, fmin(water_y - g, 2.0 * fg->r1)) / o.depth;
+        }
+    }
+    o.fy_drag *= f->bottom_factor;
     f->fx_drag = o.fx_drag;
     f->fx_lift = o.fx_lift;
     f->fy_buoy = o.fy_buoy;
@@ -453,7 +502,7 @@ static void foot_ground(amph_sim *s, const amph_model *cm, int i) {
             !touching ? AMPH_CONTACT_FLIGHT : fabs(vt) < AMPH_STICK_SPEED ? AMPH_CONTACT_STICK : AMPH_CONTACT_SLIP;
     }
     s->slide[i] = touching ? vt : 0.0;
-    const int in_water = f->fy_buoy > 0.0; /* the water holds it up: it is in it */
+    const int in_water = f->in_water; /* under the waterline, over the bottom or on it */
     /* the dry time is read at every step, so that a change takes effect on
        a foot already out of the water */
     if (in_water) s->in_water_t[i] = s->t;
@@ -476,12 +525,12 @@ static void foot_forces(amph_sim *s, const amph_model *cm, int i, const posed *p
     double torque;
     water_on_foot(cm, i, s->foot_dx[i], p, (const double(*)[2])s->hull[i], s->nhull[i], &s->low_k[i], f, &torque,
                   &s->low_x[i], &s->seg[i]);
-    if (cm->water.added_mass && f->fy_buoy > 0.0) {
+    if (cm->water.added_mass && f->in_water) {
         /* eq 22 times L_p, against the foot's vertical acceleration of the
            last step (explicit: stable while m_add is well below the foot's
            share of the robot's mass). */
         double ay = (f->vy - s->vy_prev[i]) / cm->opt.dt;
-        f->fy_added = -cm->water.m_add[i] * ay;
+        f->fy_added = -cm->water.m_add[i] * f->bottom_factor * ay;
         f->fy += f->fy_added;
     }
     s->vy_prev[i] = f->vy;
@@ -856,6 +905,24 @@ static int build_robot(amph_sim *s, amph_err *err) {
     return 0;
 }
 
+/* The shore line ahead of where the robot starts (its hind foot): the far
+   edge of the water it floats on, or the near edge of the first water ahead
+   of the ground it stands on; NAN where there is none (no water model, or
+   no water ahead). */
+static void shore_ahead(const amph_model *cm, double *x, int *from_water) {
+    const amph_terrain *t = &cm->terrain;
+    const double xh = cm->x0 + cm->geom.foot[AMPH_FOOT_HIND].x;
+    *from_water = cm->start == AMPH_START_WATER;
+    *x = NAN;
+    if (cm->water.model == AMPH_WATER_NONE) return;
+    for (int i = 0; i < t->nwater; i++) {
+        double x0 = INFINITY, x1 = -INFINITY;
+        for (int k = 0; k < t->water[i].n; k++) x0 = fmin(x0, t->water[i].p[k][0]), x1 = fmax(x1, t->water[i].p[k][0]);
+        if (*from_water && xh >= x0 && xh <= x1) *x = x1;
+        if (!*from_water && x0 > xh && !(*x <= x0)) *x = x0;
+    }
+}
+
 amph_sim *amph_sim_create(const amph_model *cm, amph_err *err) {
     amph_sim_global_init();
     amph_sim *s = calloc(1, sizeof *s);
@@ -865,6 +932,7 @@ amph_sim *amph_sim_create(const amph_model *cm, amph_err *err) {
     }
     s->cm = *cm;
     s->rigid = cm->frame.rigid;
+    shore_ahead(cm, &s->shore_x, &s->from_water);
     s->w = amph_bw_create(0.0, -cm->opt.g);
     amph_err why = {{0}};
     if (!s->w || build_terrain(s) < 0 || build_robot(s, &why) < 0) {
@@ -1162,6 +1230,13 @@ void amph_sim_sample(const amph_sim *s, amph_sample *p) {
     p->fx_front = st.front.fx;
     p->fx_hind = st.hind.fx;
     p->tether_fx = st.tether_fx;
+    /* past the shore line ahead: out of the water (from it), or afloat
+       (from the ground) */
+    const amph_foot_forces *h = &st.hind;
+    p->crossed = h->px > s->shore_x &&
+                 (s->from_water ? !h->in_water
+                                : h->in_water && st.front.contact == AMPH_CONTACT_FLIGHT &&
+                                      h->contact == AMPH_CONTACT_FLIGHT);
 }
 
 static void record(const amph_sim *s, amph_trace *tr) { amph_sim_sample(s, &tr->s[tr->n++]); }

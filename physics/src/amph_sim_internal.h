@@ -37,6 +37,8 @@ struct amph_sim {
     double slide[2];       /* m/s, the foot's sliding speed on the ground (0: none; NAN: off the ground) */
     int contact[2];        /* amph_contact_state */
     double world_x0, world_x1; /* m, the ends of the terrain */
+    double shore_x;        /* m, the shore line ahead of the start (NAN: none); amph_sample.crossed */
+    int from_water;        /* 1: the run started afloat */
     /* foam contact: each hull edge's anchor */
     amph_ground_anchor anchor[2][AMPH_FOOT_MAX_PTS];
     int foam_touch[2], foam_slip[2], foam_near[2];

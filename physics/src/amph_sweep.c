@@ -350,6 +350,7 @@ int amph_sweep_run(const amph_spec *base, const amph_sweep_def *def, amph_sweep_
     pthread_mutex_destroy(&pl.lock);
 
     out->threads = started + 1;
+    out->with = def->with;
     out->wall_s = amph_clock_seconds() - t0;
     if (def->cancel && atomic_load(def->cancel) && pl.done < n) {
         amph_errf(err, "interrupted after %zu of %zu points (nothing written)", pl.done, n);

@@ -34,6 +34,7 @@
 #include <string.h>
 
 #include "amph_hydro.h"
+#include "amph_hydro_shallow.h"
 
 /* One submerged edge from a to b (world, m): its pressure force and moment
    about the origin of the sums. */
@@ -70,6 +71,12 @@ static void edge_pressure(const amph_hydro_coef *c, const amph_hydro_body *b, co
 
 void amph_hydro_geometric(const amph_hydro_coef *c, const double (*pts)[2], int n, const amph_hydro_body *b,
                           double water_y, amph_hydro_out *o) {
+    amph_hydro_geometric_over(c, pts, n, b, water_y, NULL, o);
+}
+
+void amph_hydro_geometric_over(const amph_hydro_coef *c, const double (*pts)[2], int n, const amph_hydro_body *b,
+                               double water_y, const amph_hydro_bottom *bottom, amph_hydro_out *o) {
+    if (bottom && bottom->n < 2) bottom = NULL;
     memset(o, 0, sizeof *o);
     /* the outline in the world, relative to the waterline, and its lowest point */
     double w[AMPH_OUTLINE_MAX][2];
@@ -105,12 +112,31 @@ void amph_hydro_geometric(const amph_hydro_coef *c, const double (*pts)[2], int 
         Sx += (a[0] + e[0]) * cr;
         Sy += (a[1] + e[1]) * cr;
         double aw[2] = {a[0], a[1] + water_y}, ew[2] = {e[0], e[1] + water_y};
-        edge_pressure(c, b, aw, ew, &s);
+        if (!bottom) {
+            edge_pressure(c, b, aw, ew, &s);
+            continue;
+        }
+        /* over a bottom, only the edge's parts above it meet the water */
+        double from[AMPH_HYDRO_PIECES][2], to[AMPH_HYDRO_PIECES][2];
+        const int np = amph_hydro_above_bottom(aw, ew, bottom, from, to);
+        for (int j = 0; j < np; j++) edge_pressure(c, b, from[j], to[j], &s);
     }
-    if (!(A2 > 0.0)) return;
-    o->area = 0.5 * A2;
-    o->px = Sx / (3.0 * A2);
-    o->py = Sy / (3.0 * A2) + water_y;
+    if (bottom) {
+        /* the part above the bottom too (the sums above hold the part under
+           the surface only) */
+        for (int k = 0; k < n; k++) w[k][1] += water_y;
+        double cx, cy;
+        const double area = amph_hydro_cut((const double(*)[2])w, n, water_y, bottom, &cx, &cy);
+        if (!(area > 0.0)) return;
+        o->area = area;
+        o->px = cx;
+        o->py = cy;
+    } else {
+        if (!(A2 > 0.0)) return;
+        o->area = 0.5 * A2;
+        o->px = Sx / (3.0 * A2);
+        o->py = Sy / (3.0 * A2) + water_y;
+    }
     o->fy_buoy = c->rho * c->g * c->length * o->area;
     o->fx_drag = s.fx;
     o->fy_drag = s.fy;

@@ -19,6 +19,17 @@ double amph_terrain_height(const amph_terrain *t, double x) {
     return t->profile[t->nprofile - 1][1];
 }
 
+int amph_terrain_span(const amph_terrain *t, double x0, double x1, double (*p)[2], int max, double *top) {
+    int n = 0;
+    p[n][0] = x0, p[n][1] = amph_terrain_height(t, x0), n++;
+    for (int i = 0; i < t->nprofile && n < max - 1; i++)
+        if (t->profile[i][0] > x0 && t->profile[i][0] < x1) p[n][0] = t->profile[i][0], p[n][1] = t->profile[i][1], n++;
+    p[n][0] = x1, p[n][1] = amph_terrain_height(t, x1), n++;
+    *top = -INFINITY;
+    for (int k = 0; k < n; k++) *top = fmax(*top, p[k][1]);
+    return n;
+}
+
 int amph_terrain_line(const amph_terrain *t, int seg, amph_surface_line *l) {
     if (seg < 1 || seg >= t->nprofile) return 0;
     const double *a = t->profile[seg - 1], *b = t->profile[seg];

@@ -165,7 +165,7 @@ static void where_foot(FILE *out, const char *name, const amph_foot_forces *f) {
     static const char *contact[3] = {"in flight", "on the ground (sticking)", "on the ground (slipping)"};
     const int k = f->contact >= 0.0 && f->contact <= 2.0 ? (int)f->contact : 0;
     fprintf(out, "%s foot: x %.4f m, %s, %s, %s\n", name, f->px, contact[k],
-            f->fy_buoy > 0.0 ? "in the water" : "out of the water", f->wet > 0.0 ? "wet" : "dry");
+            f->in_water ? "in the water" : "out of the water", f->wet > 0.0 ? "wet" : "dry");
 }
 
 static int cmd_where(amph_console *c, int argc, char **argv, amph_err *err) {

@@ -18,7 +18,7 @@
 
 /* The words that end a sweep's axes: its options. */
 static int is_option(const char *w) {
-    static const char *const k_options[] = {"settle", "measure", "out", "threads", "shard"};
+    static const char *const k_options[] = {"settle", "measure", "out", "threads", "shard", "with"};
     for (size_t i = 0; i < sizeof k_options / sizeof k_options[0]; i++)
         if (!strcmp(w, k_options[i])) return 1;
     return 0;
@@ -188,19 +188,43 @@ static int put_key(char *buf, size_t cap, size_t *len, const amph_param *p, doub
     return 0;
 }
 
-/// The metric table's rows that are CSV columns, in order; returns the count.
-static size_t csv_columns(const amph_metric_def **cols, size_t cap) {
+/// The metric table's rows that are CSV columns, in order: every one with
+/// in_csv 1, and those with 2 that `with` names (bit i: row i); the count.
+static size_t csv_columns(const amph_metric_def **cols, size_t cap, unsigned long long with) {
     size_t n = 0;
-    for (size_t i = 0; i < amph_metric_count() && n < cap; i++)
-        if (amph_metric_at(i)->in_csv) cols[n++] = amph_metric_at(i);
+    for (size_t i = 0; i < amph_metric_count() && n < cap; i++) {
+        const int c = amph_metric_at(i)->in_csv;
+        if (c == 1 || (c == 2 && i < 64 && (with >> i & 1u))) cols[n++] = amph_metric_at(i);
+    }
     return n;
+}
+
+int amph_sweep_parse_with(const char *list, unsigned long long *with, amph_err *err) {
+    char buf[256];
+    snprintf(buf, sizeof buf, "%s", list);
+    for (char *save = NULL, *w = strtok_r(buf, ",", &save); w; w = strtok_r(NULL, ",", &save)) {
+        size_t i = 0;
+        while (i < amph_metric_count() && (amph_metric_at(i)->in_csv != 2 || strcmp(amph_metric_at(i)->name, w)))
+            i++;
+        if (i == amph_metric_count() || i >= 64) {
+            char names[256] = "";
+            for (size_t k = 0; k < amph_metric_count(); k++)
+                if (amph_metric_at(k)->in_csv == 2)
+                    snprintf(names + strlen(names), sizeof names - strlen(names), "%s%s", names[0] ? ", " : "",
+                             amph_metric_at(k)->name);
+            return amph_errf(err, "with: '%s' is not a metric a sweep adds on request (%s)", w, names);
+        }
+        *with |= 1ull << i;
+    }
+    return 0;
 }
 
 /* The header line (no line break): each swept row's name[unit], each
    metric column's, then status. */
-static int put_header(char *line, size_t cap, size_t *len, const amph_param *const *param, int naxes) {
+static int put_header(char *line, size_t cap, size_t *len, const amph_param *const *param, int naxes,
+                      unsigned long long with) {
     const amph_metric_def *cols[64];
-    const size_t nc = csv_columns(cols, 64);
+    const size_t nc = csv_columns(cols, 64, with);
     int w;
     char label[160];
     for (int a = 0; a < naxes; a++) {
@@ -229,7 +253,7 @@ int amph_sweep_csv_header(const amph_sweep_def *def, char *buf, size_t cap) {
     for (int a = 0; a < na; a++) param[a] = axes[a].param;
     size_t len = 0;
     buf[0] = '\0';
-    return put_header(buf, cap, &len, param, na);
+    return put_header(buf, cap, &len, param, na, def->with);
 }
 
 int amph_sweep_csv_keys(const amph_sweep_def *def, size_t g, char *buf, size_t cap) {
@@ -251,7 +275,7 @@ int amph_sweep_write_csv(const amph_sweep_result *r, const char *comment, const 
     char line[2048 + AMPH_SWEEP_MAX_AXES * (2 * AMPH_FOOT_FILE_MAX + 3)];
     const amph_metric_def *cols[64];
     if (amph_metric_count() > 64) return -1; /* more metrics than this writer was made for */
-    const size_t nc = csv_columns(cols, 64);
+    const size_t nc = csv_columns(cols, 64, r->with);
     if (comment) {
         if (out->write(out->ctx, "# ", 2) != 0 || out->write(out->ctx, comment, strlen(comment)) != 0 ||
             out->write(out->ctx, "\n", 1) != 0)
@@ -259,7 +283,7 @@ int amph_sweep_write_csv(const amph_sweep_result *r, const char *comment, const 
     }
     size_t len = 0;
     int w;
-    if (put_header(line, sizeof line, &len, r->param, r->naxes) != 0 || out->write(out->ctx, line, len) != 0 ||
+    if (put_header(line, sizeof line, &len, r->param, r->naxes, r->with) != 0 || out->write(out->ctx, line, len) != 0 ||
         out->write(out->ctx, "\n", 1) != 0)
         return -1;
     for (size_t i = 0; i < r->n; i++) {
@@ -354,7 +378,13 @@ static int sweep_commands(const amph_spec *base, const amph_sweep_def *def, char
     exact_value(&(amph_param){.kind = AMPH_REAL}, def->settle, v, sizeof v);
     if (append(cmd, cap, len, " settle %s", v) != 0) return -1;
     exact_value(&(amph_param){.kind = AMPH_REAL}, def->measure, v, sizeof v);
-    return append(cmd, cap, len, " measure %s", v);
+    if (append(cmd, cap, len, " measure %s", v) != 0) return -1;
+    for (size_t i = 0, first = 1; i < amph_metric_count() && i < 64; i++)
+        if (def->with >> i & 1u) {
+            if (append(cmd, cap, len, "%s%s", first ? " with " : ",", amph_metric_at(i)->name) != 0) return -1;
+            first = 0;
+        }
+    return 0;
 }
 
 int amph_sweep_provenance(const amph_spec *base, const amph_sweep_def *def, char *buf, size_t cap) {

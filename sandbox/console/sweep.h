@@ -46,6 +46,10 @@ int amph_sweep_names_files(struct amph_console *c, int argc, char **argv);
 
 /// The header line amph_sweep_write_csv writes for def's sweep, without its
 /// line break, into buf. 0, or negative when it does not fit.
+/// `with`'s value, "NAME[,NAME...]" (metric rows with in_csv 2), into the
+/// bits of *with (row i: bit i). 0, or negative naming the word at fault.
+int amph_sweep_parse_with(const char *list, unsigned long long *with, amph_err *err);
+
 int amph_sweep_csv_header(const amph_sweep_def *def, char *buf, size_t cap);
 /// The key cells of point g (0 <= g < the sweep's total) as
 /// amph_sweep_write_csv writes them, each with its comma after it ("20,1.65,"),

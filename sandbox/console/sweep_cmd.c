@@ -63,7 +63,7 @@ static int show_estimate(void *ctx, double first_s, size_t n, int threads) {
 
 static int is_option(const char *w) {
     return !strcmp(w, "settle") || !strcmp(w, "measure") || !strcmp(w, "out") || !strcmp(w, "threads") ||
-           !strcmp(w, "shard");
+           !strcmp(w, "shard") || !strcmp(w, "with");
 }
 
 /* The parameter a sweep names, or an error that says what it is instead. */
@@ -123,7 +123,8 @@ static int parse_sweep(amph_console *c, int argc, char **argv, amph_sweep_def *d
     for (; i < argc; i += 2) {
         const char *opt = argv[i];
         if (!is_option(opt))
-            return amph_errf(err, "unknown option '%s' (settle S, measure S, out FILE.csv, threads N, shard K/N)", opt);
+            return amph_errf(err, "unknown option '%s' (settle S, measure S, out FILE.csv, threads N, shard K/N, "
+                                  "with METRIC)", opt);
         if (i + 1 >= argc) return amph_errf(err, "option '%s' needs a value", opt);
         const char *val = argv[i + 1];
         if (!strcmp(opt, "settle")) {
@@ -132,6 +133,8 @@ static int parse_sweep(amph_console *c, int argc, char **argv, amph_sweep_def *d
             if (parse_time(opt, val, &def->measure, err)) return -1;
         } else if (!strcmp(opt, "out")) {
             *out_path = val;
+        } else if (!strcmp(opt, "with")) {
+            if (amph_sweep_parse_with(val, &def->with, err) != 0) return -1;
         } else if (!strcmp(opt, "shard")) {
             char tail;
             if (sscanf(val, "%d/%d%c", &def->shard_k, &def->shard_n, &tail) != 2 || def->shard_n < 1 ||

@@ -68,10 +68,59 @@ typedef struct amph_hydro_body {
     double vx, vy, w;   ///< m/s at the centre of mass, rad/s
 } amph_hydro_body;
 
+/* ---------------------------------------------------------------- shallows */
+
+/// Most points of the bottom under one foot.
+#define AMPH_HYDRO_BOTTOM_MAX 16
+
+/// The bottom under a foot: the ground's profile over the foot's extent, a
+/// polyline in world axes (m, x not decreasing), as the terrain gives it.
+/// n = 0: no bottom within reach (deep water). The ground lies below the
+/// polyline; before its first point and past its last, the end segments go on.
+typedef struct amph_hydro_bottom {
+    int n;
+    double p[AMPH_HYDRO_BOTTOM_MAX][2];
+} amph_hydro_bottom;
+
+/// The part of a polygon (n points, world, m, counterclockwise) that lies
+/// under the water surface y = water_y and above the bottom (NULL or n = 0:
+/// no bottom): its area (m^2, returned) and centroid (*cx, *cy; the
+/// polygon's lowest point where the area is 0). Exact for any polygon and
+/// any bottom polyline: the part under the surface, less, on each bottom
+/// segment's span of x, its part under that segment's line.
+AMPH_API double amph_hydro_cut(const double (*w)[2], int n, double water_y, const amph_hydro_bottom *bottom,
+                               double *cx, double *cy);
+
+/// The near-bottom law: the factor on a foot's vertical drag and on its
+/// heave added mass when its lowest point is `gap` (m) above the bottom,
+/// for a foot `width` (m) wide. Water pushed out from under a foot sinking
+/// at v through a gap g leaves at about v width / (2 g) (continuity), so
+/// its dynamic pressure grows as (width / 2g)^2 over the deep-water
+/// drag's; the law counts only what exceeds its value at gap = width, where
+/// it is off (exactly 1 from there down to deep water):
+///     s = (width / 2) (1 / g - 1 / width),   factor = 1 + s^2   (g < width),
+/// with g held at width / 4 or more (a foot that close, on the bottom or in
+/// it: 3.25). The hold keeps the explicit drag stable on the lightest body
+/// it acts on (a leg and its foot, 1.4 g, at sim.dt 1 ms): at width / 20 a
+/// foot walking in a millimetre of water blew up. It is 1 for a width that
+/// is not positive.
+AMPH_API double amph_hydro_bottom_factor(double gap, double width);
+
+/// Smallest gap the near-bottom law takes, as a fraction of the foot's width.
+#define AMPH_HYDRO_BOTTOM_GAP_MIN 0.25
+
 /// The geometric model on an outline of n points (counterclockwise, body
 /// frame, m) carried by body b, in still water whose surface is at water_y.
 AMPH_API void amph_hydro_geometric(const amph_hydro_coef *c, const double (*pts)[2], int n, const amph_hydro_body *b,
                                    double water_y, amph_hydro_out *out);
+
+/// The same over a bottom (NULL or n = 0: deep water, exactly as
+/// amph_hydro_geometric): buoyancy from the outline's part under the surface
+/// and above the bottom (amph_hydro_cut), and the edges' pressure on their
+/// parts above it only (the ground bears the rest).
+AMPH_API void amph_hydro_geometric_over(const amph_hydro_coef *c, const double (*pts)[2], int n,
+                                        const amph_hydro_body *b, double water_y, const amph_hydro_bottom *bottom,
+                                        amph_hydro_out *out);
 
 /// Coefficients the geometric model gives an outline held level at a draft,
 /// in steady motion, against the paper's reference areas: L_p x draft for

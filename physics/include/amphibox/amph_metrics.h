@@ -31,6 +31,9 @@ typedef struct amph_metrics {
     double phase_fy;      ///< deg, (-180, 180]: first-harmonic phase of the front
                           ///< foot's vertical force minus the hind foot's
     double thrust;        ///< N, the mean pull the robot puts on its tether; NaN without one
+    /// s, the first time in the window the robot had crossed the shore line
+    /// ahead of where it started (amph_sample.crossed); NaN when it did not
+    double cross_t;
 } amph_metrics;
 
 /// One row of the metric table: a double field of amph_metrics.
@@ -39,7 +42,7 @@ typedef struct amph_metric_def {
     const char *unit;   ///< e.g. "m/s", "BL/s", "-"
     const char *doc;    ///< one line: what it is and how it is computed
     size_t offset;      ///< offsetof(amph_metrics, field)
-    int in_csv;         ///< 1: a column of sweep CSVs (0: derived from other columns)
+    int in_csv;         ///< 1: a column of every sweep CSV; 2: of a sweep that asks for it (`with NAME`); 0: none
     int optional;       ///< 1: shown by `metrics` only where defined (NaN: left out)
 } amph_metric_def;
 
@@ -60,6 +63,11 @@ typedef struct amph_sample {
     double motor_power;  ///< W
     double fy_front, fy_hind, fx_front, fx_hind; ///< N, water force on each foot
     double tether_fx;    ///< N, the tether's pull (0 without one)
+    /// 1 once the hind foot is past the shore line ahead of where the run
+    /// started: out of the water beyond it (a run that started afloat), or
+    /// beyond it in the water with both feet off the ground (one that
+    /// started on the ground); 0 before, and where there is no such line
+    double crossed;
 } amph_sample;
 
 /* ---------------------------------------------------------------- meter */

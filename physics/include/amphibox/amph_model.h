@@ -56,6 +56,9 @@ typedef struct amph_motor {
 typedef struct amph_water {
     int model;                 ///< amph_water_model
     int force_point;           ///< amph_force_point (paper model)
+    int buoyancy;              ///< amph_buoyancy (paper model)
+    double reach[2];           ///< m, farthest point of each foot's outline from its leg's end (bottom_y on the leg line)
+    double width[2];           ///< m, each foot's extent along x: the near-bottom law's width
     int added_mass;            ///< 1: apply m_add[i] against each foot's vertical acceleration
     amph_hydro_coef foot[2];   ///< front [0] and hind [1]
     double m_add[2];           ///< kg, eq 22 times L_p, per foot

@@ -44,6 +44,10 @@ typedef struct amph_foot_forces {
     double wet;      ///< 1 while the foot is wet (in the water, or less than its dry time out of it)
     double ground_n; ///< N, the ground's push on the foot normal to it (foam contact; 0 off the ground)
     double ground_t; ///< N, its push along the ground, forward positive: the friction (foam contact)
+    /* in the shallows */
+    double in_water; ///< 1 while its lowest point is under the waterline where the ground is below it
+    double gap;      ///< m, its least height over the bottom where that is under its width (else +inf)
+    double bottom_factor; ///< the near-bottom law's factor on its vertical drag and added mass (1: deep water)
 } amph_foot_forces;
 
 /// A foot's contact with the ground.

@@ -43,6 +43,12 @@ typedef enum amph_force_point {
     AMPH_FORCE_CENTROID = 1, ///< the submerged equivalent cuboid's centroid, depth from the lowest point
 } amph_force_point;
 
+/// Where the paper model's buoyancy comes from.
+typedef enum amph_buoyancy {
+    AMPH_BUOYANCY_CUBOID = 0,  ///< eqs 42-43: the equivalent cuboid, linear in the depth (cut by the bottom)
+    AMPH_BUOYANCY_OUTLINE = 1, ///< the outline's own part under the surface and above the bottom
+} amph_buoyancy;
+
 /// Front and hind foot.
 enum { AMPH_FOOT_FRONT = 0, AMPH_FOOT_HIND = 1 };
 
@@ -118,6 +124,7 @@ typedef struct amph_spec {
     double water_rho;  ///< kg/m^3
     int water_model;   ///< amph_water_model
     int force_point;   ///< amph_force_point (water.model paper)
+    int buoyancy;      ///< amph_buoyancy (water.model paper)
     int added_mass;    ///< 1: apply eq 22 added mass (times L_p) to each foot
     double water_cv;   ///< -, added-mass coefficient c_V
     int fixed_area;    ///< 1: horizontal drag and lift on the static draft, not the depth of the moment

@@ -81,6 +81,9 @@ typedef struct amph_sweep_def {
     double settle;           ///< s, simulated before measuring (default 15)
     double measure;          ///< s, measured (default 15)
     int threads;             ///< worker threads; 0: one per online core (default)
+    /// Metric rows with in_csv 2 made columns too (`with NAME`): bit i for
+    /// row i of the metric table.
+    unsigned long long with;
     amph_sweep_progress_fn progress; ///< may be NULL
     void *progress_ctx;
     /// When non-NULL and set (a stop asked from any thread), no more points start and
@@ -152,6 +155,7 @@ typedef struct amph_sweep_result {
     int threads;       ///< threads used
     double wall_s;     ///< s, wall-clock time of the whole sweep
     double first_s;    ///< s, wall time of the first point (run alone, for the estimate)
+    unsigned long long with; ///< the def's `with`: its metric columns on request
 } amph_sweep_result;
 
 /// Checks every point (range, amph_spec_check: a bad one refuses the whole

@@ -85,6 +85,13 @@ typedef struct amph_surface_line {
     double x0, x1, ax, ay, slope, n[2];
 } amph_surface_line;
 
+/// The ground's profile over x0..x1 (x0 <= x1, m) into p[0..max): its
+/// heights at x0 and x1 and every profile point between (a vertical step
+/// gives two points at one x). Returns how many points (2 to max; the ones
+/// past max - 1 are left out, the last is always x1's); *top gets the
+/// highest of them, the ground's highest over the span.
+AMPH_API int amph_terrain_span(const amph_terrain *t, double x0, double x1, double (*p)[2], int max, double *top);
+
 /// The profile segment seg (index of its second point, as
 /// amph_terrain_surface_near keeps it) as a line, computed as
 /// amph_terrain_surface_near computes it. Returns 1, or 0 when seg is no

@@ -77,7 +77,7 @@ def _metric_rows():
     for i in range(_lib.amphpy_metric_count()):
         in_csv, opt, doc = _ffi.new("int *"), _ffi.new("int *"), _ffi.new("const char **")
         lab = _label(lambda b, n, i=i: _lib.amphpy_metric_label(i, b, n, in_csv, opt, doc))
-        rows.append((lab, bool(in_csv[0]), bool(opt[0]), _text(doc[0])))
+        rows.append((lab, in_csv[0] == 1, bool(opt[0]), _text(doc[0])))
     return rows
 
 

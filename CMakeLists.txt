@@ -123,6 +123,7 @@ pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 add_library(amph_plots STATIC
   sandbox/plots/chart.c
   sandbox/plots/chart_plplot.c
+  sandbox/plots/heatmap.c
   sandbox/plots/plot_cmd.c
 )
 target_include_directories(amph_plots PUBLIC sandbox/plots)

@@ -25,8 +25,8 @@ static const amph_metric_def k_metrics[] = {
     {"thrust", "N", "mean pull of the robot on its tether (tether.on): its thrust at zero mean speed",
      offsetof(amph_metrics, thrust), 0, 1},
     {"cross_t", "s",
-     "first time the hind foot was past the shore line ahead of the start, out of the water (from the water) or "
-     "afloat (from the ground); nan if never",
+     "first time the hind foot was past the shore line ahead of its start, out of the water (from the water) or "
+     "afloat (from dry ground); nan if never",
      offsetof(amph_metrics, cross_t), 2, 1},
 };
 

@@ -905,21 +905,24 @@ static int build_robot(amph_sim *s, amph_err *err) {
     return 0;
 }
 
-/* The shore line ahead of where the robot starts (its hind foot): the far
-   edge of the water it floats on, or the near edge of the first water ahead
-   of the ground it stands on; NAN where there is none (no water model, or
-   no water ahead). */
+/* The shore line ahead of where the robot's hind foot starts: the far edge
+   of the water it starts in (afloat, or standing in the shallows), or else
+   the near edge of the first water ahead of it; NAN where there is none (no
+   water model, or no water ahead). */
 static void shore_ahead(const amph_model *cm, double *x, int *from_water) {
     const amph_terrain *t = &cm->terrain;
     const double xh = cm->x0 + cm->geom.foot[AMPH_FOOT_HIND].x;
-    *from_water = cm->start == AMPH_START_WATER;
+    *from_water = 0;
     *x = NAN;
     if (cm->water.model == AMPH_WATER_NONE) return;
     for (int i = 0; i < t->nwater; i++) {
         double x0 = INFINITY, x1 = -INFINITY;
         for (int k = 0; k < t->water[i].n; k++) x0 = fmin(x0, t->water[i].p[k][0]), x1 = fmax(x1, t->water[i].p[k][0]);
-        if (*from_water && xh >= x0 && xh <= x1) *x = x1;
-        if (!*from_water && x0 > xh && !(*x <= x0)) *x = x0;
+        if (xh > x0 && xh < x1) {
+            *from_water = 1, *x = x1;
+            return;
+        }
+        if (x0 >= xh && !(*x <= x0)) *x = x0;
     }
 }
 

@@ -98,7 +98,7 @@ static void with_unit(char *buf, size_t n, double v, const char *unit) {
 
 /* "NAME = VALUE" for the value v of column `name` (its unit `unit`): a
    parameter's choice by its name, a number with its unit. */
-static void value_label(char *buf, size_t n, const char *name, const char *unit, double v) {
+void amph_chart_value_label(char *buf, size_t n, const char *name, const char *unit, double v) {
     const amph_param *p = amph_param_find(name);
     char val[64];
     if (p && p->kind == AMPH_ENUM && v == floor(v) && v >= p->min && v <= p->max)
@@ -206,7 +206,7 @@ static int regroup(amph_chart *c, int ny, const double *g, int nby, char byname[
             if (any[e] & (1u << b)) {
                 snprintf(v, sizeof v, "any %s", byname[b]);
             } else {
-                value_label(v, sizeof v, byname[b], byunit[b], g[first[group_of[e]] * (size_t)nby + (size_t)b]);
+                amph_chart_value_label(v, sizeof v, byname[b], byunit[b], g[first[group_of[e]] * (size_t)nby + (size_t)b]);
             }
             len += (size_t)snprintf(label + len, sizeof label - len, "%s%s", b ? ", " : "", v);
         }

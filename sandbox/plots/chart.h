@@ -84,6 +84,11 @@ int amph_chart_from_csv_by(amph_chart *out, const char *path, const char *x, con
 int amph_chart_from_csv_over(amph_chart *out, const char *path, const char *x, const char *const *ys, int ny,
                              const char *by, const char *over, double from, double to, amph_err *err);
 
+/// "NAME = VALUE" for value v of column `name` (its unit `unit`): a
+/// parameter's choice by its name, a number with its unit as a reader
+/// writes it ("foot.shape = d", "foot.r1 = 4 mm").
+void amph_chart_value_label(char *buf, size_t n, const char *name, const char *unit, double v);
+
 /// Adds a vertical marker line. Fails when there are AMPH_CHART_MAX_LINES.
 int amph_chart_add_line(amph_chart *c, double x, const char *label, amph_err *err);
 

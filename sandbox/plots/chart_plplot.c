@@ -12,6 +12,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "amph_spec.h"
 #include "file_sink.h"
 
 /* Series colours (cmap0 indices 2..): the renderer's front orange and hind
@@ -397,8 +398,121 @@ static int copy_out(const char *from, const char *path, int svg, const char *com
     return rc;
 }
 
+/* Draws with drawfn(ctx, device, file, w, h) in a child process into a
+   private temporary file, then copies it to path with the provenance text
+   comment put in. */
+typedef void (*draw_fn)(const void *ctx, const char *device, const char *file, int w, int h);
+
+static int plot_out(draw_fn drawfn, const void *ctx, const char *comment, const char *format, const char *path,
+                    int width, int height, amph_err *err);
+
+static void draw_chart(const void *ctx, const char *device, const char *file, int w, int h) {
+    draw(ctx, device, file, w, h);
+}
+
 int amph_chart_write(const amph_chart *c, const char *format, const char *path, int width, int height,
                      amph_err *err) {
+    return plot_out(draw_chart, c, c->comment, format, path, width, height, err);
+}
+
+/* ---------------------------------------------------------------- heat map */
+
+/* An axis value as its tick label: a row's choice by name, an angle in
+   degrees, else the number. */
+typedef struct axis_ticks {
+    const char *name, *unit;
+    const double *v;
+    int n;
+} axis_ticks;
+
+static void tick_text(const axis_ticks *a, double v, char *out, size_t cap) {
+    const amph_param *p = amph_param_find(a->name);
+    if (p && p->kind == AMPH_ENUM && v == floor(v) && v >= p->min && v <= p->max) amph_param_format_number(p, v, out, cap);
+    else if (!strcmp(a->unit, "rad")) snprintf(out, cap, "%.3g", v * 180.0 / M_PI);
+    else snprintf(out, cap, "%.4g", v);
+}
+
+static void tick_label(PLINT axis, PLFLT value, char *label, PLINT length, PLPointer data) {
+    const axis_ticks *t = (const axis_ticks *)data + (axis == PL_Y_AXIS);
+    const int k = (int)lround(value);
+    label[0] = '\0';
+    if (k >= 0 && k < t->n && fabs(value - k) < 1e-6) tick_text(t, t->v[k], label, (size_t)length);
+}
+
+static void heat_axis_label(char *out, size_t cap, const char *name, const char *unit) {
+    axis_label(out, cap, name, !strcmp(unit, "rad") ? "deg" : unit);
+}
+
+static void draw_heatmap(const void *ctx, const char *device, const char *file, int w, int h) {
+    const amph_heatmap *m = ctx;
+    plsdev(device);
+    plsfnam(file);
+    plspage(0.0, 0.0, w, h, 0, 0);
+    plscmap0n(16);
+    plscolbg(255, 255, 255);
+    plscol0(1, 40, 40, 40);
+    plscol0(2, 235, 235, 235); /* a cell with no run */
+    /* cmap1: 0 a pale red, 1 a full green (none ... all) */
+    PLFLT pos[3] = {0.0, 0.5, 1.0}, r[3] = {0.96, 0.99, 0.10}, g[3] = {0.80, 0.93, 0.62}, b[3] = {0.78, 0.70, 0.30};
+    plscmap1l(1, 3, pos, r, g, b, NULL);
+    plinit();
+    pladv(0);
+    plschr(0.0, 0.85);
+    const int cols = m->npanels < 3 ? m->npanels : (m->npanels == 4 ? 2 : 3);
+    const int rows = (m->npanels + cols - 1) / cols;
+    plvpor(0.0, 1.0, 0.0, 1.0);
+    plwind(0.0, 1.0, 0.0, 1.0);
+    plcol0(1);
+    plmtex("t", -1.5, 0.5, 0.5, m->title);
+    axis_ticks ticks[2] = {{m->xname, m->xunit, m->x, m->nx}, {m->yname, m->yunit, m->y, m->ny}};
+    plslabelfunc(tick_label, ticks);
+    double zmax = 0.0;
+    for (int p = 0; p < m->npanels; p++)
+        for (int c = 0; c < m->nx * m->ny; c++)
+            if (isfinite(m->p[p].z[c])) zmax = fmax(zmax, fabs(m->p[p].z[c]));
+    if (m->mode == AMPH_HEATMAP_FINITE || !(zmax > 0.0)) zmax = 1.0;
+    const double top = 0.90, bottom = 0.02;
+    for (int p = 0; p < m->npanels; p++) {
+        const int row = p / cols, col = p % cols;
+        const double x0 = (double)col / cols, x1 = (double)(col + 1) / cols;
+        const double y1 = top - (top - bottom) * row / rows, y0 = top - (top - bottom) * (row + 1) / rows;
+        plvpor(x0 + 0.09 / cols * 2.0, x1 - 0.02, y0 + 0.11 / rows, y1 - 0.06 / rows);
+        plwind(-0.5, m->nx - 0.5, -0.5, m->ny - 0.5);
+        for (int iy = 0; iy < m->ny; iy++)
+            for (int ix = 0; ix < m->nx; ix++) {
+                const int c = iy * m->nx + ix;
+                const double z = m->p[p].z[c];
+                PLFLT px[4] = {ix - 0.5, ix + 0.5, ix + 0.5, ix - 0.5}, py[4] = {iy - 0.5, iy - 0.5, iy + 0.5, iy + 0.5};
+                if (isfinite(z)) plcol1(fmin(1.0, fmax(0.0, z / zmax)));
+                else plcol0(2);
+                plfill(4, px, py);
+                char text[32] = "";
+                if (m->mode == AMPH_HEATMAP_FINITE && m->p[p].runs[c] > 0)
+                    snprintf(text, sizeof text, "%d/%d", m->p[p].hits[c], m->p[p].runs[c]);
+                else if (isfinite(z))
+                    snprintf(text, sizeof text, "%.3g", z);
+                plcol0(1);
+                if (text[0]) plptex(ix, iy - 0.15, 1.0, 0.0, 0.5, text);
+            }
+        plcol0(1);
+        plbox("bcnto", 1.0, 0, "bcntvo", 1.0, 0);
+        char xl[128], yl[128];
+        heat_axis_label(xl, sizeof xl, m->xname, m->xunit);
+        heat_axis_label(yl, sizeof yl, m->yname, m->yunit);
+        pllab(xl, yl, "");
+        plmtex("t", 0.6, 0.5, 0.5, m->p[p].name);
+    }
+    plend();
+}
+
+int amph_heatmap_write(const amph_heatmap *m, const char *format, const char *path, int width, int height,
+                       amph_err *err) {
+    if (m->npanels < 1 || m->nx < 1 || m->ny < 1) return amph_errf(err, "map: nothing to draw");
+    return plot_out(draw_heatmap, m, m->comment, format, path, width, height, err);
+}
+
+static int plot_out(draw_fn drawfn, const void *ctx, const char *comment, const char *format, const char *path,
+                    int width, int height, amph_err *err) {
     const char *device = !strcmp(format, "png") ? "pngcairo" : !strcmp(format, "svg") ? "svgcairo" : NULL;
     if (!device) return amph_errf(err, "plot: format '%s' is not png or svg", format);
     char dir[] = "/tmp/amphibox-plot-XXXXXX";
@@ -415,7 +529,7 @@ int amph_chart_write(const amph_chart *c, const char *format, const char *path, 
     if (pid == 0) {
         /* PLplot's messages go to a log the parent reads back */
         if (!freopen(log, "w", stderr) || !freopen("/dev/null", "w", stdout)) _exit(3);
-        draw(c, device, file, width, height);
+        drawfn(ctx, device, file, width, height);
         fflush(stderr);
         _exit(0);
     }
@@ -432,7 +546,7 @@ int amph_chart_write(const amph_chart *c, const char *format, const char *path, 
         msg[strcspn(msg, "\n")] = '\0';
         rc = amph_errf(err, "plot: PLplot failed%s%s", msg[0] ? ": " : "", msg);
     } else {
-        rc = copy_out(file, path, !strcmp(format, "svg"), c->comment, err);
+        rc = copy_out(file, path, !strcmp(format, "svg"), comment, err);
     }
     unlink(file);
     unlink(log);

@@ -63,10 +63,11 @@ typedef struct amph_sample {
     double motor_power;  ///< W
     double fy_front, fy_hind, fx_front, fx_hind; ///< N, water force on each foot
     double tether_fx;    ///< N, the tether's pull (0 without one)
-    /// 1 once the hind foot is past the shore line ahead of where the run
-    /// started: out of the water beyond it (a run that started afloat), or
-    /// beyond it in the water with both feet off the ground (one that
-    /// started on the ground); 0 before, and where there is no such line
+    /// 1 once the hind foot is past the shore line ahead of where it
+    /// started: out of the water beyond it (a run whose hind foot started in
+    /// the water, afloat or in the shallows), or beyond it in the water with
+    /// both feet off the ground (one that started on dry ground); 0 before,
+    /// and where there is no such line
     double crossed;
 } amph_sample;
 

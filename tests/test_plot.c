@@ -313,8 +313,9 @@ AMPH_TEST(plot, paper_figures_script_makes_its_files) {
              dir, AMPH_SOURCE_DIR, AMPH_BINARY);
     int rc = system(cmd);
     static const char *const files[] = {"fig7.csv", "fig7_fx.png", "fig7_fy.png", "fig8.csv", "fig8_motor.png",
-                                        "fig8_robot.png", "fig9.csv", "fig9.png", "fig10.csv", "fig10_y.png",
-                                        "fig10_x.png"};
+                                        "fig8_robot.png", "fig9.csv", "fig9.png", "fig10_water.csv", "fig10_water.png",
+                                        "fig10_ground.csv", "fig10_ground.png", "fig11.csv", "fig11_x.png",
+                                        "fig11_y.png"};
     for (size_t i = 0; i < sizeof files / sizeof files[0]; i++) {
         char p[256];
         snprintf(p, sizeof p, "%s/out/%s", dir, files[i]);

@@ -1472,3 +1472,83 @@ AMPH_TEST(docs, ground_sweep_is_the_committed_csv) {
     amph_csv_free(&spot);
     amph_csv_free(&csv);
 }
+
+/// The cell of csv's row r in the column named `name` as a number (NaN
+/// where there is none).
+static double cell_number(const amph_csv *csv, size_t r, const char *name) {
+    amph_err e;
+    const int k = amph_csv_column(csv, name, &e);
+    return k < 0 ? NAN : strtod(amph_csv_cell(csv, r, k), NULL);
+}
+
+AMPH_TEST(docs, transitions_map_is_the_committed_csv) {
+    /* assets/scripts/transitions.amph costs about 7 CPU-minutes, so the
+       suite does not run it whole; assets/data/transitions_to_ground_*.csv
+       are its output. Two points of the paper model's map are run again
+       from the copy's own record, each in a fresh world as its sweep ran
+       it: the D at 45 rad/s crosses a 1 degree shore (its hind foot out of
+       the water past the shore line within 150 s) and stalls on a 3 degree
+       one, as the map says, and each row is the copy's, every cell as
+       printed. The shore line and the time are what cross_t says: the hind
+       foot at 10 m (the pool's far edge), 1 m from where it started. */
+    amph_csv csv;
+    amph_err e;
+    ENSURE(amph_csv_read(AMPH_SOURCE_DIR "/assets/data/transitions_to_ground_paper.csv", &csv, &e) == 0);
+    amph_prov prov;
+    ENSURE(csv.provenance && amph_prov_parse(csv.provenance, "transitions_to_ground_paper.csv", &prov, &e) == 0);
+    ENSURE(prov.commands != NULL);
+    const char *sweep_at = strstr(prov.commands, "sweep ");
+    ENSURE(sweep_at != NULL && strstr(sweep_at, " with cross_t") != NULL);
+    char cmd[4096];
+    snprintf(cmd, sizeof cmd,
+             "%.*ssweep foot.shape d shore.angle 1deg,3deg motor.omega 45 rotor.angle0 0 settle 0 measure 150 with "
+             "cross_t out spot.csv; set robot.x0 9; set shore.angle 1deg; set motor.omega 45; run 150; where",
+             (int)(sweep_at - prov.commands), prov.commands);
+    char dir[64];
+    ENSURE(make_workdir(dir, sizeof dir) == 0);
+    char *args[2] = {"-c", cmd}, *out = NULL;
+    int status = run_in(dir, args, 2, NULL, &out);
+    char spot_path[128];
+    snprintf(spot_path, sizeof spot_path, "%s/spot.csv", dir);
+    amph_csv spot;
+    int got = status == 0 && amph_csv_read(spot_path, &spot, &e) == 0;
+    remove_workdir(dir);
+    if (!got) fprintf(stderr, "  the spot sweep: exit status %d: %s", status, out ? out : "");
+    ENSURE(got);
+    ENSURE(spot.nrows == 2 && spot.ncols == csv.ncols);
+    for (int k = 0; k < csv.ncols; k++) ENSURE(!strcmp(spot.names[k], csv.names[k]));
+    const int ks = amph_csv_column(&csv, "foot.shape", &e), ka = amph_csv_column(&csv, "shore.angle", &e),
+              kw = amph_csv_column(&csv, "motor.omega", &e), kr = amph_csv_column(&csv, "rotor.angle0", &e);
+    ENSURE(ks >= 0 && ka >= 0 && kw >= 0 && kr >= 0);
+    for (size_t r = 0; r < spot.nrows; r++) {
+        long c = -1;
+        for (size_t i = 0; i < csv.nrows && c < 0; i++) {
+            int same = 1;
+            for (int k = 0; k < 4; k++) {
+                const int col = (int[]){ks, ka, kw, kr}[k];
+                same &= strtod(amph_csv_cell(&csv, i, col), NULL) == strtod(amph_csv_cell(&spot, r, col), NULL);
+            }
+            if (same) c = (long)i;
+        }
+        ENSURE(c >= 0);
+        for (int k = 0; k < csv.ncols; k++) {
+            if (strcmp(amph_csv_cell(&spot, r, k), amph_csv_cell(&csv, (size_t)c, k)) != 0)
+                fprintf(stderr, "  row %zu, %s: %s now, %s in the copy\n", r, csv.names[k], amph_csv_cell(&spot, r, k),
+                        amph_csv_cell(&csv, (size_t)c, k));
+            ENSURE(!strcmp(amph_csv_cell(&spot, r, k), amph_csv_cell(&csv, (size_t)c, k)));
+        }
+    }
+    /* the 1 degree shore crossed, the 3 degree one did not */
+    const double t1 = cell_number(&spot, 0, "cross_t"), t3 = cell_number(&spot, 1, "cross_t");
+    ENSURE(isfinite(t1) && t1 > 10.0 && t1 < 150.0);
+    ENSURE(isnan(t3));
+    /* the same run, watched: at the end its hind foot is past 10 m, out of
+       the water */
+    ENSURE(out && strstr(out, "hind foot: x 1") && strstr(strstr(out, "hind foot:"), "out of the water"));
+    const char *hx = strstr(out, "hind foot: x ");
+    ENSURE(hx && strtod(hx + 13, NULL) > 10.0);
+    free(out);
+    amph_csv_free(&spot);
+    amph_csv_free(&csv);
+    amph_prov_free(&prov);
+}

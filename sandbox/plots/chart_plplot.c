@@ -457,9 +457,9 @@ static void draw_heatmap(const void *ctx, const char *device, const char *file, 
     plscmap1l(1, 3, pos, r, g, b, NULL);
     plinit();
     pladv(0);
-    plschr(0.0, 0.85);
     const int cols = m->npanels < 3 ? m->npanels : (m->npanels == 4 ? 2 : 3);
     const int rows = (m->npanels + cols - 1) / cols;
+    plschr(0.0, rows > 1 || cols > 2 ? 0.62 : 0.85);
     plvpor(0.0, 1.0, 0.0, 1.0);
     plwind(0.0, 1.0, 0.0, 1.0);
     plcol0(1);
@@ -471,12 +471,14 @@ static void draw_heatmap(const void *ctx, const char *device, const char *file, 
         for (int c = 0; c < m->nx * m->ny; c++)
             if (isfinite(m->p[p].z[c])) zmax = fmax(zmax, fabs(m->p[p].z[c]));
     if (m->mode == AMPH_HEATMAP_FINITE || !(zmax > 0.0)) zmax = 1.0;
-    const double top = 0.90, bottom = 0.02;
+    const double top = 0.92, bottom = 0.0;
     for (int p = 0; p < m->npanels; p++) {
         const int row = p / cols, col = p % cols;
         const double x0 = (double)col / cols, x1 = (double)(col + 1) / cols;
         const double y1 = top - (top - bottom) * row / rows, y0 = top - (top - bottom) * (row + 1) / rows;
-        plvpor(x0 + 0.09 / cols * 2.0, x1 - 0.02, y0 + 0.11 / rows, y1 - 0.06 / rows);
+        /* room, in the page's fractions, for the y axis' label and ticks on
+           the left, the x axis' below and the panel's name above */
+        plvpor(x0 + 0.075, x1 - 0.015, y0 + 0.11, y1 - 0.05);
         plwind(-0.5, m->nx - 0.5, -0.5, m->ny - 0.5);
         for (int iy = 0; iy < m->ny; iy++)
             for (int ix = 0; ix < m->nx; ix++) {
@@ -495,12 +497,13 @@ static void draw_heatmap(const void *ctx, const char *device, const char *file, 
                 if (text[0]) plptex(ix, iy - 0.15, 1.0, 0.0, 0.5, text);
             }
         plcol0(1);
-        plbox("bcnto", 1.0, 0, "bcntvo", 1.0, 0);
+        plbox("bc", 0.0, 0, "bc", 0.0, 0);
+        plbox("bntio", 1.0, 0, "bntivo", 1.0, 0); /* ticks outside, below and left only */
         char xl[128], yl[128];
         heat_axis_label(xl, sizeof xl, m->xname, m->xunit);
         heat_axis_label(yl, sizeof yl, m->yname, m->yunit);
         pllab(xl, yl, "");
-        plmtex("t", 0.6, 0.5, 0.5, m->p[p].name);
+        plmtex("t", 1.0, 0.5, 0.5, m->p[p].name);
     }
     plend();
 }

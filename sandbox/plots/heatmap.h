@@ -39,14 +39,20 @@ typedef struct amph_heatmap {
     amph_heatmap_panel p[AMPH_HEATMAP_MAX_PANELS];
 } amph_heatmap;
 
-/// Reads the CSV at path: columns x, y and z (named as amph_csv_column
-/// takes them), and `by` (NULL, or up to 3 columns with commas between).
-/// Every row counts (a failed point's z is nan: a run that did not get
-/// there). 0, or negative: a column missing, more than
-/// AMPH_HEATMAP_MAX_AXIS values along an axis, more than
-/// AMPH_HEATMAP_MAX_PANELS panels, no rows.
-int amph_heatmap_from_csv(amph_heatmap *out, const char *path, const char *x, const char *y, const char *z,
+/// Reads the CSVs at paths (one, or several with commas between, each its
+/// own panels; a file that has no `by` column is one panel, named by the
+/// file): columns x, y and z (named as amph_csv_column takes them), and
+/// `by` (NULL, or up to 3 columns with commas between; of several files,
+/// one that lacks a by column goes without it). Every row counts (a
+/// failed point's z is nan: a run that did not get there). 0, or negative:
+/// a file or a column missing, more than AMPH_HEATMAP_MAX_AXIS values along
+/// an axis, more than AMPH_HEATMAP_MAX_PANELS panels, no rows.
+int amph_heatmap_from_csv(amph_heatmap *out, const char *paths, const char *x, const char *y, const char *z,
                           int mode, const char *by, amph_err *err);
+
+/// Names the panels in order from "NAME|NAME|..."; fails unless there is
+/// one name a panel.
+int amph_heatmap_name_panels(amph_heatmap *h, const char *names, amph_err *err);
 
 /// Frees what amph_heatmap_from_csv allocated (a zeroed map is fine).
 void amph_heatmap_free(amph_heatmap *h);

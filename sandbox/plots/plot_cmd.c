@@ -125,22 +125,25 @@ static int cmd_plot(amph_console *c, int argc, char **argv, amph_err *err) {
 }
 
 static int cmd_map(amph_console *c, int argc, char **argv, amph_err *err) {
-    const char *usage = "usage: map FILE.csv X Y Z [share] [by COLUMN[,COLUMN...]] [out FILE.png|svg] [title TEXT] "
-                        "[size WxH]";
+    const char *usage = "usage: map FILE.csv[,FILE.csv...] X Y Z [share] [by COLUMN[,COLUMN...]] [names A|B|...] "
+                        "[out FILE.png|svg] [title TEXT] [size WxH]";
     if (argc < 5) return amph_errf(err, "%s", usage);
-    const char *csv = argv[1], *x = argv[2], *y = argv[3], *z = argv[4], *by = NULL;
+    const char *csv = argv[1], *x = argv[2], *y = argv[3], *z = argv[4], *by = NULL, *names = NULL;
     int i = 5, mode = AMPH_HEATMAP_MEAN;
     if (i < argc && !strcmp(argv[i], "share")) mode = AMPH_HEATMAP_FINITE, i++;
     char out[4096] = "", title[256] = "";
     int w = 1280, h = 720;
     for (; i < argc; i += 2) {
         const char *opt = argv[i];
-        if (strcmp(opt, "by") && strcmp(opt, "out") && strcmp(opt, "title") && strcmp(opt, "size"))
-            return amph_errf(err, "unknown option '%s' (share, by COLUMN, out FILE.png|svg, title TEXT, size WxH)", opt);
+        if (strcmp(opt, "by") && strcmp(opt, "out") && strcmp(opt, "title") && strcmp(opt, "size") && strcmp(opt, "names"))
+            return amph_errf(err, "unknown option '%s' (share, by COLUMN, names A|B|..., out FILE.png|svg, title TEXT, "
+                                  "size WxH)", opt);
         if (i + 1 >= argc) return amph_errf(err, "option '%s' needs a value", opt);
         const char *v = argv[i + 1];
         if (!strcmp(opt, "by")) {
             by = v;
+        } else if (!strcmp(opt, "names")) {
+            names = v;
         } else if (!strcmp(opt, "out")) {
             snprintf(out, sizeof out, "%s", v);
         } else if (!strcmp(opt, "title")) {
@@ -151,7 +154,9 @@ static int cmd_map(amph_console *c, int argc, char **argv, amph_err *err) {
                 return amph_errf(err, "size: '%s' is not WxH in pixels, 320x180 to 8192x8192", v);
         }
     }
-    if (!out[0]) default_out(out, sizeof out, csv);
+    char first[4096];
+    snprintf(first, sizeof first, "%.*s", (int)strcspn(csv, ","), csv);
+    if (!out[0]) default_out(out, sizeof out, first);
     size_t n = strlen(out);
     const char *format = n > 4 && !strcasecmp(out + n - 4, ".svg") ? "svg" : "png";
     if (strcmp(out, "-") && amph_output_check_extension(out, !strcmp(format, "svg") ? ".svg" : ".png",
@@ -162,11 +167,15 @@ static int cmd_map(amph_console *c, int argc, char **argv, amph_err *err) {
     memcpy(out, where, sizeof out);
     static _Thread_local amph_heatmap m; /* large: not on the stack */
     if (amph_heatmap_from_csv(&m, csv, x, y, z, mode, by, err) != 0) return -1;
+    if (names && amph_heatmap_name_panels(&m, names, err) != 0) {
+        amph_heatmap_free(&m);
+        return -1;
+    }
     if (title[0]) {
         snprintf(m.title, sizeof m.title, "%s", title);
     } else {
-        const char *base = strrchr(csv, '/');
-        snprintf(m.title, sizeof m.title, "%s", base ? base + 1 : csv);
+        const char *base = strrchr(first, '/');
+        snprintf(m.title, sizeof m.title, "%.200s", base ? base + 1 : first);
     }
     char then[4400], prov[16384];
     if (amph_console_command_text(argc, argv, then, sizeof then) == 0 &&
@@ -185,9 +194,10 @@ static const amph_command k_plot_commands[] = {
     {"plot", "FILE.csv X Y... [from X0] [to X1] [by COLUMN] [mean COLUMN] [out FILE.png|svg] [title TEXT] [size WxH]",
      "chart columns of a sweep's or a trace's CSV with PLplot (PNG or SVG), a curve per value of COLUMN with by, "
      "the rows that differ only in COLUMN averaged with mean", 3, 24, AMPH_ARG_FILE, cmd_plot, AMPH_CMD_PAGE | AMPH_CMD_READS | AMPH_CMD_WRITES},
-    {"map", "FILE.csv X Y Z [share] [by COLUMN[,COLUMN...]] [out FILE.png|svg] [title TEXT] [size WxH]",
-     "heat map of a grid sweep's CSV: Z in each cell of X and Y (the mean of the rows there, or with share the "
-     "fraction whose Z is finite, such as cross_t), a panel per value of the by columns", 4, 13, AMPH_ARG_FILE,
+    {"map", "FILE.csv[,FILE.csv...] X Y Z [share] [by COLUMN[,COLUMN...]] [names A|B|...] [out FILE.png|svg] "
+            "[title TEXT] [size WxH]",
+     "heat map of grid sweeps' CSVs: Z in each cell of X and Y (the mean of the rows there, or with share the "
+     "fraction whose Z is finite, such as cross_t), a panel per file and value of the by columns", 4, 15, AMPH_ARG_FILE,
      cmd_map, AMPH_CMD_PAGE | AMPH_CMD_READS | AMPH_CMD_WRITES},
 };
 

@@ -31,7 +31,7 @@ slurmctld slurmd slurm-client munge
 libmicrohttpd-dev libturbojpeg0-dev
 chromium chromium-driver python3-selenium
 libchipmunk-dev
-python3-dev python3-cffi python3-numpy python3-pytest python3-matplotlib
+python3-dev python3-cffi python3-numpy python3-pytest python3-matplotlib python3-nlopt
 "
 
 missing=""

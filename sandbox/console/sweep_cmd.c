@@ -444,8 +444,8 @@ static int cmd_merge(amph_console *c, int argc, char **argv, amph_err *err) {
 }
 
 static const amph_command k_sweep_commands[] = {
-    {"sweep", "NAME FROM TO STEP|NAME V1,V2,... [NAME ...] [settle S] [measure S] [out FILE.csv] [threads N] [shard K/N]",
-     "one fresh experiment per value (a grid over several NAMEs), in parallel; a CSV to FILE or stdout", 2, 40,
+    {"sweep", "NAME FROM TO STEP|NAME V1,V2,... [NAME ...] [settle S] [measure S] [out FILE.csv] [threads N] [shard K/N] [with METRIC]",
+     "one fresh experiment per value (a grid over several NAMEs), in parallel; a CSV to FILE or stdout", 2, 42,
      AMPH_ARG_PARAM, cmd_sweep, AMPH_CMD_PAGE | AMPH_CMD_WRITES | AMPH_CMD_LONG | AMPH_CMD_ASKS},
     {"merge", "OUT.csv SHARD.csv...", "recombine the shards of one sweep (sweep ... shard K/N) into its whole CSV", 2,
      257, AMPH_ARG_FILE, cmd_merge, AMPH_CMD_PAGE | AMPH_CMD_READS | AMPH_CMD_WRITES},

@@ -1202,3 +1202,99 @@ AMPH_TEST(sim, the_legged_robot_on_its_back_lands_on_box2ds_contact) {
     ENSURE(top.y > rest - 1e-4 && top.y < rest + 1e-3);
     amph_sim_destroy(s);
 }
+
+AMPH_TEST(sim, a_foot_on_the_bottom_under_water_is_borne_by_its_cut) {
+    /* The rigid robot stood on a 3 degree shore at x0 9.95 m, motor still,
+       the paper model with water.buoyancy outline: its hind foot (leg at
+       9.9075 m) stands on the bottom under 4.9 mm of water. After 2 s at
+       rest it is in the water, on the ground and wet (so its friction is
+       the wet one), and its buoyancy is rho g L_p times the part of the D
+       under the waterline and above the slope, counted here on a
+       1000 x 1000 grid over the D as its half-ellipse (r1 10 mm, r2 7 mm,
+       flat face on the leg line, the leg's end at its middle), posed by the
+       robot's pitch from the leg line's bottom point the state gives: to
+       0.5 % (the outline's 64 segments hold 0.08 % less area than the
+       ellipse; the grid's count is good to about 0.1 %). Measured: 16.40
+       mN against the grid's 16.41, and 22.6 mN for the cuboid. */
+    amph_spec m = defaults();
+    m.start = AMPH_START_GROUND;
+    m.x0 = 9.95;
+    m.shore_angle = 3.0 * M_PI / 180.0;
+    m.motor_omega = 0.0;
+    m.buoyancy = AMPH_BUOYANCY_OUTLINE;
+    amph_err e;
+    amph_state st;
+    ENSURE(state_after(&m, 2.0, &st, &e) == 0);
+    const amph_foot_forces *h = &st.hind;
+    ENSURE(h->in_water == 1.0 && h->wet == 1.0 && h->contact != AMPH_CONTACT_FLIGHT);
+    const double r1 = 0.01, r2 = 0.007, c = cos(st.pitch), s = sin(st.pitch), tn = tan(m.shore_angle);
+    const double ox = h->px - s * r1, oy = h->py + c * r1; /* the leg's end: r1 up the leg from its bottom */
+    const int N = 1000;
+    long cut = 0, wet = 0;
+    for (int i = 0; i < N; i++)
+        for (int j = 0; j < N; j++) {
+            const double x = (i + 0.5) * r2 / N, y = -r1 + (j + 0.5) * 2.0 * r1 / N; /* the D's frame */
+            if ((x / r2) * (x / r2) + (y / r1) * (y / r1) > 1.0) continue;
+            const double X = ox + c * x - s * y, Y = oy + s * x + c * y;
+            if (!(Y < 0.0)) continue;
+            wet++;
+            if (Y > (X - m.pool_length) * tn) cut++;
+        }
+    const double cell = (r2 / N) * (2.0 * r1 / N);
+    const double A = (double)cut * cell, Aw = (double)wet * cell;
+    const double want = m.water_rho * m.g * m.foot[1].length * A;
+    fprintf(stderr, "  hind foot at x %.4f m, %.2f mm under the waterline; buoyancy %.4f mN, the grid's cut %.4f mN "
+                    "(the water alone %.4f mN)\n",
+            h->px, -1e3 * h->y_low, 1e3 * h->fy_buoy, 1e3 * want, 1e3 * m.water_rho * m.g * m.foot[1].length * Aw);
+    ENSURE_NEAR(h->fy_buoy, want, 0.005 * want);
+    /* the slope takes what the foam lets the foot sink into it (a little:
+       0.1 %), and the D's round bottom holds much less than eqs 42-43's
+       cuboid of the same depth would (4.85 mN a millimetre) */
+    ENSURE(A < Aw);
+    const double cuboid = m.water_rho * m.g * m.foot[1].length * (M_PI * r2 / 4.0) * -h->y_low;
+    ENSURE(h->fy_buoy < 0.8 * cuboid);
+}
+
+/* cross_t of one experiment of m: settle 0, measured over `seconds`. */
+static double cross_time(const amph_spec *m, double seconds) {
+    amph_model cm;
+    amph_err e;
+    amph_metrics out;
+    if (amph_compile(m, &cm, &e) != 0 || amph_experiment_point(&cm, 0.0, seconds, &out, &e) != 0) return -1.0;
+    return out.cross_t;
+}
+
+AMPH_TEST(sim, cross_t_says_when_the_hind_foot_crossed) {
+    /* From the water up a 1 degree shore at 45 rad/s (to_ground.amph's
+       run, 60 s): the hind foot leaves the water past the shore line at
+       10 m after the robot has swum the metre from 9 m (over 20 s at its
+       0.03-0.04 m/s) and before the end, where it is on the bank
+       (sim.swims_to_a_gentle_shore_and_walks_out); up 3 degrees it never
+       does. From the bank down a 20 degree shore (to_water.amph's): afloat
+       past the shore line at -2 m within the 24 s after which it floats
+       there (sim.walks_down_the_shore_into_the_water). Without a shore
+       ahead (the whole pool behind: the robot started past the far one),
+       nan. */
+    amph_spec m = defaults();
+    m.rigid = 0;
+    m.x0 = 9.0;
+    m.shore_angle = 1.0 * M_PI / 180.0;
+    m.motor_omega = 45.0;
+    const double t1 = cross_time(&m, 60.0);
+    m.shore_angle = 3.0 * M_PI / 180.0;
+    const double t3 = cross_time(&m, 60.0);
+    amph_spec w = defaults();
+    w.start = AMPH_START_GROUND;
+    w.rigid = 0;
+    w.x0 = -2.4;
+    w.shore_angle = 20.0 * M_PI / 180.0;
+    w.motor_omega = 45.0;
+    const double tw = cross_time(&w, 24.0);
+    w.x0 = 10.5;
+    const double tn = cross_time(&w, 2.0);
+    fprintf(stderr, "  cross_t: up 1 deg %.3f s, up 3 deg %g, down 20 deg %.3f s, no shore ahead %g\n", t1, t3, tw, tn);
+    ENSURE(t1 > 20.0 && t1 < 60.0);
+    ENSURE(isnan(t3));
+    ENSURE(tw > 0.0 && tw < 24.0);
+    ENSURE(isnan(tn));
+}

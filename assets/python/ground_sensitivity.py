@@ -13,7 +13,9 @@ that parabola's value there. Then each parameter alone is halved and doubled
 higher), and the two whose halving or doubling moves the peak's location
 most toward 38 rad/s are fitted, within a
 factor of four of their values, so that it lies at 38 rad/s (NLopt's COBYLA,
-on the logarithms of the two). The fit is a calibration to one number of the
+on the logarithms of the two, from the better of their halvings and
+doublings: the peak's location jumps where two humps of the curve trade
+places, and a local search from the defaults stalls between them). The fit is a calibration to one number of the
 paper, reported, not made the default.
 
     PYTHONPATH=build/python python3 assets/python/ground_sensitivity.py [OUT.csv]
@@ -136,7 +138,16 @@ def main():
     opt.set_initial_step([0.5, 0.5])
     opt.set_stopval(0.25 ** 2)  # within a quarter of a rad/s
     opt.set_maxeval(30)
-    x = opt.optimize([0.0, 0.0])
+    # the peak's location jumps where two humps of the curve trade places
+    # (doubling the foam's stiffness moves it to 38 rad/s, times 1.65 to
+    # 46): a local search from the defaults stalls between them, so it
+    # starts from the halving or doubling of the two nearest the target
+    start = min(((i, f) for i in range(2) for f in (0.5, 2.0)),
+                key=lambda c: abs(next(r[3] for r in rows if r[0] == two[c[0]] and r[2] == c[1]) - TARGET))
+    x0 = [0.0, 0.0]
+    x0[start[0]] = math.log(start[1])
+    print("fit: from %s x %g" % (two[start[0]], start[1]))
+    x = opt.optimize(x0)
     best = min(evals, key=lambda e: (e[2] - TARGET) ** 2)
     print(
         "fit (NLopt COBYLA, %d evaluations): %s = %.4g, %s = %.4g: peak at %.2f rad/s, %.3f BL/s (default: %.2f, %.3f)"

@@ -462,3 +462,55 @@ AMPH_TEST(plot, a_split_curve_is_named_by_its_parameter_and_unit) {
     amph_chart_free(&c);
     tmp_clear();
 }
+
+AMPH_TEST(plot, a_heat_map_holds_each_cells_share_and_mean) {
+    /* A grid sweep's rows, two panels (column k), two x and two y values,
+       up to two runs a cell, a failed one among them. By hand, panel k = 0:
+       share of runs with a finite z: (x 1, y 0.1) 1/2, (2, 0.1) 0/2,
+       (1, 0.2) 2/2, (2, 0.2) 1/1; the mean of the finite z: 5, nan, 3.5, 7.
+       Panel k = 1 has one cell of one run. Axes come sorted; y in rad is
+       kept in rad (the drawing labels it in degrees). */
+    char path[160];
+    snprintf(path, sizeof path, "%s", tmp_path("grid.csv")); /* tmp_path's buffer is reused */
+    FILE *f = fopen(path, "w");
+    ENSURE(f != NULL);
+    fprintf(f, "# amphibox test\nx[-],y[rad],k[-],z[s],status\n"
+               "2,0.2,0,7,ok\n1,0.1,0,5,ok\n1,0.1,0,nan,ok\n2,0.1,0,nan,ok\n2,0.1,0,nan,failed\n"
+               "1,0.2,0,3,ok\n1,0.2,0,4,ok\n1,0.1,1,2,ok\n");
+    fclose(f);
+    amph_heatmap m;
+    amph_err e;
+    ENSURE(amph_heatmap_from_csv(&m, path, "x", "y", "z", AMPH_HEATMAP_FINITE, "k", &e) == 0);
+    ENSURE(m.nx == 2 && m.ny == 2 && m.x[0] == 1.0 && m.x[1] == 2.0 && m.y[0] == 0.1 && m.y[1] == 0.2);
+    ENSURE(m.npanels == 2 && !strcmp(m.p[0].name, "k = 0") && !strcmp(m.p[1].name, "k = 1"));
+    ENSURE(!strcmp(m.yunit, "rad") && !strcmp(m.zname, "z"));
+    const double share[4] = {0.5, 0.0, 1.0, 1.0}; /* row y 0.1 (x 1, 2), then y 0.2 */
+    const int runs[4] = {2, 2, 2, 1};
+    for (int c = 0; c < 4; c++) ENSURE(m.p[0].z[c] == share[c] && m.p[0].runs[c] == runs[c]);
+    ENSURE(m.p[1].z[0] == 1.0 && m.p[1].runs[0] == 1 && isnan(m.p[1].z[1]) && m.p[1].runs[1] == 0);
+    amph_heatmap_free(&m);
+    ENSURE(amph_heatmap_from_csv(&m, path, "x", "y", "z", AMPH_HEATMAP_MEAN, NULL, &e) == 0);
+    ENSURE(m.npanels == 1 && m.p[0].name[0] == '\0');
+    /* without by, k = 1's run joins cell (1, 0.1): mean of 5 and 2 */
+    ENSURE(m.p[0].z[0] == 3.5 && isnan(m.p[0].z[1]) && m.p[0].z[2] == 3.5 && m.p[0].z[3] == 7.0);
+    amph_heatmap_free(&m);
+    /* two files: each its panels; named in order; drawn */
+    char two[2 * sizeof path + 2];
+    snprintf(two, sizeof two, "%s,%s", path, path);
+    ENSURE(amph_heatmap_from_csv(&m, two, "x", "y", "z", AMPH_HEATMAP_FINITE, "k", &e) == 0);
+    ENSURE(m.npanels == 4);
+    ENSURE(amph_heatmap_name_panels(&m, "a|b|c", &e) != 0 && strstr(e.msg, "3 names for 4 panels"));
+    ENSURE(amph_heatmap_name_panels(&m, "a|b|c|d", &e) == 0 && !strcmp(m.p[3].name, "d"));
+    const char *png = tmp_path("grid.png");
+    ENSURE(amph_heatmap_write(&m, "png", png, 640, 360, &e) == 0);
+    amph_heatmap_free(&m);
+    unsigned char sig[8];
+    f = fopen(png, "rb");
+    ENSURE(f && fread(sig, 1, 8, f) == 8 && !memcmp(sig, "\x89PNG\r\n\x1a\n", 8));
+    fclose(f);
+    /* bad input: a column missing, a by column no file has */
+    ENSURE(amph_heatmap_from_csv(&m, path, "x", "w", "z", AMPH_HEATMAP_FINITE, NULL, &e) != 0 && strstr(e.msg, "'w'"));
+    ENSURE(amph_heatmap_from_csv(&m, two, "x", "y", "z", AMPH_HEATMAP_FINITE, "q", &e) != 0 &&
+           strstr(e.msg, "no file has the column 'q'"));
+    tmp_clear();
+}

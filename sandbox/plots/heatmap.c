@@ -93,6 +93,14 @@ int amph_heatmap_from_csv(amph_heatmap *out, const char *paths, const char *x, c
         amph_errf(err, "map: no file");
         goto done;
     }
+    if (by) { /* a by column no file has is a mistake, not a panel */
+        int any = 0;
+        for (int i = 0; i < nf; i++) any |= f[i].nby > 0;
+        if (!any) {
+            amph_errf(err, "by: no file has the column '%s'", by);
+            goto done;
+        }
+    }
     amph_csv_split_name(f[0].csv.names[f[0].kx], out->xname, sizeof out->xname, out->xunit, sizeof out->xunit);
     amph_csv_split_name(f[0].csv.names[f[0].ky], out->yname, sizeof out->yname, out->yunit, sizeof out->yunit);
     amph_csv_split_name(f[0].csv.names[f[0].kz], out->zname, sizeof out->zname, out->zunit, sizeof out->zunit);

@@ -211,6 +211,11 @@ static double hull_lowest(const posed *p, const double (*hull)[2], int n, int *k
     return y;
 }
 
+/* m: how much wider than a foot's reach the span is whose highest ground a
+   foot keeps (water_on_foot), so that a step in deep water asks the
+   terrain nothing until the foot has moved this far. */
+#define AMPH_SPAN_MARGIN 0.05
+
 /* The water on foot i, whose leg stands at x = dx in the frame of the body
    posed p: the forces into f (the added mass apart) and the moment of the
    geometric model's edge pressure about f's point into *torque. The
@@ -218,7 +223,7 @@ static double hull_lowest(const posed *p, const double (*hull)[2], int n, int *k
    the body's frame) with a starting guess *k, or, hull NULL, from the whole
    outline. Pure otherwise: the static pose calls it as the step does. */
 static void water_on_foot(const amph_model *cm, int i, double dx, const posed *p, const double (*hull)[2], int nh,
-                          int *k, amph_foot_forces *f, double *torque, double *low_x_out, int *seg) {
+                          int *k, amph_foot_forces *f, double *torque, double *low_x_out, int *seg, double *span) {
     const amph_foot_geom *fg = &cm->geom.foot[i];
     const amph_hydro_coef *hc = &cm->water.foot[i];
     const double water_y = cm->terrain.water_y;
@@ -263,7 +268,19 @@ static void water_on_foot(const amph_model *cm, int i, double dx, const posed *p
     if (cm->terrain.nprofile > 0) {
         const double R = cm->water.reach[i];
         double top;
-        bottom.n = amph_terrain_span(&cm->terrain, f->px - R, f->px + R, bottom.p, AMPH_HYDRO_BOTTOM_MAX, &top);
+        /* the ground's highest over a span a little wider than the foot's
+           reach, kept (span: its ends and height) until the foot leaves it:
+           in deep water that is all a step asks of the terrain */
+        if (span && f->px - R >= span[0] && f->px + R <= span[1]) {
+            top = span[2];
+        } else {
+            double pts[AMPH_HYDRO_BOTTOM_MAX][2];
+            const double x0 = f->px - R - AMPH_SPAN_MARGIN, x1 = f->px + R + AMPH_SPAN_MARGIN;
+            amph_terrain_span(&cm->terrain, x0, x1, pts, AMPH_HYDRO_BOTTOM_MAX, &top);
+            if (span) span[0] = x0, span[1] = x1, span[2] = top;
+        }
+        if (low - top < cm->water.width[i])
+            bottom.n = amph_terrain_span(&cm->terrain, f->px - R, f->px + R, bottom.p, AMPH_HYDRO_BOTTOM_MAX, &top);
         if (!(low - top < cm->water.width[i])) {
             bottom.n = 0; /* deep water */
         } else {
@@ -524,7 +541,7 @@ static void foot_forces(amph_sim *s, const amph_model *cm, int i, const posed *p
     amph_foot_forces *f = &s->foot[i];
     double torque;
     water_on_foot(cm, i, s->foot_dx[i], p, (const double(*)[2])s->hull[i], s->nhull[i], &s->low_k[i], f, &torque,
-                  &s->low_x[i], &s->seg[i]);
+                  &s->low_x[i], &s->seg[i], s->span[i]);
     if (cm->water.added_mass && f->in_water) {
         /* eq 22 times L_p, against the foot's vertical acceleration of the
            last step (explicit: stable while m_add is well below the foot's
@@ -702,7 +719,7 @@ static void pose_residual(const amph_model *cm, double y0, double phi, double *f
     for (int i = 0; i < 2; i++) {
         amph_foot_forces f;
         double torque;
-        water_on_foot(cm, i, g->foot[i].x, &p, NULL, 0, NULL, &f, &torque, NULL, NULL);
+        water_on_foot(cm, i, g->foot[i].x, &p, NULL, 0, NULL, &f, &torque, NULL, NULL, NULL);
         *fy += f.fy;
         *tz += (f.px - cx) * f.fy - (f.py - p.b.cy) * f.fx + torque;
     }

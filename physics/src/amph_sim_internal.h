@@ -47,6 +47,7 @@ struct amph_sim {
     int foam_lo[2], foam_ne[2];
     double low_x[2];       /* m, x of each foot's lowest point at the last water step */
     int seg[2];            /* the terrain profile segment under each foot at the last look */
+    double span[2][3];     /* m: a span of x round each foot and the ground's highest over it (water_on_foot) */
     double foot_torque[2]; /* N*m, the geometric water model's edge pressure about each foot's force point */
     double foam_slide[2];
     double hull[2][AMPH_FOOT_MAX_PTS][2];

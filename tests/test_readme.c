@@ -1341,6 +1341,24 @@ static long find_row(const amph_csv *csv, int kx, int ky, double x, double y) {
     return -1;
 }
 
+/// Runs the program on `cmd` (-c) in a fresh folder, whose sweep writes
+/// spot.csv, and reads that into *spot; its output into *out (free it). 1
+/// when both worked, else 0 with what happened on stderr.
+static int spot_sweep(const char *cmd, amph_csv *spot, char **out) {
+    char dir[64];
+    if (make_workdir(dir, sizeof dir) != 0) return 0;
+    char *args[2] = {"-c", (char *)cmd};
+    *out = NULL;
+    int status = run_in(dir, args, 2, NULL, out);
+    char spot_path[128];
+    snprintf(spot_path, sizeof spot_path, "%s/spot.csv", dir);
+    amph_err e;
+    int got = status == 0 && amph_csv_read(spot_path, spot, &e) == 0;
+    remove_workdir(dir);
+    if (!got) fprintf(stderr, "  the spot sweep: exit status %d: %s", status, *out ? *out : "");
+    return got;
+}
+
 AMPH_TEST(docs, ground_sweep_is_the_committed_csv) {
     /* assets/scripts/ground_sweep.amph costs about 22 CPU-s, so the suite
        does not run it whole; assets/data/ground.csv is its output. (1) The
@@ -1387,16 +1405,9 @@ AMPH_TEST(docs, ground_sweep_is_the_committed_csv) {
     char cmd[4096];
     snprintf(cmd, sizeof cmd, "%ssweep motor.omega 38,42,51 rotor.angle0 0.7854,3.927 settle %s measure %s out spot.csv",
              setup, settle, measure);
-    char dir[64];
-    ENSURE(make_workdir(dir, sizeof dir) == 0);
-    char *args[2] = {"-c", cmd}, *out = NULL;
-    int status = run_in(dir, args, 2, NULL, &out);
-    char spot_path[128];
-    snprintf(spot_path, sizeof spot_path, "%s/spot.csv", dir);
     amph_csv spot;
-    int got = status == 0 && amph_csv_read(spot_path, &spot, &e) == 0;
-    remove_workdir(dir);
-    if (!got) fprintf(stderr, "  the spot sweep: exit status %d: %s", status, out ? out : "");
+    char *out;
+    const int got = spot_sweep(cmd, &spot, &out);
     free(out);
     ENSURE(got);
     /* (1) the same set-up, recorded the same way */
@@ -1504,17 +1515,9 @@ AMPH_TEST(docs, transitions_map_is_the_committed_csv) {
              "%.*ssweep foot.shape d shore.angle 1deg,3deg motor.omega 45 rotor.angle0 0 settle 0 measure 150 with "
              "cross_t out spot.csv; set robot.x0 9; set shore.angle 1deg; set motor.omega 45; run 150; where",
              (int)(sweep_at - prov.commands), prov.commands);
-    char dir[64];
-    ENSURE(make_workdir(dir, sizeof dir) == 0);
-    char *args[2] = {"-c", cmd}, *out = NULL;
-    int status = run_in(dir, args, 2, NULL, &out);
-    char spot_path[128];
-    snprintf(spot_path, sizeof spot_path, "%s/spot.csv", dir);
     amph_csv spot;
-    int got = status == 0 && amph_csv_read(spot_path, &spot, &e) == 0;
-    remove_workdir(dir);
-    if (!got) fprintf(stderr, "  the spot sweep: exit status %d: %s", status, out ? out : "");
-    ENSURE(got);
+    char *out;
+    ENSURE(spot_sweep(cmd, &spot, &out));
     ENSURE(spot.nrows == 2 && spot.ncols == csv.ncols);
     for (int k = 0; k < csv.ncols; k++) ENSURE(!strcmp(spot.names[k], csv.names[k]));
     const int ks = amph_csv_column(&csv, "foot.shape", &e), ka = amph_csv_column(&csv, "shore.angle", &e),

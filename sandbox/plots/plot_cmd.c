@@ -28,6 +28,32 @@ static void default_out(char *out, size_t cap, const char *csv) {
     else snprintf(out, cap, "%s.png", csv);
 }
 
+/* size WxH's value into *w, *h. */
+static int parse_size(const char *v, int *w, int *h, amph_err *err) {
+    char tail;
+    if (sscanf(v, "%dx%d%c", w, h, &tail) != 2 || *w < 320 || *h < 180 || *w > 8192 || *h > 8192)
+        return amph_errf(err, "size: '%s' is not WxH in pixels, 320x180 to 8192x8192", v);
+    return 0;
+}
+
+/* The picture's path (out, or the CSV's name with .png) checked and put
+   where the console writes, and its format ("png" or "svg") into *format;
+   what says what it is ("a chart"). */
+static int picture_out(amph_console *c, char *out, size_t cap, const char *csv, const char *what, const char **format,
+                       amph_err *err) {
+    if (!out[0]) default_out(out, cap, csv);
+    size_t n = strlen(out);
+    *format = n > 4 && !strcasecmp(out + n - 4, ".svg") ? "svg" : "png";
+    char why[64];
+    snprintf(why, sizeof why, "%s is written as PNG or SVG", what);
+    if (strcmp(out, "-") && amph_output_check_extension(out, !strcmp(*format, "svg") ? ".svg" : ".png", why, err) != 0)
+        return -1;
+    char where[4096];
+    if (amph_console_output_path(c, out, where, sizeof where, err) != 0) return -1;
+    snprintf(out, cap, "%s", where);
+    return 0;
+}
+
 static int cmd_plot(amph_console *c, int argc, char **argv, amph_err *err) {
     const char *csv = argv[1];
     int i = 2;
@@ -62,22 +88,13 @@ static int cmd_plot(amph_console *c, int argc, char **argv, amph_err *err) {
             mean = v;
         } else if (!strcmp(opt, "title")) {
             snprintf(title, sizeof title, "%s", v);
-        } else {
-            char tail;
-            if (sscanf(v, "%dx%d%c", &w, &h, &tail) != 2 || w < 320 || h < 180 || w > 8192 || h > 8192)
-                return amph_errf(err, "size: '%s' is not WxH in pixels, 320x180 to 8192x8192", v);
+        } else if (parse_size(v, &w, &h, err) != 0) {
+            return -1;
         }
     }
     if (!(from <= to)) return amph_errf(err, "from %g is after to %g", from, to);
-    if (!out[0]) default_out(out, sizeof out, csv);
-    size_t n = strlen(out);
-    const char *format = n > 4 && !strcasecmp(out + n - 4, ".svg") ? "svg" : "png";
-    if (strcmp(out, "-") && amph_output_check_extension(out, !strcmp(format, "svg") ? ".svg" : ".png",
-                                                         "a chart is written as PNG or SVG", err) != 0)
-        return -1;
-    char where[sizeof out];
-    if (amph_console_output_path(c, out, where, sizeof where, err) != 0) return -1;
-    memcpy(out, where, sizeof out);
+    const char *format;
+    if (picture_out(c, out, sizeof out, csv, "a chart", &format, err) != 0) return -1;
     amph_chart ch;
     if (amph_chart_from_csv_over(&ch, csv, cols[0], cols + 1, ncols - 1, by, mean, from, to, err) != 0) return -1;
     if (title[0]) {
@@ -148,23 +165,14 @@ static int cmd_map(amph_console *c, int argc, char **argv, amph_err *err) {
             snprintf(out, sizeof out, "%s", v);
         } else if (!strcmp(opt, "title")) {
             snprintf(title, sizeof title, "%s", v);
-        } else {
-            char tail;
-            if (sscanf(v, "%dx%d%c", &w, &h, &tail) != 2 || w < 320 || h < 180 || w > 8192 || h > 8192)
-                return amph_errf(err, "size: '%s' is not WxH in pixels, 320x180 to 8192x8192", v);
+        } else if (parse_size(v, &w, &h, err) != 0) {
+            return -1;
         }
     }
     char first[4096];
     snprintf(first, sizeof first, "%.*s", (int)strcspn(csv, ","), csv);
-    if (!out[0]) default_out(out, sizeof out, first);
-    size_t n = strlen(out);
-    const char *format = n > 4 && !strcasecmp(out + n - 4, ".svg") ? "svg" : "png";
-    if (strcmp(out, "-") && amph_output_check_extension(out, !strcmp(format, "svg") ? ".svg" : ".png",
-                                                         "a map is written as PNG or SVG", err) != 0)
-        return -1;
-    char where[sizeof out];
-    if (amph_console_output_path(c, out, where, sizeof where, err) != 0) return -1;
-    memcpy(out, where, sizeof out);
+    const char *format;
+    if (picture_out(c, out, sizeof out, first, "a map", &format, err) != 0) return -1;
     static _Thread_local amph_heatmap m; /* large: not on the stack */
     if (amph_heatmap_from_csv(&m, csv, x, y, z, mode, by, err) != 0) return -1;
     if (names && amph_heatmap_name_panels(&m, names, err) != 0) {

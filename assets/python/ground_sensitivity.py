@@ -21,7 +21,7 @@ paper, reported, not made the default.
     PYTHONPATH=build/python python3 assets/python/ground_sensitivity.py [OUT.csv]
 
 Prints the table (Markdown) and the fit, and writes every point's peak to
-OUT.csv (default out/ground_sensitivity.csv). About 8 CPU-minutes.
+OUT.csv (default out/ground_sensitivity.csv). About 3 CPU-minutes.
 """
 import math
 import os

@@ -216,6 +216,15 @@ static double hull_lowest(const posed *p, const double (*hull)[2], int n, int *k
    terrain nothing until the foot has moved this far. */
 #define AMPH_SPAN_MARGIN 0.05
 
+/* Foot outline fg, its leg at x = dx of the body posed p, in the world. */
+static void outline_in_world(const amph_foot_geom *fg, double dx, const posed *p, double (*w)[2]) {
+    for (int j = 0; j < fg->n_outline; j++) {
+        const double lx = dx + fg->outline[j][0], ly = fg->outline[j][1];
+        w[j][0] = p->b.x + p->c * lx - p->sn * ly;
+        w[j][1] = p->b.y + p->sn * lx + p->c * ly;
+    }
+}
+
 /* The water on foot i, whose leg stands at x = dx in the frame of the body
    posed p: the forces into f (the added mass apart) and the moment of the
    geometric model's edge pressure about f's point into *torque. The
@@ -284,14 +293,12 @@ static void water_on_foot(const amph_model *cm, int i, double dx, const posed *p
         if (!(low - top < cm->water.width[i])) {
             bottom.n = 0; /* deep water */
         } else {
+            outline_in_world(fg, dx, p, w);
+            have_w = 1;
             for (int j = 0; j < fg->n_outline; j++) {
-                const double lx = dx + fg->outline[j][0], ly = fg->outline[j][1];
-                w[j][0] = p->b.x + p->c * lx - p->sn * ly;
-                w[j][1] = p->b.y + p->sn * lx + p->c * ly;
                 const double g = w[j][1] - amph_terrain_height(&cm->terrain, w[j][0]);
                 if (g < f->gap) f->gap = g;
             }
-            have_w = 1;
             if (!(f->gap < cm->water.width[i])) f->gap = INFINITY;
             f->bottom_factor = amph_hydro_bottom_factor(f->gap, cm->water.width[i]);
             if (!(low < top)) bottom.n = 0; /* the bottom is under every point: it cuts nothing */
@@ -330,12 +337,7 @@ static void water_on_foot(const amph_model *cm, int i, double dx, const posed *p
     if (cm->water.model == AMPH_WATER_PAPER && o.fy_buoy > 0.0) {
         if (outline_buoyancy) {
             /* the outline's own part under the surface and above the bottom */
-            if (!have_w)
-                for (int j = 0; j < fg->n_outline; j++) {
-                    const double lx = dx + fg->outline[j][0], ly = fg->outline[j][1];
-                    w[j][0] = p->b.x + p->c * lx - p->sn * ly;
-                    w[j][1] = p->b.y + p->sn * lx + p->c * ly;
-                }
+            if (!have_w) outline_in_world(fg, dx, p, w);
             double cx, cy;
             o.fy_buoy = hc->rho * hc->g * hc->length *
                         amph_hydro_cut((const double(*)[2])w, fg->n_outline, water_y, &bottom, &cx, &cy);

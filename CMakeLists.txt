@@ -59,6 +59,7 @@ set(AMPH_PHYSICS_SOURCES
   physics/water/amph_hydro_paper.c
   physics/water/amph_hydro_geometric.c
   physics/water/amph_hydro_shallow.c
+  physics/water/amph_hydro_radiation.c
   physics/world/amph_terrain.c
   physics/world/amph_ground.c
   physics/world/amph_outline.c

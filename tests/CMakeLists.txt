@@ -5,6 +5,7 @@
 add_executable(amph_tests
   runner.c
   test_hydro.c
+  test_radiation.c
   test_model.c
   test_modes.c
   test_sim.c
@@ -35,7 +36,7 @@ target_compile_definitions(amph_tests PRIVATE
   AMPH_HAS_RENDER=$<BOOL:${AMPHIBOX_RENDER}>)
 add_dependencies(amph_tests amphibox)
 
-foreach(suite hydro model modes sim terrain determinism chain outline metrics oscillation reference paper console interrupt
+foreach(suite hydro radiation model modes sim terrain determinism chain outline metrics oscillation reference paper console interrupt
         progress outputs trace study csv rerun)
   add_test(NAME ${suite} COMMAND amph_tests ${suite}.)
 endforeach()

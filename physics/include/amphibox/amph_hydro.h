@@ -141,6 +141,54 @@ AMPH_API void amph_hydro_calibrate(const amph_hydro_coef *c, const double (*pts)
 /// carries `weight` (N) in the geometric model; NaN if it cannot, fully under.
 AMPH_API double amph_hydro_draft_for(const amph_hydro_coef *c, const double (*pts)[2], int n, double weight);
 
+/* ------------------------------------------------------------- radiation */
+
+/// Most panels amph_hydro_radiation puts on a wetted contour.
+#define AMPH_RADIATION_MAX_PANELS 256
+
+/// Panels the potential model puts on each foot's wetted contour.
+#define AMPH_RADIATION_PANELS 64
+
+/// Linear radiation of a 2-D section at the surface of deep water, per unit
+/// length and per unit density (multiply by rho L_p for a foot): modes 0
+/// surge (x), 1 heave (y), 2 pitch (counterclockwise about the reference
+/// point). a[i][k], b[i][k]: the force (moment) in mode i per unit
+/// acceleration, velocity of mode k: m^2, m^2/s for the translations, one m
+/// more for each pitch index. The force on the section is
+/// -a xddot - b xdot for a motion at omega.
+typedef struct amph_radiation {
+    double omega, K;        ///< rad/s; omega^2 / g, 1/m
+    double a[3][3];         ///< added mass over rho
+    double b[3][3];         ///< wave damping over rho
+    /// far-field waves of each mode per unit velocity: the potential tends
+    /// to wave[k][s] e^{K y} e^{i K |x|} toward +x (s = 0) and -x (s = 1),
+    /// (re, im), m^2/s per m/s; time as e^{-i omega t}
+    double wave[3][2][2];
+    double beam, draft;     ///< m: waterline width; the lowest point's depth
+    double ref_x, ref_y;    ///< m: the pitch axis, in axes whose y = 0 is the waterline
+    int panels, interior;   ///< panels on the wetted contour; on the interior waterline
+} amph_radiation;
+
+/// The radiation coefficients of the outline pts[0..n) (counterclockwise,
+/// any frame), held level with its lowest point `draft` under the surface,
+/// pitching about (ref_x, ref_y) of the same frame, at omega (rad/s;
+/// INFINITY: the high-frequency limit, where the surface is a node of the
+/// potential) under gravity g: Frank's close-fit source method with
+/// `panels` panels on the wetted contour, and with irregular != 0 sources
+/// on the interior waterline under which no water may flow up (an extended
+/// condition that takes out the irregular frequencies). Returns 0, or -1
+/// on bad input or an outline that crosses the surface more than twice.
+AMPH_API int amph_hydro_radiation(const double (*pts)[2], int n, double draft, double ref_x, double ref_y,
+                                  double omega, double g, int panels, int irregular, amph_radiation *out);
+
+/// The wave source of deep water at (xi, eta) (eta <= 0) seen at (x, y)
+/// (y <= 0), with the time factor e^{-i omega t} and K = omega^2 / g (1/m):
+/// G = ln r1 + ln r2 + 2 ln K + R + 2 pi e^{KY} sin(K|X|) - 2 pi i e^{KY} cos(KX),
+/// X = x - xi, Y = y + eta (water/amph_hydro_radiation.c); G and its x and
+/// y derivatives as (re, im).
+AMPH_API void amph_hydro_wave_source(double K, double x, double y, double xi, double eta, double G[2], double Gx[2],
+                                     double Gy[2]);
+
 /// The geometric model's pressure law (water/amph_hydro_geometric.c).
 #define AMPH_HYDRO_CW 1.89 ///< windward: C_p = C_w cos^6 of the angle between flow and edge normal
 #define AMPH_HYDRO_CB 0.32 ///< leeward: C_p = -C_b |cos| (the wake's suction)

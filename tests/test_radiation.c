@@ -1,0 +1,333 @@
+// SPDX-License-Identifier: MIT
+// The panel method's radiation coefficients (water/amph_hydro_radiation.c)
+// against an independent solution and against limits and identities.
+//
+// The independent solution is Ursell's multipole method for the heaving
+// half-immersed circle (radius a), written here apart from the panel code:
+// the potential is a wave source at the centre plus the multipoles
+//   phi_2m = cos(2m t) / r^2m + (K a / (2m - 1)) cos((2m - 1) t) / (a r^(2m-1)),
+// t from the downward vertical, each of which meets the free-surface
+// condition phi_y = K phi by itself; their strengths are fitted to the
+// body's condition d phi / dr = -cos t (unit heave velocity) by least
+// squares over Gauss points of the wetted half. The wave source is the
+// classic principal-value integral, computed here by quadrature (not the
+// exponential integral the panel code uses).
+#include <complex.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "amph_hydro.h"
+#include "amph_model.h"
+#include "ensure.h"
+
+/* ------------------------------------------------ the multipole solution */
+
+/* Gauss-Legendre nodes and weights on [-1, 1] (Newton on P_n). */
+static void gauss_legendre(int n, double *x, double *w) {
+    for (int i = 0; i < n; i++) {
+        double z = cos(M_PI * (i + 0.75) / (n + 0.5)), dp = 1.0;
+        for (int it = 0; it < 100; it++) {
+            double p0 = 1.0, p1 = z;
+            for (int k = 2; k <= n; k++) {
+                const double p2 = ((2.0 * k - 1.0) * z * p1 - (k - 1.0) * p0) / k;
+                p0 = p1, p1 = p2;
+            }
+            dp = n * (z * p1 - p0) / (z * z - 1.0);
+            const double dz = p1 / dp;
+            z -= dz;
+            if (fabs(dz) < 1e-15) break;
+        }
+        x[i] = z;
+        w[i] = 2.0 / ((1.0 - z * z) * dp * dp);
+    }
+}
+
+/* PV int_0^inf e^{k y} (cos kx, sin kx) / (k - K) dk, y < 0, into c, s:
+   the pole taken out over [0, 2K], the rest by composite Gauss-Legendre
+   out to where e^{k y} < 1e-17. */
+static void pv_integrals(double K, double x, double y, double *c, double *s) {
+    static double gx[16], gw[16];
+    if (gw[0] == 0.0) gauss_legendre(16, gx, gw);
+    const double hc = exp(K * y) * cos(K * x), hs = exp(K * y) * sin(K * x);
+    double sc = 0.0, ss = 0.0;
+    /* [0, 2K]: (h(k) - h(K)) / (k - K), regular; the nodes are symmetric
+       about K on each half, so 32 panels are plenty */
+    const int np = 64;
+    for (int p = 0; p < np; p++) {
+        const double k0 = 2.0 * K * p / np, k1 = 2.0 * K * (p + 1) / np;
+        for (int q = 0; q < 16; q++) {
+            const double k = 0.5 * (k0 + k1) + 0.5 * (k1 - k0) * gx[q], wq = 0.5 * (k1 - k0) * gw[q];
+            const double e = exp(k * y);
+            sc += wq * (e * cos(k * x) - hc) / (k - K);
+            ss += wq * (e * sin(k * x) - hs) / (k - K);
+        }
+    }
+    /* [2K, kmax]: panels a quarter period or 1/(4|y|) long, whichever is shorter */
+    const double kmax = 2.0 * K + 40.0 / -y;
+    double step = fmin(0.5 * M_PI / fmax(fabs(x), 1e-12), 0.25 / -y);
+    for (double k0 = 2.0 * K; k0 < kmax; k0 += step) {
+        const double k1 = fmin(k0 + step, kmax);
+        for (int q = 0; q < 16; q++) {
+            const double k = 0.5 * (k0 + k1) + 0.5 * (k1 - k0) * gx[q], wq = 0.5 * (k1 - k0) * gw[q];
+            const double e = exp(k * y) / (k - K);
+            sc += wq * e * cos(k * x);
+            ss += wq * e * sin(k * x);
+        }
+    }
+    *c = sc, *s = ss;
+}
+
+/* The wave source at the origin, Phi0 = -2 PV int e^{ky} cos(kx) / (k - K)
+   dk - 2 pi i e^{Ky} cos(Kx) (time as e^{-i omega t}: outgoing waves), and
+   its radial derivative at (r, t), t from the downward vertical. */
+static void wave_source(double K, double r, double t, double complex *phi, double complex *dr) {
+    const double x = r * sin(t), y = -r * cos(t);
+    double c, s;
+    pv_integrals(K, x, y, &c, &s);
+    const double ey = exp(K * y);
+    *phi = -2.0 * c - 2.0 * M_PI * I * ey * cos(K * x);
+    /* int k e^{ky} cos(kx) / (k - K) = -y / r^2 + K c; with sin: x / r^2 + K s */
+    const double r2 = x * x + y * y;
+    const double complex px = 2.0 * (x / r2 + K * s) + 2.0 * M_PI * I * K * ey * sin(K * x);
+    const double complex py = -2.0 * (-y / r2 + K * c) - 2.0 * M_PI * I * K * ey * cos(K * x);
+    *dr = sin(t) * px - cos(t) * py;
+}
+
+/* Heave added mass and damping of the half-immersed circle of radius a at
+   K a = ka, over rho pi a^2 / 2 and rho omega pi a^2 / 2. */
+static void ursell_heave(double ka, double *a33, double *b33) {
+    enum { Q = 48, M = 14 };
+    const double a = 1.0, K = ka / a;
+    double gx[Q], gw[Q];
+    gauss_legendre(Q, gx, gw);
+    /* unknowns: the source's strength, then M multipoles */
+    double complex D[Q][M + 1], P[Q][M + 1];
+    double th[Q], wt[Q];
+    for (int q = 0; q < Q; q++) {
+        th[q] = 0.25 * M_PI * (1.0 + gx[q]);
+        wt[q] = 0.25 * M_PI * gw[q];
+        wave_source(K, a, th[q], &P[q][0], &D[q][0]);
+        for (int m = 1; m <= M; m++) {
+            const double n2 = 2.0 * m, n1 = 2.0 * m - 1.0;
+            P[q][m] = cos(n2 * th[q]) / pow(a, n2) + K / n1 * cos(n1 * th[q]) / pow(a, n1);
+            D[q][m] = -n2 * cos(n2 * th[q]) / pow(a, n2 + 1) - K * cos(n1 * th[q]) / pow(a, n2);
+        }
+    }
+    /* least squares: (D^H W D) c = D^H W (-cos t) */
+    double complex N[M + 1][M + 2];
+    memset(N, 0, sizeof N);
+    for (int i = 0; i <= M; i++) {
+        for (int j = 0; j <= M; j++)
+            for (int q = 0; q < Q; q++) N[i][j] += wt[q] * conj(D[q][i]) * D[q][j];
+        for (int q = 0; q < Q; q++) N[i][M + 1] += wt[q] * conj(D[q][i]) * -cos(th[q]);
+    }
+    for (int c = 0; c <= M; c++) { /* Gauss-Jordan, pivoting on the largest */
+        int p = c;
+        for (int r = c + 1; r <= M; r++)
+            if (cabs(N[r][c]) > cabs(N[p][c])) p = r;
+        for (int k = 0; k <= M + 1; k++) {
+            double complex t = N[c][k];
+            N[c][k] = N[p][k], N[p][k] = t;
+        }
+        for (int r = 0; r <= M; r++) {
+            if (r == c) continue;
+            const double complex f = N[r][c] / N[c][c];
+            for (int k = c; k <= M + 1; k++) N[r][k] -= f * N[c][k];
+        }
+    }
+    /* int phi n_y ds over the wetted half-circle, n_y = -cos t, both halves */
+    double complex F = 0.0;
+    for (int q = 0; q < Q; q++) {
+        double complex phi = 0.0;
+        for (int m = 0; m <= M; m++) phi += N[m][M + 1] / N[m][m] * P[q][m];
+        F += 2.0 * a * wt[q] * phi * -cos(th[q]);
+    }
+    const double omega = sqrt(K * 9.81), m0 = M_PI * a * a / 2.0;
+    *a33 = -creal(F) / m0;
+    *b33 = -omega * cimag(F) / (m0 * omega);
+}
+
+/* ------------------------------------------------------------ outlines */
+
+/* A circle of radius a, n points, counterclockwise, none on the waterline. */
+static int circle(double a, int n, double (*p)[2]) {
+    for (int k = 0; k < n; k++) {
+        const double t = 2.0 * M_PI * (k + 0.5) / n;
+        p[k][0] = a * cos(t), p[k][1] = a * sin(t);
+    }
+    return n;
+}
+
+static void panel_circle(double ka, int panels, int irregular, double *a33, double *b33, amph_radiation *out) {
+    double p[AMPH_OUTLINE_MAX][2];
+    const int n = circle(1.0, 256, p);
+    amph_radiation r;
+    const double omega = sqrt(ka * 9.81);
+    if (amph_hydro_radiation((const double(*)[2])p, n, 1.0, 0.0, 0.0, omega, 9.81, panels, irregular, &r) != 0) {
+        *a33 = *b33 = NAN;
+        return;
+    }
+    const double m0 = M_PI / 2.0;
+    *a33 = r.a[1][1] / m0;
+    *b33 = r.b[1][1] / (m0 * omega);
+    if (out) *out = r;
+}
+
+/* The default D, as the model builds it. */
+static int default_d(double (*p)[2], double *draft) {
+    amph_spec m;
+    amph_spec_default(&m);
+    amph_model cm;
+    if (amph_compile(&m, &cm, NULL) != 0) return 0;
+    const amph_foot_geom *fg = &cm.geom.foot[0];
+    for (int k = 0; k < fg->n_outline; k++) p[k][0] = fg->outline[k][0], p[k][1] = fg->outline[k][1];
+    *draft = cm.draft;
+    return fg->n_outline;
+}
+
+/* ------------------------------------------------------------------ tests */
+
+AMPH_TEST(radiation, the_wave_source_meets_the_surface_condition_and_radiates) {
+    /* G_y = K G on y = 0, and G against the principal-value quadrature */
+    const double K = 3.0;
+    const double cases[][4] = {{0.3, -0.2, 0.0, -0.25}, {-0.7, -0.05, 0.1, -0.4}, {0.05, -0.6, -0.02, -0.01}};
+    for (int c = 0; c < 3; c++) {
+        double G[2], Gx[2], Gy[2];
+        amph_hydro_wave_source(K, cases[c][0], 0.0, cases[c][2], cases[c][3], G, Gx, Gy);
+        ENSURE_NEAR(Gy[0], K * G[0], 1e-9 * (1.0 + fabs(G[0])));
+        ENSURE_NEAR(Gy[1], K * G[1], 1e-9 * (1.0 + fabs(G[1])));
+        /* against the integral: the source at (xi, eta) seen at (x, y) is
+           ln(r1 / r2) - 2 PV int e^{k(y + eta)} cos(kX) / (k - K) - 2 pi i e^{K(y+eta)} cos(KX) */
+        const double x = cases[c][0], y = cases[c][1], xi = cases[c][2], eta = cases[c][3];
+        amph_hydro_wave_source(K, x, y, xi, eta, G, Gx, Gy);
+        double pc, ps;
+        pv_integrals(K, x - xi, y + eta, &pc, &ps);
+        const double r1 = hypot(x - xi, y - eta), r2 = hypot(x - xi, y + eta);
+        ENSURE_NEAR(G[0], log(r1 / r2) - 2.0 * pc, 1e-6);
+        ENSURE_NEAR(G[1], -2.0 * M_PI * exp(K * (y + eta)) * cos(K * (x - xi)), 1e-9);
+    }
+}
+
+AMPH_TEST(radiation, the_half_circle_agrees_with_ursells_multipoles) {
+    /* within 2 % in a33 and b33 over K a 0.1 to 2, 64 panels (the outline's
+       128 wetted edges each one panel) */
+    const double kas[] = {0.1, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 2.0};
+    for (size_t k = 0; k < sizeof kas / sizeof kas[0]; k++) {
+        double ua, ub, pa, pb;
+        ursell_heave(kas[k], &ua, &ub);
+        panel_circle(kas[k], 64, 1, &pa, &pb, NULL);
+        printf("    K a %.2f: a33 %.4f (multipoles %.4f), b33 %.4f (%.4f)\n", kas[k], pa, ua, pb, ub);
+        ENSURE_NEAR(pa, ua, 0.02 * ua);
+        ENSURE_NEAR(pb, ub, 0.02 * ub);
+    }
+}
+
+AMPH_TEST(radiation, the_lid_takes_out_the_irregular_frequency) {
+    /* Near the half-circle's first irregular frequency the bare source
+       method strays from the multipoles (33 % in b33 at K a 1.80, where
+       the section's inside has a sloshing mode); with the lid it does not.
+       Scanned over K a 1.5-3.5. */
+    double worst_ka = 0.0, worst = 0.0;
+    for (double ka = 1.5; ka <= 3.5; ka += 0.05) {
+        double ua, ub, pa, pb, la, lb;
+        ursell_heave(ka, &ua, &ub);
+        panel_circle(ka, 64, 0, &pa, &pb, NULL);
+        panel_circle(ka, 64, 1, &la, &lb, NULL);
+        ENSURE_NEAR(lb, ub, 0.02 * ub + 0.001); /* the lid: close everywhere */
+        ENSURE_NEAR(la, ua, 0.02 * ua);
+        const double err = fabs(pb - ub) / ub;
+        if (err > worst) worst = err, worst_ka = ka;
+    }
+    printf("    the bare method's worst b33: %.0f %% off at K a %.2f\n", 100.0 * worst, worst_ka);
+    ENSURE(worst > 0.2);
+}
+
+AMPH_TEST(radiation, damping_is_the_far_waves_energy_and_vanishes_at_low_frequency) {
+    /* b_ij = (omega / 2) Re(A_i+ A_j+* + A_i- A_j-*) per unit density
+       (each side's waves carry rho omega |A|^2 / 4), within 1 % */
+    double p[AMPH_OUTLINE_MAX][2], draft;
+    const int n = default_d(p, &draft);
+    ENSURE(n > 0);
+    for (double omega = 15.0; omega <= 60.0; omega += 15.0) {
+        amph_radiation r;
+        ENSURE(amph_hydro_radiation((const double(*)[2])p, n, draft, 0.0, 0.0, omega, 9.81, 64, 1, &r) == 0);
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++) {
+                double e = 0.0;
+                for (int s = 0; s < 2; s++)
+                    e += r.wave[i][s][0] * r.wave[j][s][0] + r.wave[i][s][1] * r.wave[j][s][1];
+                e *= 0.5 * omega;
+                const double scale = sqrt(fabs(r.b[i][i] * r.b[j][j]));
+                ENSURE_NEAR(r.b[i][j], e, 0.01 * scale);
+            }
+    }
+    /* omega -> 0: long waves press on the section as their pressure over
+       its beam B (Froude-Krylov: X3 = rho g B zeta), so by Haskind's
+       relation each side's wave is A-bar = K B per unit heave and
+       b33 = rho g^2 A-bar^2 / omega^3 -> rho omega B^2 (slowly: the 2-D
+       source's logarithm); surge radiates as a dipole, b11 -> 0 faster */
+    double c[AMPH_OUTLINE_MAX][2];
+    const int nc = circle(1.0, 256, c);
+    double prev11 = 0.0;
+    for (double ka = 1e-3; ka <= 1e-1; ka *= 10.0) {
+        amph_radiation r;
+        const double omega = sqrt(ka * 9.81);
+        ENSURE(amph_hydro_radiation((const double(*)[2])c, nc, 1.0, 0.0, 0.0, omega, 9.81, 64, 1, &r) == 0);
+        const double lim = omega * r.beam * r.beam;
+        if (ka < 2e-3) ENSURE_NEAR(r.b[1][1], lim, 0.01 * lim);
+        ENSURE(r.b[0][0] < 0.1 * r.b[1][1] * (ka / 0.1));
+        ENSURE(r.b[0][0] > prev11);
+        prev11 = r.b[0][0];
+    }
+}
+
+AMPH_TEST(radiation, a33_tends_to_its_high_frequency_value) {
+    /* the surface a node of the potential: the half of a circle's added
+       mass, rho pi a^2 / 2, exactly (the double body moving as one) */
+    double c[AMPH_OUTLINE_MAX][2];
+    const int n = circle(1.0, 256, c);
+    amph_radiation hi;
+    ENSURE(amph_hydro_radiation((const double(*)[2])c, n, 1.0, 0.0, 0.0, INFINITY, 9.81, 64, 1, &hi) == 0);
+    ENSURE_NEAR(hi.a[1][1] / (M_PI / 2.0), 1.0, 0.01);
+    double prev = INFINITY;
+    for (double ka = 5.0; ka <= 80.0; ka *= 2.0) {
+        amph_radiation r;
+        ENSURE(amph_hydro_radiation((const double(*)[2])c, n, 1.0, 0.0, 0.0, sqrt(ka * 9.81), 9.81, 64, 1, &r) == 0);
+        const double gap = fabs(r.a[1][1] - hi.a[1][1]) / hi.a[1][1];
+        ENSURE(gap < prev);
+        prev = gap;
+    }
+    ENSURE(prev < 0.01);
+}
+
+AMPH_TEST(radiation, symmetric_outlines_do_not_couple_and_mirrored_ones_mirror) {
+    const double omega = 34.0;
+    double rect[4][2] = {{-0.004, -0.01}, {0.004, -0.01}, {0.004, 0.01}, {-0.004, 0.01}};
+    amph_radiation r;
+    ENSURE(amph_hydro_radiation((const double(*)[2])rect, 4, 0.0076, 0.0, 0.0, omega, 9.81, 64, 1, &r) == 0);
+    /* to rounding: the panels are cut alike on both sides */
+    ENSURE_SMALL(r.a[0][1], 1e-6 * r.a[1][1]);
+    ENSURE_SMALL(r.b[0][1], 1e-6 * r.b[1][1]);
+    ENSURE_SMALL(r.a[1][2], 1e-6 * r.a[1][1] * 0.01); /* heave and pitch about the middle */
+    double d[AMPH_OUTLINE_MAX][2], m[AMPH_OUTLINE_MAX][2], draft;
+    const int n = default_d(d, &draft);
+    ENSURE(n > 0);
+    for (int k = 0; k < n; k++) m[k][0] = -d[n - 1 - k][0], m[k][1] = d[n - 1 - k][1]; /* mirrored, still counterclockwise */
+    amph_radiation rd, rm;
+    ENSURE(amph_hydro_radiation((const double(*)[2])d, n, draft, 0.0, 0.0, omega, 9.81, 64, 1, &rd) == 0);
+    ENSURE(amph_hydro_radiation((const double(*)[2])m, n, draft, 0.0, 0.0, omega, 9.81, 64, 1, &rm) == 0);
+    printf("    the D at %.1f mm, 34 rad/s, per rho: a11 %.3e a33 %.3e a13 %.3e; b11 %.3e b33 %.3e b13 %.3e\n",
+           1e3 * draft, rd.a[0][0], rd.a[1][1], rd.a[0][1], rd.b[0][0], rd.b[1][1], rd.b[0][1]);
+    ENSURE(fabs(rd.a[0][1]) > 0.02 * sqrt(rd.a[0][0] * rd.a[1][1])); /* the D couples */
+    const double sg[3] = {-1.0, 1.0, -1.0}; /* surge and pitch change sign in a mirror */
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) {
+            const double s = sg[i] * sg[j], tol = 1e-6 * sqrt(fabs(rd.a[i][i] * rd.a[j][j]));
+            ENSURE_NEAR(rm.a[i][j], s * rd.a[i][j], tol);
+            ENSURE_NEAR(rm.b[i][j], s * rd.b[i][j], 1e-6 * sqrt(fabs(rd.b[i][i] * rd.b[j][j])));
+        }
+    /* and the coefficients are symmetric (a reciprocity), to the panels' error */
+    ENSURE_NEAR(rd.a[0][1], rd.a[1][0], 0.03 * fabs(rd.a[0][1]));
+    ENSURE_NEAR(rd.b[0][1], rd.b[1][0], 0.03 * fabs(rd.b[0][1]));
+}

@@ -12,8 +12,13 @@
 // squares over Gauss points of the wetted half. The wave source is the
 // classic principal-value integral, computed here by quadrature (not the
 // exponential integral the panel code uses).
+/* before complex.h, whose I would rename their parameters */
+#include "amph_sim_internal.h"
+#include "compiled.h"
+
 #include <complex.h>
 #include <math.h>
+#include <stdlib.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -330,4 +335,92 @@ AMPH_TEST(radiation, symmetric_outlines_do_not_couple_and_mirrored_ones_mirror) 
     /* and the coefficients are symmetric (a reciprocity), to the panels' error */
     ENSURE_NEAR(rd.a[0][1], rd.a[1][0], 0.03 * fabs(rd.a[0][1]));
     ENSURE_NEAR(rd.b[0][1], rd.b[1][0], 0.03 * fabs(rd.b[0][1]));
+}
+
+/* ------------------------------------------------------ the sim's heave */
+
+
+/* The robot afloat under the potential model, lifted by `lift` (m) from
+   rest and let go: the decay rate and the damped frequency of its heave
+   (from the peaks of its centre of mass's height over `seconds`). */
+static int free_heave(const amph_spec *m, double lift, double seconds, double *sigma, double *omega_d,
+                      amph_model *cm) {
+    amph_err e = {{0}};
+    amph_sim *s = sim_from(m, cm, &e);
+    if (!s) {
+        fprintf(stderr, "%s\n", e.msg);
+        return -1;
+    }
+    amph_state st;
+    amph_sim_state(s, &st);
+    const double y0 = st.com_y;
+    /* every robot body lifted alike, at rest */
+    for (int k = 0; k < s->nbodies; k++) {
+        const int id = k == 0 ? s->top : s->foot_body[k - 1];
+        amph_body_state b;
+        amph_bw_body(s->w, id, &b);
+        amph_bw_set_body(s->w, id, b.x, b.y + lift, b.angle, 0.0, 0.0, 0.0);
+    }
+    /* the extrema of the height (by a parabola through three samples),
+       and each swing's half height from one to the next: free of where
+       the rest height is taken */
+    double ext_t[128], ext_y[128], prev2 = 0.0, prev1 = 0.0;
+    int ne = 0;
+    const int n = (int)(seconds / cm->opt.dt);
+    for (int k = 0; k < n && ne < 128; k++) {
+        if (amph_sim_step(s, &e) != 0) break;
+        amph_sim_state(s, &st);
+        const double y = st.com_y - y0;
+        if (k >= 2 && ((prev1 > prev2 && prev1 >= y) || (prev1 < prev2 && prev1 <= y))) {
+            const double den = prev2 - 2.0 * prev1 + y;
+            const double u = den != 0.0 ? 0.5 * (prev2 - y) / den : 0.0;
+            ext_t[ne] = (k - 1 + u) * cm->opt.dt;
+            ext_y[ne] = prev1 - 0.25 * (prev2 - y) * u;
+            ne++;
+        }
+        prev2 = prev1, prev1 = y;
+    }
+    amph_sim_destroy(s);
+    if (ne < 6) return -1;
+    /* least squares of ln(swing) on time, and the mean half period */
+    double st_ = 0, sy = 0, stt = 0, sty = 0;
+    int np = 0;
+    for (int k = 0; k + 1 < ne; k++) {
+        const double t = 0.5 * (ext_t[k] + ext_t[k + 1]), ly = log(0.5 * fabs(ext_y[k + 1] - ext_y[k]));
+        st_ += t, sy += ly, stt += t * t, sty += t * ly;
+        np++;
+    }
+    *sigma = -(np * sty - st_ * sy) / (np * stt - st_ * st_);
+    *omega_d = M_PI * (ne - 1) / (ext_t[ne - 1] - ext_t[0]);
+    return 0;
+}
+
+AMPH_TEST(radiation, the_free_heave_decays_at_the_rate_b33_gives) {
+    /* A symmetric foot (no surge coupling), no eccentric, lifted 0.2 mm:
+       (M + a33) y'' + b33 y' + k y = 0 decays as exp(-b33 t / (2 (M + a33))),
+       the coefficients at the heave frequency the model takes them at
+       (water.omega 0 in torque mode). Within 5 %. At this amplitude the
+       quadratic drag adds about 1.5 % to the waves' damping; much smaller
+       lifts meet Box2D's single-precision positions (a step's move of a
+       0.01 mm swing is some 10 float steps of a 7 cm coordinate), which
+       measured 3 % more at 0.05 mm and 18 % at 0.01 mm. */
+    amph_spec m;
+    amph_spec_default(&m);
+    m.water_model = AMPH_WATER_POTENTIAL;
+    m.motor_mode = AMPH_MOTOR_TORQUE;
+    m.motor_torque = 0.0;
+    m.rotor_m = 0.0;
+    m.foot[0].shape = m.foot[1].shape = AMPH_SHAPE_ELLIPSE;
+    double sigma, omega_d;
+    amph_model cm;
+    ENSURE(free_heave(&m, 2e-4, 1.5, &sigma, &omega_d, &cm) == 0);
+    const double B = cm.water.rad_b[0][1][1] + cm.water.rad_b[1][1][1];
+    const double A = cm.water.rad_a[0][1][1] + cm.water.rad_a[1][1][1];
+    const double want = B / (2.0 * (cm.geom.m_tot + A));
+    const double wn = sqrt(omega_d * omega_d + sigma * sigma);
+    printf("    ellipse feet: decay %.3f 1/s (b33 gives %.3f), heave %.2f rad/s (coefficients at %.2f), a33 %.2f g "
+           "on %.2f g\n", sigma, want, wn, cm.water.omega, 1e3 * A, 1e3 * cm.geom.m_tot);
+    ENSURE_NEAR(sigma, want, 0.05 * want);
+    /* and it heaves at the frequency the added mass gives (to 2 %) */
+    ENSURE_NEAR(wn, cm.water.omega, 0.02 * cm.water.omega);
 }

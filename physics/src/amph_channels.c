@@ -18,9 +18,13 @@
     CH(f ".fx_lift", "N", F.fx_lift, "lift, eq 40"),                                                            \
     CH(f ".fy_buoy", "N", F.fy_buoy, "buoyancy, eqs 42-43"),                                                    \
     CH(f ".fy_drag", "N", F.fy_drag, "vertical drag, eqs 44-45"),                                               \
-    CH(f ".fy_added", "N", F.fy_added, "added-mass force, eq 22 (water.added_mass)"),                           \
-    CH(f ".fx", "N", F.fx, "horizontal water force: fx_drag + fx_lift"),                                        \
-    CH(f ".fy", "N", F.fy, "vertical water force: fy_buoy + fy_drag + fy_added"),                               \
+    CH(f ".fy_added", "N", F.fy_added, "added-mass force, eq 22 (water.added_mass; potential: its own, vertical)"), \
+    CH(f ".fx_added", "N", F.fx_added, "potential model: the added mass's horizontal force"),                  \
+    CH(f ".fx_rad", "N", F.fx_rad, "potential model: wave damping, horizontal"),                               \
+    CH(f ".fy_rad", "N", F.fy_rad, "potential model: wave damping, vertical"),                                 \
+    CH(f ".fx_drift", "N", F.fx_drift, "potential model: mean push of the radiated waves"),                    \
+    CH(f ".fx", "N", F.fx, "horizontal water force: fx_drag + fx_lift + fx_rad + fx_drift + fx_added"),         \
+    CH(f ".fy", "N", F.fy, "vertical water force: fy_buoy + fy_drag + fy_rad + fy_added"),                      \
     CH(f ".contact", "-", F.contact, "on the ground: 0 flight, 1 stick, 2 slip"),                               \
     CH(f ".slide", "m/s", F.slide, "sliding speed along the ground where it touches"),                          \
     CH(f ".wet", "-", F.wet, "1 while wet (in the water, or less than foot.dry_time out of it)")

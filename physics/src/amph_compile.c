@@ -6,6 +6,108 @@
 #include <math.h>
 #include <string.h>
 
+/* ------------------------------------------------- the potential model */
+
+/* The last few radiation solves of this thread, by what they were solved
+   from: a sweep over anything but the feet, the masses and the frequency
+   solves each foot once. */
+typedef struct rad_entry {
+    uint64_t key;
+    amph_radiation r;
+} rad_entry;
+static _Thread_local rad_entry g_rad_cache[8];
+static _Thread_local int g_rad_next;
+
+static uint64_t fnv(uint64_t h, const void *p, size_t n) {
+    const unsigned char *b = p;
+    for (size_t i = 0; i < n; i++) h = (h ^ b[i]) * 1099511628211ull;
+    return h;
+}
+
+static int radiation_cached(const amph_foot_geom *fg, double draft, double ref_y, double omega, double g,
+                            amph_radiation *out) {
+    uint64_t h = 1469598103934665603ull;
+    h = fnv(h, &fg->n_outline, sizeof fg->n_outline);
+    h = fnv(h, fg->outline, sizeof fg->outline[0] * (size_t)fg->n_outline);
+    const double v[4] = {draft, ref_y, omega, g};
+    h = fnv(h, v, sizeof v);
+    for (int k = 0; k < 8; k++)
+        if (g_rad_cache[k].key == h && h != 0) {
+            *out = g_rad_cache[k].r;
+            return 0;
+        }
+    if (amph_hydro_radiation((const double(*)[2])fg->outline, fg->n_outline, draft, 0.0, ref_y, omega, g,
+                             AMPH_RADIATION_PANELS, 1, out) != 0)
+        return -1;
+    g_rad_cache[g_rad_next].key = h;
+    g_rad_cache[g_rad_next].r = *out;
+    g_rad_next = (g_rad_next + 1) % 8;
+    return 0;
+}
+
+/* The potential model's coefficients of both feet (amph_model.h) at the
+   frequency water.omega says. */
+static int compile_potential(const amph_spec *m, amph_model *c, amph_err *err) {
+    amph_water *w = &c->water;
+    const double rho = m->water_rho, g = m->g;
+    if (!(g > 0.0)) return amph_errf(err, "water.model potential: needs gravity (world.g > 0)");
+    w->rad_leg_y = -m->L_v;
+    double beam_sum = 0.0;
+    for (int i = 0; i < 2; i++) {
+        const amph_foot_geom *fg = &c->geom.foot[i];
+        const amph_hydro_coef *hc = &w->foot[i];
+        /* each foot carries half the robot, level, on its own outline */
+        const double d = amph_hydro_draft_for(hc, (const double(*)[2])fg->outline, fg->n_outline,
+                                              0.5 * c->geom.m_tot * g);
+        if (!(d > 0.0))
+            return amph_errf(err, "water.model potential: the %s foot cannot carry half the robot afloat",
+                             i ? "hind" : "front");
+        w->rad_draft[i] = d;
+        amph_radiation r;
+        if (radiation_cached(fg, d, w->rad_leg_y, 1.0, g, &r) != 0)
+            return amph_errf(err, "water.model potential: the %s foot's outline crosses the waterline more than "
+                                  "twice at its draft of %.3g mm (the panel method takes one wetted contour)",
+                             i ? "hind" : "front", 1e3 * d);
+        beam_sum += fg->length * r.beam;
+    }
+    double omega = m->water_omega;
+    if (!(omega > 0.0) && m->motor_mode == AMPH_MOTOR_SPEED) omega = fabs(m->motor_omega);
+    if (!(omega > 0.0)) {
+        /* the heave frequency afloat: buoyancy's stiffness over the mass
+           and the added mass at that frequency (a fixed point) */
+        const double k = rho * g * beam_sum;
+        omega = sqrt(k / c->geom.m_tot);
+        for (int it = 0; it < 8; it++) {
+            double add = 0.0;
+            for (int i = 0; i < 2; i++) {
+                amph_radiation r;
+                if (radiation_cached(&c->geom.foot[i], w->rad_draft[i], w->rad_leg_y, omega, g, &r) != 0) return -1;
+                add += rho * c->geom.foot[i].length * r.a[1][1];
+            }
+            omega = sqrt(k / (c->geom.m_tot + add));
+        }
+    }
+    w->omega = omega;
+    for (int i = 0; i < 2; i++) {
+        const amph_foot_geom *fg = &c->geom.foot[i];
+        amph_radiation r;
+        if (radiation_cached(fg, w->rad_draft[i], w->rad_leg_y, omega, g, &r) != 0)
+            return amph_errf(err, "water.model potential: the %s foot's radiation cannot be solved at %.4g rad/s",
+                             i ? "hind" : "front", omega);
+        const double s = rho * fg->length;
+        for (int a = 0; a < 3; a++)
+            for (int b = 0; b < 3; b++) w->rad_a[i][a][b] = s * r.a[a][b], w->rad_b[i][a][b] = s * r.b[a][b];
+        memcpy(w->rad_wave[i], r.wave, sizeof r.wave);
+        /* its part under water at that draft */
+        double ymin = INFINITY;
+        for (int k = 0; k < fg->n_outline; k++) ymin = fmin(ymin, fg->outline[k][1]);
+        double cx, cy;
+        w->rad_area[i] = amph_hydro_cut((const double(*)[2])fg->outline, fg->n_outline, ymin + w->rad_draft[i], NULL,
+                                        &cx, &cy);
+    }
+    return 0;
+}
+
 /* A copy with the parts that the modes in force leave unused cleared. */
 static void effective(const amph_model *in, amph_model *out) {
     *out = *in;
@@ -21,7 +123,7 @@ static void effective(const amph_model *in, amph_model *out) {
     if (!out->water.added_mass) out->water.m_add[0] = out->water.m_add[1] = 0.0;
     if (out->water.model == AMPH_WATER_NONE) memset(&out->water.foot, 0, sizeof out->water.foot);
     if (out->water.model != AMPH_WATER_PAPER) out->water.force_point = out->water.buoyancy = 0;
-    if (out->water.model == AMPH_WATER_GEOMETRIC)
+    if (out->water.model == AMPH_WATER_GEOMETRIC || out->water.model == AMPH_WATER_POTENTIAL)
         for (int i = 0; i < 2; i++) {
             /* the paper's coefficients do not act */
             amph_hydro_coef *h = &out->water.foot[i];
@@ -87,6 +189,7 @@ int amph_compile(const amph_spec *m, amph_model *c, amph_err *err) {
         c->water.m_add[i] = amph_hydro_added_mass(&c->water.foot[i], m->water_cv);
     }
     c->draft = amph_robot_static_draft(&c->geom, m->water_rho);
+    if (m->water_model == AMPH_WATER_POTENTIAL && compile_potential(m, c, err) != 0) return -1;
     for (int i = 0; i < 2; i++) c->water.foot[i].fixed_depth = m->fixed_area ? c->draft : 0.0;
     c->tether.on = m->tether_on;
     c->tether.k = c->geom.m_tot * m->tether_omega * m->tether_omega;

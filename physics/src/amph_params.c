@@ -102,14 +102,18 @@ static const amph_param k_params[] = {
     FOOT_REAL(dry_time, "s", 60.0, 0.0, 1e4, 0, "how long a foot stays wet after leaving the water (the foam holds water)"),
     /* water */
     REAL_T("water.rho", "kg/m^3", water_rho, 1000.0, 1.0, 2e4, 700.0, 1400.0, 1, "water density"),
-    ENUM("water.model", water_model, AMPH_WATER_PAPER, "paper|none|geometric", 3, 1,
-         "paper: eqs 38-45 of Section 4; none: no water forces; geometric: the real outline cut at the waterline"),
+    ENUM("water.model", water_model, AMPH_WATER_PAPER, "paper|none|geometric|potential", 4, 1,
+         "paper: eqs 38-45 of Section 4; none: no water forces; geometric: the real outline cut at the waterline "
+         "(a strip law); potential: the outline's buoyancy, its radiated waves (a panel method) and a drag without lift"),
     ENUM("water.force_point", force_point, AMPH_FORCE_LEG, "leg|centroid", 2, 1,
          "paper model: each foot's forces act on its leg line (Sections 3.2, 4) or at the submerged cuboid's centroid"),
     ENUM("water.buoyancy", buoyancy, AMPH_BUOYANCY_CUBOID, "cuboid|outline", 2, 1,
          "paper model: buoyancy of eqs 42-43's equivalent cuboid, or of the outline's own part under water (both cut by the bottom)"),
     BOOL("water.added_mass", added_mass, 0, 0, "1: each foot carries the added mass of eq 22 times L_p (off in Section 4)"),
     REAL("water.cv", "-", water_cv, 1.4, 0.0, 10.0, 0, "added-mass coefficient c_V (eq 22)"),
+    REAL("water.omega", "rad/s", water_omega, 0.0, 0.0, 1e4, 0,
+         "potential model: the frequency its radiation coefficients are taken at (0: the motor's speed; in torque "
+         "mode the robot's own heave frequency afloat)"),
     BOOL("water.fixed_area", fixed_area, 0, 0,
          "1: horizontal drag and lift act on the static draft, not the depth of the moment (tells the two effects apart)"),
     /* tether */

@@ -304,12 +304,17 @@ static void water_on_foot(const amph_model *cm, int i, double dx, const posed *p
             if (!(low < top)) bottom.n = 0; /* the bottom is under every point: it cuts nothing */
         }
     }
-    if (cm->water.model == AMPH_WATER_GEOMETRIC) {
+    if (cm->water.model == AMPH_WATER_GEOMETRIC || cm->water.model == AMPH_WATER_POTENTIAL) {
         amph_hydro_body hb = {p->b.x, p->b.y, p->c, p->sn, p->b.cx, p->b.cy, p->b.vx, p->b.vy, p->b.w};
         /* the outline in the body's frame: its leg at dx */
         double pts[AMPH_FOOT_MAX_PTS][2];
         for (int j = 0; j < fg->n_outline; j++) pts[j][0] = dx + fg->outline[j][0], pts[j][1] = fg->outline[j][1];
-        amph_hydro_geometric_over(hc, (const double(*)[2])pts, fg->n_outline, &hb, water_y, &bottom, &o);
+        /* the potential model: the same buoyancy, the law's drag on each
+           axis alone; its radiation is added by radiation_on_foot */
+        if (cm->water.model == AMPH_WATER_GEOMETRIC)
+            amph_hydro_geometric_over(hc, (const double(*)[2])pts, fg->n_outline, &hb, water_y, &bottom, &o);
+        else
+            amph_hydro_drag_over(hc, (const double(*)[2])pts, fg->n_outline, &hb, water_y, &bottom, &o);
         /* the forces act at the submerged centroid (at the lowest point when
            none is under water) */
         const amph_body_state *b = &p->b;
@@ -537,6 +542,203 @@ static void foot_ground(amph_sim *s, const amph_model *cm, int i) {
 }
 
 static void apply_water(amph_sim *s, int i);
+
+/* ---------------------------------------------------------------- radiation */
+
+/* The potential model's radiation on foot i, in the step about to be
+   taken (the foot's forces f from water_on_foot already hold its buoyancy
+   and drag). The coefficients are those at the model's frequency omega
+   (water.omega; a sweep's motion is periodic at the motor's), at the
+   foot's static draft, times the share of that draft's wetted area it has
+   had over the last two periods (so that they fade as it leaves the water):
+     - the wave damping, -B v, against the oscillating part of the leg
+       end's velocity (surge, heave, pitch): what is left once its mean over
+       the last two periods is taken out (a steady drift radiates no waves
+       at omega);
+     - the mean push of the waves it radiates: each side's wave carries
+       rho g zeta^2 / 4 of momentum per metre a second, so the foot is
+       pushed by (rho g L_p / 4)(zeta_back^2 - zeta_fwd^2), zeta from the
+       oscillation's complex amplitude at omega (demodulated over the same
+       two periods) and the far waves of each mode;
+   the added mass acts after the step (added_mass_step). */
+static void radiation_on_foot(amph_sim *s, const amph_model *cm, int i, const posed *p) {
+    amph_foot_forces *f = &s->foot[i];
+    f->fx_rad = f->fy_rad = f->fx_drift = 0.0;
+    const amph_water *wm = &cm->water;
+    const double omega = wm->omega, dt = cm->opt.dt;
+    double lx, ly, lvx, lvy;
+    point_of(p, s->foot_dx[i], wm->rad_leg_y, &lx, &ly, &lvx, &lvy);
+    s->rad_leg[i][0] = lx, s->rad_leg[i][1] = ly;
+    const double v[3] = {lvx, lvy, p->b.w};
+    /* the mean and the oscillation's amplitude, over about two periods */
+    const double tau = 2.0 * (2.0 * M_PI / omega), k = dt / tau;
+    const double ph = omega * s->t, co = cos(ph), si = sin(ph);
+    double osc[3];
+    for (int m = 0; m < 3; m++) {
+        s->rad_mean[i][m] += k * (v[m] - s->rad_mean[i][m]);
+        osc[m] = v[m] - s->rad_mean[i][m];
+        /* U = (2 / T) int v e^{i omega t} dt, as e^{-i omega t} motion */
+        s->rad_amp[i][m][0] += k * (2.0 * osc[m] * co - s->rad_amp[i][m][0]);
+        s->rad_amp[i][m][1] += k * (2.0 * osc[m] * si - s->rad_amp[i][m][1]);
+    }
+    /* the share of the static wetted area, averaged over the same two
+       periods: linear theory's coefficients are those of the mean draft,
+       and a share that rose and fell with each heave would beat with the
+       motion into a mean force of its own (measured: 2.9 mN of false thrust
+       at 20 rad/s, more than the drag) */
+    const double area = f->fy_buoy / (wm->foot[i].rho * wm->foot[i].g * wm->foot[i].length);
+    s->rad_wet[i] += k * (fmin(1.0, area / wm->rad_area[i]) - s->rad_wet[i]);
+    const double wet = s->rad_wet[i];
+    if (!(wet > 0.0)) return;
+    double F[3];
+    for (int a = 0; a < 3; a++) {
+        F[a] = 0.0;
+        for (int b = 0; b < 3; b++) F[a] -= wet * wm->rad_b[i][a][b] * osc[b];
+    }
+    /* the far waves: W = sum_k U_k A_k toward each side (m^2/s), zeta = omega |W| / g */
+    double W2[2];
+    for (int side = 0; side < 2; side++) {
+        double re = 0.0, im = 0.0;
+        for (int m = 0; m < 3; m++) {
+            const double ur = s->rad_amp[i][m][0], ui = s->rad_amp[i][m][1];
+            const double ar = wm->rad_wave[i][m][side][0], ai = wm->rad_wave[i][m][side][1];
+            re += ur * ar - ui * ai;
+            im += ur * ai + ui * ar;
+        }
+        W2[side] = re * re + im * im;
+    }
+    const amph_hydro_coef *hc = &wm->foot[i];
+    const double drift = -wet * hc->rho * hc->length * omega * omega / (4.0 * hc->g) * (W2[0] - W2[1]);
+    f->fx_rad = F[0];
+    f->fy_rad = F[1];
+    f->fx_drift = drift;
+    /* all at the leg's end: onto f's point, with their moment about it */
+    const double fx = F[0] + drift, fy = F[1];
+    f->fx += fx;
+    f->fy += fy;
+    s->foot_torque[i] += F[2] + (lx - f->px) * fy - (ly - f->py) * fx;
+}
+
+/* Solves the 3 x 3 system K x = r (K positive definite) by Cramer's rule. */
+static void solve3(const double K[3][3], const double r[3], double x[3]) {
+    const double det = K[0][0] * (K[1][1] * K[2][2] - K[1][2] * K[2][1]) -
+                       K[0][1] * (K[1][0] * K[2][2] - K[1][2] * K[2][0]) +
+                       K[0][2] * (K[1][0] * K[2][1] - K[1][1] * K[2][0]);
+    for (int c = 0; c < 3; c++) {
+        double Kc[3][3];
+        memcpy(Kc, K, sizeof Kc);
+        for (int a = 0; a < 3; a++) Kc[a][c] = r[a];
+        x[c] = (Kc[0][0] * (Kc[1][1] * Kc[2][2] - Kc[1][2] * Kc[2][1]) -
+                Kc[0][1] * (Kc[1][0] * Kc[2][2] - Kc[1][2] * Kc[2][0]) +
+                Kc[0][2] * (Kc[1][0] * Kc[2][1] - Kc[1][1] * Kc[2][0])) / det;
+    }
+}
+
+/* The potential model's added mass, after a step. The water round each
+   foot carries the momentum p = A u of the foot's leg-end motion u
+   (surge, heave, pitch; A the foot's added mass turned with it into the
+   world's axes and times its wetted share), and the robot's rigid motion
+   V (about its centre of mass, u = T V) takes what keeps the sum of the
+   two momenta what the step's forces made it:
+       (M + A_now) V = M V_step + A_before V_before,
+   M the robot's own mass and inertia, V_step its motion as the step left
+   it. Implicit, so stable however large the added mass is against the
+   robot (the D's surge added mass is 0.6 of the whole robot's mass); and
+   in momentum form, so that an added mass that turns and shifts with the
+   robot's pitch gives no mean force of its own (the form -A du/dt alone
+   gave 1.1 mN of false thrust at 20 rad/s). The legs' own flexing
+   (robot.rigid 0) is not given it: only the motion they share. */
+static void added_mass_step(amph_sim *s, const amph_model *cm) {
+    const amph_robot_geom *g = &cm->geom;
+    const int nb = s->nbodies;
+    int ids[3];
+    double mass[3], inertia[3];
+    ids[0] = s->top;
+    mass[0] = s->top_mass, inertia[0] = s->top_inertia;
+    for (int k = 1; k < nb; k++) ids[k] = s->foot_body[k - 1], mass[k] = g->m_leg_part[k - 1], inertia[k] = g->I_leg_part[k - 1];
+    amph_body_state b[3];
+    double M = 0.0, cx = 0.0, cy = 0.0, px = 0.0, py = 0.0;
+    for (int k = 0; k < nb; k++) {
+        amph_bw_body(s->w, ids[k], &b[k]);
+        M += mass[k];
+        cx += mass[k] * b[k].cx, cy += mass[k] * b[k].cy;
+        px += mass[k] * b[k].vx, py += mass[k] * b[k].vy;
+    }
+    cx /= M, cy /= M;
+    double L = 0.0, Ic = 0.0;
+    for (int k = 0; k < nb; k++) {
+        const double rx = b[k].cx - cx, ry = b[k].cy - cy;
+        L += inertia[k] * b[k].w + mass[k] * (rx * b[k].vy - ry * b[k].vx);
+        Ic += inertia[k] + mass[k] * (rx * rx + ry * ry);
+    }
+    const double Md[3] = {M, M, Ic};
+    const double Vs[3] = {px / M, py / M, L / Ic};
+    /* each foot's added mass about the centre of mass now, T^T R A R^T T */
+    double A[3][3] = {{0}}, Af[2][3][3], T[2][3][3];
+    for (int i = 0; i < 2; i++) {
+        const int k = s->foot_body[i] == s->top ? 0 : 1 + i;
+        const double c = cos(b[k].angle), sn = sin(b[k].angle);
+        const double lx = s->foot_dx[i], ly = cm->water.rad_leg_y;
+        const double ex = b[k].x + c * lx - sn * ly, ey = b[k].y + sn * lx + c * ly;
+        const double Tm[3][3] = {{1.0, 0.0, -(ey - cy)}, {0.0, 1.0, ex - cx}, {0.0, 0.0, 1.0}};
+        const double R[3][3] = {{c, -sn, 0.0}, {sn, c, 0.0}, {0.0, 0.0, 1.0}};
+        memcpy(T[i], Tm, sizeof Tm);
+        const double w = s->rad_wet[i];
+        for (int r = 0; r < 3; r++)
+            for (int q = 0; q < 3; q++) {
+                double sum = 0.0;
+                for (int a = 0; a < 3; a++)
+                    for (int e = 0; e < 3; e++) sum += R[r][a] * cm->water.rad_a[i][a][e] * R[q][e];
+                Af[i][r][q] = w > 0.0 ? w * sum : 0.0;
+            }
+        for (int r = 0; r < 3; r++)
+            for (int q = 0; q < 3; q++) {
+                double sum = 0.0;
+                for (int a = 0; a < 3; a++)
+                    for (int e = 0; e < 3; e++) sum += Tm[a][r] * Af[i][a][e] * Tm[e][q];
+                A[r][q] += sum;
+            }
+    }
+    double K[3][3], rhs[3], V[3];
+    for (int r = 0; r < 3; r++) {
+        for (int q = 0; q < 3; q++) K[r][q] = A[r][q] + (r == q ? Md[r] : 0.0);
+        rhs[r] = Md[r] * Vs[r] + (s->am_have ? s->am_q[0][r] + s->am_q[1][r] : 0.0);
+    }
+    if (!s->am_have) {
+        /* the first step: the water moves with the robot as it is */
+        for (int r = 0; r < 3; r++) {
+            rhs[r] = 0.0;
+            for (int q = 0; q < 3; q++) rhs[r] += K[r][q] * Vs[q];
+        }
+    }
+    solve3((const double(*)[3])K, rhs, V);
+    /* the water's momentum now, each foot's (about the centre of mass, and
+       at its leg end, whose change is the force the record shows) */
+    const double dt = cm->opt.dt;
+    for (int i = 0; i < 2; i++) {
+        double u[3], p[3];
+        for (int r = 0; r < 3; r++) u[r] = T[i][r][0] * V[0] + T[i][r][1] * V[1] + T[i][r][2] * V[2];
+        for (int r = 0; r < 3; r++) p[r] = Af[i][r][0] * u[0] + Af[i][r][1] * u[1] + Af[i][r][2] * u[2];
+        for (int r = 0; r < 3; r++) s->am_q[i][r] = T[i][0][r] * p[0] + T[i][1][r] * p[1] + T[i][2][r] * p[2];
+        amph_foot_forces *f = &s->foot[i];
+        if (s->am_have) {
+            f->fx_added = -(p[0] - s->am_p[i][0]) / dt;
+            f->fy_added = -(p[1] - s->am_p[i][1]) / dt;
+            f->fx += f->fx_added, f->fy += f->fy_added;
+        }
+        memcpy(s->am_p[i], p, sizeof p);
+    }
+    s->am_have = 1;
+    const double delta[3] = {V[0] - Vs[0], V[1] - Vs[1], V[2] - Vs[2]};
+    if (delta[0] == 0.0 && delta[1] == 0.0 && delta[2] == 0.0) return;
+    for (int k = 0; k < nb; k++) {
+        const double rx = b[k].cx - cx, ry = b[k].cy - cy, ox = b[k].x - cx, oy = b[k].y - cy;
+        const double vx = b[k].vx + delta[0] - delta[2] * ry, vy = b[k].vy + delta[1] + delta[2] * rx;
+        const double x = b[k].x + dt * (delta[0] - delta[2] * oy), y = b[k].y + dt * (delta[1] + delta[2] * ox);
+        amph_bw_set_body(s->w, ids[k], x, y, b[k].angle + dt * delta[2], vx, vy, b[k].w + delta[2]);
+    }
+    if (cm->grip.contact == AMPH_CONTACT_BOX2D) amph_bw_update_contacts(s->w);
+}
 
 /* Water forces on foot i from the current state; applies them when apply. */
 static void foot_forces(amph_sim *s, const amph_model *cm, int i, const posed *p, int apply) {
@@ -978,6 +1180,12 @@ amph_sim *amph_sim_create(const amph_model *cm, amph_err *err) {
         for (int k = 0; k < s->nhull[i]; k++) s->anchor[i][k].on = 0;
         posed p = pose_of(s, s->foot_body[i]);
         foot_forces(s, &s->cm, i, &p, 0);
+        if (cm->water.model == AMPH_WATER_POTENTIAL) {
+            /* the radiation's share of the wetted area starts as the pose's */
+            const amph_hydro_coef *hc = &cm->water.foot[i];
+            const double area = s->foot[i].fy_buoy / (hc->rho * hc->g * hc->length);
+            s->rad_wet[i] = fmin(1.0, area / cm->water.rad_area[i]);
+        }
         s->wet[i] = -1; /* its friction set by foot_ground */
         s->in_water_t[i] = -INFINITY;
         foot_ground(s, &s->cm, i);
@@ -1044,6 +1252,8 @@ int amph_sim_step(amph_sim *s, amph_err *err) {
     pose[1] = s->foot_body[1] != s->foot_body[0] ? pose_of(s, s->foot_body[1]) : pose[0];
     foot_forces(s, cm, 0, &pose[0], 0);
     foot_forces(s, cm, 1, &pose[1], 0);
+    if (cm->water.model == AMPH_WATER_POTENTIAL)
+        for (int i = 0; i < 2; i++) radiation_on_foot(s, cm, i, &pose[i]);
     if (cm->tether.on) {
         /* a horizontal spring and damper on the frame's centre of mass */
         amph_body_state b;
@@ -1102,6 +1312,7 @@ int amph_sim_step(amph_sim *s, amph_err *err) {
         amph_chain_correct(&s->chain);
         chain_store(s);
     }
+    if (cm->water.model == AMPH_WATER_POTENTIAL) added_mass_step(s, cm);
     s->t += o->dt;
     amph_bw_follow(s->w, s->top, 0.2);
     eccentric_step(s, cm);

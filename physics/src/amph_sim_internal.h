@@ -63,6 +63,17 @@ struct amph_sim {
     double top_mass, top_inertia; /* kg, kg*m^2: the top body as Box2D has it (eccentric at the axis) */
     double motor_torque, motor_power;
     double vy_prev[2];
+    /* the potential model's radiation (amph_sim.c, radiation_on_foot and
+       added_mass_step): each foot's leg-end velocity (vx, vy, w) averaged
+       over the last periods, its oscillation's complex amplitude at the
+       coefficients' frequency (re, im), and the robot's rigid velocity
+       (about its centre of mass: vx, vy, w) after the last step */
+    double rad_mean[2][3], rad_amp[2][3][2];
+    double rad_wet[2];        /* the share of its static wetted area each foot has now (at most 1) */
+    double rad_leg[2][2];     /* m: each foot's leg end in the world at the last water step */
+    double am_q[2][3];        /* the water's momentum round each foot, about the robot's centre of mass */
+    double am_p[2][3];        /* ... at its leg end, world axes */
+    int am_have;
     amph_foot_forces foot[2];
     double work;           /* J, the motor's work since the start */
     double tether_fx;      /* N, the tether's pull in the last step */

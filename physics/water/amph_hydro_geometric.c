@@ -42,18 +42,14 @@ typedef struct sums {
     double fx, fy, mz; /* N, N, N*m about (0, 0) of the world */
 } sums;
 
-static void edge_pressure(const amph_hydro_coef *c, const amph_hydro_body *b, const double a[2], const double e[2],
-                          sums *s) {
-    const double ex = e[0] - a[0], ey = e[1] - a[1];
-    const double L2 = ex * ex + ey * ey;
-    if (!(L2 > 0.0)) return;
-    /* the middle's velocity relative to the water */
-    const double mx = 0.5 * (a[0] + e[0]), my = 0.5 * (a[1] + e[1]);
-    const double ux = b->vx - b->w * (my - b->cy), uy = b->vy + b->w * (mx - b->cx);
+/* The pressure law's force on an edge (its normal times its length Nx,
+   Ny, its length squared L2) in the flow (ux, uy) relative to it, into
+   *fx, *fy. */
+static void strip_force(const amph_hydro_coef *c, double Nx, double Ny, double L2, double ux, double uy, double *fx,
+                        double *fy) {
+    *fx = *fy = 0.0;
     const double u2 = ux * ux + uy * uy;
     if (!(u2 > 0.0)) return;
-    /* N = n L, the outward normal times the length, counterclockwise outline */
-    const double Nx = ey, Ny = -ex;
     const double un = ux * Nx + uy * Ny; /* |u| L cos */
     double k; /* the pressure over rho/2: the edge's force is -(rho/2) k L_p N */
     if (un > 0.0) {
@@ -63,7 +59,40 @@ static void edge_pressure(const amph_hydro_coef *c, const amph_hydro_body *b, co
         k = -AMPH_HYDRO_CB * sqrt(u2) * (-un) / sqrt(L2);
     }
     const double f = -0.5 * c->rho * c->length * k; /* times N */
-    const double fx = f * Nx, fy = f * Ny;
+    *fx = f * Nx, *fy = f * Ny;
+}
+
+/* The same law on each axis alone (the potential model's drag): the
+   horizontal force of the horizontal flow, the vertical of the vertical,
+   and no push across the flow (a slanted side turns no vertical flow into
+   thrust: that is the radiation's to give). */
+static void edge_drag_axes(const amph_hydro_coef *c, const amph_hydro_body *b, const double a[2], const double e[2],
+                           sums *s) {
+    const double ex = e[0] - a[0], ey = e[1] - a[1];
+    const double L2 = ex * ex + ey * ey;
+    if (!(L2 > 0.0)) return;
+    const double mx = 0.5 * (a[0] + e[0]), my = 0.5 * (a[1] + e[1]);
+    const double ux = b->vx - b->w * (my - b->cy), uy = b->vy + b->w * (mx - b->cx);
+    double fx, fy, dummy;
+    strip_force(c, ey, -ex, L2, ux, 0.0, &fx, &dummy);
+    strip_force(c, ey, -ex, L2, 0.0, uy, &dummy, &fy);
+    s->fx += fx;
+    s->fy += fy;
+    s->mz += mx * fy - my * fx;
+}
+
+static void edge_pressure(const amph_hydro_coef *c, const amph_hydro_body *b, const double a[2], const double e[2],
+                          sums *s) {
+    const double ex = e[0] - a[0], ey = e[1] - a[1];
+    const double L2 = ex * ex + ey * ey;
+    if (!(L2 > 0.0)) return;
+    /* the middle's velocity relative to the water */
+    const double mx = 0.5 * (a[0] + e[0]), my = 0.5 * (a[1] + e[1]);
+    const double ux = b->vx - b->w * (my - b->cy), uy = b->vy + b->w * (mx - b->cx);
+    /* N = n L, the outward normal times the length, counterclockwise outline */
+    double fx, fy;
+    strip_force(c, ey, -ex, L2, ux, uy, &fx, &fy);
+    if (fx == 0.0 && fy == 0.0) return;
     s->fx += fx;
     s->fy += fy;
     s->mz += mx * fy - my * fx;
@@ -74,8 +103,23 @@ void amph_hydro_geometric(const amph_hydro_coef *c, const double (*pts)[2], int 
     amph_hydro_geometric_over(c, pts, n, b, water_y, NULL, o);
 }
 
+typedef void (*edge_law)(const amph_hydro_coef *, const amph_hydro_body *, const double *, const double *, sums *);
+
+static void outline_forces(const amph_hydro_coef *c, const double (*pts)[2], int n, const amph_hydro_body *b,
+                           double water_y, const amph_hydro_bottom *bottom, edge_law law, amph_hydro_out *o);
+
 void amph_hydro_geometric_over(const amph_hydro_coef *c, const double (*pts)[2], int n, const amph_hydro_body *b,
                                double water_y, const amph_hydro_bottom *bottom, amph_hydro_out *o) {
+    outline_forces(c, pts, n, b, water_y, bottom, edge_pressure, o);
+}
+
+void amph_hydro_drag_over(const amph_hydro_coef *c, const double (*pts)[2], int n, const amph_hydro_body *b,
+                          double water_y, const amph_hydro_bottom *bottom, amph_hydro_out *o) {
+    outline_forces(c, pts, n, b, water_y, bottom, edge_drag_axes, o);
+}
+
+static void outline_forces(const amph_hydro_coef *c, const double (*pts)[2], int n, const amph_hydro_body *b,
+                           double water_y, const amph_hydro_bottom *bottom, edge_law law, amph_hydro_out *o) {
     if (bottom && bottom->n < 2) bottom = NULL;
     memset(o, 0, sizeof *o);
     /* the outline in the world, relative to the waterline, and its lowest point */
@@ -113,13 +157,13 @@ void amph_hydro_geometric_over(const amph_hydro_coef *c, const double (*pts)[2],
         Sy += (a[1] + e[1]) * cr;
         double aw[2] = {a[0], a[1] + water_y}, ew[2] = {e[0], e[1] + water_y};
         if (!bottom) {
-            edge_pressure(c, b, aw, ew, &s);
+            law(c, b, aw, ew, &s);
             continue;
         }
         /* over a bottom, only the edge's parts above it meet the water */
         double from[AMPH_HYDRO_PIECES][2], to[AMPH_HYDRO_PIECES][2];
         const int np = amph_hydro_above_bottom(aw, ew, bottom, from, to);
-        for (int j = 0; j < np; j++) edge_pressure(c, b, from[j], to[j], &s);
+        for (int j = 0; j < np; j++) law(c, b, from[j], to[j], &s);
     }
     if (bottom) {
         /* the part above the bottom too (the sums above hold the part under

@@ -122,6 +122,14 @@ AMPH_API void amph_hydro_geometric_over(const amph_hydro_coef *c, const double (
                                         const amph_hydro_body *b, double water_y, const amph_hydro_bottom *bottom,
                                         amph_hydro_out *out);
 
+/// The potential model's drag: the same buoyancy, and the geometric
+/// model's pressure law on each axis alone (the horizontal flow's
+/// horizontal force, the vertical flow's vertical force: no lift), so that
+/// its steady drag is the geometric model's calibrated c_x,f, c_x,b,
+/// c_y,f and c_y,b and vertical flow pushes no foot along.
+AMPH_API void amph_hydro_drag_over(const amph_hydro_coef *c, const double (*pts)[2], int n, const amph_hydro_body *b,
+                                   double water_y, const amph_hydro_bottom *bottom, amph_hydro_out *o);
+
 /// Coefficients the geometric model gives an outline held level at a draft,
 /// in steady motion, against the paper's reference areas: L_p x draft for
 /// the horizontal drag and the lift, L_p r2,eq for the vertical drag.

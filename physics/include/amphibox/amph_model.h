@@ -62,6 +62,15 @@ typedef struct amph_water {
     int added_mass;            ///< 1: apply m_add[i] against each foot's vertical acceleration
     amph_hydro_coef foot[2];   ///< front [0] and hind [1]
     double m_add[2];           ///< kg, eq 22 times L_p, per foot
+    /* the potential model (amph_hydro_radiation, at each foot's static
+       draft, times rho L_p): modes surge, heave, pitch about the leg's end */
+    double omega;              ///< rad/s, the frequency of the coefficients (0: not the potential model)
+    double rad_draft[2];       ///< m, each foot's static draft under its own outline's buoyancy
+    double rad_area[2];        ///< m^2, its part under water there
+    double rad_leg_y;          ///< m, the pitch axis (the leg's end) in the outline's frame (x = 0)
+    double rad_a[2][3][3];     ///< added mass: kg, kg*m, kg*m^2
+    double rad_b[2][3][3];     ///< wave damping: N*s/m, N*s, N*m*s
+    double rad_wave[2][3][2][2]; ///< far waves per unit velocity, m (amph_radiation.wave, per metre of L_p)
 } amph_water;
 
 /// The tether: a horizontal spring and damper on the robot's frame, between

@@ -34,7 +34,7 @@ typedef struct amph_foot_forces {
     double fy_buoy;  ///< buoyancy, eqs 42-43
     double fy_drag;  ///< vertical drag, eqs 44-45
     double fy_added; ///< added-mass force, eq 22 times L_p (0 unless water.added_mass)
-    double fx, fy;   ///< totals: fx = fx_drag + fx_lift, fy = fy_buoy + fy_drag + fy_added
+    double fx, fy;   ///< totals: fx = fx_drag + fx_lift + fx_rad + fx_drift + fx_added, fy = fy_buoy + fy_drag + fy_rad + fy_added
     double px, py;   ///< point of application, m
     double y_low;    ///< m, height of the foot's lowest point above the waterline
     double vx, vy;   ///< m/s, velocity of the application point
@@ -48,6 +48,10 @@ typedef struct amph_foot_forces {
     double in_water; ///< 1 while its lowest point is under the waterline where the ground is below it
     double gap;      ///< m, its least height over the bottom where that is under its width (else +inf)
     double bottom_factor; ///< the near-bottom law's factor on its vertical drag and added mass (1: deep water)
+    /* the potential model's radiation (0 under the other models) */
+    double fx_rad, fy_rad; ///< N, the radiated waves' damping, against the foot's oscillation at its leg's end
+    double fx_drift;       ///< N, the mean push of the waves it radiates, (rho g L_p / 4)(A_back^2 - A_fwd^2)
+    double fx_added;       ///< N, the added mass's horizontal force (fy_added: its vertical one)
 } amph_foot_forces;
 
 /// A foot's contact with the ground.

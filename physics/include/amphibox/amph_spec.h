@@ -35,6 +35,7 @@ typedef enum amph_water_model {
     AMPH_WATER_PAPER = 0,     ///< Section 4 of the paper, eqs 38-45
     AMPH_WATER_NONE = 1,      ///< no water forces at all
     AMPH_WATER_GEOMETRIC = 2, ///< the real outline clipped at the waterline (amph_hydro.h)
+    AMPH_WATER_POTENTIAL = 3, ///< the outline's buoyancy, its potential-flow radiation and a drag without lift
 } amph_water_model;
 
 /// Where the paper model's forces act on a foot.
@@ -127,6 +128,7 @@ typedef struct amph_spec {
     int buoyancy;      ///< amph_buoyancy (water.model paper)
     int added_mass;    ///< 1: apply eq 22 added mass (times L_p) to each foot
     double water_cv;   ///< -, added-mass coefficient c_V
+    double water_omega;///< rad/s, frequency of the potential model's radiation (0: the motor's)
     int fixed_area;    ///< 1: horizontal drag and lift on the static draft, not the depth of the moment
     /* tether: a soft horizontal spring holding the robot (a thrust meter) */
     int tether_on;       ///< 1: on

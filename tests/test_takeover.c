@@ -53,6 +53,7 @@ static const takeover_case k_cases[] = {
     FOOT3("dry_time", EDGE_BOTH, EDGE_FRONT, EDGE_HIND, "0", 0),
     {"water.added_mass", AFLOAT, "1", 0},
     {"water.cv", AFLOAT "; " ADDED, "3", 0},
+    {"water.omega", AFLOAT "; water.model potential", "20", 0},
     {"water.fixed_area", AFLOAT, "1", 0},
     {"tether.on", AFLOAT, "1", 0},
     {"tether.omega", AFLOAT "; " TETHER, "5", 0},

@@ -25,7 +25,9 @@
 // and the state's when it gained the shallows' fields (in_water, gap,
 // bottom_factor: 1, inf, 1 afloat) and amph_sample its `crossed` (0
 // afloat): a 10 s trace at 1 kHz was the same to
-// every digit, and the sweep's hash stayed).
+// every digit, and the sweep's hash stayed); and the state's when it
+// gained the potential model's radiation fields (fx_rad, fy_rad, fx_drift,
+// fx_added: zeros under the paper model; the sweep's hash stayed).
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -64,8 +66,8 @@ static uint64_t state_hash(void) {
 
 AMPH_TEST(determinism, state_of_a_fixed_run) {
     uint64_t h = state_hash();
-    if (h != 0x1394455389847f86ull) fprintf(stderr, "  state hash 0x%016llx\n", (unsigned long long)h);
-    ENSURE(h == 0x1394455389847f86ull);
+    if (h != 0xf9f8a43b92dbc406ull) fprintf(stderr, "  state hash 0x%016llx\n", (unsigned long long)h);
+    ENSURE(h == 0xf9f8a43b92dbc406ull);
 }
 
 /* Collects written bytes into a hash. */

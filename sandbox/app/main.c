@@ -136,11 +136,15 @@ static void print_params_markdown(const amph_console *c, FILE *f) {
 }
 
 /* 1, with one line on stderr, when what was printed did not all reach
-   standard output (a full disk, /dev/full, a closed pipe). */
-static int stdout_failed(void) {
+   standard output (a full disk, /dev/full, a closed pipe). `printed`: the
+   errno that printing left (0 when cleared before it), which names the
+   cause when a write failed before the last flush (a page longer than
+   stdio's buffer), where the flush itself sets none. */
+static int stdout_failed(int printed) {
     errno = 0;
     if (fflush(stdout) == 0 && !ferror(stdout)) return 0;
-    fprintf(stderr, "amphibox: cannot write standard output: %s\n", strerror(errno ? errno : EIO));
+    const int e = errno ? errno : printed ? printed : EIO;
+    fprintf(stderr, "amphibox: cannot write standard output: %s\n", strerror(e));
     return 1;
 }
 
@@ -194,10 +198,12 @@ int main(int argc, char **argv) {
                     free(acts);
                     return 1;
                 }
+                errno = 0;
                 print_params_markdown(pc, stdout);
+                const int printed = errno;
                 amph_console_destroy(pc);
                 free(acts);
-                return stdout_failed();
+                return stdout_failed(printed);
             } else if (!strcmp(a, "--commands-md")) {
                 /* the command rows every module of this build registers, as
                    Markdown (assets/docs/reference.md holds the full build's) */
@@ -208,6 +214,7 @@ int main(int argc, char **argv) {
                     free(acts);
                     return 1;
                 }
+                errno = 0;
                 printf("| command | arguments | what it does | where, and what it touches |\n|---|---|---|---|\n");
                 for (size_t k = 0; k < amph_console_command_count(cc); k++) {
                     const amph_command *cmd = amph_console_command_at(cc, k);
@@ -221,9 +228,10 @@ int main(int argc, char **argv) {
                     char what[160];
                     printf(" | %s | %s |\n", cmd->doc, amph_command_flags_text(cmd->flags, what, sizeof what));
                 }
+                const int printed = errno;
                 amph_console_destroy(cc);
                 free(acts);
-                return stdout_failed();
+                return stdout_failed(printed);
             } else if (!strcmp(a, "--man")) {
                 int amph_manpage_write(FILE *f); /* manpage.c: amphibox(1) in roff */
                 free(acts);
@@ -333,7 +341,7 @@ int main(int argc, char **argv) {
             status = 1;
         }
     }
-    if (!status) status = stdout_failed();
+    if (!status) status = stdout_failed(0);
     amph_console_destroy(c);
     free(acts);
     free(merge_cmd);

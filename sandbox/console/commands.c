@@ -245,6 +245,34 @@ static void drag_row(FILE *out, const char *name, const amph_spec *m, const amph
             round(cal.cl_down * 1e3) / 1e3 + 0.0);
 }
 
+/* One row of `drag`'s radiation table: the potential model's coefficients
+   of outline o (a foot like foot 0 of m) level at the draft where it
+   carries `weight`, at omega, per foot (times rho L_p), pitch about the
+   leg's end. */
+static void radiation_row(FILE *out, const char *name, const amph_spec *m, const amph_outline *o, double weight,
+                          double omega) {
+    amph_spec mm = *m;
+    amph_spec_set_foot_outline(&mm, -1, o, name, NULL);
+    amph_robot_geom g;
+    if (amph_robot_geometry(&mm, &g, NULL) != 0) return;
+    amph_hydro_coef hc;
+    amph_hydro_coef_of_foot(&mm, AMPH_FOOT_FRONT, &g.foot[0], &hc);
+    const amph_foot_geom *fg = &g.foot[0];
+    const double draft = amph_hydro_draft_for(&hc, (const double(*)[2])fg->outline, fg->n_outline, weight);
+    amph_radiation r;
+    if (isnan(draft) || amph_hydro_radiation((const double(*)[2])fg->outline, fg->n_outline, draft, 0.0, -m->L_v,
+                                             omega, m->g, AMPH_RADIATION_PANELS, 1, &r) != 0) {
+        fprintf(out, "%-14s (no single wetted contour at its draft)\n", name);
+        return;
+    }
+    const double s = m->water_rho * fg->length;
+    /* a symmetric outline's couplings print as 0, not -0.000 */
+    const double a13 = 1e3 * s * r.a[0][1], b13 = 1e3 * s * r.b[0][1];
+    fprintf(out, "%-14s %7.2f %7.3f %7.3f %7.3f %7.1f %7.1f %7.1f %7.3f\n", name, 1e3 * r.beam, 1e3 * s * r.a[0][0],
+            1e3 * s * r.a[1][1], fabs(a13) < 5e-4 ? 0.0 : a13, 1e3 * s * r.b[0][0], 1e3 * s * r.b[1][1],
+            fabs(b13) < 0.05 ? 0.0 : b13, 1e7 * s * r.a[2][2]);
+}
+
 static int cmd_drag(amph_console *c, int argc, char **argv, amph_err *err) {
     const amph_spec *m = amph_console_spec(c);
     FILE *out = amph_console_out(c);
@@ -276,6 +304,34 @@ static int cmd_drag(amph_console *c, int argc, char **argv, amph_err *err) {
     /* whole outlines in open water against bluff-body tables (Hoerner,
        Fluid-Dynamic Drag, 1965, ch. 3: two-dimensional bodies at
        Re ~ 1e4..1e5) */
+    /* the potential model's radiation at the frequency it would take */
+    amph_spec pm = *m;
+    pm.water_model = AMPH_WATER_POTENTIAL;
+    amph_model cm;
+    amph_err why = {{0}};
+    if (amph_compile(&pm, &cm, &why) == 0) {
+        fprintf(out, "potential water model: radiation (panel method, %d panels) at %.2f rad/s (water.omega %s), the same "
+                     "drafts, per foot (x rho L_p), pitch about the leg's end;\n",
+                AMPH_RADIATION_PANELS, cm.water.omega,
+                m->water_omega > 0.0 ? "as set" : m->motor_mode == AMPH_MOTOR_SPEED ? "0: the motor's speed"
+                                                                               : "0: the heave frequency afloat");
+        fprintf(out, "its drag is the table above's c_x and c_y without c_l\n");
+        fprintf(out, "%-14s %7s %7s %7s %7s %7s %7s %7s %7s\n", "shape", "beam", "a11", "a33", "a13", "b11", "b33",
+                "b13", "a55");
+        fprintf(out, "%-14s %7s %7s %7s %7s %7s %7s %7s %7s\n", "", "mm", "g", "g", "g", "mN*s/m", "mN*s/m", "mN*s/m",
+                "g*cm^2");
+        for (int s = 0; s < AMPH_SHAPE_FILE; s++) {
+            if (amph_outline_builtin(s, f->r1, f->r2, f->attach, &o, NULL) != 0) continue;
+            radiation_row(out, amph_foot_shape_name(s), m, &o, weight, cm.water.omega);
+        }
+        for (int i = 0; i < 2; i++)
+            if (m->foot[i].shape == AMPH_SHAPE_FILE) {
+                const char *slash = strrchr(m->foot_file[i], '/');
+                radiation_row(out, slash ? slash + 1 : m->foot_file[i], m, &m->foot_outline[i], weight, cm.water.omega);
+            }
+    } else {
+        fprintf(out, "potential water model: %s\n", why.msg);
+    }
     fprintf(out, "whole outline under water, drag on its frontal height   fwd   back    published (2-D, Hoerner 1965)\n");
     amph_outline plate = {.n = 4, .p = {{-0.001, -0.01}, {0.001, -0.01}, {0.001, 0.01}, {-0.001, 0.01}}, .line = {0}};
     drag_row(out, "flat plate, t = h/10", m, &plate, -1.0, "1.98 both ways (long flat plate at 90 deg)");

@@ -1504,15 +1504,12 @@ static int feed_meter(void *ctx, const amph_sim *s, amph_err *err) {
     return amph_meter_add(ctx, &smp, err);
 }
 
-int amph_experiment_point(const amph_model *cm, double settle, double measure, amph_metrics *out,
-                          amph_err *err) {
+/* Settles the world s (whose model is cm) for `settle` s, then measures it
+   for `measure` s into out. */
+static int settle_and_measure(amph_sim *s, const amph_model *cm, double settle, double measure, amph_metrics *out,
+                              amph_err *err) {
     amph_meter *m = amph_meter_create(err);
     if (!m) return -1;
-    amph_sim *s = amph_sim_create(cm, err);
-    if (!s) {
-        amph_meter_destroy(m);
-        return -1;
-    }
     int rc = amph_sim_run(s, settle, NULL, err);
     if (rc == 0) {
         /* measured from the state after settling (half a step of slack, as
@@ -1522,7 +1519,21 @@ int amph_experiment_point(const amph_model *cm, double settle, double measure, a
     }
     if (rc == 0) rc = amph_sim_run_observed(s, measure, NULL, feed_meter, m, err);
     if (rc == 0) rc = amph_meter_read(m, cm, out, err);
-    amph_sim_destroy(s);
     amph_meter_destroy(m);
     return rc;
+}
+
+int amph_experiment_point(const amph_model *cm, double settle, double measure, amph_metrics *out,
+                          amph_err *err) {
+    amph_sim *s = amph_sim_create(cm, err);
+    if (!s) return -1;
+    const int rc = settle_and_measure(s, cm, settle, measure, out, err);
+    amph_sim_destroy(s);
+    return rc;
+}
+
+int amph_experiment_continue(amph_sim *s, const amph_model *cm, double settle, double measure, amph_metrics *out,
+                             amph_err *err) {
+    if (amph_sim_update(s, cm, err) != 0) return -1;
+    return settle_and_measure(s, &s->cm, settle, measure, out, err);
 }

@@ -185,6 +185,17 @@ typedef struct pool {
     size_t done; ///< points finished
 } pool;
 
+/* A point's row when it failed: why, and NaN in every metric. */
+static void fail_point(amph_sweep_result *r, size_t i, const char *why) {
+    r->status[i] = classify(why);
+    snprintf(r->why[i], sizeof r->why[i], "%.159s", why);
+    amph_metrics nan_m;
+    for (size_t k = 0; k < amph_metric_count(); k++) *(double *)((char *)&nan_m + amph_metric_at(k)->offset) = NAN;
+    nan_m.t0 = nan_m.t1 = NAN;
+    nan_m.periods = 0;
+    r->m[i] = nan_m;
+}
+
 static void run_point(const pool *pl, size_t i) {
     amph_sweep_result *r = pl->res;
     amph_spec m = *pl->base;
@@ -193,16 +204,41 @@ static void run_point(const pool *pl, size_t i) {
     amph_err err = {{0}};
     int rc = amph_compile(&m, &cm, &err);
     if (rc == 0) rc = amph_experiment_point(&cm, pl->def->settle, pl->def->measure, &r->m[i], &err);
-    if (rc != 0) {
-        r->status[i] = classify(err.msg);
-        snprintf(r->why[i], sizeof r->why[i], "%.159s", err.msg);
-        amph_metrics nan_m;
-        for (size_t k = 0; k < amph_metric_count(); k++)
-            *(double *)((char *)&nan_m + amph_metric_at(k)->offset) = NAN;
-        nan_m.t0 = nan_m.t1 = NAN;
-        nan_m.periods = 0;
-        r->m[i] = nan_m;
+    if (rc != 0) fail_point(r, i, err.msg);
+}
+
+/* The points in order in one world (def->carry). */
+static void carry_points(const amph_spec *base, const amph_sweep_def *def, amph_sweep_result *r) {
+    amph_sim *s = NULL;
+    size_t i = 0;
+    for (; i < r->n; i++) {
+        if (def->cancel && atomic_load(def->cancel)) break;
+        amph_spec m = *base;
+        set_point(&m, r, i);
+        amph_model cm;
+        amph_err err = {{0}};
+        int rc = amph_compile(&m, &cm, &err);
+        if (rc == 0 && !s) {
+            s = amph_sim_create(&cm, &err);
+            rc = s ? 0 : -1;
+            if (rc == 0) rc = amph_experiment_continue(s, &cm, def->settle, def->measure, &r->m[i], &err);
+        } else if (rc == 0) {
+            rc = amph_experiment_continue(s, &cm, def->settle, def->measure, &r->m[i], &err);
+        }
+        r->ncarried = i + 1;
+        if (def->progress) def->progress(def->progress_ctx, i + 1, r->n);
+        if (rc != 0) {
+            fail_point(r, i, err.msg);
+            for (size_t k = i + 1; k < r->n; k++) {
+                char why[160];
+                snprintf(why, sizeof why, "not run: the world carried through the sweep failed at point %zu", i + 1);
+                fail_point(r, k, why);
+            }
+            r->ncarried = r->n;
+            break;
+        }
     }
+    if (s) amph_sim_destroy(s);
 }
 
 static void *worker(void *arg) {
@@ -313,6 +349,32 @@ int amph_sweep_run(const amph_spec *base, const amph_sweep_def *def, amph_sweep_
             amph_sweep_result_free(out);
             return -1;
         }
+    }
+
+    if (def->carry) {
+        if (def->shard_n != 0) {
+            amph_sweep_result_free(out);
+            return amph_errf(err, "continue carries one world through every point: it cannot be cut in shards");
+        }
+        for (int a = 0; a < na; a++)
+            if (axes[a].param->rebuild) {
+                amph_errf(err, "continue carries one world from point to point, but %s rebuilds it (sweep it "
+                               "without continue: a fresh world a point)", axes[a].param->name);
+                amph_sweep_result_free(out);
+                return -1;
+            }
+        carry_points(base, def, out);
+        out->threads = 1;
+        out->with = def->with;
+        out->wall_s = amph_clock_seconds() - t0;
+        if (def->cancel && atomic_load(def->cancel) && out->ncarried < n) {
+            amph_errf(err, "interrupted after %zu of %zu points (nothing written)", out->ncarried, n);
+            amph_sweep_result_free(out);
+            return -1;
+        }
+        for (size_t i = 0; i < n; i++)
+            if (out->status[i] != AMPH_POINT_OK && out->nfailed++ == 0) out->first_failed = i;
+        return 0;
     }
 
     long cores = sysconf(_SC_NPROCESSORS_ONLN);

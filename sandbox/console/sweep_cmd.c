@@ -63,7 +63,7 @@ static int show_estimate(void *ctx, double first_s, size_t n, int threads) {
 
 static int is_option(const char *w) {
     return !strcmp(w, "settle") || !strcmp(w, "measure") || !strcmp(w, "out") || !strcmp(w, "threads") ||
-           !strcmp(w, "shard") || !strcmp(w, "with");
+           !strcmp(w, "shard") || !strcmp(w, "with") || !strcmp(w, "continue");
 }
 
 /* The parameter a sweep names, or an error that says what it is instead. */
@@ -124,7 +124,12 @@ static int parse_sweep(amph_console *c, int argc, char **argv, amph_sweep_def *d
         const char *opt = argv[i];
         if (!is_option(opt))
             return amph_errf(err, "unknown option '%s' (settle S, measure S, out FILE.csv, threads N, shard K/N, "
-                                  "with METRIC)", opt);
+                                  "with METRIC, continue)", opt);
+        if (!strcmp(opt, "continue")) { /* a word alone */
+            def->carry = 1;
+            i--;
+            continue;
+        }
         if (i + 1 >= argc) return amph_errf(err, "option '%s' needs a value", opt);
         const char *val = argv[i + 1];
         if (!strcmp(opt, "settle")) {
@@ -444,8 +449,9 @@ static int cmd_merge(amph_console *c, int argc, char **argv, amph_err *err) {
 }
 
 static const amph_command k_sweep_commands[] = {
-    {"sweep", "NAME FROM TO STEP|NAME V1,V2,... [NAME ...] [settle S] [measure S] [out FILE.csv] [threads N] [shard K/N] [with METRIC]",
-     "one fresh experiment per value (a grid over several NAMEs), in parallel; a CSV to FILE or stdout", 2, 42,
+    {"sweep", "NAME FROM TO STEP|NAME V1,V2,... [NAME ...] [settle S] [measure S] [out FILE.csv] [threads N] [shard K/N] [with METRIC] [continue]",
+     "one fresh experiment per value (a grid over several NAMEs), in parallel, or with continue one world carried from "
+     "point to point in order; a CSV to FILE or stdout", 2, 43,
      AMPH_ARG_PARAM, cmd_sweep, AMPH_CMD_PAGE | AMPH_CMD_WRITES | AMPH_CMD_LONG | AMPH_CMD_ASKS},
     {"merge", "OUT.csv SHARD.csv...", "recombine the shards of one sweep (sweep ... shard K/N) into its whole CSV", 2,
      257, AMPH_ARG_FILE, cmd_merge, AMPH_CMD_PAGE | AMPH_CMD_READS | AMPH_CMD_WRITES},

@@ -191,6 +191,12 @@ AMPH_API int amph_sampler_add(amph_sampler *g, const amph_state *st, amph_row_fn
 AMPH_API int amph_experiment_point(const amph_model *cm, double settle, double measure,
                                    amph_metrics *out, amph_err *err);
 
+/// The same in the world s as it is (a continuation): cm becomes its model
+/// (amph_sim_update: of its build), then settle and measure from where it
+/// stands. 0 or negative.
+AMPH_API int amph_experiment_continue(amph_sim *s, const amph_model *cm, double settle, double measure,
+                                      amph_metrics *out, amph_err *err);
+
 /* ---------------------------------------------------------------- scene */
 
 /// A frame between two steps: out = a + u (b - a) for every point, disc,

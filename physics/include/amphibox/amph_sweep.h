@@ -84,6 +84,14 @@ typedef struct amph_sweep_def {
     /// Metric rows with in_csv 2 made columns too (`with NAME`): bit i for
     /// row i of the metric table.
     unsigned long long with;
+    /// 1: one world carried from each point to the next, in the points'
+    /// order (`continue`): each point's values are taken over between two
+    /// steps, then it settles and is measured where the last one left it,
+    /// so that a sweep up and one down show hysteresis. Every axis must be
+    /// a row that needs no rebuild; the points run one after another on
+    /// one thread; no shards. A point that fails ends the chain (the rest
+    /// "failed": not run).
+    int carry;
     amph_sweep_progress_fn progress; ///< may be NULL
     void *progress_ctx;
     /// When non-NULL and set (a stop asked from any thread), no more points start and
@@ -151,6 +159,7 @@ typedef struct amph_sweep_result {
     int *status;       ///< n amph_point_status
     char (*why)[160];  ///< n messages ("" when ok)
     size_t nfailed;    ///< points whose status is not ok
+    size_t ncarried;   ///< carry: the points the world went through (all but a stop's)
     size_t first_failed; ///< the lowest of them (when nfailed > 0)
     int threads;       ///< threads used
     double wall_s;     ///< s, wall-clock time of the whole sweep

@@ -11,13 +11,18 @@
 //     at the default (the legs' hinges exact) and with Box2D's hinges at 8
 //     sub-steps (as before the exact hinges), interleaved, beside swimming;
 //  6. a ground ensemble sweep on 1 thread and on 2.
+//  7. swimming under each water model (paper, geometric, potential) at
+//     34 rad/s: CPU per simulated second, best of 5 interleaved rounds; and
+//     the potential model's panel solve for the D at 64 panels.
 // Targets: per-step cost <= 6x the floor; the demo sweep under 5 s on 2 cores;
-// walking at most 3x swimming's cost per simulated second.
+// walking at most 3x swimming's cost per simulated second; the potential
+// model's step at most 1.3x the paper model's; a 64-panel solve under 5 ms.
 #include <math.h>
 #include <stdio.h>
 #include <unistd.h>
 
 #include "amph_bridge.h"
+#include "amph_hydro.h"
 #include "amph_sim.h"
 #include "compiled.h"
 #include "ref_integrator.h"
@@ -206,5 +211,44 @@ int main(void) {
         amph_sweep_result_free(&res);
     }
     printf("ground ensemble sweep: 2 threads %.2f times 1 (%ld cores online)\n", pps[1] / pps[0], cores);
+
+    /* 7. the water models side by side, and the panel solve */
+    const int models[3] = {AMPH_WATER_PAPER, AMPH_WATER_GEOMETRIC, AMPH_WATER_POTENTIAL};
+    const char *mname[3] = {"paper", "geometric", "potential"};
+    double best_m[3] = {INFINITY, INFINITY, INFINITY};
+    for (int round = 0; round < 5; round++)
+        for (int k = 0; k < 3; k++) {
+            amph_spec w;
+            bench_model(&w);
+            w.water_model = models[k];
+            amph_model wc;
+            amph_sim *ws = sim_from(&w, &wc, &e);
+            if (!ws) return fail(mname[k], &e);
+            if (amph_sim_run(ws, 1.0, NULL, &e) < 0) return fail(mname[k], &e);
+            const double t_m = amph_clock_seconds();
+            if (amph_sim_run(ws, 10.0, NULL, &e) < 0) return fail(mname[k], &e);
+            best_m[k] = fmin(best_m[k], (amph_clock_seconds() - t_m) / 10.0);
+            amph_sim_destroy(ws);
+        }
+    printf("swimming at 34 rad/s (best of 5 interleaved rounds of 10 s): paper %.3f ms a simulated second, geometric "
+           "%.3f (%.2fx), potential %.3f (%.2fx the paper model's; target <= 1.3)\n",
+           1e3 * best_m[0], 1e3 * best_m[1], best_m[1] / best_m[0], 1e3 * best_m[2], best_m[2] / best_m[0]);
+    {
+        amph_spec ds;
+        amph_spec_default(&ds);
+        amph_model dc;
+        if (amph_compile(&ds, &dc, &e) != 0) return fail("compile", &e);
+        const amph_foot_geom *fg = &dc.geom.foot[0];
+        double best = INFINITY;
+        amph_radiation r;
+        for (int k = 0; k < 20; k++) {
+            const double t_p = amph_clock_seconds();
+            amph_hydro_radiation((const double(*)[2])fg->outline, fg->n_outline, dc.draft, 0.0, -ds.L_v,
+                                 34.0 + 0.01 * k, ds.g, AMPH_RADIATION_PANELS, 1, &r);
+            best = fmin(best, amph_clock_seconds() - t_p);
+        }
+        printf("panel solve, the D at %.2f mm and 34 rad/s: %d panels on the contour and %d on the lid, %.2f ms "
+               "(best of 20; target < 5)\n", 1e3 * dc.draft, r.panels, r.interior, 1e3 * best);
+    }
     return 0;
 }

@@ -454,6 +454,21 @@ void amph_bw_set_body(amph_bw *w, int body, double x, double y, double a, double
     w->moved = true;
 }
 
+void amph_bw_nudge_body(amph_bw *w, int body, double dx, double dy, double da, double vx, double vy, double av) {
+    /* the pose moved within the step's own sweep: the broad phase's fat
+       boxes (b2_aabbExtension) hold a move this small until the next step
+       synchronizes them from the sweep it starts with */
+    b2Body *b = w->body[body];
+    b2Sweep &sw = b->*member(body_sweep{});
+    b2Transform &xf = b->*member(body_xf{});
+    sw.a += (float)da;
+    sw.c += b2Vec2((float)(dx * L), (float)(dy * L));
+    xf.q.Set(sw.a);
+    xf.p = sw.c - b2Mul(xf.q, sw.localCenter);
+    b->*member(body_v{}) = b2Vec2((float)(vx * L), (float)(vy * L));
+    b->*member(body_w{}) = (float)av;
+}
+
 void amph_bw_update_contacts(amph_bw *w) {
     b2ContactManager &cm = const_cast<b2ContactManager &>(w->world.GetContactManager());
     if (w->moved) cm.FindNewContacts();

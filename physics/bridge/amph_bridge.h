@@ -100,6 +100,11 @@ void amph_bw_follow(amph_bw *w, int focus_body, double reach);
 /// Puts a body at origin (x, y), angle a (m, rad), moving at (vx, vy) at
 /// its centre of mass and turning at w (m/s, rad/s).
 void amph_bw_set_body(amph_bw *w, int body, double x, double y, double a, double vx, double vy, double av);
+/// Moves a body's centre of mass by (dx, dy) and turns it by da (m, rad),
+/// a correction within a step far below Box2D's fattened boxes (a few
+/// micrometres, where they hold 1 mm), and sets its velocity (as
+/// amph_bw_set_body) without telling the broad phase: the next step does.
+void amph_bw_nudge_body(amph_bw *w, int body, double dx, double dy, double da, double vx, double vy, double av);
 /// Finds the contacts that bodies put by amph_bw_set_body begin, and which
 /// of the world's contacts touch (what a step does first).
 void amph_bw_update_contacts(amph_bw *w);

@@ -95,8 +95,12 @@ static int compile_potential(const amph_spec *m, amph_model *c, amph_err *err) {
             return amph_errf(err, "water.model potential: the %s foot's radiation cannot be solved at %.4g rad/s",
                              i ? "hind" : "front", omega);
         const double s = rho * fg->length;
+        /* the added mass symmetric, as it is (the panels leave it so to
+           their error: a13 and a31 of the D agree within 2 %); the damping
+           as solved */
         for (int a = 0; a < 3; a++)
-            for (int b = 0; b < 3; b++) w->rad_a[i][a][b] = s * r.a[a][b], w->rad_b[i][a][b] = s * r.b[a][b];
+            for (int b = 0; b < 3; b++)
+                w->rad_a[i][a][b] = 0.5 * s * (r.a[a][b] + r.a[b][a]), w->rad_b[i][a][b] = s * r.b[a][b];
         memcpy(w->rad_wave[i], r.wave, sizeof r.wave);
         /* its part under water at that draft */
         double ymin = INFINITY;

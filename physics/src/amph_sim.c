@@ -232,7 +232,8 @@ static void outline_in_world(const amph_foot_geom *fg, double dx, const posed *p
    the body's frame) with a starting guess *k, or, hull NULL, from the whole
    outline. Pure otherwise: the static pose calls it as the step does. */
 static void water_on_foot(const amph_model *cm, int i, double dx, const posed *p, const double (*hull)[2], int nh,
-                          int *k, amph_foot_forces *f, double *torque, double *low_x_out, int *seg, double *span) {
+                          int *k, amph_foot_forces *f, double *torque, double *low_x_out, int *seg, double *span,
+                          const amph_hydro_table *tab) {
     const amph_foot_geom *fg = &cm->geom.foot[i];
     const amph_hydro_coef *hc = &cm->water.foot[i];
     const double water_y = cm->terrain.water_y;
@@ -313,7 +314,9 @@ static void water_on_foot(const amph_model *cm, int i, double dx, const posed *p
            axis alone; its radiation is added by radiation_on_foot */
         if (cm->water.model == AMPH_WATER_GEOMETRIC)
             amph_hydro_geometric_over(hc, (const double(*)[2])pts, fg->n_outline, &hb, water_y, &bottom, &o);
-        else
+        else if (!tab || bottom.n > 0 ||
+                 amph_hydro_table_forces(tab, hc, p->b.x + p->c * dx, p->b.y + p->sn * dx, p->b.angle, &hb, -f->y_low,
+                                         &o) != 0)
             amph_hydro_drag_over(hc, (const double(*)[2])pts, fg->n_outline, &hb, water_y, &bottom, &o);
         /* the forces act at the submerged centroid (at the lowest point when
            none is under water) */
@@ -572,7 +575,13 @@ static void radiation_on_foot(amph_sim *s, const amph_model *cm, int i, const po
     const double v[3] = {lvx, lvy, p->b.w};
     /* the mean and the oscillation's amplitude, over about two periods */
     const double tau = 2.0 * (2.0 * M_PI / omega), k = dt / tau;
-    const double ph = omega * s->t, co = cos(ph), si = sin(ph);
+    if (s->rad_phase_t != s->t || s->rad_phase_w != omega) {
+        /* once a step, for both feet */
+        s->rad_phase_t = s->t, s->rad_phase_w = omega;
+        s->rad_co = cos(omega * s->t), s->rad_si = sin(omega * s->t);
+    }
+    const double co = s->rad_co, si = s->rad_si;
+    s->rad_cs[i][0] = p->c, s->rad_cs[i][1] = p->sn;
     double osc[3];
     for (int m = 0; m < 3; m++) {
         s->rad_mean[i][m] += k * (v[m] - s->rad_mean[i][m]);
@@ -673,32 +682,36 @@ static void added_mass_step(amph_sim *s, const amph_model *cm) {
     }
     const double Md[3] = {M, M, Ic};
     const double Vs[3] = {px / M, py / M, L / Ic};
-    /* each foot's added mass about the centre of mass now, T^T R A R^T T */
+    /* each foot's added mass about the centre of mass now, T^T R A R^T T:
+       R turns the foot's axes into the world's (its body's angle at the
+       step's start), T takes the rigid motion to its leg end's */
     double A[3][3] = {{0}}, Af[2][3][3], T[2][3][3];
     for (int i = 0; i < 2; i++) {
         const int k = s->foot_body[i] == s->top ? 0 : 1 + i;
-        const double c = cos(b[k].angle), sn = sin(b[k].angle);
+        const double c = s->rad_cs[i][0], sn = s->rad_cs[i][1];
         const double lx = s->foot_dx[i], ly = cm->water.rad_leg_y;
         const double ex = b[k].x + c * lx - sn * ly, ey = b[k].y + sn * lx + c * ly;
-        const double Tm[3][3] = {{1.0, 0.0, -(ey - cy)}, {0.0, 1.0, ex - cx}, {0.0, 0.0, 1.0}};
-        const double R[3][3] = {{c, -sn, 0.0}, {sn, c, 0.0}, {0.0, 0.0, 1.0}};
+        const double rx = ex - cx, ry = ey - cy;
+        const double Tm[3][3] = {{1.0, 0.0, -ry}, {0.0, 1.0, rx}, {0.0, 0.0, 1.0}};
         memcpy(T[i], Tm, sizeof Tm);
-        const double w = s->rad_wet[i];
-        for (int r = 0; r < 3; r++)
-            for (int q = 0; q < 3; q++) {
-                double sum = 0.0;
-                for (int a = 0; a < 3; a++)
-                    for (int e = 0; e < 3; e++) sum += R[r][a] * cm->water.rad_a[i][a][e] * R[q][e];
-                Af[i][r][q] = w > 0.0 ? w * sum : 0.0;
-            }
-        for (int r = 0; r < 3; r++)
-            for (int q = 0; q < 3; q++) {
-                double sum = 0.0;
-                for (int a = 0; a < 3; a++)
-                    for (int e = 0; e < 3; e++) sum += Tm[a][r] * Af[i][a][e] * Tm[e][q];
-                A[r][q] += sum;
-            }
+        const double w = s->rad_wet[i] > 0.0 ? s->rad_wet[i] : 0.0;
+        const double (*a0)[3] = cm->water.rad_a[i]; /* symmetric (amph_compile) */
+        /* R A R^T: the translations' block turned, their couplings to pitch turned as vectors */
+        const double c2 = c * c, s2 = sn * sn, cs = c * sn;
+        const double axx = c2 * a0[0][0] - 2.0 * cs * a0[0][1] + s2 * a0[1][1];
+        const double ayy = s2 * a0[0][0] + 2.0 * cs * a0[0][1] + c2 * a0[1][1];
+        const double axy = cs * (a0[0][0] - a0[1][1]) + (c2 - s2) * a0[0][1];
+        const double axp = c * a0[0][2] - sn * a0[1][2], ayp = sn * a0[0][2] + c * a0[1][2], app = a0[2][2];
+        const double Ar[3][3] = {{w * axx, w * axy, w * axp}, {w * axy, w * ayy, w * ayp}, {w * axp, w * ayp, w * app}};
+        memcpy(Af[i], Ar, sizeof Ar);
+        /* T^T Ar T, in closed form */
+        const double m02 = -ry * Ar[0][0] + rx * Ar[0][1] + Ar[0][2], m12 = -ry * Ar[0][1] + rx * Ar[1][1] + Ar[1][2];
+        const double m22 = ry * ry * Ar[0][0] - 2.0 * rx * ry * Ar[0][1] + rx * rx * Ar[1][1] - 2.0 * ry * Ar[0][2] +
+                           2.0 * rx * Ar[1][2] + Ar[2][2];
+        A[0][0] += Ar[0][0], A[0][1] += Ar[0][1], A[1][1] += Ar[1][1];
+        A[0][2] += m02, A[1][2] += m12, A[2][2] += m22;
     }
+    A[1][0] = A[0][1], A[2][0] = A[0][2], A[2][1] = A[1][2];
     double K[3][3], rhs[3], V[3];
     for (int r = 0; r < 3; r++) {
         for (int q = 0; q < 3; q++) K[r][q] = A[r][q] + (r == q ? Md[r] : 0.0);
@@ -732,12 +745,12 @@ static void added_mass_step(amph_sim *s, const amph_model *cm) {
     const double delta[3] = {V[0] - Vs[0], V[1] - Vs[1], V[2] - Vs[2]};
     if (delta[0] == 0.0 && delta[1] == 0.0 && delta[2] == 0.0) return;
     for (int k = 0; k < nb; k++) {
-        const double rx = b[k].cx - cx, ry = b[k].cy - cy, ox = b[k].x - cx, oy = b[k].y - cy;
-        const double vx = b[k].vx + delta[0] - delta[2] * ry, vy = b[k].vy + delta[1] + delta[2] * rx;
-        const double x = b[k].x + dt * (delta[0] - delta[2] * oy), y = b[k].y + dt * (delta[1] + delta[2] * ox);
-        amph_bw_set_body(s->w, ids[k], x, y, b[k].angle + dt * delta[2], vx, vy, b[k].w + delta[2]);
+        /* each body's centre of mass moved with the rigid motion's change */
+        const double rx = b[k].cx - cx, ry = b[k].cy - cy;
+        const double dvx = delta[0] - delta[2] * ry, dvy = delta[1] + delta[2] * rx;
+        amph_bw_nudge_body(s->w, ids[k], dt * dvx, dt * dvy, dt * delta[2], b[k].vx + dvx, b[k].vy + dvy,
+                           b[k].w + delta[2]);
     }
-    if (cm->grip.contact == AMPH_CONTACT_BOX2D) amph_bw_update_contacts(s->w);
 }
 
 /* Water forces on foot i from the current state; applies them when apply. */
@@ -745,7 +758,7 @@ static void foot_forces(amph_sim *s, const amph_model *cm, int i, const posed *p
     amph_foot_forces *f = &s->foot[i];
     double torque;
     water_on_foot(cm, i, s->foot_dx[i], p, (const double(*)[2])s->hull[i], s->nhull[i], &s->low_k[i], f, &torque,
-                  &s->low_x[i], &s->seg[i], s->span[i]);
+                  &s->low_x[i], &s->seg[i], s->span[i], cm->water.model == AMPH_WATER_POTENTIAL ? &s->table[i] : NULL);
     if (cm->water.added_mass && f->in_water) {
         /* eq 22 times L_p, against the foot's vertical acceleration of the
            last step (explicit: stable while m_add is well below the foot's
@@ -923,7 +936,7 @@ static void pose_residual(const amph_model *cm, double y0, double phi, double *f
     for (int i = 0; i < 2; i++) {
         amph_foot_forces f;
         double torque;
-        water_on_foot(cm, i, g->foot[i].x, &p, NULL, 0, NULL, &f, &torque, NULL, NULL, NULL);
+        water_on_foot(cm, i, g->foot[i].x, &p, NULL, 0, NULL, &f, &torque, NULL, NULL, NULL, NULL);
         *fy += f.fy;
         *tz += (f.px - cx) * f.fy - (f.py - p.b.cy) * f.fx + torque;
     }
@@ -1168,6 +1181,12 @@ amph_sim *amph_sim_create(const amph_model *cm, amph_err *err) {
         amph_sim_destroy(s);
         return NULL;
     }
+    if (cm->water.model == AMPH_WATER_POTENTIAL)
+        for (int i = 0; i < 2; i++) {
+            /* the deep water's buoyancy and drag over depth and tilt */
+            const amph_foot_geom *f = &cm->geom.foot[i];
+            amph_hydro_table_build(&cm->water.foot[i], (const double(*)[2])f->outline, f->n_outline, &s->table[i]);
+        }
     for (int i = 0; i < 2; i++) {
         /* each foot's hull in the frame of the body that carries it */
         const amph_foot_geom *f = &cm->geom.foot[i];

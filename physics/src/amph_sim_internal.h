@@ -8,6 +8,7 @@
 #include "amph_chain.h"
 #include "amph_model.h"
 #include "amph_ground.h"
+#include "amph_hydro.h"
 #include "amph_sim.h"
 
 /* Visual and collision sizes that the paper does not give (m). */
@@ -71,9 +72,12 @@ struct amph_sim {
     double rad_mean[2][3], rad_amp[2][3][2];
     double rad_wet[2];        /* the share of its static wetted area each foot has now (at most 1) */
     double rad_leg[2][2];     /* m: each foot's leg end in the world at the last water step */
+    double rad_cs[2][2];      /* the cos and sin of its body's angle then */
+    double rad_phase_t, rad_phase_w, rad_co, rad_si; /* cos and sin of omega t, at t and omega */
     double am_q[2][3];        /* the water's momentum round each foot, about the robot's centre of mass */
     double am_p[2][3];        /* ... at its leg end, world axes */
     int am_have;
+    amph_hydro_table table[2]; /* each foot's deep-water buoyancy and drag (potential model) */
     amph_foot_forces foot[2];
     double work;           /* J, the motor's work since the start */
     double tether_fx;      /* N, the tether's pull in the last step */

@@ -234,3 +234,73 @@ double amph_hydro_draft_for(const amph_hydro_coef *c, const double (*pts)[2], in
     }
     return 0.5 * (lo + hi);
 }
+
+/* ---------------------------------------------------------------- tables */
+
+void amph_hydro_table_build(const amph_hydro_coef *c, const double (*pts)[2], int n, amph_hydro_table *t) {
+    const int NT = AMPH_HYDRO_TABLE_TILTS, ND = AMPH_HYDRO_TABLE_DEPTHS;
+    const double q = 0.5 * c->rho * c->length;
+    for (int j = 0; j < NT; j++) {
+        const double th = AMPH_HYDRO_TABLE_TILT_MAX * (2.0 * j / (NT - 1) - 1.0), ca = cos(th), sa = sin(th);
+        double ymin = INFINITY, ymax = -INFINITY;
+        for (int k = 0; k < n; k++) {
+            const double y = sa * pts[k][0] + ca * pts[k][1];
+            ymin = fmin(ymin, y), ymax = fmax(ymax, y);
+        }
+        t->height[j] = ymax - ymin;
+        for (int k = 0; k < ND; k++) {
+            const double d = t->height[j] * k / (ND - 1);
+            /* the outline's origin at (0, y0): its lowest point d under y = 0 */
+            const double y0 = -ymin - d;
+            double *v = t->v[j][k];
+            amph_hydro_out o;
+            const double flows[4][2] = {{1.0, 0.0}, {-1.0, 0.0}, {0.0, 1.0}, {0.0, -1.0}};
+            for (int f = 0; f < 4; f++) {
+                amph_hydro_body b = {0.0, y0, ca, sa, 0.0, y0, flows[f][0], flows[f][1], 0.0};
+                outline_forces(c, pts, n, &b, 0.0, NULL, edge_drag_axes, &o);
+                const double F = f < 2 ? o.fx_drag : o.fy_drag;
+                v[3 + f] = -F * (f % 2 ? -1.0 : 1.0) / q; /* each one >= 0: the force against the flow */
+            }
+            v[0] = o.area;
+            /* the centroid back in the outline's frame */
+            const double rx = o.px, ry = o.py - y0;
+            v[1] = o.area > 0.0 ? ca * rx + sa * ry : 0.0;
+            v[2] = o.area > 0.0 ? -sa * rx + ca * ry : 0.0;
+        }
+    }
+}
+
+int amph_hydro_table_forces(const amph_hydro_table *t, const amph_hydro_coef *c, double ox, double oy, double angle,
+                            const amph_hydro_body *b, double depth, amph_hydro_out *o) {
+    const int NT = AMPH_HYDRO_TABLE_TILTS, ND = AMPH_HYDRO_TABLE_DEPTHS;
+    memset(o, 0, sizeof *o);
+    if (!(depth > 0.0)) return 0;
+    /* the angle as the table's, in (-pi, pi] */
+    const double th = angle - 2.0 * M_PI * floor((angle + M_PI) / (2.0 * M_PI));
+    if (!(fabs(th) <= AMPH_HYDRO_TABLE_TILT_MAX)) return -1;
+    double u = (th / AMPH_HYDRO_TABLE_TILT_MAX + 1.0) * 0.5 * (NT - 1);
+    int j = (int)u;
+    if (j > NT - 2) j = NT - 2;
+    const double fj = u - j;
+    double v[7] = {0};
+    for (int r = 0; r < 2; r++) {
+        const double H = t->height[j + r], w = r ? fj : 1.0 - fj;
+        double kk = depth >= H ? (double)(ND - 1) : depth / H * (ND - 1);
+        int k = (int)kk;
+        if (k > ND - 2) k = ND - 2;
+        const double fk = kk - k;
+        const double *a = t->v[j + r][k], *e = t->v[j + r][k + 1];
+        for (int m = 0; m < 7; m++) v[m] += w * (a[m] + fk * (e[m] - a[m]));
+    }
+    if (!(v[0] > 0.0)) return 0;
+    o->depth = depth;
+    o->area = v[0];
+    o->px = ox + b->cos_a * v[1] - b->sin_a * v[2];
+    o->py = oy + b->sin_a * v[1] + b->cos_a * v[2];
+    const double ux = b->vx - b->w * (o->py - b->cy), uy = b->vy + b->w * (o->px - b->cx);
+    const double q = 0.5 * c->rho * c->length;
+    o->fy_buoy = c->rho * c->g * c->length * o->area;
+    o->fx_drag = -q * ux * fabs(ux) * (ux >= 0.0 ? v[3] : v[4]);
+    o->fy_drag = -q * uy * fabs(uy) * (uy >= 0.0 ? v[5] : v[6]);
+    return 0;
+}

@@ -424,3 +424,45 @@ AMPH_TEST(radiation, the_free_heave_decays_at_the_rate_b33_gives) {
     /* and it heaves at the frequency the added mass gives (to 2 %) */
     ENSURE_NEAR(wn, cm.water.omega, 0.02 * cm.water.omega);
 }
+
+AMPH_TEST(radiation, the_drag_table_holds_the_outlines_cut) {
+    /* The potential model's table against amph_hydro_drag_over on the D, at
+       depths and tilts between its nodes, in pure translation: buoyancy
+       within 0.2 %, centroid within 0.02 mm, drag within 1 % (5 % at the
+       last depth, where the outline's top goes under) */
+    amph_spec m;
+    amph_spec_default(&m);
+    amph_model cm;
+    ENSURE(amph_compile(&m, &cm, NULL) == 0);
+    const amph_foot_geom *fg = &cm.geom.foot[0];
+    const amph_hydro_coef *hc = &cm.water.foot[0];
+    static amph_hydro_table t;
+    amph_hydro_table_build(hc, (const double(*)[2])fg->outline, fg->n_outline, &t);
+    const double tilts[] = {-0.31, -0.07, 0.0, 0.12, 0.44}, depths[] = {0.0013, 0.0051, 0.0076, 0.0123, 0.0191};
+    for (int a = 0; a < 5; a++)
+        for (int d = 0; d < 5; d++) {
+            const double th = tilts[a], ca = cos(th), sa = sin(th);
+            double ymin = INFINITY;
+            for (int k = 0; k < fg->n_outline; k++) ymin = fmin(ymin, sa * fg->outline[k][0] + ca * fg->outline[k][1]);
+            const double oy = -ymin - depths[d];
+            const double v[2][2] = {{0.07, -0.04}, {-0.05, 0.09}};
+            for (int q = 0; q < 2; q++) {
+                amph_hydro_body b = {0.0, oy, ca, sa, 0.0, oy, v[q][0], v[q][1], 0.0};
+                amph_hydro_out ex, tb;
+                amph_hydro_drag_over(hc, (const double(*)[2])fg->outline, fg->n_outline, &b, 0.0, NULL, &ex);
+                ENSURE(amph_hydro_table_forces(&t, hc, 0.0, oy, th, &b, depths[d], &tb) == 0);
+                ENSURE_NEAR(tb.fy_buoy, ex.fy_buoy, 0.002 * ex.fy_buoy);
+                ENSURE_NEAR(tb.px, ex.px, 2e-5);
+                ENSURE_NEAR(tb.py, ex.py, 2e-5);
+                ENSURE_NEAR(tb.fx_drag, ex.fx_drag, (d == 4 ? 0.05 : 0.01) * fabs(ex.fx_drag) + 1e-9);
+                /* (5 % where its top goes under: the law's sums turn there
+                   within a node's step; 3 % measured at 19.1 mm, -0.31 rad) */
+                const double tol = d == 4 ? 0.05 : 0.01;
+                ENSURE_NEAR(tb.fy_drag, ex.fy_drag, tol * fabs(ex.fy_drag) + 1e-9);
+            }
+        }
+    /* beyond its tilts it says so */
+    amph_hydro_body b = {0.0, 0.0, cos(0.6), sin(0.6), 0.0, 0.0, 0.0, 0.0, 0.0};
+    amph_hydro_out o;
+    ENSURE(amph_hydro_table_forces(&t, hc, 0.0, 0.0, 0.6, &b, 0.005, &o) == -1);
+}

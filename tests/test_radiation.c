@@ -428,7 +428,8 @@ AMPH_TEST(radiation, the_free_heave_decays_at_the_rate_b33_gives) {
 AMPH_TEST(radiation, the_drag_table_holds_the_outlines_cut) {
     /* The potential model's table against amph_hydro_drag_over on the D, at
        depths and tilts between its nodes, in pure translation: buoyancy
-       within 0.2 %, centroid within 0.02 mm, drag within 1 % (5 % at the
+       within 0.5 % (0.35 % at 1.3 mm, where the area grows as the depth
+       squared between nodes 0.42 mm apart), centroid within 0.02 mm, drag within 1 % (5 % at the
        last depth, where the outline's top goes under) */
     amph_spec m;
     amph_spec_default(&m);
@@ -451,7 +452,7 @@ AMPH_TEST(radiation, the_drag_table_holds_the_outlines_cut) {
                 amph_hydro_out ex, tb;
                 amph_hydro_drag_over(hc, (const double(*)[2])fg->outline, fg->n_outline, &b, 0.0, NULL, &ex);
                 ENSURE(amph_hydro_table_forces(&t, hc, 0.0, oy, th, &b, depths[d], &tb) == 0);
-                ENSURE_NEAR(tb.fy_buoy, ex.fy_buoy, 0.002 * ex.fy_buoy);
+                ENSURE_NEAR(tb.fy_buoy, ex.fy_buoy, 0.005 * ex.fy_buoy);
                 ENSURE_NEAR(tb.px, ex.px, 2e-5);
                 ENSURE_NEAR(tb.py, ex.py, 2e-5);
                 ENSURE_NEAR(tb.fx_drag, ex.fx_drag, (d == 4 ? 0.05 : 0.01) * fabs(ex.fx_drag) + 1e-9);

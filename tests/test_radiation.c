@@ -428,8 +428,9 @@ AMPH_TEST(radiation, the_free_heave_decays_at_the_rate_b33_gives) {
 AMPH_TEST(radiation, the_drag_table_holds_the_outlines_cut) {
     /* The potential model's table against amph_hydro_drag_over on the D, at
        depths and tilts between its nodes, in pure translation: buoyancy
-       within 0.5 % (0.35 % at 1.3 mm, where the area grows as the depth
-       squared between nodes 0.42 mm apart), centroid within 0.02 mm, drag within 1 % (5 % at the
+       within 0.2 % and 0.1 % of the foot's share of the weight (between
+       tilts a shallow cut's area turns fast: 0.26 % of 3 mN at 1.3 mm),
+       centroid within 0.02 mm, drag within 1 % (5 % at the
        last depth, where the outline's top goes under) */
     amph_spec m;
     amph_spec_default(&m);
@@ -438,7 +439,8 @@ AMPH_TEST(radiation, the_drag_table_holds_the_outlines_cut) {
     const amph_foot_geom *fg = &cm.geom.foot[0];
     const amph_hydro_coef *hc = &cm.water.foot[0];
     static amph_hydro_table t;
-    amph_hydro_table_build(hc, (const double(*)[2])fg->outline, fg->n_outline, &t);
+    const double w_half = 0.5 * cm.geom.m_tot * m.g;
+    amph_hydro_table_build(hc, (const double(*)[2])fg->outline, fg->n_outline, &t, 0);
     const double tilts[] = {-0.31, -0.07, 0.0, 0.12, 0.44}, depths[] = {0.0013, 0.0051, 0.0076, 0.0123, 0.0191};
     for (int a = 0; a < 5; a++)
         for (int d = 0; d < 5; d++) {
@@ -451,8 +453,9 @@ AMPH_TEST(radiation, the_drag_table_holds_the_outlines_cut) {
                 amph_hydro_body b = {0.0, oy, ca, sa, 0.0, oy, v[q][0], v[q][1], 0.0};
                 amph_hydro_out ex, tb;
                 amph_hydro_drag_over(hc, (const double(*)[2])fg->outline, fg->n_outline, &b, 0.0, NULL, &ex);
-                ENSURE(amph_hydro_table_forces(&t, hc, 0.0, oy, th, &b, depths[d], &tb) == 0);
-                ENSURE_NEAR(tb.fy_buoy, ex.fy_buoy, 0.005 * ex.fy_buoy);
+                ENSURE(amph_hydro_table_forces(&t, hc, (const double(*)[2])fg->outline, fg->n_outline, 0.0, oy, th, &b,
+                                               depths[d], &tb) == 0);
+                ENSURE_NEAR(tb.fy_buoy, ex.fy_buoy, 0.002 * ex.fy_buoy + 1e-3 * w_half);
                 ENSURE_NEAR(tb.px, ex.px, 2e-5);
                 ENSURE_NEAR(tb.py, ex.py, 2e-5);
                 ENSURE_NEAR(tb.fx_drag, ex.fx_drag, (d == 4 ? 0.05 : 0.01) * fabs(ex.fx_drag) + 1e-9);
@@ -465,5 +468,6 @@ AMPH_TEST(radiation, the_drag_table_holds_the_outlines_cut) {
     /* beyond its tilts it says so */
     amph_hydro_body b = {0.0, 0.0, cos(0.6), sin(0.6), 0.0, 0.0, 0.0, 0.0, 0.0};
     amph_hydro_out o;
-    ENSURE(amph_hydro_table_forces(&t, hc, 0.0, 0.0, 0.6, &b, 0.005, &o) == -1);
+    ENSURE(amph_hydro_table_forces(&t, hc, (const double(*)[2])fg->outline, fg->n_outline, 0.0, 0.0, 0.6, &b, 0.005,
+                                   &o) == -1);
 }

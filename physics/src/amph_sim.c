@@ -233,7 +233,7 @@ static void outline_in_world(const amph_foot_geom *fg, double dx, const posed *p
    outline. Pure otherwise: the static pose calls it as the step does. */
 static void water_on_foot(const amph_model *cm, int i, double dx, const posed *p, const double (*hull)[2], int nh,
                           int *k, amph_foot_forces *f, double *torque, double *low_x_out, int *seg, double *span,
-                          const amph_hydro_table *tab) {
+                          amph_hydro_table *tab) {
     const amph_foot_geom *fg = &cm->geom.foot[i];
     const amph_hydro_coef *hc = &cm->water.foot[i];
     const double water_y = cm->terrain.water_y;
@@ -315,8 +315,8 @@ static void water_on_foot(const amph_model *cm, int i, double dx, const posed *p
         if (cm->water.model == AMPH_WATER_GEOMETRIC)
             amph_hydro_geometric_over(hc, (const double(*)[2])pts, fg->n_outline, &hb, water_y, &bottom, &o);
         else if (!tab || bottom.n > 0 ||
-                 amph_hydro_table_forces(tab, hc, p->b.x + p->c * dx, p->b.y + p->sn * dx, p->b.angle, &hb, -f->y_low,
-                                         &o) != 0)
+                 amph_hydro_table_forces(tab, hc, (const double(*)[2])fg->outline, fg->n_outline, p->b.x + p->c * dx,
+                                         p->b.y + p->sn * dx, p->b.angle, &hb, -f->y_low, &o) != 0)
             amph_hydro_drag_over(hc, (const double(*)[2])pts, fg->n_outline, &hb, water_y, &bottom, &o);
         /* the forces act at the submerged centroid (at the lowest point when
            none is under water) */
@@ -1185,7 +1185,7 @@ amph_sim *amph_sim_create(const amph_model *cm, amph_err *err) {
         for (int i = 0; i < 2; i++) {
             /* the deep water's buoyancy and drag over depth and tilt */
             const amph_foot_geom *f = &cm->geom.foot[i];
-            amph_hydro_table_build(&cm->water.foot[i], (const double(*)[2])f->outline, f->n_outline, &s->table[i]);
+            amph_hydro_table_build(&cm->water.foot[i], (const double(*)[2])f->outline, f->n_outline, &s->table[i], 0);
         }
     for (int i = 0; i < 2; i++) {
         /* each foot's hull in the frame of the body that carries it */

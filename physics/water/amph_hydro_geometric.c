@@ -237,41 +237,49 @@ double amph_hydro_draft_for(const amph_hydro_coef *c, const double (*pts)[2], in
 
 /* ---------------------------------------------------------------- tables */
 
-void amph_hydro_table_build(const amph_hydro_coef *c, const double (*pts)[2], int n, amph_hydro_table *t) {
+/* Row j of the table: its tilt's every depth. */
+static void table_row(const amph_hydro_coef *c, const double (*pts)[2], int n, amph_hydro_table *t, int j) {
     const int NT = AMPH_HYDRO_TABLE_TILTS, ND = AMPH_HYDRO_TABLE_DEPTHS;
     const double q = 0.5 * c->rho * c->length;
-    for (int j = 0; j < NT; j++) {
-        const double th = AMPH_HYDRO_TABLE_TILT_MAX * (2.0 * j / (NT - 1) - 1.0), ca = cos(th), sa = sin(th);
-        double ymin = INFINITY, ymax = -INFINITY;
-        for (int k = 0; k < n; k++) {
-            const double y = sa * pts[k][0] + ca * pts[k][1];
-            ymin = fmin(ymin, y), ymax = fmax(ymax, y);
+    const double th = AMPH_HYDRO_TABLE_TILT_MAX * (2.0 * j / (NT - 1) - 1.0), ca = cos(th), sa = sin(th);
+    double ymin = INFINITY, ymax = -INFINITY;
+    for (int k = 0; k < n; k++) {
+        const double y = sa * pts[k][0] + ca * pts[k][1];
+        ymin = fmin(ymin, y), ymax = fmax(ymax, y);
+    }
+    t->height[j] = ymax - ymin;
+    for (int k = 0; k < ND; k++) {
+        /* closer near the lowest point: d = H (k / (ND - 1))^2 */
+        const double u = (double)k / (ND - 1), d = t->height[j] * u * u;
+        /* the outline's origin at (0, y0): its lowest point d under y = 0 */
+        const double y0 = -ymin - d;
+        double *v = t->v[j][k];
+        amph_hydro_out o;
+        const double flows[4][2] = {{1.0, 0.0}, {-1.0, 0.0}, {0.0, 1.0}, {0.0, -1.0}};
+        for (int f = 0; f < 4; f++) {
+            amph_hydro_body b = {0.0, y0, ca, sa, 0.0, y0, flows[f][0], flows[f][1], 0.0};
+            outline_forces(c, pts, n, &b, 0.0, NULL, edge_drag_axes, &o);
+            const double F = f < 2 ? o.fx_drag : o.fy_drag;
+            v[3 + f] = -F * (f % 2 ? -1.0 : 1.0) / q; /* each one >= 0: the force against the flow */
         }
-        t->height[j] = ymax - ymin;
-        for (int k = 0; k < ND; k++) {
-            const double d = t->height[j] * k / (ND - 1);
-            /* the outline's origin at (0, y0): its lowest point d under y = 0 */
-            const double y0 = -ymin - d;
-            double *v = t->v[j][k];
-            amph_hydro_out o;
-            const double flows[4][2] = {{1.0, 0.0}, {-1.0, 0.0}, {0.0, 1.0}, {0.0, -1.0}};
-            for (int f = 0; f < 4; f++) {
-                amph_hydro_body b = {0.0, y0, ca, sa, 0.0, y0, flows[f][0], flows[f][1], 0.0};
-                outline_forces(c, pts, n, &b, 0.0, NULL, edge_drag_axes, &o);
-                const double F = f < 2 ? o.fx_drag : o.fy_drag;
-                v[3 + f] = -F * (f % 2 ? -1.0 : 1.0) / q; /* each one >= 0: the force against the flow */
-            }
-            v[0] = o.area;
-            /* the centroid back in the outline's frame */
-            const double rx = o.px, ry = o.py - y0;
-            v[1] = o.area > 0.0 ? ca * rx + sa * ry : 0.0;
-            v[2] = o.area > 0.0 ? -sa * rx + ca * ry : 0.0;
-        }
+        v[0] = o.area;
+        /* the centroid back in the outline's frame */
+        const double rx = o.px, ry = o.py - y0;
+        v[1] = o.area > 0.0 ? ca * rx + sa * ry : 0.0;
+        v[2] = o.area > 0.0 ? -sa * rx + ca * ry : 0.0;
+    }
+    t->ready[j] = 1;
+}
+
+void amph_hydro_table_build(const amph_hydro_coef *c, const double (*pts)[2], int n, amph_hydro_table *t, int all) {
+    for (int j = 0; j < AMPH_HYDRO_TABLE_TILTS; j++) {
+        t->ready[j] = 0;
+        if (all) table_row(c, pts, n, t, j);
     }
 }
 
-int amph_hydro_table_forces(const amph_hydro_table *t, const amph_hydro_coef *c, double ox, double oy, double angle,
-                            const amph_hydro_body *b, double depth, amph_hydro_out *o) {
+int amph_hydro_table_forces(amph_hydro_table *t, const amph_hydro_coef *c, const double (*pts)[2], int n, double ox,
+                            double oy, double angle, const amph_hydro_body *b, double depth, amph_hydro_out *o) {
     const int NT = AMPH_HYDRO_TABLE_TILTS, ND = AMPH_HYDRO_TABLE_DEPTHS;
     memset(o, 0, sizeof *o);
     if (!(depth > 0.0)) return 0;
@@ -282,10 +290,12 @@ int amph_hydro_table_forces(const amph_hydro_table *t, const amph_hydro_coef *c,
     int j = (int)u;
     if (j > NT - 2) j = NT - 2;
     const double fj = u - j;
+    if (!t->ready[j]) table_row(c, pts, n, t, j);
+    if (!t->ready[j + 1]) table_row(c, pts, n, t, j + 1);
     double v[7] = {0};
     for (int r = 0; r < 2; r++) {
         const double H = t->height[j + r], w = r ? fj : 1.0 - fj;
-        double kk = depth >= H ? (double)(ND - 1) : depth / H * (ND - 1);
+        double kk = depth >= H ? (double)(ND - 1) : sqrt(depth / H) * (ND - 1);
         int k = (int)kk;
         if (k > ND - 2) k = ND - 2;
         const double fk = kk - k;

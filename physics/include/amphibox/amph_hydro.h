@@ -131,13 +131,15 @@ AMPH_API void amph_hydro_drag_over(const amph_hydro_coef *c, const double (*pts)
                                    double water_y, const amph_hydro_bottom *bottom, amph_hydro_out *o);
 
 /// Depths and tilts of an amph_hydro_table.
-#define AMPH_HYDRO_TABLE_DEPTHS 48
+#define AMPH_HYDRO_TABLE_DEPTHS 96
 #define AMPH_HYDRO_TABLE_TILTS 21
 /// rad: the table holds tilts of -this to +this (beyond: computed afresh)
 #define AMPH_HYDRO_TABLE_TILT_MAX 0.5
 
 /// The potential model's buoyancy and drag of one outline in deep water,
-/// tabulated over the depth of its lowest point and its tilt, so that a
+/// tabulated over the depth of its lowest point (nodes closer near it, as
+/// the square of their index: the area grows as a power of the depth
+/// there) and its tilt, so that a
 /// step reads them instead of cutting the outline: at each node the
 /// submerged area, its centroid (in the outline's frame) and the drag law
 /// of amph_hydro_drag_over summed over the submerged edges for a unit
@@ -145,13 +147,16 @@ AMPH_API void amph_hydro_drag_over(const amph_hydro_coef *c, const double (*pts)
 /// it, u the flow at the centroid: the foot's own turning across its width
 /// is left out, and so is the edges' moment about the centroid).
 typedef struct amph_hydro_table {
+    int ready[AMPH_HYDRO_TABLE_TILTS];     ///< 1: that tilt's row is filled (each is, when first asked for)
     double height[AMPH_HYDRO_TABLE_TILTS]; ///< m: the depth at which the tilted outline is all under
     /// area (m^2), centroid x and y (m), then s_x forward, backward, s_y up, down (m)
     double v[AMPH_HYDRO_TABLE_TILTS][AMPH_HYDRO_TABLE_DEPTHS][7];
 } amph_hydro_table;
 
-/// Fills t for the outline pts[0..n) (counterclockwise, its own frame).
-AMPH_API void amph_hydro_table_build(const amph_hydro_coef *c, const double (*pts)[2], int n, amph_hydro_table *t);
+/// Fills t for the outline pts[0..n) (counterclockwise, its own frame):
+/// every row (all 0: none, each filled when first asked for).
+AMPH_API void amph_hydro_table_build(const amph_hydro_coef *c, const double (*pts)[2], int n, amph_hydro_table *t,
+                                     int all);
 
 /// The potential model's forces in deep water from t: the outline's frame
 /// turned by its body's angle (rad; b's cos_a, sin_a are its cosine and
@@ -160,8 +165,9 @@ AMPH_API void amph_hydro_table_build(const amph_hydro_coef *c, const double (*pt
 /// centroid from the body b's motion. Fills o as amph_hydro_drag_over
 /// would (torque 0). 0, or -1 when the tilt is beyond the table (the
 /// caller computes afresh).
-AMPH_API int amph_hydro_table_forces(const amph_hydro_table *t, const amph_hydro_coef *c, double ox, double oy,
-                                     double angle, const amph_hydro_body *b, double depth, amph_hydro_out *o);
+AMPH_API int amph_hydro_table_forces(amph_hydro_table *t, const amph_hydro_coef *c, const double (*pts)[2], int n,
+                                     double ox, double oy, double angle, const amph_hydro_body *b, double depth,
+                                     amph_hydro_out *o);
 
 /// Coefficients the geometric model gives an outline held level at a draft,
 /// in steady motion, against the paper's reference areas: L_p x draft for

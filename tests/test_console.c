@@ -981,7 +981,7 @@ AMPH_TEST(console, program_reports_bad_input) {
         {"sweep motor.omega 10 50 0", "-c: sweep: STEP must not be 0\n"},
         {"sweep motor.omega 10 50 -1", "-c: sweep: STEP -1 goes away from TO (from 10 to 50 needs a positive step)\n"},
         {"sweep motor.omega 10 50 1 out /etc/passwd/x.csv", "-c: sweep: cannot write '/etc/passwd/x.csv': a part of '/etc/passwd' is a file, not a folder\n"},
-        {"sweep motor.omega 10 50 1 speed 3", "-c: sweep: unknown option 'speed' (settle S, measure S, out FILE.csv, threads N, shard K/N, with METRIC)\n"},
+        {"sweep motor.omega 10 50 1 speed 3", "-c: sweep: unknown option 'speed' (settle S, measure S, out FILE.csv, threads N, shard K/N, with METRIC, continue)\n"},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         int st = run_c(cases[i].cmd, OUT_ERR);

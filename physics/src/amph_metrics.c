@@ -28,6 +28,13 @@ static const amph_metric_def k_metrics[] = {
      "first time the hind foot was past the shore line ahead of its start, out of the water (from the water) or "
      "afloat (from dry ground); nan if never",
      offsetof(amph_metrics, cross_t), 2, 1},
+    {"fx_drag", "N",
+     "potential model: mean horizontal force of both feet's drag over the window, the drag's share of the thrust",
+     offsetof(amph_metrics, fx_drag), 2, 1},
+    {"fx_waves", "N",
+     "potential model: mean horizontal force of both feet's radiated waves (damping, drift, added mass) over the "
+     "window, the waves' share of the thrust",
+     offsetof(amph_metrics, fx_waves), 2, 1},
 };
 
 size_t amph_metric_count(void) { return sizeof k_metrics / sizeof k_metrics[0]; }
@@ -47,6 +54,7 @@ typedef struct kept {
     double seg_min, seg_max; /* pitch over (previous kept, this] */
     double psum;             /* motor power summed over the samples before this one */
     double tsum;             /* tether pull, the same */
+    double dsum, wsum;       /* drag's and waves' horizontal force, the same */
     double complex hf, hh;   /* first-harmonic sums before this one */
     size_t n;                /* samples before this one: its index among the measured */
 } kept;
@@ -59,7 +67,7 @@ struct amph_meter {
     size_t n;                /* how many */
     double theta_head;       /* eccentric angle at the first: the window is measured from it */
     amph_sample head;
-    double psum, pmin, pmax, tsum;
+    double psum, pmin, pmax, tsum, dsum, wsum;
     double complex hf, hh;
     double seg_min, seg_max; /* pitch since the newest kept sample */
     double cross_t;          /* the first measured sample's t that had crossed (NaN: none yet) */
@@ -90,7 +98,7 @@ void amph_meter_begin(amph_meter *m, double t_begin) {
     m->t_begin = t_begin;
     m->count = m->n = m->nkeep = 0;
     m->merged = 1;
-    m->psum = m->tsum = 0.0;
+    m->psum = m->tsum = m->dsum = m->wsum = 0.0;
     m->hf = m->hh = 0.0;
     m->pmin = m->seg_min = INFINITY;
     m->pmax = m->seg_max = -INFINITY;
@@ -175,7 +183,8 @@ int amph_meter_add(amph_meter *m, const amph_sample *s, amph_err *err) {
     const int bracket = m->n == 0 || reaches_first_turn(m, theta_prev, s->rotor_angle);
     if (bracket && m->n > 0 && keep_candidate(m, err) < 0) return -1;
     m->cand = (kept){.t = s->t, .com_x = s->com_x, .theta = s->rotor_angle, .pitch = s->pitch,
-                     .psum = m->psum, .tsum = m->tsum, .hf = m->hf, .hh = m->hh, .n = m->n};
+                     .psum = m->psum, .tsum = m->tsum, .dsum = m->dsum, .wsum = m->wsum, .hf = m->hf, .hh = m->hh,
+                     .n = m->n};
     m->cand_kept = 0;
     if (bracket && keep_candidate(m, err) < 0) return -1;
     if (!m->cand_kept) {
@@ -186,6 +195,8 @@ int amph_meter_add(amph_meter *m, const amph_sample *s, amph_err *err) {
     m->pmax = fmax(m->pmax, s->pitch);
     m->psum += s->motor_power;
     m->tsum += s->tether_fx;
+    m->dsum += s->fx_drag;
+    m->wsum += s->fx_waves;
     if (s->crossed && isnan(m->cross_t)) m->cross_t = s->t;
     /* first harmonic against the eccentric's own angle, so that it holds in
        torque mode too; the direction is applied when read (conjugate) */
@@ -209,7 +220,7 @@ int amph_meter_read(const amph_meter *m, const amph_model *cm, amph_metrics *out
     /* Start of the window: the last time the eccentric stood `periods` whole
        turns before its final angle; with no whole turn, the whole span. */
     double t0 = m->head.t, x0 = m->head.com_x, th0 = m->theta_head;
-    double psum0 = 0.0, tsum0 = 0.0, pmin = m->pmin, pmax = m->pmax;
+    double psum0 = 0.0, tsum0 = 0.0, dsum0 = 0.0, wsum0 = 0.0, pmin = m->pmin, pmax = m->pmax;
     double complex hf0 = 0.0, hh0 = 0.0;
     size_t n0 = 0;
     if (periods > 0) {
@@ -226,6 +237,7 @@ int amph_meter_read(const amph_meter *m, const amph_model *cm, amph_metrics *out
                 th0 = target;
                 /* the window's first sample is kb */
                 psum0 = kb->psum, tsum0 = kb->tsum, hf0 = kb->hf, hh0 = kb->hh, n0 = kb->n;
+                dsum0 = kb->dsum, wsum0 = kb->wsum;
                 pmin = kb->pitch, pmax = kb->pitch;
                 if (kb != &m->cand) pmin = fmin(pmin, m->seg_min), pmax = fmax(pmax, m->seg_max);
                 for (size_t i = j + 2; i < m->nkeep; i++) {
@@ -265,6 +277,10 @@ int amph_meter_read(const amph_meter *m, const amph_model *cm, amph_metrics *out
     out->thrust = cm->tether.on ? -(m->tsum - tsum0) / (double)n : NAN;
     double weight = cm->geom.m_tot * cm->opt.g;
     out->cross_t = m->cross_t;
+    /* the split the potential model makes (nan under the others) */
+    const int potential = cm->water.model == AMPH_WATER_POTENTIAL;
+    out->fx_drag = potential ? (m->dsum - dsum0) / (double)n : NAN;
+    out->fx_waves = potential ? (m->wsum - wsum0) / (double)n : NAN;
     out->cot = out->speed > 0.0 && weight > 0.0 ? out->power / (weight * out->speed) : NAN;
     if (periods > 0 && cabs(hf) > 0.0 && cabs(hh) > 0.0) { /* no turn, no first harmonic */
         double ph = (carg(hf) - carg(hh)) * 180.0 / M_PI;

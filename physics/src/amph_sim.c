@@ -1482,6 +1482,9 @@ void amph_sim_sample(const amph_sim *s, amph_sample *p) {
     p->fx_front = st.front.fx;
     p->fx_hind = st.hind.fx;
     p->tether_fx = st.tether_fx;
+    p->fx_drag = st.front.fx_drag + st.front.fx_lift + st.hind.fx_drag + st.hind.fx_lift;
+    p->fx_waves = st.front.fx_rad + st.front.fx_drift + st.front.fx_added + st.hind.fx_rad + st.hind.fx_drift +
+                  st.hind.fx_added;
     /* past the shore line ahead: out of the water (from it), or afloat
        (from the ground) */
     const amph_foot_forces *h = &st.hind;

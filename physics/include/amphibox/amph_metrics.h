@@ -34,6 +34,11 @@ typedef struct amph_metrics {
     /// s, the first time in the window the robot had crossed the shore line
     /// ahead of where it started (amph_sample.crossed); NaN when it did not
     double cross_t;
+    /// N, under the potential model (else NaN): the mean horizontal water
+    /// force on both feet from their drag (fx_drag), and from their
+    /// radiated waves (fx_rad, fx_drift, fx_added): where the thrust comes
+    /// from (the two cancel in steady swimming)
+    double fx_drag, fx_waves;
 } amph_metrics;
 
 /// One row of the metric table: a double field of amph_metrics.
@@ -69,6 +74,8 @@ typedef struct amph_sample {
     /// both feet off the ground (one that started on dry ground); 0 before,
     /// and where there is no such line
     double crossed;
+    double fx_drag;      ///< N, both feet's drag and lift, horizontal (amph_metrics.fx_drag)
+    double fx_waves;     ///< N, both feet's radiation, horizontal (amph_metrics.fx_waves)
 } amph_sample;
 
 /* ---------------------------------------------------------------- meter */

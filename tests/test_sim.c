@@ -1298,3 +1298,79 @@ AMPH_TEST(sim, cross_t_says_when_the_hind_foot_crossed) {
     ENSURE(tw > 0.0 && tw < 24.0);
     ENSURE(isnan(tn));
 }
+
+/* ------------------------------------------------------------ continuation */
+
+#include "amph_sweep.h"
+
+/* A sweep of motor.omega over `list` (n values) from m, fresh or carried. */
+static int omega_sweep(const amph_spec *m, const double *list, int n, double settle, double measure, int carry,
+                       amph_sweep_result *res, amph_err *e) {
+    amph_sweep_def def = amph_sweep_default_def();
+    def.naxes = 1;
+    def.axis[0].param = amph_param_find("motor.omega");
+    def.axis[0].nlist = n;
+    for (int k = 0; k < n; k++) def.axis[0].list[k] = list[k];
+    def.settle = settle;
+    def.measure = measure;
+    def.carry = carry;
+    def.threads = 1;
+    return amph_sweep_run(m, &def, res, e);
+}
+
+AMPH_TEST(sim, a_continued_sweep_carries_one_world) {
+    /* At one speed twice, the carried world's second point is the same
+       run as a fresh world settled for all that came before it (bit for
+       bit: taking over an unchanged model changes nothing) */
+    amph_spec m = defaults();
+    const double two[2] = {34.0, 34.0};
+    amph_sweep_result r;
+    amph_err e = {{0}};
+    ENSURE(omega_sweep(&m, two, 2, 3.0, 2.0, 1, &r, &e) == 0);
+    ENSURE(r.n == 2 && r.nfailed == 0);
+    amph_model cm;
+    ENSURE(amph_compile(&m, &cm, &e) == 0);
+    cm.motor.omega = 34.0;
+    amph_metrics a, b;
+    ENSURE(amph_experiment_point(&cm, 3.0, 2.0, &a, &e) == 0);
+    ENSURE(amph_experiment_point(&cm, 8.0, 2.0, &b, &e) == 0);
+    ENSURE(r.m[0].speed == a.speed);
+    ENSURE_NEAR(r.m[1].speed, b.speed, 1e-12);
+    ENSURE(r.m[1].speed != a.speed);
+    amph_sweep_result_free(&r);
+    /* a row that rebuilds the world cannot be carried, nor a chain cut in shards */
+    amph_sweep_def def = amph_sweep_default_def();
+    def.naxes = 1;
+    def.axis[0] = (amph_sweep_axis){amph_param_find("foot.m"), 4e-4, 5e-4, 1e-4, 0, {0}};
+    def.carry = 1;
+    ENSURE(amph_sweep_run(&m, &def, &r, &e) < 0);
+    ENSURE(strstr(e.msg, "foot.m rebuilds it") != NULL);
+    def.axis[0] = (amph_sweep_axis){amph_param_find("motor.omega"), 30.0, 34.0, 2.0, 0, {0}};
+    def.shard_k = 1, def.shard_n = 2;
+    ENSURE(amph_sweep_run(&m, &def, &r, &e) < 0);
+    ENSURE(strstr(e.msg, "shards") != NULL);
+}
+
+AMPH_TEST(sim, the_potential_model_has_one_branch_for_the_d) {
+    /* fresh, up and down within 0.02 BL/s (hysteresis.amph checks every
+       foot over 20-50 rad/s; here three speeds of the D) */
+    amph_spec m = defaults();
+    m.water_model = AMPH_WATER_POTENTIAL;
+    m.pool_length = 100.0;
+    m.x0 = 50.0;
+    const double up[3] = {28.0, 31.0, 36.0}, down[3] = {36.0, 31.0, 28.0};
+    amph_sweep_result f, u, d;
+    amph_err e = {{0}};
+    ENSURE(omega_sweep(&m, up, 3, 30.0, 15.0, 0, &f, &e) == 0);
+    ENSURE(omega_sweep(&m, up, 3, 30.0, 15.0, 1, &u, &e) == 0);
+    ENSURE(omega_sweep(&m, down, 3, 30.0, 15.0, 1, &d, &e) == 0);
+    for (int k = 0; k < 3; k++) {
+        printf("    %.0f rad/s: fresh %.4f, up %.4f, down %.4f BL/s\n", up[k], f.m[k].speed_bl, u.m[k].speed_bl,
+               d.m[2 - k].speed_bl);
+        ENSURE_NEAR(u.m[k].speed_bl, f.m[k].speed_bl, 0.02);
+        ENSURE_NEAR(d.m[2 - k].speed_bl, f.m[k].speed_bl, 0.02);
+    }
+    amph_sweep_result_free(&f);
+    amph_sweep_result_free(&u);
+    amph_sweep_result_free(&d);
+}

@@ -320,7 +320,7 @@ int amph_sweep_run(const amph_spec *base, const amph_sweep_def *def, amph_sweep_
     /* An axis that changes nothing a world reads (robot.E, or motor.torque
        in speed mode) would give identical rows: its two ends, the other
        axes at their first values, compiled the same. */
-    for (int a = 0; a < na; a++) {
+    for (int a = 0; a < na && !def->carry; a++) { /* (carried, one value twice is a longer run) */
         amph_spec lo = *base, hi = *base;
         double xa[AMPH_SWEEP_MAX_AXES], xb[AMPH_SWEEP_MAX_AXES];
         size_t stride = 1, ka;

@@ -400,7 +400,7 @@ AMPH_TEST(plot, lessons_run_and_say_what_their_readme_says) {
     /* (lesson 4 last: its log is read below) */
     static const char *const lessons[] = {"1_floating", "2_thrust", "3_resonance", "5_foot_shapes", "4_what_drives_it"};
     static const char *const made[] = {"l1_heave.png", "l2_forces.png", "l3_speed.png", "l3_pitch.png",
-                                       "l5_speed.png", "l5_feet.png", "l4_cases.png", "l4_four.png", "l4_four.mp4"};
+                                       "l5_speed.png", "l5_thrust.png", "l5_feet.png", "l4_cases.png", "l4_four.png", "l4_four.mp4"};
     run_lessons(amph_failed_, dir, lessons, sizeof lessons / sizeof lessons[0], made, sizeof made / sizeof made[0]);
     if (*amph_failed_) return;
     /* lesson 4 ran last: its log holds, per case, the free speed, then the

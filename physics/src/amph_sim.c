@@ -652,7 +652,8 @@ static void solve3(const double K[3][3], const double r[3], double x[3]) {
        (M + A_now) V = M V_step + A_before V_before,
    M the robot's own mass and inertia, V_step its motion as the step left
    it. Implicit, so stable however large the added mass is against the
-   robot (the D's surge added mass is 0.6 of the whole robot's mass); and
+   robot (each D's surge added mass, 4.0 g at 34 rad/s, is half the whole
+   robot's 7.5 g); and
    in momentum form, so that an added mass that turns and shifts with the
    robot's pitch gives no mean force of its own (the form -A du/dt alone
    gave 1.1 mN of false thrust at 20 rad/s). The legs' own flexing

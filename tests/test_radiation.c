@@ -471,3 +471,36 @@ AMPH_TEST(radiation, the_drag_table_holds_the_outlines_cut) {
     ENSURE(amph_hydro_table_forces(&t, hc, (const double(*)[2])fg->outline, fg->n_outline, 0.0, 0.0, 0.6, &b, 0.005,
                                    &o) == -1);
 }
+
+AMPH_TEST(radiation, the_waves_push_a_foot_away_from_its_larger_wave) {
+    /* Momentum: a wave of amplitude zeta carries rho g zeta^2 / 4 a metre
+       a second (deep water), so a section sending a larger wave forward
+       is pushed backward. The D heaving sends more from its round side,
+       forward (4.7 times the amplitude at 40 rad/s); the D turned round is
+       pushed the other way, alike; surging alone, a symmetric section
+       sends equal waves and is not pushed. Against the formula by hand. */
+    double d[AMPH_OUTLINE_MAX][2], m[AMPH_OUTLINE_MAX][2], draft;
+    const int n = default_d(d, &draft);
+    ENSURE(n > 0);
+    for (int k = 0; k < n; k++) m[k][0] = -d[n - 1 - k][0], m[k][1] = d[n - 1 - k][1];
+    amph_radiation rd, rm;
+    ENSURE(amph_hydro_radiation((const double(*)[2])d, n, draft, 0.0, -0.075, 40.0, 9.81, 64, 1, &rd) == 0);
+    ENSURE(amph_hydro_radiation((const double(*)[2])m, n, draft, 0.0, -0.075, 40.0, 9.81, 64, 1, &rm) == 0);
+    const double heave[3][2] = {{0.0, 0.0}, {0.05, 0.0}, {0.0, 0.0}}; /* 5 cm/s */
+    const double fd = amph_hydro_wave_drift(&rd, heave, 1000.0, 9.81, 0.09);
+    const double fm = amph_hydro_wave_drift(&rm, heave, 1000.0, 9.81, 0.09);
+    const double ap = hypot(rd.wave[1][0][0], rd.wave[1][0][1]), am = hypot(rd.wave[1][1][0], rd.wave[1][1][1]);
+    const double zp = 40.0 / 9.81 * 0.05 * ap, zm = 40.0 / 9.81 * 0.05 * am;
+    printf("    the D heaving at 5 cm/s, 40 rad/s: waves %.3f mm forward, %.3f mm back; pushed %.3f mN\n", 1e3 * zp,
+           1e3 * zm, 1e3 * fd);
+    ENSURE(ap > 3.0 * am);
+    ENSURE(fd < 0.0);
+    ENSURE_NEAR(fd, 1000.0 * 9.81 * 0.09 / 4.0 * (zm * zm - zp * zp), 1e-9 * fabs(fd));
+    ENSURE_NEAR(fm, -fd, 1e-6 * fabs(fd));
+    double c[AMPH_OUTLINE_MAX][2];
+    const int nc = circle(0.005, 256, c);
+    amph_radiation rc;
+    ENSURE(amph_hydro_radiation((const double(*)[2])c, nc, 0.005, 0.0, 0.0, 40.0, 9.81, 64, 1, &rc) == 0);
+    const double surge[3][2] = {{0.05, 0.0}, {0.0, 0.0}, {0.0, 0.0}};
+    ENSURE_SMALL(amph_hydro_wave_drift(&rc, surge, 1000.0, 9.81, 0.09), 1e-6 * fabs(fd));
+}

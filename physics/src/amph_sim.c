@@ -604,20 +604,12 @@ static void radiation_on_foot(amph_sim *s, const amph_model *cm, int i, const po
         F[a] = 0.0;
         for (int b = 0; b < 3; b++) F[a] -= wet * wm->rad_b[i][a][b] * osc[b];
     }
-    /* the far waves: W = sum_k U_k A_k toward each side (m^2/s), zeta = omega |W| / g */
-    double W2[2];
-    for (int side = 0; side < 2; side++) {
-        double re = 0.0, im = 0.0;
-        for (int m = 0; m < 3; m++) {
-            const double ur = s->rad_amp[i][m][0], ui = s->rad_amp[i][m][1];
-            const double ar = wm->rad_wave[i][m][side][0], ai = wm->rad_wave[i][m][side][1];
-            re += ur * ar - ui * ai;
-            im += ur * ai + ui * ar;
-        }
-        W2[side] = re * re + im * im;
-    }
+    /* the far waves' mean push */
     const amph_hydro_coef *hc = &wm->foot[i];
-    const double drift = -wet * hc->rho * hc->length * omega * omega / (4.0 * hc->g) * (W2[0] - W2[1]);
+    amph_radiation r;
+    r.omega = omega;
+    memcpy(r.wave, wm->rad_wave[i], sizeof r.wave);
+    const double drift = wet * amph_hydro_wave_drift(&r, (const double(*)[2])s->rad_amp[i], hc->rho, hc->g, hc->length);
     f->fx_rad = F[0];
     f->fy_rad = F[1];
     f->fx_drift = drift;

@@ -449,3 +449,18 @@ int amph_hydro_radiation(const double (*pts)[2], int n, double draft, double ref
     out->ref_y = ry;
     return 0;
 }
+
+double amph_hydro_wave_drift(const amph_radiation *r, const double u[3][2], double rho, double g, double length) {
+    double W2[2];
+    for (int side = 0; side < 2; side++) {
+        double re = 0.0, im = 0.0;
+        for (int m = 0; m < 3; m++) {
+            const double ur = u[m][0], ui = u[m][1], ar = r->wave[m][side][0], ai = r->wave[m][side][1];
+            re += ur * ar - ui * ai;
+            im += ur * ai + ui * ar;
+        }
+        W2[side] = re * re + im * im;
+    }
+    /* zeta^2 = (omega / g)^2 |W|^2 */
+    return rho * length * r->omega * r->omega / (4.0 * g) * (W2[1] - W2[0]);
+}

@@ -228,6 +228,16 @@ typedef struct amph_radiation {
 AMPH_API int amph_hydro_radiation(const double (*pts)[2], int n, double draft, double ref_x, double ref_y,
                                   double omega, double g, int panels, int irregular, amph_radiation *out);
 
+/// The mean horizontal push (N, + forward) on a section of length L_p (m)
+/// whose modes move with complex velocity amplitudes u[k] (re, im; m/s,
+/// rad/s; time as e^{-i omega t}) at r->omega: each side's wave, of
+/// amplitude zeta = (omega / g) |sum_k u_k wave[k][side]|, carries
+/// rho g zeta^2 / 4 of momentum a metre each second away from it, so the
+/// section is pushed away from the side of the larger wave:
+///     F = (rho g L_p / 4) (zeta_back^2 - zeta_fwd^2).
+AMPH_API double amph_hydro_wave_drift(const amph_radiation *r, const double u[3][2], double rho, double g,
+                                      double length);
+
 /// The wave source of deep water at (xi, eta) (eta <= 0) seen at (x, y)
 /// (y <= 0), with the time factor e^{-i omega t} and K = omega^2 / g (1/m):
 /// G = ln r1 + ln r2 + 2 ln K + R + 2 pi e^{KY} sin(K|X|) - 2 pi i e^{KY} cos(KX),

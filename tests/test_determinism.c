@@ -27,7 +27,9 @@
 // afloat): a 10 s trace at 1 kHz was the same to
 // every digit, and the sweep's hash stayed); and the state's when it
 // gained the potential model's radiation fields (fx_rad, fy_rad, fx_drift,
-// fx_added: zeros under the paper model; the sweep's hash stayed).
+// fx_added: zeros under the paper model; the sweep's hash stayed), and when
+// amph_sample gained the drag's and the waves' horizontal sums (the trace's
+// bytes; the sweep's hash stayed).
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -66,8 +68,8 @@ static uint64_t state_hash(void) {
 
 AMPH_TEST(determinism, state_of_a_fixed_run) {
     uint64_t h = state_hash();
-    if (h != 0xf9f8a43b92dbc406ull) fprintf(stderr, "  state hash 0x%016llx\n", (unsigned long long)h);
-    ENSURE(h == 0xf9f8a43b92dbc406ull);
+    if (h != 0x034ab8f8f75e7500ull) fprintf(stderr, "  state hash 0x%016llx\n", (unsigned long long)h);
+    ENSURE(h == 0x034ab8f8f75e7500ull);
 }
 
 /* Collects written bytes into a hash. */

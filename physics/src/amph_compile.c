@@ -63,12 +63,24 @@ static int compile_potential(const amph_spec *m, amph_model *c, amph_err *err) {
             return amph_errf(err, "water.model potential: the %s foot cannot carry half the robot afloat",
                              i ? "hind" : "front");
         w->rad_draft[i] = d;
-        amph_radiation r;
-        if (radiation_cached(fg, d, w->rad_leg_y, 1.0, g, &r) != 0)
+        /* its waterline there: where its edges cross the surface (twice,
+           or the panel method cannot take it) */
+        double ymin = INFINITY, xs[2];
+        for (int k = 0; k < fg->n_outline; k++) ymin = fmin(ymin, fg->outline[k][1]);
+        const double wl = ymin + d;
+        int nx = 0;
+        for (int k = 0; k < fg->n_outline; k++) {
+            const double *a = fg->outline[k], *b = fg->outline[(k + 1) % fg->n_outline];
+            if ((a[1] < wl) != (b[1] < wl)) {
+                if (nx < 2) xs[nx] = a[0] + (wl - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
+                nx++;
+            }
+        }
+        if (nx != 2)
             return amph_errf(err, "water.model potential: the %s foot's outline crosses the waterline more than "
                                   "twice at its draft of %.3g mm (the panel method takes one wetted contour)",
                              i ? "hind" : "front", 1e3 * d);
-        beam_sum += fg->length * r.beam;
+        beam_sum += fg->length * fabs(xs[1] - xs[0]);
     }
     double omega = m->water_omega;
     if (!(omega > 0.0) && m->motor_mode == AMPH_MOTOR_SPEED) omega = fabs(m->motor_omega);

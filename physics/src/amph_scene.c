@@ -27,8 +27,10 @@ static const amph_rgba kArrow[AMPH_ARROW_KINDS] = {
     {0.10f, 0.75f, 0.30f, 1.0f}, /* lift: green */
     {0.10f, 0.85f, 0.95f, 1.0f}, /* buoyancy: cyan */
     {0.98f, 0.85f, 0.10f, 1.0f}, /* vertical drag: yellow */
+    {0.96f, 0.96f, 0.96f, 1.0f}, /* the waves' push: white */
 };
-static const char *const kArrowName[AMPH_ARROW_KINDS] = {"horizontal drag", "lift", "buoyancy", "vertical drag"};
+static const char *const kArrowName[AMPH_ARROW_KINDS] = {"horizontal drag", "lift", "buoyancy", "vertical drag",
+                                                         "waves' push"};
 static const amph_rgba kTrail[2] = {{0.95f, 0.35f, 0.10f, 1.0f}, {0.55f, 0.20f, 0.85f, 1.0f}};
 
 amph_rgba amph_arrow_color(int kind) {
@@ -477,6 +479,8 @@ void amph_scene_fill(const amph_sim *s, const amph_scene_history *h, const amph_
             arrow(sc, f->px, f->py, f->fx_lift, 0.0, AMPH_ARROW_LIFT, floor_n);
             arrow(sc, f->px, f->py, 0.0, f->fy_buoy, AMPH_ARROW_BUOY, floor_n);
             arrow(sc, f->px, f->py, 0.0, f->fy_drag, AMPH_ARROW_DRAG_Y, floor_n);
+            /* the potential model's radiation: damping, mean push and added mass, horizontal */
+            arrow(sc, f->px, f->py, f->fx_rad + f->fx_drift + f->fx_added, 0.0, AMPH_ARROW_WAVES, floor_n);
         }
     }
 

@@ -737,7 +737,7 @@ static void arrow_px(amph_renderer *r, double x, double y, double dx, double dy,
 }
 
 // 1 for the kinds drawn force_gain_x times longer (horizontal drag, lift).
-static int gained(int kind) { return kind == AMPH_ARROW_DRAG_X || kind == AMPH_ARROW_LIFT; }
+static int gained(int kind) { return kind == AMPH_ARROW_DRAG_X || kind == AMPH_ARROW_LIFT || kind == AMPH_ARROW_WAVES; }
 
 static void draw_arrows(amph_renderer *r, const amph_scene *s) {
     int na = count_of(s->narrows, s->caps.arrows);

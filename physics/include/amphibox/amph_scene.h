@@ -47,7 +47,8 @@ typedef enum amph_arrow_kind {
     AMPH_ARROW_LIFT = 1,   ///< lift
     AMPH_ARROW_BUOY = 2,   ///< buoyancy
     AMPH_ARROW_DRAG_Y = 3, ///< vertical drag
-    AMPH_ARROW_KINDS = 4,  ///< number of kinds
+    AMPH_ARROW_WAVES = 4,  ///< the radiated waves' horizontal push (potential model)
+    AMPH_ARROW_KINDS = 5,  ///< number of kinds
 } amph_arrow_kind;
 
 /// The one arrow palette: the colour of each kind (magenta horizontal drag,

@@ -64,7 +64,7 @@ set_tests_properties(paper reference docs docs_guide ground ground_40 ground_43 
 # and figures), `ground` (the walking ensembles and the crossings; the three
 # ensembles also `ensemble`, which the asan preset leaves out), `live` and
 # `install` (set where those tests are made).
-set_tests_properties(hydro model modes sim terrain outline determinism chain metrics oscillation paper console
+set_tests_properties(hydro radiation model modes sim terrain outline determinism chain metrics oscillation paper console
   interrupt progress trace csv rerun PROPERTIES LABELS fast)
 set_tests_properties(reference outputs plot plot_lesson_6 study PROPERTIES LABELS slow)
 set_tests_properties(docs docs_guide PROPERTIES LABELS docs)

@@ -62,40 +62,44 @@ static void strip_force(const amph_hydro_coef *c, double Nx, double Ny, double L
     *fx = f * Nx, *fy = f * Ny;
 }
 
+/* Edge a-e of a body b: its vector (ex, ey) and length squared, its
+   middle and the middle's velocity relative to the water. 0 when it has
+   no length. */
+static int edge_flow(const amph_hydro_body *b, const double a[2], const double e[2], double d[2], double *L2,
+                     double m[2], double u[2]) {
+    d[0] = e[0] - a[0], d[1] = e[1] - a[1];
+    *L2 = d[0] * d[0] + d[1] * d[1];
+    if (!(*L2 > 0.0)) return 0;
+    m[0] = 0.5 * (a[0] + e[0]), m[1] = 0.5 * (a[1] + e[1]);
+    u[0] = b->vx - b->w * (m[1] - b->cy), u[1] = b->vy + b->w * (m[0] - b->cx);
+    return 1;
+}
+
 /* The same law on each axis alone (the potential model's drag): the
    horizontal force of the horizontal flow, the vertical of the vertical,
    and no push across the flow (a slanted side turns no vertical flow into
    thrust: that is the radiation's to give). */
 static void edge_drag_axes(const amph_hydro_coef *c, const amph_hydro_body *b, const double a[2], const double e[2],
                            sums *s) {
-    const double ex = e[0] - a[0], ey = e[1] - a[1];
-    const double L2 = ex * ex + ey * ey;
-    if (!(L2 > 0.0)) return;
-    const double mx = 0.5 * (a[0] + e[0]), my = 0.5 * (a[1] + e[1]);
-    const double ux = b->vx - b->w * (my - b->cy), uy = b->vy + b->w * (mx - b->cx);
-    double fx, fy, dummy;
-    strip_force(c, ey, -ex, L2, ux, 0.0, &fx, &dummy);
-    strip_force(c, ey, -ex, L2, 0.0, uy, &dummy, &fy);
+    double d[2], L2, m[2], u[2], fx, fy, dummy;
+    if (!edge_flow(b, a, e, d, &L2, m, u)) return;
+    strip_force(c, d[1], -d[0], L2, u[0], 0.0, &fx, &dummy);
+    strip_force(c, d[1], -d[0], L2, 0.0, u[1], &dummy, &fy);
     s->fx += fx;
     s->fy += fy;
-    s->mz += mx * fy - my * fx;
+    s->mz += m[0] * fy - m[1] * fx;
 }
 
 static void edge_pressure(const amph_hydro_coef *c, const amph_hydro_body *b, const double a[2], const double e[2],
                           sums *s) {
-    const double ex = e[0] - a[0], ey = e[1] - a[1];
-    const double L2 = ex * ex + ey * ey;
-    if (!(L2 > 0.0)) return;
-    /* the middle's velocity relative to the water */
-    const double mx = 0.5 * (a[0] + e[0]), my = 0.5 * (a[1] + e[1]);
-    const double ux = b->vx - b->w * (my - b->cy), uy = b->vy + b->w * (mx - b->cx);
+    double d[2], L2, m[2], u[2], fx, fy;
+    if (!edge_flow(b, a, e, d, &L2, m, u)) return;
     /* N = n L, the outward normal times the length, counterclockwise outline */
-    double fx, fy;
-    strip_force(c, ey, -ex, L2, ux, uy, &fx, &fy);
+    strip_force(c, d[1], -d[0], L2, u[0], u[1], &fx, &fy);
     if (fx == 0.0 && fy == 0.0) return;
     s->fx += fx;
     s->fy += fy;
-    s->mz += mx * fy - my * fx;
+    s->mz += m[0] * fy - m[1] * fx;
 }
 
 void amph_hydro_geometric(const amph_hydro_coef *c, const double (*pts)[2], int n, const amph_hydro_body *b,

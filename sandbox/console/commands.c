@@ -211,17 +211,25 @@ static int cmd_modes(amph_console *c, int argc, char **argv, amph_err *err) {
     return 0;
 }
 
+/* A foot like foot 0 of m with outline o (named name): its geometry into
+   *g and its water's constants into *hc. 0, or -1 when it cannot be made. */
+static int foot_like(const amph_spec *m, const amph_outline *o, const char *name, amph_robot_geom *g,
+                     amph_hydro_coef *hc) {
+    amph_spec mm = *m;
+    amph_spec_set_foot_outline(&mm, -1, o, name, NULL);
+    if (amph_robot_geometry(&mm, g, NULL) != 0) return -1;
+    amph_hydro_coef_of_foot(&mm, AMPH_FOOT_FRONT, &g->foot[0], hc);
+    return 0;
+}
+
 /* One row of `drag`: the geometric model on outline o of a foot like foot
    0 of m, at the draft where it carries `weight` (or the whole outline
    under, weight < 0). */
 static void drag_row(FILE *out, const char *name, const amph_spec *m, const amph_outline *o, double weight,
                      const char *published) {
-    amph_spec mm = *m;
-    amph_spec_set_foot_outline(&mm, -1, o, name, NULL);
     amph_robot_geom g;
-    if (amph_robot_geometry(&mm, &g, NULL) != 0) return;
     amph_hydro_coef hc;
-    amph_hydro_coef_of_foot(&mm, AMPH_FOOT_FRONT, &g.foot[0], &hc);
+    if (foot_like(m, o, name, &g, &hc) != 0) return;
     double pts[AMPH_OUTLINE_MAX][2];
     for (int k = 0; k < o->n; k++) pts[k][0] = o->p[k][0], pts[k][1] = o->p[k][1];
     const double height = 2.0 * g.foot[0].r1;
@@ -251,12 +259,9 @@ static void drag_row(FILE *out, const char *name, const amph_spec *m, const amph
    leg's end. */
 static void radiation_row(FILE *out, const char *name, const amph_spec *m, const amph_outline *o, double weight,
                           double omega) {
-    amph_spec mm = *m;
-    amph_spec_set_foot_outline(&mm, -1, o, name, NULL);
     amph_robot_geom g;
-    if (amph_robot_geometry(&mm, &g, NULL) != 0) return;
     amph_hydro_coef hc;
-    amph_hydro_coef_of_foot(&mm, AMPH_FOOT_FRONT, &g.foot[0], &hc);
+    if (foot_like(m, o, name, &g, &hc) != 0) return;
     const amph_foot_geom *fg = &g.foot[0];
     const double draft = amph_hydro_draft_for(&hc, (const double(*)[2])fg->outline, fg->n_outline, weight);
     amph_radiation r;

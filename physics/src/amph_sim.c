@@ -271,7 +271,8 @@ static void water_on_foot(const amph_model *cm, int i, double dx, const posed *p
     f->in_water = low < water_y;
     /* the bottom, where it comes within the foot's width of it: the ground
        over every x the foot can reach from its leg's end */
-    amph_hydro_bottom bottom = {0, {{0.0}}};
+    amph_hydro_bottom bottom; /* its points only where n says */
+    bottom.n = 0;
     const int outline_buoyancy = cm->water.model == AMPH_WATER_PAPER && cm->water.buoyancy == AMPH_BUOYANCY_OUTLINE;
     double w[AMPH_FOOT_MAX_PTS][2]; /* the outline in the world, when it is needed */
     int have_w = 0;
@@ -307,17 +308,23 @@ static void water_on_foot(const amph_model *cm, int i, double dx, const posed *p
     }
     if (cm->water.model == AMPH_WATER_GEOMETRIC || cm->water.model == AMPH_WATER_POTENTIAL) {
         amph_hydro_body hb = {p->b.x, p->b.y, p->c, p->sn, p->b.cx, p->b.cy, p->b.vx, p->b.vy, p->b.w};
-        /* the outline in the body's frame: its leg at dx */
-        double pts[AMPH_FOOT_MAX_PTS][2];
-        for (int j = 0; j < fg->n_outline; j++) pts[j][0] = dx + fg->outline[j][0], pts[j][1] = fg->outline[j][1];
-        /* the potential model: the same buoyancy, the law's drag on each
-           axis alone; its radiation is added by radiation_on_foot */
-        if (cm->water.model == AMPH_WATER_GEOMETRIC)
-            amph_hydro_geometric_over(hc, (const double(*)[2])pts, fg->n_outline, &hb, water_y, &bottom, &o);
-        else if (!tab || bottom.n > 0 ||
-                 amph_hydro_table_forces(tab, hc, (const double(*)[2])fg->outline, fg->n_outline, p->b.x + p->c * dx,
-                                         p->b.y + p->sn * dx, p->b.angle, &hb, -f->y_low, &o) != 0)
-            amph_hydro_drag_over(hc, (const double(*)[2])pts, fg->n_outline, &hb, water_y, &bottom, &o);
+        /* the potential model in deep water: its table; else the outline
+           in the body's frame (its leg at dx) cut afresh: the geometric
+           model, or the potential model's same buoyancy and its law's
+           drag on each axis alone (its radiation is added by
+           radiation_on_foot) */
+        const int tabled = cm->water.model == AMPH_WATER_POTENTIAL && tab && bottom.n == 0 &&
+                           amph_hydro_table_forces(tab, hc, (const double(*)[2])fg->outline, fg->n_outline,
+                                                   p->b.x + p->c * dx, p->b.y + p->sn * dx, p->b.angle, &hb,
+                                                   -f->y_low, &o) == 0;
+        if (!tabled) {
+            double pts[AMPH_FOOT_MAX_PTS][2];
+            for (int j = 0; j < fg->n_outline; j++) pts[j][0] = dx + fg->outline[j][0], pts[j][1] = fg->outline[j][1];
+            if (cm->water.model == AMPH_WATER_GEOMETRIC)
+                amph_hydro_geometric_over(hc, (const double(*)[2])pts, fg->n_outline, &hb, water_y, &bottom, &o);
+            else
+                amph_hydro_drag_over(hc, (const double(*)[2])pts, fg->n_outline, &hb, water_y, &bottom, &o);
+        }
         /* the forces act at the submerged centroid (at the lowest point when
            none is under water) */
         const amph_body_state *b = &p->b;
